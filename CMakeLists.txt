@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(uavsim VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Physics-backed simulator of infrastructure-assisted multi-UAV surveillance networks")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(UAVSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+find_package(PkgConfig REQUIRED)
+# Debian ships Bullet in both precisions; the double build defines BT_USE_DOUBLE_PRECISION in its
+# cflags, so headers and libraries agree (a 1.25 km map and 6,000 s energy integrals want doubles).
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Project-wide compile settings carried by an interface target instead of global flags.
+add_library(uavsim_options INTERFACE)
+target_compile_options(uavsim_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+  # No fused multiply-add contraction: the same source gives the same bits on every x86-64,
+  # which the byte-identical telemetry test depends on.
+  -ffp-contract=off)
+
+add_subdirectory(assets)
+add_subdirectory(vehicles)
+add_subdirectory(world)
+add_subdirectory(scheduler)
+add_subdirectory(render)
+add_subdirectory(engine)
+add_subdirectory(bench)
+
+if(UAVSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,222 @@
+// uavsim: the command-line program. Thin by design: it parses, validates, calls the library and
+// reports. Bad input exits with status 2 and a message that says what was wrong and what is allowed.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "uavsim/bench/physics_bench.h"
+#include "uavsim/engine/run.h"
+#include "uavsim/engine/scenario.h"
+#include "uavsim/vehicles/rotor_power_model.h"
+
+namespace {
+
+namespace engine = uavsim::engine;
+namespace vehicles = uavsim::vehicles;
+
+constexpr int kBadInput = 2;
+
+/// Input the user can fix; reported as "uavsim: <message>" with exit status 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+engine::Scenario LoadScenario(const std::string& path, const std::vector<std::string>& sets,
+                              std::optional<std::uint64_t> seed) {
+  std::vector<engine::ScenarioOverride> overrides;
+  for (const std::string& s : sets) overrides.push_back(engine::ParseOverride(s));
+  if (seed) overrides.push_back({"scenario.seed", std::to_string(*seed)});
+  return path.empty() ? engine::LoadPaperScenario(overrides) : engine::LoadScenarioFile(path, overrides);
+}
+
+/// A one-line progress display, redrawn at most four times a second, on a terminal only.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool enabled, double duration_s) : enabled_(enabled && isatty(STDERR_FILENO)), duration_(duration_s) {}
+  void Update(const engine::Simulation& sim) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(250)) return;
+    last_ = now;
+    const double wall = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr, "\r  t = %5.0f / %.0f s  (%3.0f %%)  %4.0fx real time  %d/%zu UAVs alive ",
+                 sim.time_s(), duration_, 100.0 * sim.time_s() / duration_, sim.time_s() / wall,
+                 sim.uavs_alive(), sim.uavs().size());
+    drawn_ = true;
+  }
+  ~ProgressLine() {
+    if (drawn_) std::fprintf(stderr, "\r%80s\r", "");
+  }
+
+ private:
+  bool enabled_;
+  double duration_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+};
+
+/// A validator for a strictly positive number, with a message that says so.
+CLI::Validator Positive(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
+          return "'" + text + "' is not allowed; expected " + what + " > 0";
+        }
+        return {};
+      },
+      "> 0");
+}
+
+struct RunArgs {
+  std::string scenario;
+  std::string policy = "none";
+  std::optional<std::uint64_t> seed;
+  std::string out;
+  double duration_s = 0.0;
+  std::vector<std::string> sets;
+  bool quiet = false;
+  bool no_render = false;
+};
+
+int Run(const RunArgs& a) {
+  if (a.policy != "none") {
+    throw UsageError("--policy " + a.policy + " is not available in this build; allowed: none");
+  }
+  const engine::Scenario scenario = LoadScenario(a.scenario, a.sets, a.seed);
+  engine::RunOptions options;
+  options.policy = a.policy;
+  options.duration_s = a.duration_s;
+  options.out_dir = a.out.empty() ? std::filesystem::path("runs") /
+                                        (scenario.name + "-" + a.policy + "-seed" + std::to_string(scenario.seed))
+                                  : std::filesystem::path(a.out);
+  const double duration = a.duration_s > 0.0 ? a.duration_s : scenario.plan.duration_s();
+  engine::RunResult result;
+  {
+    ProgressLine progress(!a.quiet, duration);
+    result = engine::RunToFolder(scenario, options, [&progress](const engine::Simulation& sim) { progress.Update(sim); });
+  }
+  if (!a.quiet) {
+    std::printf("run written to %s: %.0f s simulated in %.2f s (%.0fx real time), %d/%d UAVs alive\n",
+                options.out_dir.c_str(), result.sim_time_s, result.wall_time_s,
+                result.sim_time_s / result.wall_time_s, result.uavs_alive, scenario.uav_count());
+  }
+  return 0;
+}
+
+struct SpeedRange {
+  double from = 0.0, to = 30.0, step = 1.0;
+};
+
+SpeedRange ParseSpeeds(const std::string& text) {
+  SpeedRange r;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &r.from, &r.to, &r.step, &extra) != 3 || !(r.from >= 0.0) ||
+      !(r.to >= r.from) || !(r.step > 0.0) || (r.to - r.from) / r.step > 1e6) {
+    throw UsageError("--speeds " + text + ": expected A:B:STEP with 0 <= A <= B, STEP > 0 and at most 1e6 rows (m/s)");
+  }
+  return r;
+}
+
+int Power(const std::string& preset, const std::string& speeds, const std::vector<std::string>& sets) {
+  std::vector<std::string> all = sets;
+  if (!preset.empty()) all.push_back("power.preset=" + preset);
+  const engine::Scenario s = LoadScenario("", all, std::nullopt);
+  const vehicles::RotorPowerModel model(s.power, s.airframe.mass_kg * s.simulation.gravity_mps2);
+  const SpeedRange r = ParseSpeeds(speeds);
+  std::printf("speed_mps,power_w\n");
+  const long rows = static_cast<long>((r.to - r.from) / r.step + 1e-9);
+  for (long i = 0; i <= rows; ++i) {
+    const double v = r.from + static_cast<double>(i) * r.step;
+    std::printf("%.6g,%.6f\n", v, model.Power(v));
+  }
+  return 0;
+}
+
+int BenchPhysics(bool json, double seconds, int repeats) {
+  if (!json) std::fprintf(stderr, "bench physics: %d x (simulator, raw Bullet) over %.0f s simulated...\n", repeats, seconds);
+  const uavsim::bench::PhysicsBenchResult r = uavsim::bench::RunPhysicsBench(seconds, repeats);
+  if (json) {
+    std::printf("{\"sim_rtf\": %.2f, \"raw_bullet_rtf\": %.2f, \"ratio\": %.4f}\n", r.sim_rtf, r.raw_bullet_rtf, r.ratio);
+  } else {
+    std::printf("physics benchmark: 10 UAVs, 240 Hz physics, 48 Hz control, %.0f s simulated (%ld steps), "
+                "median of %d\n", r.simulated_s, r.steps, r.repeats);
+    std::printf("  simulator   %8.1fx real time\n", r.sim_rtf);
+    std::printf("  raw Bullet  %8.1fx real time (10 bare bodies, applied forces)\n", r.raw_bullet_rtf);
+    std::printf("  ratio       %8.3f\n", r.ratio);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"uavsim: physics-backed simulator of infrastructure-assisted multi-UAV surveillance networks"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Help for every command");
+
+  RunArgs run;
+  CLI::App* run_cmd = app.add_subcommand("run", "Simulate one run of a scenario (default: the paper's) into a run folder");
+  run_cmd->add_option("scenario", run.scenario, "Scenario TOML laid over the paper's (default: the paper's scenario)")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--policy", run.policy, "Scheduling policy; this build has: none (no charging)")->capture_default_str();
+  run_cmd->add_option("--seed", run.seed, "Seed of every random draw (overrides scenario.seed)");
+  run_cmd->add_option("--out", run.out, "Run folder (default: runs/<scenario>-<policy>-seed<seed>)");
+  run_cmd->add_option("--duration", run.duration_s, "Stop after S simulated seconds (default: every epoch)")
+      ->check(Positive("a number of seconds"));
+  run_cmd->add_option("--set", run.sets, "Override a scenario key, e.g. --set fleet.altitude_m=120 (repeatable)");
+  run_cmd->add_flag("--quiet", run.quiet, "Print nothing but errors");
+  run_cmd->add_flag("--no-render", run.no_render, "Skip camera rendering (accepted; rendering arrives in a later release)");
+
+  std::string preset, speeds = "0:30:1";
+  std::vector<std::string> power_sets;
+  CLI::App* power_cmd = app.add_subcommand("power", "Print the rotary-wing power model as CSV speed_mps,power_w");
+  power_cmd->add_option("--preset", preset, "Parameter preset: default, paper-printed, zeng2019 (default: the scenario's)");
+  power_cmd->add_option("--speeds", speeds, "Speeds A:B:STEP in m/s")->capture_default_str();
+  power_cmd->add_option("--set", power_sets, "Override a scenario key, e.g. --set power.thrust_coupled=true");
+
+  bool bench_json = false;
+  double bench_seconds = 600.0;
+  int bench_repeats = 5;
+  CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print ratios against a baseline run in the same process");
+  bench_cmd->require_subcommand(1);
+  CLI::App* bench_physics = bench_cmd->add_subcommand("physics", "Simulator against a raw Bullet loop on the same bodies");
+  bench_physics->add_flag("--json", bench_json, "Print one JSON object: sim_rtf, raw_bullet_rtf, ratio");
+  bench_physics->add_option("--seconds", bench_seconds, "Simulated seconds per timed run")->check(Positive("a number of seconds"))->capture_default_str();
+  bench_physics->add_option("--repeats", bench_repeats, "Timed runs of each loop (medians are reported)")->check(CLI::Range(1, 100))->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+    if (*run_cmd) return Run(run);
+    if (*power_cmd) return Power(preset, speeds, power_sets);
+    if (*bench_physics) return BenchPhysics(bench_json, bench_seconds, bench_repeats);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kBadInput;
+  } catch (const engine::ScenarioError& e) {
+    std::cerr << "uavsim: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const UsageError& e) {
+    std::cerr << "uavsim: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "uavsim: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

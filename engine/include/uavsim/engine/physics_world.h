@@ -1,0 +1,57 @@
+// The Bullet world: the ground, the towers with their panels as static bodies, and one dynamic
+// rigid body per UAV. Bullet types stay inside this module; callers see plain structs.
+// Stepping is explicit: one call, one fixed step, never Bullet's hidden 1/60 s accumulator.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "uavsim/vehicles/body_state.h"
+#include "uavsim/vehicles/quadrotor.h"
+#include "uavsim/world/grid_map.h"
+#include "uavsim/world/tower.h"
+
+namespace uavsim::engine {
+
+/// What a body touched during the last step.
+enum class Contact {
+  kNone,
+  kGround,
+  kTower,  ///< mast or panel
+  kUav,
+};
+
+class PhysicsWorld {
+ public:
+  /// Ground slab under (and well beyond) the map, towers as static bodies.
+  PhysicsWorld(double gravity_mps2, double dt_s, const world::GridMap& map,
+               const std::vector<world::TowerSpec>& towers);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  /// Adds a quadrotor body; returns its handle (0, 1, ... in order of addition).
+  int AddQuadrotor(const vehicles::QuadrotorSpec& spec, const vehicles::BodyState& initial);
+  /// Takes a body out of the simulation (dead or numerically blown up); its last state stays.
+  void RemoveBody(int body);
+  bool HasBody(int body) const;
+
+  /// Applies a wrench for the next step only (Bullet clears forces after every step).
+  void ApplyWrench(int body, const vehicles::Wrench& wrench);
+  /// One fixed step of dt_s, then the contact report of every body is refreshed.
+  void Step();
+
+  vehicles::BodyState State(int body) const;
+  /// The most important contact of `body` in the last step (ground over tower over UAV).
+  Contact LastContact(int body) const;
+  /// Number of UAV-UAV contact pairs that began in the last step.
+  int NewUavCollisions() const;
+
+  double dt_s() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace uavsim::engine

@@ -1,0 +1,83 @@
+// A scenario: everything constant about a run, loaded strictly from TOML.
+//
+// The embedded paper scenario (assets/scenarios/paper.toml) is the base: a scenario file and any
+// `--set key=value` overrides are laid over it, so every key has exactly one default. Loading
+// fails with ScenarioError naming the file, line and key (unknown key, wrong type, syntax error)
+// or the value and its allowed range.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "uavsim/vehicles/battery.h"
+#include "uavsim/vehicles/flight_controller.h"
+#include "uavsim/vehicles/quadrotor.h"
+#include "uavsim/vehicles/rotor_power_model.h"
+#include "uavsim/world/flight_plan.h"
+#include "uavsim/world/grid_map.h"
+#include "uavsim/world/tower.h"
+
+namespace uavsim::engine {
+
+/// Bad scenario input. The message says what was wrong, where, and what is allowed.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SimulationSpec {
+  int physics_hz = 0;       ///< physics steps per simulated second
+  int control_hz = 0;       ///< controller ticks per second; divides physics_hz
+  int telemetry_hz = 0;     ///< telemetry rows per UAV per second; divides physics_hz
+  double gravity_mps2 = 0;  ///< [m/s^2]
+
+  double physics_dt_s() const { return 1.0 / physics_hz; }
+  double control_dt_s() const { return 1.0 / control_hz; }
+};
+
+struct Scenario {
+  std::string name;
+  std::uint64_t seed = 0;
+  SimulationSpec simulation;
+  world::GridMap map;
+  std::vector<world::TowerSpec> towers;
+  world::FlightPlan plan;
+  double cruise_speed_mps = 0.0;  ///< v
+  double eta_u = 0.0;             ///< UAV-side charging efficiency eta_U,j
+  vehicles::QuadrotorSpec airframe;
+  vehicles::ControllerSpec controller;
+  vehicles::RotorPowerParams power;
+  bool thrust_coupled_power = false;
+  vehicles::BatterySpec battery;
+
+  /// The merged TOML (base, file, overrides) as loaded: enough to repeat the run.
+  std::string resolved_toml;
+
+  int uav_count() const { return plan.uavs(); }
+};
+
+/// One `--set key=value` override; `key` is dotted (`fleet.altitude_m`), `value` TOML or a bare
+/// string.
+struct ScenarioOverride {
+  std::string key;
+  std::string value;
+};
+
+/// Parses "key=value" as given on the command line. Throws ScenarioError when '=' is missing.
+ScenarioOverride ParseOverride(const std::string& text);
+
+/// Loads the paper scenario with `overrides` laid over it.
+Scenario LoadPaperScenario(const std::vector<ScenarioOverride>& overrides = {});
+
+/// Loads `path` laid over the paper scenario, then `overrides`.
+Scenario LoadScenarioFile(const std::filesystem::path& path,
+                          const std::vector<ScenarioOverride>& overrides = {});
+
+/// Loads scenario text (named `source_name` in messages) laid over the paper scenario.
+Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
+                          const std::vector<ScenarioOverride>& overrides = {});
+
+}  // namespace uavsim::engine

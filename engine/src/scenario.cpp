@@ -1,0 +1,527 @@
+#include "uavsim/engine/scenario.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "uavsim/assets/embedded_scenarios.h"
+
+namespace uavsim::engine {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::string_view kBaseName = "paper.toml (built-in)";
+constexpr std::string_view kSetPrefix = "--set ";
+
+/// An interval of allowed values, printed the way a reader expects: "(0, 100]".
+struct Range {
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_closed = true;
+  bool hi_closed = true;
+
+  static Range Positive(double hi = kInf) { return {0.0, hi, false, true}; }
+  static Range NonNegative(double hi = kInf) { return {0.0, hi, true, true}; }
+  static Range Closed(double lo, double hi) { return {lo, hi, true, true}; }
+
+  bool Contains(double x) const {
+    const bool above = lo_closed ? x >= lo : x > lo;
+    const bool below = hi_closed ? x <= hi : x < hi;
+    return above && below;
+  }
+  std::string str() const {
+    std::ostringstream out;
+    auto bound = [&out](double v) {
+      if (std::isinf(v)) {
+        out << (v > 0 ? "inf" : "-inf");
+      } else {
+        out << v;
+      }
+    };
+    out << (lo_closed && !std::isinf(lo) ? '[' : '(');
+    bound(lo);
+    out << ", ";
+    bound(hi);
+    out << (hi_closed && !std::isinf(hi) ? ']' : ')');
+    return out.str();
+  }
+};
+
+std::string TypeName(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a floating-point number";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date or time";
+  }
+}
+
+/// "file:line: " for a node from a file, "--set key=value: " for an override.
+std::string Where(const toml::source_region& source) {
+  const std::string path = source.path ? *source.path : std::string(kBaseName);
+  if (path.starts_with(kSetPrefix)) return path + ": ";
+  return path + ":" + std::to_string(source.begin.line) + ": ";
+}
+
+[[noreturn]] void Fail(const toml::node& node, const std::string& what) {
+  throw ScenarioError(Where(node.source()) + what);
+}
+
+std::vector<std::string> SplitKey(std::string_view key) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = key.find('.', start);
+    parts.emplace_back(key.substr(start, dot - start));
+    if (dot == std::string_view::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+/// Lays `overlay` over `base`: tables merge key by key, anything else replaces. Nodes are moved,
+/// which keeps their source positions for messages.
+void Merge(toml::table& base, toml::table&& overlay, const std::string& prefix) {
+  for (auto&& [key, node] : overlay) {
+    const std::string path = prefix + std::string(key.str());
+    toml::node* existing = base.get(key.str());
+    if (existing && existing->is_table()) {
+      if (!node.is_table()) {
+        Fail(node, "key '" + path + "' must be a table, not " + TypeName(node));
+      }
+      Merge(*existing->as_table(), std::move(*node.as_table()), path + ".");
+    } else {
+      base.insert_or_assign(key.str(), std::move(node));
+    }
+  }
+}
+
+toml::table ParseToml(std::string_view text, const std::string& source_name) {
+  try {
+    return toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column
+        << ": syntax error: " << e.description();
+    throw ScenarioError(msg.str());
+  }
+}
+
+void ApplyOverride(toml::table& root, const ScenarioOverride& o) {
+  const std::string source = std::string(kSetPrefix) + o.key + "=" + o.value;
+  const std::vector<std::string> parts = SplitKey(o.key);
+  toml::table* table = &root;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* next = table->get(parts[i]);
+    if (!next || !next->is_table()) {
+      throw ScenarioError(source + ": unknown key '" + o.key + "'");
+    }
+    table = next->as_table();
+  }
+  // The value is TOML (a number, an array, a quoted string); anything that does not parse as
+  // TOML is taken as a bare string, so `--set power.preset=zeng2019` needs no quotes.
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + o.value, source);
+  } catch (const toml::parse_error&) {
+    if (o.value.find_first_of("'\n") != std::string::npos) {
+      throw ScenarioError(source + ": the value is neither TOML nor a plain string");
+    }
+    parsed = toml::parse("v = '" + o.value + "'", source);
+  }
+  table->insert_or_assign(parts.back(), std::move(*parsed.get("v")));
+}
+
+/// Reads typed, range-checked values from the merged table and remembers every key it was asked
+/// for, so that whatever is left over is reported as unknown.
+class Reader {
+ public:
+  explicit Reader(const toml::table& root) : root_(root) {}
+
+  const toml::node* Find(std::string_view key) {
+    known_.insert(std::string(key));
+    const toml::node* node = &root_;
+    for (const std::string& part : SplitKey(key)) {
+      const toml::table* table = node->as_table();
+      node = table ? table->get(part) : nullptr;
+      if (!node) return nullptr;
+    }
+    return node;
+  }
+
+  const toml::node& Require(std::string_view key) {
+    const toml::node* node = Find(key);
+    if (!node) throw ScenarioError(std::string(kBaseName) + ": missing key '" + std::string(key) + "'");
+    return *node;
+  }
+
+  double Number(std::string_view key, const Range& range) {
+    return CheckedNumber(Require(key), std::string(key), range);
+  }
+
+  std::optional<double> OptionalNumber(std::string_view key, const Range& range) {
+    const toml::node* node = Find(key);
+    if (!node) return std::nullopt;
+    return CheckedNumber(*node, std::string(key), range);
+  }
+
+  std::int64_t Integer(std::string_view key, std::int64_t lo, std::int64_t hi) {
+    const toml::node& node = Require(key);
+    if (!node.is_integer()) Fail(node, "key '" + std::string(key) + "' must be an integer, not " + TypeName(node));
+    const std::int64_t v = node.as_integer()->get();
+    if (v < lo || v > hi) {
+      Fail(node, "key '" + std::string(key) + "' = " + std::to_string(v) +
+                     " is out of range; allowed: [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return v;
+  }
+
+  bool Boolean(std::string_view key) {
+    const toml::node& node = Require(key);
+    if (!node.is_boolean()) Fail(node, "key '" + std::string(key) + "' must be true or false, not " + TypeName(node));
+    return node.as_boolean()->get();
+  }
+
+  std::string String(std::string_view key, const std::vector<std::string>& allowed = {}) {
+    const toml::node& node = Require(key);
+    if (!node.is_string()) Fail(node, "key '" + std::string(key) + "' must be a string, not " + TypeName(node));
+    std::string v = node.as_string()->get();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      Fail(node, "key '" + std::string(key) + "' = '" + v + "' is not allowed; allowed: " + list);
+    }
+    return v;
+  }
+
+  /// A fixed-length array of numbers.
+  std::vector<double> Numbers(const toml::node& node, const std::string& key, size_t length,
+                              const Range& range) {
+    const toml::array* array = node.as_array();
+    if (!array || array->size() != length) {
+      Fail(node, "key '" + key + "' must be an array of " + std::to_string(length) + " numbers");
+    }
+    std::vector<double> values;
+    for (const toml::node& element : *array) values.push_back(CheckedNumber(element, key, range));
+    return values;
+  }
+
+  Eigen::Vector3d Vector3(std::string_view key, const Range& range) {
+    const std::vector<double> v = Numbers(Require(key), std::string(key), 3, range);
+    return {v[0], v[1], v[2]};
+  }
+
+  /// An array of [x, y] points on the map.
+  std::vector<Eigen::Vector2d> Points(const toml::node& node, const std::string& key, double map_size) {
+    const toml::array* array = node.as_array();
+    if (!array) Fail(node, "key '" + key + "' must be an array of [x, y] points, not " + TypeName(node));
+    std::vector<Eigen::Vector2d> points;
+    for (const toml::node& element : *array) {
+      const std::vector<double> xy = Numbers(element, key, 2, Range::Closed(0.0, map_size));
+      points.emplace_back(xy[0], xy[1]);
+    }
+    return points;
+  }
+
+  /// Throws for the first key in the table that nothing asked for.
+  void RejectUnknown() const { RejectUnknownIn(root_, ""); }
+
+ private:
+  double CheckedNumber(const toml::node& node, const std::string& key, const Range& range) {
+    if (!node.is_number()) Fail(node, "key '" + key + "' must be a number, not " + TypeName(node));
+    const double v = node.value<double>().value();
+    if (!range.Contains(v)) {
+      std::ostringstream msg;
+      msg << "key '" << key << "' = " << v << " is out of range; allowed: " << range.str();
+      Fail(node, msg.str());
+    }
+    return v;
+  }
+
+  std::string KnownKeysUnder(const std::string& prefix) const {
+    std::set<std::string> names;
+    for (const std::string& k : known_) {
+      if (k.starts_with(prefix)) {
+        const std::string rest = k.substr(prefix.size());
+        names.insert(rest.substr(0, rest.find('.')));
+      }
+    }
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    return list;
+  }
+
+  void RejectUnknownIn(const toml::table& table, const std::string& prefix) const {
+    for (auto&& [key, node] : table) {
+      const std::string path = prefix + std::string(key.str());
+      const bool known_leaf = known_.contains(path);
+      const bool known_table =
+          std::any_of(known_.begin(), known_.end(), [&](const std::string& k) { return k.starts_with(path + "."); });
+      if (node.is_table() && known_table) {
+        RejectUnknownIn(*node.as_table(), path + ".");
+      } else if (!known_leaf) {
+        const std::string where = prefix.empty() ? "at the top level" : "in [" + prefix.substr(0, prefix.size() - 1) + "]";
+        Fail(node, "unknown key '" + path + "'; allowed " + where + ": " + KnownKeysUnder(prefix));
+      }
+    }
+  }
+
+  const toml::table& root_;
+  std::set<std::string> known_;
+};
+
+/// The power parameters, and the node a failed consistency check should point at: the last
+/// override given, or the preset.
+vehicles::RotorPowerParams ReadPower(Reader& r, const toml::node*& blame) {
+  blame = &r.Require("power.preset");
+  vehicles::RotorPowerParams p = vehicles::RotorPowerPreset(
+      r.String("power.preset", vehicles::RotorPowerPresetNames()));
+  // Each preset parameter may be overridden by its own key.
+  const struct {
+    const char* key;
+    double* field;
+  } overrides[] = {
+      {"power.profile_drag_coeff", &p.profile_drag_coeff},
+      {"power.air_density_kgpm3", &p.air_density},
+      {"power.rotor_solidity", &p.rotor_solidity},
+      {"power.rotor_disc_area_m2", &p.rotor_disc_area_m2},
+      {"power.blade_angular_velocity_radps", &p.blade_angular_velocity},
+      {"power.rotor_radius_m", &p.rotor_radius_m},
+      {"power.induced_power_factor", &p.induced_power_factor},
+      {"power.fuselage_drag_ratio", &p.fuselage_drag_ratio},
+      {"power.tip_speed_mps", &p.tip_speed_mps},
+      {"power.weight_n", &p.weight_n},
+  };
+  for (const auto& o : overrides) {
+    if (auto v = r.OptionalNumber(o.key, Range::Positive())) {
+      *o.field = *v;
+      blame = r.Find(o.key);
+    }
+  }
+  if (auto v0 = r.OptionalNumber("power.induced_velocity_mps", Range::Positive())) {
+    p.induced_velocity_rule = vehicles::InducedVelocityRule::kPrinted;
+    p.induced_velocity_mps = *v0;
+    blame = r.Find("power.induced_velocity_mps");
+  }
+  return p;
+}
+
+// The resolved scenario in TOML. toml++'s own formatter prints every float with 17 digits
+// (17.399999999999999); this writer prints the shortest text that reads back to the same double,
+// and keeps arrays on one line per row, so the file stays readable and still round-trips exactly.
+void WriteValue(std::ostream& out, const toml::node& node) {
+  if (const auto* v = node.as_floating_point()) {
+    const double x = v->get();
+    if (std::isnan(x)) {
+      out << "nan";
+    } else if (std::isinf(x)) {
+      out << (x > 0 ? "inf" : "-inf");
+    } else {
+      char buf[64];
+      const auto end = std::to_chars(buf, buf + sizeof(buf), x).ptr;
+      const std::string text(buf, end);
+      out << text << (text.find_first_of(".en") == std::string::npos ? ".0" : "");
+    }
+  } else if (const auto* a = node.as_array()) {
+    const bool nested = !a->empty() && a->front().is_array() && a->front().as_array()->front().is_array();
+    out << '[';
+    for (size_t i = 0; i < a->size(); ++i) {
+      if (nested) out << "\n  ";
+      WriteValue(out, *a->get(i));
+      if (i + 1 < a->size()) out << (nested ? "," : ", ");
+    }
+    out << (nested ? ",\n]" : "]");
+  } else if (const auto* t = node.as_table()) {
+    out << toml::toml_formatter{*t};  // inline tables do not occur in scenarios
+  } else {
+    node.visit([&out](const auto& leaf) { out << toml::toml_formatter{leaf}; });
+  }
+}
+
+void WriteTable(std::ostream& out, const toml::table& table, const std::string& prefix) {
+  for (auto&& [key, node] : table) {
+    if (!node.is_table()) {
+      out << key.str() << " = ";
+      WriteValue(out, node);
+      out << '\n';
+    }
+  }
+  for (auto&& [key, node] : table) {
+    if (node.is_table()) {
+      const std::string name = prefix + std::string(key.str());
+      out << "\n[" << name << "]\n";
+      WriteTable(out, *node.as_table(), name + ".");
+    }
+  }
+}
+
+Scenario Build(toml::table&& root) {
+  Reader r(root);
+  Scenario s;
+  s.name = r.String("scenario.name");
+  if (s.name.empty() || s.name.find_first_not_of(
+                            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") !=
+                            std::string::npos) {
+    Fail(r.Require("scenario.name"),
+         "key 'scenario.name' = '" + s.name + "' is not allowed; allowed: letters, digits, '_', '.', '-'");
+  }
+  s.seed = static_cast<std::uint64_t>(r.Integer("scenario.seed", 0, std::numeric_limits<std::int64_t>::max()));
+
+  SimulationSpec& sim = s.simulation;
+  sim.physics_hz = static_cast<int>(r.Integer("simulation.physics_hz", 10, 100000));
+  sim.control_hz = static_cast<int>(r.Integer("simulation.control_hz", 1, sim.physics_hz));
+  sim.telemetry_hz = static_cast<int>(r.Integer("simulation.telemetry_hz", 1, sim.physics_hz));
+  for (const char* key : {"simulation.control_hz", "simulation.telemetry_hz"}) {
+    const int hz = static_cast<int>(r.Require(key).as_integer()->get());
+    if (sim.physics_hz % hz != 0) {
+      Fail(r.Require(key), std::string("key '") + key + "' = " + std::to_string(hz) +
+                               " must divide simulation.physics_hz = " + std::to_string(sim.physics_hz));
+    }
+  }
+  sim.gravity_mps2 = r.Number("simulation.gravity_mps2", Range::Positive(100.0));
+
+  s.map.size_m = r.Number("map.size_m", Range::Positive(1e6));
+  s.map.regions_per_side = static_cast<int>(r.Integer("map.regions_per_side", 1, 1000));
+
+  world::TowerSpec tower;
+  tower.height_m = r.Number("towers.height_m", Range::Positive(1000.0));
+  tower.mast_width_m = r.Number("towers.mast_width_m", Range::Positive(100.0));
+  tower.panels = static_cast<int>(r.Integer("towers.panels", 1, 16));
+  tower.panel_size_m = r.Number("towers.panel_size_m", Range::Positive(50.0));
+  tower.tx_power_w = r.Number("towers.tx_power_w", Range::NonNegative(1e6));
+  tower.eta_t = r.Number("towers.eta_t", Range{0.0, 1.0, false, true});
+  const std::vector<Eigen::Vector2d> tower_xy =
+      r.Points(r.Require("towers.positions_m"), "towers.positions_m", s.map.size_m);
+  for (size_t i = 0; i < tower_xy.size(); ++i) {
+    tower.id = static_cast<int>(i);
+    tower.base_xy_m = tower_xy[i];
+    s.towers.push_back(tower);
+  }
+
+  s.plan.epoch_s = r.Number("fleet.epoch_s", Range::Positive(1e6));
+  s.cruise_speed_mps = r.Number("fleet.cruise_speed_mps", Range::Positive(100.0));
+  const double altitude = r.Number("fleet.altitude_m", Range::Positive(10000.0));
+  const double spacing = r.Number("fleet.layer_spacing_m", Range::NonNegative(100.0));
+  s.eta_u = r.Number("fleet.eta_u", Range{0.0, 1.0, false, true});
+  const toml::node& table_node = r.Require("fleet.waypoints_m");
+  const toml::array* rows = table_node.as_array();
+  if (!rows || rows->empty()) {
+    Fail(table_node, "key 'fleet.waypoints_m' must be a non-empty array of rows of [x, y] points");
+  }
+  for (const toml::node& row : *rows) {
+    s.plan.waypoints_xy.push_back(r.Points(row, "fleet.waypoints_m", s.map.size_m));
+    if (s.plan.waypoints_xy.back().size() != s.plan.waypoints_xy.front().size() ||
+        s.plan.waypoints_xy.back().empty()) {
+      Fail(row, "key 'fleet.waypoints_m': every row must list the same number (>= 1) of UAVs");
+    }
+  }
+  const int m = s.plan.uavs();
+  for (int j = 0; j < m; ++j) {
+    const double h = altitude + (j - 0.5 * (m - 1)) * spacing;
+    if (!(h > 0.0)) {
+      Fail(r.Require("fleet.layer_spacing_m"),
+           "key 'fleet.layer_spacing_m' puts UAV " + std::to_string(j) + " below the ground");
+    }
+    s.plan.altitude_m.push_back(h);
+  }
+
+  vehicles::QuadrotorSpec& a = s.airframe;
+  a.mass_kg = r.Number("vehicle.mass_kg", Range::Positive(1000.0));
+  a.inertia_kgm2 = r.Vector3("vehicle.inertia_kgm2", Range::Positive(1000.0));
+  a.collision_box_m = r.Vector3("vehicle.collision_box_m", Range::Positive(10.0));
+  a.arm_length_m = r.Number("vehicle.arm_length_m", Range::Positive(5.0));
+  a.thrust_coeff = r.Number("vehicle.thrust_coeff", Range::Positive(1.0));
+  a.torque_coeff = r.Number("vehicle.torque_coeff", Range::Positive(1.0));
+  a.max_rotor_speed = r.Number("vehicle.max_rotor_speed_radps", Range::Positive(1e5));
+  a.motor_time_constant_s = r.Number("vehicle.motor_time_constant_s", Range::NonNegative(10.0));
+  a.drag_linear = r.Vector3("vehicle.drag_linear", Range::NonNegative(1000.0));
+  a.drag_quadratic = r.Vector3("vehicle.drag_quadratic", Range::NonNegative(1000.0));
+  const double weight = a.mass_kg * sim.gravity_mps2;
+  if (!(a.max_total_thrust_n() >= 1.2 * weight)) {
+    std::ostringstream msg;
+    msg << "vehicle: the rotors give at most " << a.max_total_thrust_n() << " N, less than 1.2 m g = "
+        << 1.2 * weight << " N (4 thrust_coeff max_rotor_speed_radps^2 must exceed it)";
+    Fail(r.Require("vehicle.max_rotor_speed_radps"), msg.str());
+  }
+
+  vehicles::ControllerSpec& c = s.controller;
+  c.position_gain = r.Number("controller.position_gain", Range::Positive(1e4));
+  c.velocity_gain = r.Number("controller.velocity_gain", Range::Positive(1e4));
+  c.velocity_integral_gain = r.Number("controller.velocity_integral_gain", Range::NonNegative(1e4));
+  c.attitude_gain = r.Number("controller.attitude_gain", Range::Positive(1e4));
+  c.rate_gain = r.Number("controller.rate_gain", Range::Positive(1e6));
+  c.max_climb_mps = r.Number("controller.max_climb_mps", Range::Positive(100.0));
+  c.max_accel_mps2 = r.Number("controller.max_accel_mps2", Range::Positive(100.0));
+  c.max_tilt_rad = r.Number("controller.max_tilt_deg", Range{0.0, 80.0, false, true}) * std::numbers::pi / 180.0;
+  c.max_rate_radps = r.Number("controller.max_rate_degps", Range::Positive(1e4)) * std::numbers::pi / 180.0;
+  c.max_speed_mps = s.cruise_speed_mps;
+
+  const toml::node* power_blame = nullptr;
+  s.power = ReadPower(r, power_blame);
+  s.thrust_coupled_power = r.Boolean("power.thrust_coupled");
+  try {
+    const vehicles::RotorPowerModel check(s.power, weight);
+  } catch (const std::invalid_argument& e) {
+    Fail(*power_blame, e.what());
+  }
+
+  s.battery.capacity_mah = r.Number("battery.capacity_mah", Range::Positive(1e7));
+  s.battery.voltage_v = r.Number("battery.voltage_v", Range::Positive(1000.0));
+  s.battery.avionics_w = r.Number("battery.avionics_w", Range::NonNegative(1e4));
+
+  r.RejectUnknown();
+
+  std::ostringstream resolved;
+  resolved << "# Resolved scenario written by uavsim: `uavsim run <this file>` repeats the run.\n";
+  WriteTable(resolved, root, "");
+  s.resolved_toml = resolved.str();
+  return s;
+}
+
+Scenario Load(std::optional<std::pair<std::string, std::string>> file,
+              const std::vector<ScenarioOverride>& overrides) {
+  toml::table root = ParseToml(assets::PaperScenarioToml(), std::string(kBaseName));
+  if (file) Merge(root, ParseToml(file->first, file->second), "");
+  for (const ScenarioOverride& o : overrides) ApplyOverride(root, o);
+  return Build(std::move(root));
+}
+
+}  // namespace
+
+ScenarioOverride ParseOverride(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ScenarioError("--set " + text + ": expected key=value, for example fleet.altitude_m=120");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+Scenario LoadPaperScenario(const std::vector<ScenarioOverride>& overrides) {
+  return Load(std::nullopt, overrides);
+}
+
+Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
+                          const std::vector<ScenarioOverride>& overrides) {
+  return Load(std::make_pair(text, source_name), overrides);
+}
+
+Scenario LoadScenarioFile(const std::filesystem::path& path,
+                          const std::vector<ScenarioOverride>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path.string() + ": cannot open the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return LoadScenarioText(text.str(), path.string(), overrides);
+}
+
+}  // namespace uavsim::engine

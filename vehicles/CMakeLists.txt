@@ -1,0 +1,9 @@
+# Quadrotor airframe, rotors and motor lag, flight controller, rotary-wing power model, battery.
+# Pure dynamics: no Bullet here; the engine owns the rigid bodies and applies these wrenches.
+add_library(uavsim_vehicles
+  src/flight_controller.cpp
+  src/quadrotor.cpp
+  src/rotor_power_model.cpp)
+add_library(uavsim::vehicles ALIAS uavsim_vehicles)
+target_include_directories(uavsim_vehicles PUBLIC include)
+target_link_libraries(uavsim_vehicles PUBLIC Eigen3::Eigen PRIVATE uavsim_options)
