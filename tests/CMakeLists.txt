@@ -10,5 +10,9 @@ function(uavsim_add_test name)
 endfunction()
 
 uavsim_add_test(vehicles_test
-  SOURCES vehicles/rotor_power_model_test.cpp
+  SOURCES vehicles/quadrotor_test.cpp vehicles/rotor_power_model_test.cpp
   LIBS uavsim::vehicles)
+
+uavsim_add_test(physics_test
+  SOURCES engine/physics_regression_test.cpp
+  LIBS uavsim::engine)

@@ -1,0 +1,232 @@
+// Physics regression tests: closed forms first (free fall, take-off, hover, energy over a leg),
+// then invariants of whole flights (every waypoint reached, a battery-empty fall, determinism).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "uavsim/engine/physics_world.h"
+#include "uavsim/engine/run.h"
+#include "uavsim/engine/scenario.h"
+#include "uavsim/engine/simulation.h"
+
+namespace uavsim::engine {
+namespace {
+
+constexpr double kG = 9.80665;
+constexpr double kDt = 1.0 / 240.0;
+
+/// One UAV with no air drag, for the closed forms.
+Scenario DraglessSingleUav(const std::string& waypoints = "[[[600, 600]]]") {
+  return LoadPaperScenario({{"fleet.waypoints_m", waypoints},
+                            {"vehicle.drag_linear", "[0, 0, 0]"},
+                            {"vehicle.drag_quadratic", "[0, 0, 0]"}});
+}
+
+/// Semi-implicit Euler (Bullet's integrator) under constant acceleration a from rest:
+/// v_n = n a dt, x_n = a dt^2 n (n + 1) / 2.
+double DiscreteDisplacement(double a, int n) { return a * kDt * kDt * n * (n + 1) / 2.0; }
+
+struct Body {
+  PhysicsWorld world;
+  vehicles::RotorSet rotors;
+  int handle;
+  explicit Body(const Scenario& s, const Eigen::Vector3d& p0)
+      : world(s.simulation.gravity_mps2, kDt, s.map, s.towers), rotors(s.airframe, kDt) {
+    vehicles::BodyState initial;
+    initial.p_W = p0;
+    handle = world.AddQuadrotor(s.airframe, initial);
+  }
+  void Step() {
+    world.ApplyWrench(handle, rotors.Step(world.State(handle)));
+    world.Step();
+  }
+};
+
+TEST(ClosedForm, FreeFallWithMotorsStopped) {
+  const Scenario s = DraglessSingleUav();
+  Body body(s, {600, 600, 100});
+  const int steps = 2 * 240;  // 2 s: 19.6 m of fall, still far above the ground
+  for (int n = 1; n <= steps; ++n) {
+    body.Step();
+    const double z = body.world.State(body.handle).p_W.z();
+    // Against the discrete closed form: only rounding separates them.
+    ASSERT_NEAR(z, 100.0 - DiscreteDisplacement(kG, n), 1e-9) << "step " << n;
+  }
+  const double t = steps * kDt;
+  const vehicles::BodyState end = body.world.State(body.handle);
+  // Against the continuous one: semi-implicit Euler leads it by g dt t / 2 (0.041 m at 2 s).
+  EXPECT_NEAR(end.p_W.z(), 100.0 - 0.5 * kG * t * t, 0.5 * kG * kDt * t + 1e-9);
+  EXPECT_NEAR(end.v_W.z(), -kG * t, 1e-9);
+  EXPECT_LT(end.p_W.head<2>().norm() - Eigen::Vector2d(600, 600).norm(), 1e-12);
+}
+
+TEST(ClosedForm, TakeOffAtTwoGAcceleratesAtOneG) {
+  const Scenario s = DraglessSingleUav();
+  Body body(s, {600, 600, 50});
+  // Rotor speed for a total thrust of 2 m g, set without lag so thrust is constant from t = 0.
+  const double w = std::sqrt(2.0 * s.airframe.mass_kg * kG / (4.0 * s.airframe.thrust_coeff));
+  body.rotors.SetSpeeds({w, w, w, w});
+  const int steps = 240;
+  for (int n = 1; n <= steps; ++n) {
+    body.Step();
+    ASSERT_NEAR(body.world.State(body.handle).p_W.z(), 50.0 + DiscreteDisplacement(kG, n), 1e-8)
+        << "step " << n;  // thrust - weight = m g: net upward acceleration g
+  }
+  const vehicles::BodyState end = body.world.State(body.handle);
+  EXPECT_NEAR(end.v_W.z(), kG * steps * kDt, 1e-8);
+  EXPECT_LT(end.w_B.norm(), 1e-9);  // balanced rotors: no rotation at all
+  EXPECT_NEAR(body.rotors.TotalThrust(), 2.0 * s.airframe.mass_kg * kG, 1e-9);
+}
+
+TEST(ClosedForm, HoverHoldsThrustAtWeightWithoutDrift) {
+  const Scenario s = LoadPaperScenario({{"fleet.waypoints_m", "[[[600, 600]]]"}});
+  Simulation sim(s);
+  const Eigen::Vector3d start = sim.uavs()[0].body.p_W;
+  double worst_drift = 0.0;
+  double worst_thrust_error = 0.0;
+  for (int second = 1; second <= 120; ++second) {
+    sim.RunUntil(second);
+    const UavState& u = sim.uavs()[0];
+    worst_drift = std::max(worst_drift, (u.body.p_W - start).norm());
+    worst_thrust_error = std::max(worst_thrust_error, std::abs(u.thrust_n - s.airframe.mass_kg * kG));
+  }
+  // At rest nothing disturbs the vehicle; the residual is rounding in the loop (measured ~1e-12).
+  EXPECT_LT(worst_drift, 1e-3);
+  EXPECT_LT(worst_thrust_error, 1e-6 * s.airframe.mass_kg * kG);
+  EXPECT_EQ(sim.uavs()[0].mode, FlightMode::kSurvey);
+  // Hover drains P(0) exactly: 120 s of 128.92 W.
+  const double used = s.battery.capacity_j() - sim.uavs()[0].battery.energy_j;
+  EXPECT_NEAR(used, sim.power_model().HoverPower() * 120.0, 1e-6 * used);
+}
+
+TEST(ClosedForm, EnergyOverAConstantSpeedLegIsPowerTimesTime) {
+  // A 4.8 km straight leg on a 5 km map: about 230 s at cruise speed.
+  const Scenario s = LoadPaperScenario({{"map.size_m", "5000"},
+                                        {"towers.positions_m", "[]"},
+                                        {"fleet.epoch_s", "300"},
+                                        {"fleet.waypoints_m", "[[[100, 2500]], [[4900, 2500]]]"}});
+  Simulation sim(s);
+  const double t0 = 330.0, t1 = 500.0;  // well after the acceleration, well before braking
+  sim.RunUntil(t0);
+  const double e0 = sim.uavs()[0].battery.energy_j;
+  double min_speed = 1e9, max_speed = 0.0;
+  while (sim.time_s() < t1) {
+    sim.Step();
+    min_speed = std::min(min_speed, sim.uavs()[0].body.horizontal_speed());
+    max_speed = std::max(max_speed, sim.uavs()[0].body.horizontal_speed());
+  }
+  const double used = e0 - sim.uavs()[0].battery.energy_j;
+  const double expected = sim.power_model().Power(s.cruise_speed_mps) * (t1 - t0);
+  EXPECT_NEAR(used, expected, 0.005 * expected);  // the 0.5 %
+  EXPECT_GT(min_speed, 19.9);  // it really was a constant-speed leg (within 0.5 %)
+  EXPECT_LT(max_speed, 20.1);
+}
+
+TEST(Flight, EveryUavReachesEveryWaypointAndSettles) {
+  // A battery large enough for 100 minutes, so every epoch is flown.
+  const Scenario s = LoadPaperScenario({{"battery.capacity_mah", "100000"}});
+  Simulation sim(s);
+  const int m = s.uav_count();
+  std::vector<double> max_speed(m, 0.0);
+  for (int k = 0; k < s.plan.epochs(); ++k) {
+    std::vector<double> settled_at(m, -1.0);
+    const double epoch_end = (k + 1) * s.plan.epoch_s;
+    while (sim.time_s() < epoch_end - 1e-9) {
+      sim.RunUntil(sim.time_s() + 1.0);
+      for (const UavState& u : sim.uavs()) {
+        max_speed[u.id] = std::max(max_speed[u.id], u.body.horizontal_speed());
+        const double err = (u.body.p_W - s.plan.Waypoint(k, u.id)).norm();
+        if (err < 2.0 && settled_at[u.id] < 0.0) settled_at[u.id] = sim.time_s();
+        if (err >= 2.0) settled_at[u.id] = -1.0;  // left the 2 m ball again: not settled
+      }
+    }
+    for (const UavState& u : sim.uavs()) {
+      const double err = (u.body.p_W - s.plan.Waypoint(k, u.id)).norm();
+      EXPECT_GE(settled_at[u.id], 0.0) << "UAV " << u.id << " epoch " << k + 1;
+      EXPECT_LT(err, 0.05) << "UAV " << u.id << " epoch " << k + 1;  // settled at epoch end
+      EXPECT_LT(u.body.v_W.norm(), 0.05) << "UAV " << u.id << " epoch " << k + 1;
+    }
+  }
+  for (int j = 0; j < m; ++j) {
+    // The velocity loop overshoots its 20 m/s command by under 1 %.
+    EXPECT_LT(max_speed[j], 1.01 * s.cruise_speed_mps) << "UAV " << j;
+  }
+  EXPECT_EQ(sim.uavs_alive(), m);
+  EXPECT_EQ(sim.uav_collisions(), 0);
+  EXPECT_TRUE(sim.numerical_faults().empty());
+}
+
+TEST(Flight, EmptyBatteryStopsTheMotorsAndTheFallEndsDead) {
+  // 5 mAh at 17.4 V = 313 J: empty after about 2.4 s of hover.
+  const Scenario s = LoadPaperScenario({{"fleet.waypoints_m", "[[[600, 600]]]"},
+                                        {"battery.capacity_mah", "5"}});
+  Simulation sim(s);
+  double empty_at = -1.0;
+  while (sim.time_s() < 30.0 && sim.uavs()[0].mode != FlightMode::kDead) {
+    sim.Step();
+    const UavState& u = sim.uavs()[0];
+    if (u.mode == FlightMode::kFalling && empty_at < 0.0) {
+      empty_at = sim.time_s();
+    } else if (u.mode == FlightMode::kFalling) {  // after the tick that drew the last joule
+      EXPECT_EQ(u.battery.energy_j, 0.0);
+      EXPECT_EQ(u.power_w, 0.0);
+    }
+  }
+  const UavState& u = sim.uavs()[0];
+  const double hover = sim.power_model().HoverPower();
+  EXPECT_NEAR(empty_at, s.battery.capacity_j() / hover, 2.0 * kDt);  // within a tick of E / P(0)
+  ASSERT_EQ(u.mode, FlightMode::kDead);
+  EXPECT_GT(u.death_time_s, empty_at + 3.0);  // a 100 m fall takes several seconds
+  EXPECT_LT(u.body.p_W.z(), s.airframe.collision_box_m.z());  // it lies on the ground
+  EXPECT_EQ(sim.uavs_alive(), 0);
+  EXPECT_DOUBLE_EQ(sim.first_death_s(), u.death_time_s);
+  // Once dead it stays dead and still.
+  const Eigen::Vector3d rest = u.body.p_W;
+  sim.RunUntil(sim.time_s() + 5.0);
+  EXPECT_EQ(sim.uavs()[0].mode, FlightMode::kDead);
+  EXPECT_EQ(sim.uavs()[0].body.p_W, rest);
+}
+
+TEST(Flight, NumericalBlowUpIsCaughtAndTheRunGoesOn) {
+  // A feather-light body under a rate gain far beyond what a 48 Hz loop can hold: the loop
+  // oscillates into motor saturation, and saturated torque on 1e-7 kg m^2 spins the body up by
+  // thousands of rad/s within one step. Epochs of 2 s make the UAVs leave their perfect hover.
+  const Scenario s = LoadPaperScenario({{"vehicle.inertia_kgm2", "[1e-7, 1e-7, 1e-7]"},
+                                        {"controller.rate_gain", "1e5"},
+                                        {"fleet.epoch_s", "2"}});
+  Simulation sim(s);
+  sim.RunUntil(10.0);
+  ASSERT_FALSE(sim.numerical_faults().empty());
+  for (const NumericalFault& f : sim.numerical_faults()) {
+    EXPECT_EQ(sim.uavs()[f.uav].mode, FlightMode::kDead);
+  }
+  EXPECT_DOUBLE_EQ(sim.time_s(), 10.0);
+}
+
+std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(Determinism, SameScenarioAndSeedGiveByteIdenticalTelemetry) {
+  // Short epochs so the two minutes include cruising, braking and hovering.
+  const Scenario s = LoadPaperScenario({{"fleet.epoch_s", "40"}, {"scenario.seed", "7"}});
+  const auto dir = std::filesystem::temp_directory_path() / ("uavsim_determinism_" + std::to_string(::getpid()));
+  RunOptions a{dir / "a", "none", 120.0};
+  RunOptions b{dir / "b", "none", 120.0};
+  RunToFolder(s, a);
+  RunToFolder(s, b);
+  const std::string ta = ReadFile(a.out_dir / "telemetry.csv");
+  EXPECT_GT(ta.size(), 100000u);  // 121 s x 10 UAVs of rows: a real comparison
+  EXPECT_EQ(ta, ReadFile(b.out_dir / "telemetry.csv"));
+  EXPECT_EQ(ReadFile(a.out_dir / "scenario.toml"), ReadFile(b.out_dir / "scenario.toml"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace uavsim::engine
