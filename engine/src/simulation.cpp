@@ -122,7 +122,10 @@ void Simulation::AfterStep(UavState& uav) {
       uav.mode = FlightMode::kFalling;
     }
   } else {
+    // Motors stopped. On a panel the avionics may still draw a small load; falling or dead, nothing.
+    const bool on_panel = uav.mode == FlightMode::kLanded || uav.mode == FlightMode::kCharging;
     uav.power_w = 0.0;
+    if (on_panel) uav.battery.Drain(scenario_.battery.avionics_w, dt);
   }
 
   // Touching the ground or a tower other than by landing is the end of the vehicle.

@@ -125,6 +125,29 @@ TEST(ClosedForm, EnergyOverAConstantSpeedLegIsPowerTimesTime) {
   EXPECT_LT(max_speed, 20.1);
 }
 
+TEST(ClosedForm, ThrustCoupledPowerChargesForManoeuvres) {
+  // The same 500 m leg, with W fixed at m g and with W the actual rotor thrust. Returns the
+  // energy of the 60 s hover before the leg and of the 5 s acceleration at its start.
+  auto energies = [](const char* coupled) {
+    const Scenario s = LoadPaperScenario({{"fleet.epoch_s", "60"},
+                                          {"fleet.waypoints_m", "[[[100, 600]], [[600, 600]]]"},
+                                          {"power.thrust_coupled", coupled}});
+    Simulation sim(s);
+    sim.RunUntil(60.0);
+    const double after_hover = sim.uavs()[0].battery.energy_j;
+    sim.RunUntil(65.0);
+    return std::make_pair(s.battery.capacity_j() - after_hover,
+                          after_hover - sim.uavs()[0].battery.energy_j);
+  };
+  const auto [plain_hover, plain_accel] = energies("false");
+  const auto [coupled_hover, coupled_accel] = energies("true");
+  // In a still hover the thrust is m g, so both modes agree (the residual thrust error is ~1e-12).
+  EXPECT_NEAR(coupled_hover, plain_hover, 1e-6 * plain_hover);
+  // Accelerating at 4 m/s^2 needs up to 15 % more thrust than m g; induced power grows as
+  // T^(3/2), so the coupled mode pays several per cent more over the acceleration (3.4 % measured).
+  EXPECT_GT(coupled_accel, 1.02 * plain_accel);
+}
+
 TEST(Flight, EveryUavReachesEveryWaypointAndSettles) {
   // A battery large enough for 100 minutes, so every epoch is flown.
   const Scenario s = LoadPaperScenario({{"battery.capacity_mah", "100000"}});

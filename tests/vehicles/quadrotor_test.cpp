@@ -56,11 +56,11 @@ TEST(RotorSet, EqualRotorsGiveThrustAlongBodyZAndNoTorque) {
   EXPECT_LT(w.torque_W.norm(), 1e-12);  // the spin directions alternate, so yaw torques cancel
 }
 
-TEST(RotorSet, MixerInvertsTheRotorGeometry) {
+TEST(RotorMixer, InvertsTheRotorGeometry) {
   const QuadrotorSpec spec = Airframe();
   RotorSet rotors(spec, kDt);
   const Eigen::Vector3d torque_B(0.02, -0.015, 0.004);
-  const std::array<double, 4> thrust = rotors.Mix(14.0, torque_B);
+  const std::array<double, 4> thrust = RotorMixer(spec).Mix(14.0, torque_B);
   std::array<double, 4> speed{};
   for (int i = 0; i < 4; ++i) speed[i] = std::sqrt(thrust[i] / spec.thrust_coeff);
   rotors.SetSpeeds(speed);

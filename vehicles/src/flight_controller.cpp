@@ -15,7 +15,7 @@ Eigen::Vector2d ClampNorm(const Eigen::Vector2d& v, double max_norm) {
 
 FlightController::FlightController(const ControllerSpec& spec, const QuadrotorSpec& airframe,
                                    double gravity_mps2, double control_dt_s)
-    : spec_(spec), airframe_(airframe), mixer_(airframe, control_dt_s), gravity_(gravity_mps2),
+    : spec_(spec), airframe_(airframe), mixer_(airframe), gravity_(gravity_mps2),
       dt_(control_dt_s) {}
 
 double FlightController::HoverRotorSpeed() const {

@@ -10,10 +10,7 @@ constexpr std::array<double, 4> kArmX = {+1.0, -1.0, -1.0, +1.0};
 constexpr std::array<double, 4> kArmY = {+1.0, +1.0, -1.0, -1.0};
 }  // namespace
 
-RotorSet::RotorSet(const QuadrotorSpec& spec, double physics_dt_s) : spec_(spec) {
-  lag_factor_ = spec.motor_time_constant_s > 0.0
-                    ? 1.0 - std::exp(-physics_dt_s / spec.motor_time_constant_s)
-                    : 1.0;
+RotorMixer::RotorMixer(const QuadrotorSpec& spec) {
   // Rows: collective thrust, torque about x, y, z, as linear functions of the rotor thrusts.
   const double a = spec.arm_length_m / std::sqrt(2.0);
   const double c = spec.torque_coeff / spec.thrust_coeff;  // yaw torque per newton of thrust [m]
@@ -24,7 +21,19 @@ RotorSet::RotorSet(const QuadrotorSpec& spec, double physics_dt_s) : spec_(spec)
     mix(2, i) = -a * kArmX[i];
     mix(3, i) = -c * kSpinDirection[i];
   }
-  mix_inverse_ = mix.inverse();
+  inverse_ = mix.inverse();
+}
+
+std::array<double, 4> RotorMixer::Mix(double collective_n, const Eigen::Vector3d& torque_B) const {
+  const Eigen::Vector4d thrust =
+      inverse_ * Eigen::Vector4d(collective_n, torque_B.x(), torque_B.y(), torque_B.z());
+  return {thrust[0], thrust[1], thrust[2], thrust[3]};
+}
+
+RotorSet::RotorSet(const QuadrotorSpec& spec, double physics_dt_s) : spec_(spec) {
+  lag_factor_ = spec.motor_time_constant_s > 0.0
+                    ? 1.0 - std::exp(-physics_dt_s / spec.motor_time_constant_s)
+                    : 1.0;
 }
 
 void RotorSet::Command(const std::array<double, 4>& speed_cmd) {
@@ -36,20 +45,10 @@ void RotorSet::SetSpeeds(const std::array<double, 4>& speed) {
   speed_ = speed_cmd_;
 }
 
-bool RotorSet::stopped() const {
-  return std::all_of(speed_cmd_.begin(), speed_cmd_.end(), [](double w) { return w == 0.0; });
-}
-
 double RotorSet::TotalThrust() const {
   double total = 0.0;
   for (double w : speed_) total += spec_.thrust_coeff * w * w;
   return total;
-}
-
-std::array<double, 4> RotorSet::Mix(double collective_n, const Eigen::Vector3d& torque_B) const {
-  const Eigen::Vector4d thrust = mix_inverse_ * Eigen::Vector4d(collective_n, torque_B.x(),
-                                                                torque_B.y(), torque_B.z());
-  return {thrust[0], thrust[1], thrust[2], thrust[3]};
 }
 
 Wrench RotorSet::Step(const BodyState& state) {

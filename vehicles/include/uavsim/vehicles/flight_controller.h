@@ -52,7 +52,7 @@ class FlightController {
  private:
   ControllerSpec spec_;
   QuadrotorSpec airframe_;
-  RotorSet mixer_;
+  RotorMixer mixer_;
   double gravity_ = 0.0;
   double dt_ = 0.0;
 };

@@ -37,6 +37,18 @@ struct Wrench {
 /// Rotor layout (X configuration, viewed from above, x forward):
 ///   rotor 0 at (+a, +a) spins CCW, 1 at (-a, +a) CW, 2 at (-a, -a) CCW, 3 at (+a, -a) CW,
 /// with a = arm / sqrt(2). A CCW rotor's drag torque pushes the body clockwise (-z).
+/// The mixer maps collective thrust and body torques to the four rotor thrusts.
+class RotorMixer {
+ public:
+  explicit RotorMixer(const QuadrotorSpec& spec);
+  /// Thrust [N] of each rotor for collective thrust [N] and body torque [N m], unsaturated.
+  std::array<double, 4> Mix(double collective_n, const Eigen::Vector3d& torque_B) const;
+
+ private:
+  Eigen::Matrix4d inverse_;
+};
+
+/// The four rotors of one vehicle: their speeds (state) and the commands they lag behind.
 class RotorSet {
  public:
   explicit RotorSet(const QuadrotorSpec& spec, double physics_dt_s);
@@ -54,16 +66,10 @@ class RotorSet {
   /// Total rotor thrust [N] at the current rotor speeds.
   double TotalThrust() const;
   const std::array<double, 4>& speeds() const { return speed_; }
-  bool stopped() const;
-
-  /// Thrust [N] of each rotor that produces collective thrust and body torques (mixer inverse),
-  /// before saturation.
-  std::array<double, 4> Mix(double collective_n, const Eigen::Vector3d& torque_B) const;
 
  private:
   QuadrotorSpec spec_;
   double lag_factor_ = 0.0;  ///< 1 - exp(-dt / tau): exact discretisation of the first-order lag
-  Eigen::Matrix4d mix_inverse_;
   std::array<double, 4> speed_{};
   std::array<double, 4> speed_cmd_{};
 };
