@@ -5,7 +5,8 @@ function(uavsim_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main uavsim_options)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  # The executable's name prefixes its tests, so `ctest -R engine` selects one module.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
     PROPERTIES ENVIRONMENT "UAVSIM_BIN=$<TARGET_FILE:uavsim>")
 endfunction()
 
@@ -16,3 +17,9 @@ uavsim_add_test(vehicles_test
 uavsim_add_test(physics_test
   SOURCES engine/physics_regression_test.cpp
   LIBS uavsim::engine)
+
+uavsim_add_test(engine_test
+  SOURCES engine/scenario_test.cpp
+          engine/cli_test.cpp
+  LIBS uavsim::engine nlohmann_json::nlohmann_json)
+add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)

@@ -2,11 +2,14 @@
 // reports. Bad input exits with status 2 and a message that says what was wrong and what is allowed.
 #include <unistd.h>
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,7 +34,7 @@ struct UsageError : std::runtime_error {
 };
 
 engine::Scenario LoadScenario(const std::string& path, const std::vector<std::string>& sets,
-                              std::optional<std::uint64_t> seed) {
+                              std::optional<std::int64_t> seed) {
   std::vector<engine::ScenarioOverride> overrides;
   for (const std::string& s : sets) overrides.push_back(engine::ParseOverride(s));
   if (seed) overrides.push_back({"scenario.seed", std::to_string(*seed)});
@@ -79,10 +82,22 @@ CLI::Validator Positive(const std::string& what) {
       "> 0");
 }
 
+/// The --seed value: empty for "the scenario's", else an integer in [0, 2^63 - 1].
+std::optional<std::int64_t> ParseSeed(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  std::int64_t seed = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
+  if (error != std::errc() || end != text.data() + text.size() || seed < 0) {
+    throw UsageError("--seed " + text + ": expected an integer in [0, " +
+                     std::to_string(std::numeric_limits<std::int64_t>::max()) + "]");
+  }
+  return seed;
+}
+
 struct RunArgs {
   std::string scenario;
   std::string policy = "none";
-  std::optional<std::uint64_t> seed;
+  std::string seed_text;
   std::string out;
   double duration_s = 0.0;
   std::vector<std::string> sets;
@@ -94,7 +109,7 @@ int Run(const RunArgs& a) {
   if (a.policy != "none") {
     throw UsageError("--policy " + a.policy + " is not available in this build; allowed: none");
   }
-  const engine::Scenario scenario = LoadScenario(a.scenario, a.sets, a.seed);
+  const engine::Scenario scenario = LoadScenario(a.scenario, a.sets, ParseSeed(a.seed_text));
   engine::RunOptions options;
   options.policy = a.policy;
   options.duration_s = a.duration_s;
@@ -131,15 +146,28 @@ SpeedRange ParseSpeeds(const std::string& text) {
 
 int Power(const std::string& preset, const std::string& speeds, const std::vector<std::string>& sets) {
   std::vector<std::string> all = sets;
-  if (!preset.empty()) all.push_back("power.preset=" + preset);
+  if (!preset.empty()) {
+    const std::vector<std::string> names = vehicles::RotorPowerPresetNames();
+    if (std::find(names.begin(), names.end(), preset) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw UsageError("--preset " + preset + ": unknown power preset; allowed: " + list);
+    }
+    all.push_back("power.preset=" + preset);
+  }
   const engine::Scenario s = LoadScenario("", all, std::nullopt);
-  const vehicles::RotorPowerModel model(s.power, s.airframe.mass_kg * s.simulation.gravity_mps2);
+  const double weight_n = s.airframe.mass_kg * s.simulation.gravity_mps2;
+  const vehicles::RotorPowerModel model(s.power, weight_n);
   const SpeedRange r = ParseSpeeds(speeds);
   std::printf("speed_mps,power_w\n");
   const long rows = static_cast<long>((r.to - r.from) / r.step + 1e-9);
   for (long i = 0; i <= rows; ++i) {
     const double v = r.from + static_cast<double>(i) * r.step;
-    std::printf("%.6g,%.6f\n", v, model.Power(v));
+    // Thrust-coupled: steady level flight needs thrust balancing weight and the airframe's drag.
+    const double drag_n = s.airframe.Drag(Eigen::Vector3d(v, 0.0, 0.0)).norm();
+    const double p = s.thrust_coupled_power ? model.PowerAtThrust(v, std::hypot(weight_n, drag_n))
+                                            : model.Power(v);
+    std::printf("%.6g,%.6f\n", v, p);
   }
   return 0;
 }
@@ -171,7 +199,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", run.scenario, "Scenario TOML laid over the paper's (default: the paper's scenario)")
       ->check(CLI::ExistingFile);
   run_cmd->add_option("--policy", run.policy, "Scheduling policy; this build has: none (no charging)")->capture_default_str();
-  run_cmd->add_option("--seed", run.seed, "Seed of every random draw (overrides scenario.seed)");
+  run_cmd->add_option("--seed", run.seed_text, "Seed of every random draw, 0 to 2^63 - 1 (overrides scenario.seed)");
   run_cmd->add_option("--out", run.out, "Run folder (default: runs/<scenario>-<policy>-seed<seed>)");
   run_cmd->add_option("--duration", run.duration_s, "Stop after S simulated seconds (default: every epoch)")
       ->check(Positive("a number of seconds"));
@@ -184,7 +212,8 @@ int main(int argc, char** argv) {
   CLI::App* power_cmd = app.add_subcommand("power", "Print the rotary-wing power model as CSV speed_mps,power_w");
   power_cmd->add_option("--preset", preset, "Parameter preset: default, paper-printed, zeng2019 (default: the scenario's)");
   power_cmd->add_option("--speeds", speeds, "Speeds A:B:STEP in m/s")->capture_default_str();
-  power_cmd->add_option("--set", power_sets, "Override a scenario key, e.g. --set power.thrust_coupled=true");
+  power_cmd->add_option("--set", power_sets, "Override a scenario key, e.g. --set power.thrust_coupled=true "
+                                             "(level flight: thrust balances weight and drag)");
 
   bool bench_json = false;
   double bench_seconds = 600.0;

@@ -20,6 +20,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::string_view kBaseName = "paper.toml (built-in)";
 constexpr std::string_view kSetPrefix = "--set ";
 
+/// The shortest text that reads back as `x`, so a value just outside a range never prints as
+/// its bound ("100.0000001", not "100").
+std::string ShortestText(double x) {
+  char buf[64];
+  const auto end = std::to_chars(buf, buf + sizeof(buf), x).ptr;
+  return std::string(buf, end);
+}
+
 /// An interval of allowed values, printed the way a reader expects: "(0, 100]".
 struct Range {
   double lo = -kInf;
@@ -32,6 +40,7 @@ struct Range {
   static Range Closed(double lo, double hi) { return {lo, hi, true, true}; }
 
   bool Contains(double x) const {
+    if (!std::isfinite(x)) return false;
     const bool above = lo_closed ? x >= lo : x > lo;
     const bool below = hi_closed ? x <= hi : x < hi;
     return above && below;
@@ -42,7 +51,7 @@ struct Range {
       if (std::isinf(v)) {
         out << (v > 0 ? "inf" : "-inf");
       } else {
-        out << v;
+        out << ShortestText(v);
       }
     };
     out << (lo_closed && !std::isinf(lo) ? '[' : '(');
@@ -128,18 +137,29 @@ void ApplyOverride(toml::table& root, const ScenarioOverride& o) {
     }
     table = next->as_table();
   }
-  // The value is TOML (a number, an array, a quoted string); anything that does not parse as
-  // TOML is taken as a bare string, so `--set power.preset=zeng2019` needs no quotes.
+  // The value is one TOML value (a number, an array, a quoted string); anything that does not
+  // parse as TOML is taken as a bare string, so `--set power.preset=zeng2019` needs no quotes.
+  if (o.value.find_first_of("\r\n") != std::string::npos) {
+    throw ScenarioError(source + ": the value must be on one line");
+  }
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + o.value, source);
   } catch (const toml::parse_error&) {
-    if (o.value.find_first_of("'\n") != std::string::npos) {
+    if (o.value.find('\'') != std::string::npos) {
       throw ScenarioError(source + ": the value is neither TOML nor a plain string");
     }
     parsed = toml::parse("v = '" + o.value + "'", source);
   }
-  table->insert_or_assign(parts.back(), std::move(*parsed.get("v")));
+  toml::node& value = *parsed.get("v");
+  const toml::node* existing = table->get(parts.back());
+  if (existing && existing->is_table()) {
+    // A table merges key by key, as from a file; anything else cannot replace one.
+    if (!value.is_table()) Fail(value, "key '" + o.key + "' must be a table, not " + TypeName(value));
+    Merge(*table->get(parts.back())->as_table(), std::move(*value.as_table()), o.key + ".");
+    return;
+  }
+  table->insert_or_assign(parts.back(), std::move(value));
 }
 
 /// Reads typed, range-checked values from the merged table and remembers every key it was asked
@@ -241,9 +261,7 @@ class Reader {
     if (!node.is_number()) Fail(node, "key '" + key + "' must be a number, not " + TypeName(node));
     const double v = node.value<double>().value();
     if (!range.Contains(v)) {
-      std::ostringstream msg;
-      msg << "key '" << key << "' = " << v << " is out of range; allowed: " << range.str();
-      Fail(node, msg.str());
+      Fail(node, "key '" + key + "' = " + ShortestText(v) + " is out of range; allowed: " + range.str());
     }
     return v;
   }
@@ -303,7 +321,8 @@ vehicles::RotorPowerParams ReadPower(Reader& r, const toml::node*& blame) {
       {"power.weight_n", &p.weight_n},
   };
   for (const auto& o : overrides) {
-    if (auto v = r.OptionalNumber(o.key, Range::Positive())) {
+    const Range range = o.field == &p.induced_power_factor ? Range::NonNegative() : Range::Positive();
+    if (auto v = r.OptionalNumber(o.key, range)) {
       *o.field = *v;
       blame = r.Find(o.key);
     }
@@ -429,8 +448,11 @@ Scenario Build(toml::table&& root) {
   for (int j = 0; j < m; ++j) {
     const double h = altitude + (j - 0.5 * (m - 1)) * spacing;
     if (!(h > 0.0)) {
-      Fail(r.Require("fleet.layer_spacing_m"),
-           "key 'fleet.layer_spacing_m' puts UAV " + std::to_string(j) + " below the ground");
+      Fail(r.Require("fleet.altitude_m"),
+           "fleet.altitude_m = " + ShortestText(altitude) + " with fleet.layer_spacing_m = " + ShortestText(spacing) +
+               " puts UAV " + std::to_string(j) + " at " + ShortestText(h) +
+               " m, below the ground; allowed: altitude_m > (M - 1) / 2 * layer_spacing_m = " +
+               ShortestText(0.5 * (m - 1) * spacing));
     }
     s.plan.altitude_m.push_back(h);
   }

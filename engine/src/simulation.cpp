@@ -139,6 +139,7 @@ void Simulation::Kill(UavState& uav) {
   uav.mode = FlightMode::kDead;
   uav.death_time_s = time_s();
   uav.power_w = 0.0;
+  uav.thrust_n = 0.0;
   rotors_[uav.id].Stop();
   physics_->RemoveBody(uav.id);
 }

@@ -163,7 +163,8 @@ TEST(ScenarioErrors, FloatWhereAnIntegerIsExpected) {
 
 TEST(ScenarioErrors, NumberWhereABooleanIsExpected) {
   const std::string message = TextError("\n\n[power]\nthrust_coupled = 1\n", "type.toml");
-  ExpectMentions(message, {"type.toml:4:", "'power.thrust_coupled'", "true or false", "an integer"});
+  ExpectMentions(message,
+                 {"type.toml:4:", "'power.thrust_coupled'", "true or false", "an integer"});
 }
 
 TEST(ScenarioErrors, ValueWhereATableIsExpected) {
@@ -188,8 +189,8 @@ TEST(ScenarioErrors, DuplicateKeyIsASyntaxError) {
 
 TEST(ScenarioErrors, OutOfRangeNamesTheValueAndTheAllowedRange) {
   const std::string message = TextError("\n[fleet]\ncruise_speed_mps = -3\n", "range.toml");
-  ExpectMentions(message, {"range.toml:3:", "'fleet.cruise_speed_mps' = -3", "out of range",
-                           "(0, 100]"});
+  ExpectMentions(message,
+                 {"range.toml:3:", "'fleet.cruise_speed_mps' = -3", "out of range", "(0, 100]"});
 }
 
 TEST(ScenarioErrors, OutOfRangeIntegerNamesTheClosedRange) {
@@ -246,8 +247,7 @@ TEST(ScenarioErrors, RowsOfDifferentLengthAreRejected) {
 }
 
 TEST(ScenarioErrors, WaypointThatIsNotAPairIsRejected) {
-  const std::string message =
-      TextError("[fleet]\nwaypoints_m = [[[100, 100, 5]]]\n", "plan.toml");
+  const std::string message = TextError("[fleet]\nwaypoints_m = [[[100, 100, 5]]]\n", "plan.toml");
   ExpectMentions(message, {"plan.toml:2:", "'fleet.waypoints_m'", "array of 2 numbers"});
 }
 
@@ -345,6 +345,38 @@ TEST(Overrides, OutOfRangeNamesSetValueAndRange) {
                  {"--set fleet.cruise_speed_mps=-3", "'fleet.cruise_speed_mps' = -3", "(0, 100]"});
 }
 
+TEST(Overrides, InfinityIsOutOfRange) {
+  ExpectMentions(SetError("power.induced_power_factor=inf"),
+                 {"'power.induced_power_factor' = inf", "out of range", "[0, inf)"});
+}
+
+TEST(Overrides, ValueJustPastTheBoundPrintsInFull) {
+  // Shortest round-trip text: 100.0000001 must not print as 100, which would look allowed.
+  ExpectMentions(SetError("fleet.cruise_speed_mps=100.0000001"), {"= 100.0000001 is out of range"});
+}
+
+TEST(Overrides, AScalarCannotReplaceATable) {
+  ExpectMentions(SetError("fleet=1"), {"--set fleet=1", "'fleet' must be a table", "an integer"});
+}
+
+TEST(Overrides, AnInlineTableMergesIntoTheTable) {
+  const Scenario s = LoadPaperScenario({ParseOverride("fleet={altitude_m=120}")});
+  EXPECT_EQ(s.cruise_speed_mps, 20.0);  // the rest of [fleet] is kept
+  double mean = 0.0;
+  for (double h : s.plan.altitude_m) mean += h / s.plan.altitude_m.size();
+  EXPECT_NEAR(mean, 120.0, 1e-9);  // layers are symmetric about the altitude
+}
+
+TEST(Overrides, AValueOnSeveralLinesIsRejected) {
+  ExpectMentions(SetError("fleet.altitude_m=120\nbogus=3"), {"one line"});
+}
+
+TEST(Overrides, AltitudeBelowTheLayersNamesBothKeys) {
+  ExpectMentions(SetError("fleet.altitude_m=1"),
+                 {"--set fleet.altitude_m=1", "fleet.altitude_m = 1", "fleet.layer_spacing_m = 2",
+                  "below the ground"});
+}
+
 // ---------------------------------------------------------------------------------------------
 // Partial files and the resolved scenario.
 
@@ -373,12 +405,12 @@ TEST(PartialScenario, OverridesOnlyItsKeys) {
   const std::vector<std::string> a = Lines(paper.resolved_toml);
   const std::vector<std::string> b = Lines(s.resolved_toml);
   ASSERT_EQ(a.size(), b.size());
-  std::vector<std::string> changed;
+  std::set<std::string> changed;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] != b[i]) changed.push_back(a[i] + " -> " + b[i]);
+    if (a[i] != b[i]) changed.insert(a[i] + " -> " + b[i]);
   }
-  EXPECT_EQ(changed, (std::vector<std::string>{"cruise_speed_mps = 20.0 -> cruise_speed_mps = 15.0",
-                                               "voltage_v = 17.4 -> voltage_v = 22.2"}));
+  EXPECT_EQ(changed, (std::set<std::string>{"cruise_speed_mps = 20.0 -> cruise_speed_mps = 15.0",
+                                            "voltage_v = 17.4 -> voltage_v = 22.2"}));
 }
 
 TEST(PartialScenario, EmptyTextIsThePaperScenario) {

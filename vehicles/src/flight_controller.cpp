@@ -46,10 +46,7 @@ std::array<double, 4> FlightController::Update(const FlightTarget& target, const
                           spec_.velocity_integral_gain * memory.velocity_error_integral;
   bool saturated = a_cmd.head<2>().norm() > spec_.max_accel_mps2;
   a_cmd.head<2>() = ClampNorm(a_cmd.head<2>(), spec_.max_accel_mps2);
-  const Eigen::Vector3d& v = state.v_W;
-  const Eigen::Vector3d drag =
-      airframe_.drag_linear.cwiseProduct(v) + airframe_.drag_quadratic.cwiseProduct(v) * v.norm();
-  Eigen::Vector3d force = m * (a_cmd + Eigen::Vector3d(0.0, 0.0, gravity_)) + drag;
+  Eigen::Vector3d force = m * (a_cmd + Eigen::Vector3d(0.0, 0.0, gravity_)) - airframe_.Drag(state.v_W);
 
   // Tilt limit: keep the vertical component, shorten the horizontal one.
   force.z() = std::max(force.z(), 0.2 * m * gravity_);

@@ -68,9 +68,7 @@ Wrench RotorSet::Step(const BodyState& state) {
   Wrench wrench;
   wrench.force_W = R_WB.col(2) * thrust_total;
   wrench.torque_W = R_WB * torque_B;
-  // Body drag, linear and quadratic in the air-relative velocity (still air).
-  const Eigen::Vector3d& v = state.v_W;
-  wrench.force_W -= spec_.drag_linear.cwiseProduct(v) + spec_.drag_quadratic.cwiseProduct(v) * v.norm();
+  wrench.force_W += spec_.Drag(state.v_W);
   return wrench;
 }
 

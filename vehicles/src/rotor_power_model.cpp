@@ -24,7 +24,7 @@ RotorPowerParams PrintedTable() {
 }
 
 // Compares a printed derived parameter with its definition; 0.5 % covers the table's rounding
-// to two or three significant digits (A: 0.07 %, s: 0.06 %, d_0: 0.07 %).
+// to two or three significant digits (A: 0.07 %, s: 0.05 %, d_0: 0.07 %).
 void CheckDerived(const char* name, double given, double derived, const char* formula) {
   constexpr double kRelTol = 5e-3;
   if (!(std::abs(given - derived) <= kRelTol * std::abs(derived))) {

@@ -26,6 +26,10 @@ struct QuadrotorSpec {
   Eigen::Vector3d drag_quadratic = Eigen::Vector3d::Zero();  ///< F = -c2 |v| v [N s^2/m^2]
 
   double max_total_thrust_n() const { return 4.0 * thrust_coeff * max_rotor_speed * max_rotor_speed; }
+  /// Air drag [N] at velocity `v_W` in still air: -(c1 v + c2 |v| v), per world axis.
+  Eigen::Vector3d Drag(const Eigen::Vector3d& v_W) const {
+    return -(drag_linear.cwiseProduct(v_W) + drag_quadratic.cwiseProduct(v_W) * v_W.norm());
+  }
 };
 
 /// Force and torque on the body, both in the world frame, about the centre of mass.

@@ -1,0 +1,326 @@
+// The `uavsim` program as a user runs it: bad input exits with status 2, says what was wrong and
+// creates nothing; a short run writes exactly the run folder; `uavsim power` prints the model.
+// The program's path comes from UAVSIM_BIN (set by tests/CMakeLists.txt).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "uavsim/engine/run.h"
+#include "uavsim/engine/scenario.h"
+
+namespace uavsim::engine {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kBadInput = 2;  // main.cpp: input the user can fix
+
+struct Result {
+  int status = -1;     // exit status, or -1 when the program did not exit normally
+  std::string output;  // stdout and stderr together
+};
+
+std::string ShellQuote(const std::string& arg) {
+  std::string quoted = "'";
+  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+bool Mentions(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// Each test runs the program in a fresh, empty working directory of its own.
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* bin = std::getenv("UAVSIM_BIN");
+    ASSERT_NE(bin, nullptr) << "UAVSIM_BIN must name the uavsim program";
+    bin_ = bin;
+    ASSERT_TRUE(fs::is_regular_file(bin_)) << bin_;
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    // Parameterized names hold '/': one flat directory name per test.
+    std::string name = std::string(info->test_suite_name()) + "-" + info->name();
+    for (char& c : name) {
+      if (c == '/') c = '_';
+    }
+    dir_ =
+        fs::temp_directory_path() / ("uavsim_cli_test-" + std::to_string(::getpid()) + "-" + name);
+    fs::remove_all(dir_);
+    ASSERT_TRUE(fs::create_directories(dir_)) << dir_;
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    if (!dir_.empty()) fs::remove_all(dir_, ignored);
+  }
+
+  // Runs `uavsim args...` in dir_, capturing stdout and stderr.
+  Result Uavsim(const std::vector<std::string>& args) const {
+    std::string command = "cd " + ShellQuote(dir_.string()) + " && " + ShellQuote(bin_.string());
+    for (const std::string& a : args) command += " " + ShellQuote(a);
+    const fs::path log = dir_ / ".uavsim_output";
+    command += " > " + ShellQuote(log.string()) + " 2>&1";
+    const int raw = std::system(command.c_str());
+    Result r;
+    r.status = raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.output = ReadFile(log);
+    fs::remove(log);
+    return r;
+  }
+
+  void Write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name, std::ios::binary) << text;
+  }
+
+  // Names in dir_, sorted.
+  std::set<std::string> Entries(const fs::path& dir) const {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
+  }
+
+  fs::path bin_;
+  fs::path dir_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: status 2, a message naming the problem, and no run folder.
+
+struct BadInput {
+  const char* name;
+  const char* file;  // written to bad.toml when not null
+  std::vector<std::string> args;
+  std::vector<std::string> mentions;
+};
+
+// Names the case in test listings instead of dumping its bytes.
+void PrintTo(const BadInput& c, std::ostream* out) {
+  *out << c.name;
+}
+
+class CliBadInputTest : public CliTest, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(CliBadInputTest, ExitsWithStatus2AndCreatesNothing) {
+  const BadInput& c = GetParam();
+  if (c.file) Write("bad.toml", c.file);
+  std::vector<std::string> args = {"run"};
+  args.insert(args.end(), c.args.begin(), c.args.end());
+  args.insert(args.end(), {"--out", "out", "--quiet"});
+  const Result r = Uavsim(args);
+  EXPECT_EQ(r.status, kBadInput) << r.output;
+  for (const std::string& part : c.mentions) {
+    EXPECT_TRUE(Mentions(r.output, part)) << "output does not mention \"" << part << "\":\n"
+                                          << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "a run folder was created for bad input";
+  EXPECT_FALSE(fs::exists(dir_ / "runs")) << "a default run folder was created for bad input";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllKinds, CliBadInputTest,
+    ::testing::Values(
+        BadInput{"unknown_key",
+                 "[fleet]\ncruise_speed_mps = 20.0\nbogus_key = 1\n",
+                 {"bad.toml"},
+                 {"uavsim: ", "bad.toml:3:", "unknown key", "'fleet.bogus_key'"}},
+        BadInput{"unknown_table",
+                 "[weather]\nwind_mps = 3\n",
+                 {"bad.toml"},
+                 {"bad.toml:1:", "unknown key", "'weather'"}},
+        BadInput{
+            "wrong_type",
+            "[simulation]\nphysics_hz = 240.5\n",
+            {"bad.toml"},
+            {"bad.toml:2:", "'simulation.physics_hz'", "an integer", "a floating-point number"}},
+        BadInput{"syntax_error",
+                 "[fleet]\naltitude_m = 90.0\ncruise_speed_mps = = 3\n",
+                 {"bad.toml"},
+                 {"bad.toml:3:", "syntax error"}},
+        BadInput{"out_of_range",
+                 "\n[fleet]\ncruise_speed_mps = -3\n",
+                 {"bad.toml"},
+                 {"bad.toml:3:", "'fleet.cruise_speed_mps' = -3", "(0, 100]"}},
+        BadInput{"missing_file", nullptr, {"no_such.toml"}, {"no_such.toml"}},
+        BadInput{"set_unknown_key",
+                 nullptr,
+                 {"--set", "fleet.bogus_key=1"},
+                 {"--set fleet.bogus_key=1", "unknown key", "'fleet.bogus_key'"}},
+        BadInput{"set_without_equals",
+                 nullptr,
+                 {"--set", "fleet.altitude_m"},
+                 {"--set fleet.altitude_m", "key=value"}},
+        BadInput{"set_wrong_type",
+                 nullptr,
+                 {"--set", "fleet.altitude_m=high"},
+                 {"--set fleet.altitude_m=high", "'fleet.altitude_m'", "a number", "a string"}},
+        BadInput{"set_on_a_file",
+                 "[fleet]\naltitude_m = 90.0\n",
+                 {"bad.toml", "--set", "simulation.control_hz=50"},
+                 {"--set simulation.control_hz=50", "240"}},
+        BadInput{"negative_duration", nullptr, {"--duration", "-5"}, {"--duration", "'-5'", "> 0"}},
+        BadInput{"zero_duration", nullptr, {"--duration", "0"}, {"--duration", "'0'", "> 0"}},
+        BadInput{"text_duration", nullptr, {"--duration", "5s"}, {"--duration", "'5s'", "> 0"}},
+        BadInput{"unknown_policy",
+                 nullptr,
+                 {"--policy", "greedy"},
+                 {"--policy greedy", "allowed: none"}},
+        BadInput{"seed_beyond_int64",
+                 nullptr,
+                 {"--seed", "18446744073709551615"},
+                 {"--seed 18446744073709551615", "[0, 9223372036854775807]"}},
+        BadInput{"negative_seed", nullptr, {"--seed", "-1"}, {"--seed -1", "expected an integer"}},
+        BadInput{"unknown_option", nullptr, {"--bogus-flag"}, {"--bogus-flag", "not expected"}}),
+    [](const ::testing::TestParamInfo<BadInput>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+// ---------------------------------------------------------------------------------------------
+// A short run.
+
+TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
+  const Result r = Uavsim({"run", "--duration", "5", "--out", "run1", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, "");  // --quiet: nothing at all, on either stream
+  const fs::path run = dir_ / "run1";
+  EXPECT_EQ(Entries(run),
+            (std::set<std::string>{"scenario.toml", "summary.json", "telemetry.csv"}));
+
+  // The resolved scenario repeats the run: it is the paper scenario's.
+  EXPECT_EQ(ReadFile(run / "scenario.toml"), LoadPaperScenario().resolved_toml);
+
+  const std::vector<std::string> rows = Lines(ReadFile(run / "telemetry.csv"));
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(
+      rows[0],
+      "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode");
+  EXPECT_EQ(rows[0], kTelemetryHeader);
+  // t = 0, 1, ..., 5 s at 1 Hz for 10 UAVs, after the header.
+  ASSERT_EQ(rows.size(), 1u + 10u * 6u);
+  for (int second = 0; second <= 5; ++second) {
+    for (int uav = 0; uav < 10; ++uav) {
+      const std::string& row = rows[1 + 10 * second + uav];
+      const std::string prefix = std::to_string(second) + ".000," + std::to_string(uav) + ",";
+      EXPECT_EQ(row.rfind(prefix, 0), 0u) << "row " << 1 + 10 * second + uav << ": " << row;
+    }
+  }
+
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(run / "summary.json"));
+  // 1e-9 s: 1200 ticks of 1/240 s, only rounding to absorb (one tick would be 4e-3 s).
+  EXPECT_NEAR(summary.at("sim_time_s").get<double>(), 5.0, 1e-9);
+  ASSERT_TRUE(summary.at("wall_time_s").is_number());
+  EXPECT_GT(summary.at("wall_time_s").get<double>(), 0.0);
+  ASSERT_TRUE(summary.at("realtime_factor").is_number());
+  EXPECT_GT(summary.at("realtime_factor").get<double>(), 0.0);
+  EXPECT_EQ(summary.at("uavs_alive").get<int>(), 10);
+  const nlohmann::json& uavs = summary.at("uavs");
+  ASSERT_TRUE(uavs.is_array());
+  ASSERT_EQ(uavs.size(), 10u);
+  const double capacity_j = LoadPaperScenario().battery.capacity_j();
+  for (std::size_t j = 0; j < uavs.size(); ++j) {
+    SCOPED_TRACE("uav " + std::to_string(j));
+    const double energy = uavs[j].at("energy_j").get<double>();
+    // Five seconds of flight drain some energy, but nowhere near a full battery.
+    EXPECT_LT(energy, capacity_j);
+    EXPECT_GT(energy, 0.9 * capacity_j);
+  }
+}
+
+TEST_F(CliTest, RunWithoutQuietReportsTheFolder) {
+  const Result r = Uavsim({"run", "--duration", "1", "--out", "run2"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Mentions(r.output, "run written to run2")) << r.output;
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "run2" / "summary.json"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// uavsim power.
+
+TEST_F(CliTest, PowerPrintsTheZeng2019Curve) {
+  const Result r = Uavsim({"power", "--preset", "zeng2019", "--speeds", "0:20:10"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<std::string> lines = Lines(r.output);
+  ASSERT_EQ(lines.size(), 4u) << r.output;
+  EXPECT_EQ(lines[0], "speed_mps,power_w");
+  std::vector<double> speeds, powers;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    double v = 0.0, p = 0.0;
+    char extra = 0;
+    ASSERT_EQ(std::sscanf(lines[i].c_str(), "%lf,%lf%c", &v, &p, &extra), 2) << lines[i];
+    speeds.push_back(v);
+    powers.push_back(p);
+  }
+  EXPECT_EQ(speeds, (std::vector<double>{0.0, 10.0, 20.0}));
+  // Hover and 20 m/s power of zeng2019 (W = 20 N, v_0 = 4.03), quoted to 3 decimals: 1e-3.
+  EXPECT_NEAR(powers[0], 168.484, 1e-3);
+  EXPECT_NEAR(powers[2], 178.296, 1e-3);
+  // Between the two, the curve dips below both (minimum-power speed near 10 m/s).
+  EXPECT_LT(powers[1], powers[0]);
+}
+
+TEST_F(CliTest, PowerRejectsAnUnknownPresetNamingTheAllowedOnes) {
+  const Result r = Uavsim({"power", "--preset", "zeng2020"});
+  EXPECT_EQ(r.status, kBadInput) << r.output;
+  for (const char* part : {"--preset zeng2020", "default", "paper-printed", "zeng2019"}) {
+    EXPECT_TRUE(Mentions(r.output, part)) << part << " not in:\n" << r.output;
+  }
+  EXPECT_FALSE(Mentions(r.output, "speed_mps,power_w")) << r.output;
+}
+
+TEST_F(CliTest, PowerRejectsBadSpeeds) {
+  for (const char* speeds : {"5:1:1", "0:10", "0:10:0", "-1:10:1", "a:b:c", "0:10:1x", "0:1e9:1"}) {
+    SCOPED_TRACE(speeds);
+    const Result r = Uavsim({"power", "--speeds", speeds});
+    EXPECT_EQ(r.status, kBadInput) << r.output;
+    EXPECT_TRUE(Mentions(r.output, std::string("--speeds ") + speeds)) << r.output;
+    EXPECT_TRUE(Mentions(r.output, "A:B:STEP")) << r.output;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Help.
+
+TEST_F(CliTest, HelpExitsZero) {
+  const Result top = Uavsim({"--help"});
+  EXPECT_EQ(top.status, 0) << top.output;
+  EXPECT_TRUE(Mentions(top.output, "run")) << top.output;
+  EXPECT_TRUE(Mentions(top.output, "power")) << top.output;
+  const Result run = Uavsim({"run", "--help"});
+  EXPECT_EQ(run.status, 0) << run.output;
+  EXPECT_TRUE(Mentions(run.output, "--duration")) << run.output;
+  EXPECT_TRUE(Mentions(run.output, "--set")) << run.output;
+}
+
+TEST_F(CliTest, NoSubcommandIsBadInput) {
+  const Result r = Uavsim({});
+  EXPECT_EQ(r.status, kBadInput) << r.output;
+  EXPECT_TRUE(Mentions(r.output, "subcommand")) << r.output;
+}
+
+}  // namespace
+}  // namespace uavsim::engine
