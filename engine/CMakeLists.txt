@@ -8,7 +8,7 @@ add_library(uavsim_engine
 add_library(uavsim::engine ALIAS uavsim_engine)
 target_include_directories(uavsim_engine PUBLIC include)
 target_link_libraries(uavsim_engine
-  PUBLIC uavsim::vehicles uavsim::world
+  PUBLIC uavsim::scheduler uavsim::vehicles uavsim::world
   PRIVATE uavsim::assets PkgConfig::BULLET tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
           uavsim_options)
 

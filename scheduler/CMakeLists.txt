@@ -1,4 +1,22 @@
-# The MDP scheduler (state snapshot, feasible matchings, rewards, policies) arrives with the
-# scheduling issue; the target exists now so the dependency graph is fixed from the start.
-add_library(uavsim_scheduler INTERFACE)
+# The MDP scheduler (DESIGN.md 3.5): state snapshot and its JSON form, one-epoch prediction,
+# rewards, feasible matchings, exact / brute-force / large-fleet solvers, policies. Pure code: it
+# sees a plain state snapshot, never Bullet or the engine.
+add_library(uavsim_scheduler
+  src/brute_force_solver.cpp
+  src/exact_solver.cpp
+  src/large_fleet_solver.cpp
+  src/lookahead_policy.cpp
+  src/matching.cpp
+  src/matching_counter.cpp
+  src/matching_problem.cpp
+  src/policy.cpp
+  src/prediction.cpp
+  src/random_matching.cpp
+  src/reward.cpp
+  src/state.cpp
+  src/state_json.cpp)
 add_library(uavsim::scheduler ALIAS uavsim_scheduler)
+target_include_directories(uavsim_scheduler PUBLIC include)
+target_link_libraries(uavsim_scheduler
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json uavsim_options)

@@ -20,6 +20,11 @@ uavsim_add_test(physics_test
 
 uavsim_add_test(engine_test
   SOURCES engine/scenario_test.cpp
+          engine/charging_test.cpp
           engine/cli_test.cpp
   LIBS uavsim::engine nlohmann_json::nlohmann_json)
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
+
+uavsim_add_test(world_test
+  SOURCES world/region_events_test.cpp
+  LIBS uavsim::world)

@@ -8,6 +8,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -19,12 +22,15 @@
 #include "uavsim/bench/physics_bench.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
+#include "uavsim/scheduler/policy.h"
+#include "uavsim/scheduler/state_json.h"
 #include "uavsim/vehicles/rotor_power_model.h"
 
 namespace {
 
 namespace engine = uavsim::engine;
 namespace vehicles = uavsim::vehicles;
+namespace scheduler = uavsim::scheduler;
 
 constexpr int kBadInput = 2;
 
@@ -34,10 +40,12 @@ struct UsageError : std::runtime_error {
 };
 
 engine::Scenario LoadScenario(const std::string& path, const std::vector<std::string>& sets,
-                              std::optional<std::int64_t> seed) {
+                              std::optional<std::int64_t> seed,
+                              const std::vector<engine::ScenarioOverride>& flags = {}) {
   std::vector<engine::ScenarioOverride> overrides;
   for (const std::string& s : sets) overrides.push_back(engine::ParseOverride(s));
-  if (seed) overrides.push_back({"scenario.seed", std::to_string(*seed)});
+  overrides.insert(overrides.end(), flags.begin(), flags.end());
+  if (seed) overrides.push_back({"scenario.seed", std::to_string(*seed), "--seed " + std::to_string(*seed)});
   return path.empty() ? engine::LoadPaperScenario(overrides) : engine::LoadScenarioFile(path, overrides);
 }
 
@@ -96,7 +104,10 @@ std::optional<std::int64_t> ParseSeed(const std::string& text) {
 
 struct RunArgs {
   std::string scenario;
-  std::string policy = "none";
+  std::string policy;
+  std::string epsilon;
+  std::string reward;
+  bool dump_states = false;
   std::string seed_text;
   std::string out;
   double duration_s = 0.0;
@@ -106,15 +117,17 @@ struct RunArgs {
 };
 
 int Run(const RunArgs& a) {
-  if (a.policy != "none") {
-    throw UsageError("--policy " + a.policy + " is not available in this build; allowed: none");
-  }
-  const engine::Scenario scenario = LoadScenario(a.scenario, a.sets, ParseSeed(a.seed_text));
+  // --policy, --epsilon and --reward are the scenario's [scheduler] keys, checked the same way.
+  std::vector<engine::ScenarioOverride> flags;
+  if (!a.policy.empty()) flags.push_back({"scheduler.policy", a.policy, "--policy " + a.policy});
+  if (!a.epsilon.empty()) flags.push_back({"scheduler.epsilon", a.epsilon, "--epsilon " + a.epsilon});
+  if (!a.reward.empty()) flags.push_back({"scheduler.reward", a.reward, "--reward " + a.reward});
+  const engine::Scenario scenario = LoadScenario(a.scenario, a.sets, ParseSeed(a.seed_text), flags);
   engine::RunOptions options;
-  options.policy = a.policy;
   options.duration_s = a.duration_s;
-  options.out_dir = a.out.empty() ? std::filesystem::path("runs") /
-                                        (scenario.name + "-" + a.policy + "-seed" + std::to_string(scenario.seed))
+  options.dump_states = a.dump_states;
+  options.out_dir = a.out.empty() ? std::filesystem::path("runs") / (scenario.name + "-" + scenario.scheduling.policy +
+                                                                     "-seed" + std::to_string(scenario.seed))
                                   : std::filesystem::path(a.out);
   const double duration = a.duration_s > 0.0 ? a.duration_s : scenario.plan.duration_s();
   engine::RunResult result;
@@ -127,6 +140,49 @@ int Run(const RunArgs& a) {
                 options.out_dir.c_str(), result.sim_time_s, result.wall_time_s,
                 result.sim_time_s / result.wall_time_s, result.uavs_alive, scenario.uav_count());
   }
+  return 0;
+}
+
+struct ScheduleArgs {
+  std::string state_file;
+  std::string policy = "proposed";
+  std::string epsilon;
+  std::string reward = "normalized";
+  std::uint64_t seed = 1;
+};
+
+/// `uavsim schedule`: one decision for a state file, as JSON on stdout.
+int Schedule(const ScheduleArgs& a) {
+  std::ifstream in(a.state_file, std::ios::binary);
+  if (!in) throw UsageError(a.state_file + ": cannot open the state file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  double epsilon = scheduler::kPolicyDefaultEpsilon;
+  if (!a.epsilon.empty()) {
+    char* end = nullptr;
+    epsilon = std::strtod(a.epsilon.c_str(), &end);
+    if (end == a.epsilon.c_str() || *end != '\0' || !(epsilon >= 0.0 && epsilon <= 1.0)) {
+      throw UsageError("--epsilon " + a.epsilon + ": expected a number in [0, 1]");
+    }
+  }
+  if (a.reward != "normalized" && a.reward != "paper") {
+    throw UsageError("--reward " + a.reward + ": allowed: normalized, paper");
+  }
+  const scheduler::RewardKind kind = a.reward == "paper" ? scheduler::RewardKind::kPaper
+                                                         : scheduler::RewardKind::kNormalized;
+  std::unique_ptr<scheduler::Policy> policy;
+  try {
+    policy = scheduler::MakePolicy(a.policy, epsilon, kind, a.seed);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--policy ") + a.policy + ": " + e.what());
+  }
+  scheduler::State state;
+  try {
+    state = scheduler::StateFromJson(text.str());
+  } catch (const scheduler::StateError& e) {
+    throw UsageError(a.state_file + ": " + e.what());
+  }
+  std::printf("%s\n", scheduler::DecisionToJson(policy->Decide(state)).c_str());
   return 0;
 }
 
@@ -198,7 +254,12 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "Simulate one run of a scenario (default: the paper's) into a run folder");
   run_cmd->add_option("scenario", run.scenario, "Scenario TOML laid over the paper's (default: the paper's scenario)")
       ->check(CLI::ExistingFile);
-  run_cmd->add_option("--policy", run.policy, "Scheduling policy; this build has: none (no charging)")->capture_default_str();
+  run_cmd->add_option("--policy", run.policy,
+                      "Scheduling policy: none (no charging), proposed (default), comp1, comp2, comp3, exact, "
+                      "lookahead, nearest, threshold");
+  run_cmd->add_option("--epsilon", run.epsilon, "Weight on R_data in [0, 1] (default: the policy's own)");
+  run_cmd->add_option("--reward", run.reward, "Reward the policy optimizes: normalized (default) or paper");
+  run_cmd->add_flag("--dump-states", run.dump_states, "Write the scheduler's input of every epoch to states/epoch_<k>.json");
   run_cmd->add_option("--seed", run.seed_text, "Seed of every random draw, 0 to 2^63 - 1 (overrides scenario.seed)");
   run_cmd->add_option("--out", run.out, "Run folder (default: runs/<scenario>-<policy>-seed<seed>)");
   run_cmd->add_option("--duration", run.duration_s, "Stop after S simulated seconds (default: every epoch)")
@@ -215,6 +276,15 @@ int main(int argc, char** argv) {
   power_cmd->add_option("--set", power_sets, "Override a scenario key, e.g. --set power.thrust_coupled=true "
                                              "(level flight: thrust balances weight and drag)");
 
+  ScheduleArgs schedule;
+  CLI::App* schedule_cmd = app.add_subcommand("schedule", "Print one scheduling decision for a state file as JSON");
+  schedule_cmd->add_option("--state", schedule.state_file, "State JSON (the format of states/epoch_<k>.json)")->required();
+  schedule_cmd->add_option("--policy", schedule.policy, "Policy: proposed, comp1, comp2, comp3, exact, lookahead, nearest, threshold")
+      ->capture_default_str();
+  schedule_cmd->add_option("--epsilon", schedule.epsilon, "Weight on R_data in [0, 1] (default: the policy's own)");
+  schedule_cmd->add_option("--reward", schedule.reward, "normalized or paper")->capture_default_str();
+  schedule_cmd->add_option("--seed", schedule.seed, "Seed of comp3's random matching")->capture_default_str();
+
   bool bench_json = false;
   double bench_seconds = 600.0;
   int bench_repeats = 5;
@@ -229,6 +299,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     if (*run_cmd) return Run(run);
     if (*power_cmd) return Power(preset, speeds, power_sets);
+    if (*schedule_cmd) return Schedule(schedule);
     if (*bench_physics) return BenchPhysics(bench_json, bench_seconds, bench_repeats);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

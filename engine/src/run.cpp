@@ -9,6 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "uavsim/scheduler/reward.h"
+#include "uavsim/scheduler/state_json.h"
+
 namespace uavsim::engine {
 namespace {
 
@@ -67,19 +70,113 @@ void WriteTelemetryRows(std::FILE* out, const Simulation& sim) {
   }
 }
 
-nlohmann::ordered_json Summary(const Simulation& sim, const RunOptions& options, double wall_s) {
+void WriteTowerRows(std::FILE* out, const Simulation& sim) {
+  for (const TowerState& t : sim.towers()) {
+    std::fprintf(out, "%.3f,%d,%d,%d\n", sim.time_s(), t.id, t.frames, t.contents);
+  }
+}
+
+void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) {
+  const Scenario& s = sim.scenario();
+  AtomicFile decisions(dir / "decisions.csv");
+  std::fprintf(decisions.get(), "%s\n", kDecisionsHeader);
+  for (const DecisionRecord& d : sim.decisions()) {
+    // One row per UAV: the tower it was matched to, or -1.
+    for (const UavState& u : sim.uavs()) {
+      int tower = -1;
+      for (const scheduler::Assignment& a : d.decision.matching) {
+        if (a.uav == u.id) tower = a.tower;
+      }
+      std::fprintf(decisions.get(), "%d,%.3f,%d,%d,%.9f,%.9f,%.9f\n", d.epoch + 1, d.t_s, u.id, tower,
+                   d.decision.reward, d.decision.r_data, d.decision.r_power);
+    }
+  }
+  decisions.Commit();
+
+  AtomicFile events(dir / "events.csv");
+  std::fprintf(events.get(), "%s\n", kEventsHeader);
+  for (size_t k = 0; k < sim.region_history().size(); ++k) {
+    const auto& states = sim.region_history()[k];
+    for (size_t r = 0; r < states.size(); ++r) {
+      const Eigen::Vector2d c = s.map.RegionCentre(static_cast<int>(r));
+      std::fprintf(events.get(), "%zu,%.3f,%zu,%.3f,%.3f,%s\n", k + 1, k * s.plan.epoch_s, r, c.x(), c.y(),
+                   world::RegionStateName(states[r]).data());
+    }
+  }
+  events.Commit();
+
+  AtomicFile contents(dir / "contents.csv");
+  std::fprintf(contents.get(), "%s\n", kContentsHeader);
+  for (const world::Content& c : sim.contents()) {
+    std::fprintf(contents.get(), "%d,%d,%d,%s,%.3f,%d,%.3f,%.3f,%.3f,%.9f,%.9f,%.9f,%.9f,%d,%.3f\n", c.id, c.uav,
+                 c.region, world::RegionStateName(c.state).data(), c.t_s, c.frames, Mm(c.p_W.x()),
+                 Mm(c.p_W.y()), Mm(c.p_W.z()), c.q_WB.w(), c.q_WB.x(), c.q_WB.y(), c.q_WB.z(), c.tower,
+                 c.delivered_t_s);
+  }
+  contents.Commit();
+
+  if (dump_states) {
+    fs::create_directories(dir / "states");
+    for (const DecisionRecord& d : sim.decisions()) {
+      WriteText(dir / "states" / ("epoch_" + std::to_string(d.epoch + 1) + ".json"),
+                scheduler::StateToJson(d.state) + "\n");
+    }
+  }
+}
+
+double Mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
   using nlohmann::ordered_json;
   const Scenario& s = sim.scenario();
   ordered_json j;
   j["scenario"] = s.name;
   j["seed"] = s.seed;
-  j["policy"] = options.policy;
+  j["policy"] = s.scheduling.policy;
+  j["epsilon"] = s.scheduling.epsilon ? ordered_json(*s.scheduling.epsilon) : ordered_json(nullptr);
+  j["reward"] = s.scheduling.reward == scheduler::RewardKind::kPaper ? "paper" : "normalized";
   j["sim_time_s"] = sim.time_s();
   j["wall_time_s"] = wall_s;
   j["realtime_factor"] = wall_s > 0.0 ? sim.time_s() / wall_s : 0.0;
   j["physics_steps"] = sim.tick();
   j["uavs_alive"] = sim.uavs_alive();
   j["first_death_s"] = sim.first_death_s() >= 0.0 ? ordered_json(sim.first_death_s()) : ordered_json(nullptr);
+
+  std::vector<double> rewards;
+  for (const DecisionRecord& d : sim.decisions()) rewards.push_back(d.decision.reward);
+  j["time_average_reward"] = Mean(rewards);
+  j["time_average_objective"] = Mean(sim.epoch_objectives());
+  j["epoch_objectives"] = sim.epoch_objectives();
+  std::vector<double> frames;
+  ordered_json tower_frames = ordered_json::array(), tower_contents = ordered_json::array();
+  for (const TowerState& t : sim.towers()) {
+    frames.push_back(t.frames);
+    tower_frames.push_back(t.frames);
+    tower_contents.push_back(t.contents);
+  }
+  j["jain_index"] = scheduler::JainIndex(frames);
+  std::vector<double> soc;
+  for (const UavState& u : sim.uavs()) soc.push_back(u.mode == FlightMode::kDead ? 0.0 : u.battery.state_of_charge());
+  j["mean_soc"] = Mean(soc);
+  j["tower_frames"] = tower_frames;
+  j["tower_contents"] = tower_contents;
+  long frames_generated = 0, frames_delivered = 0, delivered = 0;
+  for (const world::Content& c : sim.contents()) {
+    frames_generated += c.frames;
+    if (c.tower >= 0) {
+      frames_delivered += c.frames;
+      ++delivered;
+    }
+  }
+  j["contents_generated"] = sim.contents().size();
+  j["contents_delivered"] = delivered;
+  j["frames_generated"] = frames_generated;
+  j["frames_delivered"] = frames_delivered;
+  j["bytes_delivered"] = static_cast<double>(frames_delivered) * s.content.bytes_per_frame;
   j["uav_collisions"] = sim.uav_collisions();
   ordered_json faults = ordered_json::array();
   for (const NumericalFault& f : sim.numerical_faults()) {
@@ -101,6 +198,9 @@ nlohmann::ordered_json Summary(const Simulation& sim, const RunOptions& options,
                     {"energy_j", u.battery.energy_j},
                     {"soc", u.battery.state_of_charge()},
                     {"distance_m", u.distance_m},
+                    {"charging_sessions", u.charging_sessions},
+                    {"charged_j", u.charged_j},
+                    {"buffer_frames", u.buffer_frames},
                     {"death_time_s", u.death_time_s >= 0.0 ? ordered_json(u.death_time_s) : ordered_json(nullptr)}});
   }
   j["uavs"] = uavs;
@@ -116,21 +216,27 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
   Simulation sim(scenario);
   const double duration = options.duration_s > 0.0 ? options.duration_s : scenario.plan.duration_s();
   AtomicFile telemetry(options.out_dir / "telemetry.csv");
+  AtomicFile towers(options.out_dir / "towers.csv");
   std::fprintf(telemetry.get(), "%s\n", kTelemetryHeader);
+  std::fprintf(towers.get(), "%s\n", kTowersHeader);
   WriteTelemetryRows(telemetry.get(), sim);
-  const std::int64_t end_tick =
-      static_cast<std::int64_t>(std::floor(duration * scenario.simulation.physics_hz + 1e-9));
-  const int per_second = scenario.simulation.physics_hz;
+  WriteTowerRows(towers.get(), sim);
+  const SimulationSpec& spec = scenario.simulation;
+  const std::int64_t end_tick = static_cast<std::int64_t>(std::floor(duration * spec.physics_hz + 1e-9));
+  const std::int64_t towers_every = std::max<std::int64_t>(1, std::llround(scenario.tower_record_period_s * spec.physics_hz));
   while (sim.tick() < end_tick) {
     sim.Step();
     if (sim.TelemetryDue()) WriteTelemetryRows(telemetry.get(), sim);
-    if (progress && sim.tick() % per_second == 0) progress(sim);
+    if (sim.tick() % towers_every == 0) WriteTowerRows(towers.get(), sim);
+    if (progress && sim.tick() % spec.physics_hz == 0) progress(sim);
   }
   telemetry.Commit();
+  towers.Commit();
+  WriteRecords(sim, options.out_dir, options.dump_states);
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   WriteText(options.out_dir / "scenario.toml", scenario.resolved_toml);
-  WriteText(options.out_dir / "summary.json", Summary(sim, options, wall_s).dump(2) + "\n");
+  WriteText(options.out_dir / "summary.json", Summary(sim, wall_s).dump(2) + "\n");
   return {sim.time_s(), wall_s, sim.uavs_alive()};
 }
 

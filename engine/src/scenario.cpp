@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "uavsim/assets/embedded_scenarios.h"
+#include "uavsim/scheduler/policy.h"
 
 namespace uavsim::engine {
 namespace {
@@ -75,10 +76,11 @@ std::string TypeName(const toml::node& node) {
   }
 }
 
-/// "file:line: " for a node from a file, "--set key=value: " for an override.
+/// "file:line: " for a node from a file, "--set key=value: " (or the option's own words, such
+/// as "--policy greedy") for an override.
 std::string Where(const toml::source_region& source) {
   const std::string path = source.path ? *source.path : std::string(kBaseName);
-  if (path.starts_with(kSetPrefix)) return path + ": ";
+  if (path.starts_with("--")) return path + ": ";
   return path + ":" + std::to_string(source.begin.line) + ": ";
 }
 
@@ -127,7 +129,7 @@ toml::table ParseToml(std::string_view text, const std::string& source_name) {
 }
 
 void ApplyOverride(toml::table& root, const ScenarioOverride& o) {
-  const std::string source = std::string(kSetPrefix) + o.key + "=" + o.value;
+  const std::string source = o.origin.empty() ? std::string(kSetPrefix) + o.key + "=" + o.value : o.origin;
   const std::vector<std::string> parts = SplitKey(o.key);
   toml::table* table = &root;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -234,6 +236,16 @@ class Reader {
     std::vector<double> values;
     for (const toml::node& element : *array) values.push_back(CheckedNumber(element, key, range));
     return values;
+  }
+
+  /// Three probabilities (default, smoke, fire) that sum to 1.
+  world::StateDistribution Distribution(const toml::node& node, const std::string& key) {
+    const std::vector<double> p = Numbers(node, key, world::kRegionStateCount, Range::Closed(0.0, 1.0));
+    const double sum = p[0] + p[1] + p[2];
+    if (std::abs(sum - 1.0) > 1e-9) {  // rounding of a hand-written row is far below 1e-9
+      Fail(node, "key '" + key + "' must sum to 1 (default, smoke, fire), not " + ShortestText(sum));
+    }
+    return {p[0], p[1], p[2]};
   }
 
   Eigen::Vector3d Vector3(std::string_view key, const Range& range) {
@@ -432,6 +444,7 @@ Scenario Build(toml::table&& root) {
   const double altitude = r.Number("fleet.altitude_m", Range::Positive(10000.0));
   const double spacing = r.Number("fleet.layer_spacing_m", Range::NonNegative(100.0));
   s.eta_u = r.Number("fleet.eta_u", Range{0.0, 1.0, false, true});
+  s.initial_soc = r.Number("fleet.initial_soc", Range{0.0, 1.0, false, true});
   const toml::node& table_node = r.Require("fleet.waypoints_m");
   const toml::array* rows = table_node.as_array();
   if (!rows || rows->empty()) {
@@ -495,6 +508,48 @@ Scenario Build(toml::table&& root) {
     const vehicles::RotorPowerModel check(s.power, weight);
   } catch (const std::invalid_argument& e) {
     Fail(*power_blame, e.what());
+  }
+
+  s.events.initial = r.Distribution(r.Require("events.initial"), "events.initial");
+  const toml::node& transition = r.Require("events.transition");
+  const toml::array* rows_from = transition.as_array();
+  if (!rows_from || rows_from->size() != world::kRegionStateCount) {
+    Fail(transition, "key 'events.transition' must be 3 rows (from default, smoke, fire) of 3 probabilities");
+  }
+  for (int from = 0; from < world::kRegionStateCount; ++from) {
+    s.events.transition[from] = r.Distribution(*rows_from->get(from), "events.transition");
+  }
+
+  s.content.period_s = r.Number("content.period_s", Range::Positive(1e6));
+  const std::vector<double> frames =
+      r.Numbers(r.Require("content.frames"), "content.frames", world::kRegionStateCount, Range::Closed(0, 1000));
+  for (int k = 0; k < world::kRegionStateCount; ++k) {
+    if (frames[k] != std::floor(frames[k])) Fail(r.Require("content.frames"), "key 'content.frames' must hold whole numbers");
+    s.content.frames[k] = static_cast<int>(frames[k]);
+  }
+  s.content.bytes_per_frame = r.Number("content.bytes_per_frame", Range::NonNegative(1e9));
+
+  s.charging.reserve_fraction = r.Number("charging.reserve_fraction", Range::Closed(0.0, 1.0));
+  s.charging.approach_height_m = r.Number("charging.approach_height_m", Range::Positive(1000.0));
+  s.charging.landing_speed_mps = r.Number("charging.landing_speed_mps", Range::Positive(10.0));
+  s.charging.return_margin_s = r.Number("charging.return_margin_s", Range::NonNegative(1e5));
+
+  std::vector<std::string> policies = scheduler::PolicyNames();
+  policies.insert(policies.begin(), "none");
+  s.scheduling.policy = r.String("scheduler.policy", policies);
+  s.scheduling.epsilon = r.OptionalNumber("scheduler.epsilon", Range::Closed(0.0, 1.0));
+  s.scheduling.reward = r.String("scheduler.reward", {"normalized", "paper"}) == "paper"
+                            ? scheduler::RewardKind::kPaper
+                            : scheduler::RewardKind::kNormalized;
+  if (s.scheduling.policy == "exact" && !s.scheduling.epsilon) {
+    Fail(r.Require("scheduler.policy"), "scheduler.policy 'exact' needs scheduler.epsilon (--epsilon E)");
+  }
+  s.tower_record_period_s = r.Number("simulation.tower_record_period_s", Range::Positive(1e6));
+
+  const double epoch_ticks = s.plan.epoch_s * sim.physics_hz;
+  if (std::abs(epoch_ticks - std::round(epoch_ticks)) > 1e-6) {
+    Fail(r.Require("fleet.epoch_s"), "key 'fleet.epoch_s' = " + ShortestText(s.plan.epoch_s) +
+                                         " must be a whole number of physics steps (1 / physics_hz)");
   }
 
   s.battery.capacity_mah = r.Number("battery.capacity_mah", Range::Positive(1e7));

@@ -1,8 +1,11 @@
 #include "uavsim/engine/simulation.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "uavsim/engine/physics_world.h"
+#include "uavsim/scheduler/prediction.h"
+#include "uavsim/scheduler/reward.h"
 
 namespace uavsim::engine {
 namespace {
@@ -11,9 +14,30 @@ namespace {
 // speed of any preset airframe, and a spin of 16 revolutions per second.
 constexpr double kRunawaySpeedMps = 150.0;
 constexpr double kRunawayRateRadps = 100.0;
+// A trip point counts as reached within this distance and below this speed: tight enough that
+// the vertical descent starts over the middle of a 1.5 m panel.
+constexpr double kTripPointReachedM = 0.5;
+constexpr double kTripPointSettledMps = 0.5;
+// A returning UAV is back on its trajectory within this distance of its waypoint.
+constexpr double kRejoinedM = 2.0;
+// Region borders: a UAV hovering on a border jitters across it by millimetres; it must be this
+// far into the next region before it counts as having entered it.
+constexpr double kRegionHysteresisM = 1.0;
+// The weight and reward of the objective every run reports, whatever its policy optimizes.
+constexpr double kObjectiveEpsilon = 0.5;
 
 bool Finite(const vehicles::BodyState& s) {
   return s.p_W.allFinite() && s.v_W.allFinite() && s.q_WB.coeffs().allFinite() && s.w_B.allFinite();
+}
+
+bool MotorsRunning(FlightMode mode) { return mode == FlightMode::kSurvey || mode == FlightMode::kTransit; }
+bool Alive(FlightMode mode) { return mode != FlightMode::kDead && mode != FlightMode::kFalling; }
+
+std::unique_ptr<scheduler::Policy> MakeRunPolicy(const Scenario& s) {
+  if (s.scheduling.policy == "none") return nullptr;
+  return scheduler::MakePolicy(s.scheduling.policy,
+                               s.scheduling.epsilon.value_or(scheduler::kPolicyDefaultEpsilon),
+                               s.scheduling.reward, s.seed);
 }
 
 }  // namespace
@@ -37,22 +61,29 @@ Simulation::Simulation(const Scenario& scenario)
                   scenario.simulation.control_dt_s()),
       physics_(std::make_unique<PhysicsWorld>(scenario.simulation.gravity_mps2,
                                               scenario.simulation.physics_dt_s(), scenario.map,
-                                              scenario.towers)) {
+                                              scenario.towers)),
+      policy_(MakeRunPolicy(scenario)),
+      events_(scenario.events, scenario.map.region_count(), scenario.seed) {
   const SimulationSpec& sim = scenario.simulation;
   control_every_ = sim.physics_hz / sim.control_hz;
   telemetry_every_ = sim.physics_hz / sim.telemetry_hz;
+  epoch_every_ = std::llround(scenario.plan.epoch_s * sim.physics_hz);
   const double hover_speed = controller_.HoverRotorSpeed();
   for (int j = 0; j < scenario.uav_count(); ++j) {
-    // UAVs start airborne and fully charged at their first waypoint, rotors at hover speed.
+    // UAVs start airborne at their first waypoint, rotors at hover speed, charged to initial_soc.
     UavState uav;
     uav.id = j;
     uav.body.p_W = scenario.plan.Waypoint(0, j);
     uav.battery = vehicles::Battery::Full(scenario.battery);
+    uav.battery.energy_j *= scenario.initial_soc;
     physics_->AddQuadrotor(scenario.airframe, uav.body);
     rotors_.emplace_back(scenario.airframe, sim.physics_dt_s());
     rotors_.back().SetSpeeds({hover_speed, hover_speed, hover_speed, hover_speed});
     uav.thrust_n = rotors_.back().TotalThrust();
     uavs_.push_back(uav);
+  }
+  for (const world::TowerSpec& t : scenario.towers) {
+    towers_.push_back({t.id, 0, 0, std::vector<int>(t.panels, -1)});
   }
 }
 
@@ -72,17 +103,209 @@ double Simulation::first_death_s() const {
   return first;
 }
 
+// --- Epochs and scheduling ------------------------------------------------------------------
+
+double Simulation::ExpectedFrames(int uav, int epoch, int now_epoch, const Eigen::Vector3d& from) const {
+  // Over its waypoint a UAV makes one content on arrival and one every period until the epoch
+  // ends; each has the frames of the region's state, whose distribution the event chain forecasts.
+  const Eigen::Vector3d w = scenario_.plan.Waypoint(epoch, uav);
+  const int region = scenario_.map.RegionAt(w.head<2>());
+  if (region < 0) return 0.0;
+  const double hover_s = std::max(scenario_.plan.epoch_s - (w - from).norm() / scenario_.cruise_speed_mps, 0.0);
+  const double contents = 1.0 + std::floor(hover_s / scenario_.content.period_s);
+  const world::StateDistribution p = events_.Forecast(region, epoch - now_epoch);
+  double frames = 0.0;
+  for (int s = 0; s < world::kRegionStateCount; ++s) frames += p[s] * scenario_.content.frames[s];
+  return contents * frames;
+}
+
+scheduler::State Simulation::Snapshot(int epoch) const {
+  scheduler::State state;
+  state.epoch_s = scenario_.plan.epoch_s;
+  state.cruise_speed_mps = scenario_.cruise_speed_mps;
+  state.reserve_fraction = scenario_.charging.reserve_fraction;
+  state.power = {power_model_.HoverPower(), power_model_.Power(scenario_.cruise_speed_mps)};
+  for (size_t i = 0; i < towers_.size(); ++i) {
+    const world::TowerSpec& spec = scenario_.towers[i];
+    scheduler::TowerSnapshot t;
+    t.id = spec.id;
+    t.panel_xyz = {spec.base_xy_m.x(), spec.base_xy_m.y(), spec.PanelTop(0).z()};
+    t.panels = spec.panels;
+    t.data_frames = towers_[i].frames;
+    t.tx_power_w = spec.tx_power_w;
+    t.eta_t = spec.eta_t;
+    state.towers.push_back(t);
+  }
+  const int epochs = scenario_.plan.epochs();
+  for (const UavState& u : uavs_) {
+    scheduler::UavSnapshot s;
+    s.id = u.id;
+    s.xyz = u.body.p_W;
+    s.next_waypoint_xyz = scenario_.plan.Waypoint(std::min(epoch, epochs - 1), u.id);
+    s.energy_j = u.battery.energy_j;
+    s.capacity_j = u.battery.capacity_j;
+    s.eta_u = scenario_.eta_u;
+    s.buffer_frames = u.buffer_frames;
+    s.alive = Alive(u.mode);
+    Eigen::Vector3d from = u.body.p_W;
+    for (int k = epoch; k < epochs; ++k) {
+      if (k > epoch) s.later_waypoints_xyz.push_back(scenario_.plan.Waypoint(k, u.id));
+      s.expected_frames_per_epoch.push_back(ExpectedFrames(u.id, k, epoch, from));
+      from = scenario_.plan.Waypoint(k, u.id);
+    }
+    state.uavs.push_back(s);
+  }
+  return state;
+}
+
+void Simulation::BeginEpoch(int epoch) {
+  if (epoch > 0) events_.Advance();
+  region_history_.push_back(events_.states());
+  // A UAV still on a panel at the boundary leaves now: every panel is free for the new decision.
+  for (UavState& uav : uavs_) {
+    if (uav.trip.phase == TripPhase::kOnPanel) TakeOff(uav);
+  }
+
+  DecisionRecord record;
+  record.epoch = epoch;
+  record.t_s = time_s();
+  record.state = Snapshot(epoch);
+  if (policy_) {
+    record.decision = policy_->Decide(record.state);
+  } else {
+    const scheduler::RewardTerms r = scheduler::Reward(
+        record.state, scheduler::Predict(record.state, {}), kObjectiveEpsilon, scheduler::RewardKind::kNormalized);
+    record.decision = {{}, r.reward, r.r_data, r.r_power};
+  }
+  for (const scheduler::Assignment& a : record.decision.matching) {
+    UavState& uav = uavs_[a.uav];
+    TowerState& tower = towers_[a.tower];
+    const auto free_panel = std::find(tower.panel_uav.begin(), tower.panel_uav.end(), -1);
+    // The matching respects panel counts, and every panel was freed above.
+    if (free_panel == tower.panel_uav.end()) throw std::logic_error("scheduler over-filled a tower");
+    if (uav.trip.phase != TripPhase::kNone) ReleasePanel(uav);
+    *free_panel = uav.id;
+    uav.trip = {TripPhase::kOutbound, a.tower, static_cast<int>(free_panel - tower.panel_uav.begin()), 0.0};
+    uav.mode = FlightMode::kTransit;
+    uav.region = -1;
+  }
+  decisions_.push_back(std::move(record));
+}
+
+// --- Control ---------------------------------------------------------------------------------
+
+Eigen::Vector3d Simulation::PanelTop(const ChargingTrip& trip) const {
+  return scenario_.towers[trip.tower].PanelTop(trip.panel);
+}
+
+double Simulation::ReturnFlightTime(const UavState& uav, int epoch) const {
+  // Climb to the approach point, then fly to the waypoint: horizontally at cruise speed plus the
+  // time lost accelerating and braking (v / a_max), or climbing, whichever takes longer.
+  const vehicles::ControllerSpec& c = scenario_.controller;
+  const Eigen::Vector3d approach = PanelTop(uav.trip) + Eigen::Vector3d(0, 0, scenario_.charging.approach_height_m);
+  const Eigen::Vector3d w = scenario_.plan.Waypoint(epoch, uav.id);
+  const double climb_s = scenario_.charging.approach_height_m / c.max_climb_mps;
+  const double cruise_s = std::max((w - approach).head<2>().norm() / scenario_.cruise_speed_mps +
+                                       scenario_.cruise_speed_mps / c.max_accel_mps2,
+                                   std::abs(w.z() - approach.z()) / c.max_climb_mps);
+  return climb_s + cruise_s + scenario_.charging.return_margin_s;
+}
+
+vehicles::FlightTarget Simulation::TripTarget(UavState& uav, int epoch) {
+  vehicles::FlightTarget target;
+  const Eigen::Vector3d waypoint = scenario_.plan.Waypoint(epoch, uav.id);
+  if (uav.trip.phase == TripPhase::kNone) {
+    target.position_W = waypoint;
+    return target;
+  }
+  const Eigen::Vector3d panel = PanelTop(uav.trip);
+  const Eigen::Vector3d approach = panel + Eigen::Vector3d(0, 0, scenario_.charging.approach_height_m);
+  const bool at_approach = (uav.body.p_W - approach).norm() < kTripPointReachedM &&
+                           uav.body.v_W.norm() < kTripPointSettledMps;
+  switch (uav.trip.phase) {
+    case TripPhase::kOutbound:
+      if (at_approach) uav.trip.phase = TripPhase::kDescending;
+      break;
+    case TripPhase::kClimbing:
+      if (at_approach) {
+        uav.trip.phase = TripPhase::kReturning;
+        ReleasePanel(uav);
+      }
+      break;
+    case TripPhase::kReturning:
+      if ((uav.body.p_W - waypoint).norm() < kRejoinedM) {
+        uav.trip = {};
+        uav.mode = FlightMode::kSurvey;
+      }
+      break;
+    default:
+      break;
+  }
+  switch (uav.trip.phase) {
+    case TripPhase::kOutbound:
+    case TripPhase::kClimbing:
+      target.position_W = approach;
+      break;
+    case TripPhase::kDescending:
+      // Aim below the surface so the descent speed holds until the hull touches the panel.
+      target.position_W = panel - Eigen::Vector3d(0, 0, 1.0);
+      target.max_vertical_mps = scenario_.charging.landing_speed_mps;
+      break;
+    default:
+      target.position_W = waypoint;
+  }
+  return target;
+}
+
+int Simulation::SurveyedRegion(const UavState& uav) const {
+  const Eigen::Vector2d xy = uav.body.p_W.head<2>();
+  const int region = scenario_.map.RegionAt(xy);
+  if (uav.region < 0 || region == uav.region) return region;
+  const Eigen::Vector2d centre = scenario_.map.RegionCentre(uav.region);
+  const double half = 0.5 * scenario_.map.region_size_m() + kRegionHysteresisM;
+  const bool still_near = std::abs(xy.x() - centre.x()) <= half && std::abs(xy.y() - centre.y()) <= half;
+  return still_near ? uav.region : region;
+}
+
+void Simulation::Survey(UavState& uav) {
+  const double t = time_s();
+  const int region = SurveyedRegion(uav);
+  const bool entered = region != uav.region;
+  uav.region = region;
+  if (region < 0) return;
+  if (!entered && t - uav.last_content_s < scenario_.content.period_s - 1e-9) return;
+  world::Content c;
+  c.id = static_cast<int>(contents_.size());
+  c.uav = uav.id;
+  c.region = region;
+  c.state = events_.state(region);
+  c.t_s = t;
+  c.frames = scenario_.content.frames[static_cast<int>(c.state)];
+  c.p_W = uav.body.p_W;
+  c.q_WB = uav.body.q_WB;
+  contents_.push_back(c);
+  uav.buffer.push_back(c.id);
+  uav.buffer_frames += c.frames;
+  uav.last_content_s = t;
+}
+
 void Simulation::ControlTick() {
   const int epoch = scenario_.plan.EpochAt(time_s());
   for (UavState& uav : uavs_) {
-    if (uav.mode != FlightMode::kSurvey && uav.mode != FlightMode::kTransit) continue;
-    vehicles::FlightTarget target;
-    target.position_W = scenario_.plan.Waypoint(epoch, uav.id);
+    if (uav.trip.phase == TripPhase::kOnPanel && time_s() >= uav.trip.depart_s) TakeOff(uav);
+    if (!MotorsRunning(uav.mode)) continue;
+    const vehicles::FlightTarget target = TripTarget(uav, epoch);
     rotors_[uav.id].Command(controller_.Update(target, uav.body, uav.control));
+    if (uav.mode == FlightMode::kSurvey) Survey(uav);
   }
 }
 
+// --- Physics step ----------------------------------------------------------------------------
+
 void Simulation::Step() {
+  if (tick_ % epoch_every_ == 0 && tick_ / epoch_every_ < scenario_.plan.epochs()) {
+    BeginEpoch(static_cast<int>(tick_ / epoch_every_));
+  }
   if (tick_ % control_every_ == 0) ControlTick();
   for (UavState& uav : uavs_) {
     if (!physics_->HasBody(uav.id)) continue;
@@ -93,6 +316,18 @@ void Simulation::Step() {
   uav_collisions_ += physics_->NewUavCollisions();
   for (UavState& uav : uavs_) {
     if (physics_->HasBody(uav.id)) AfterStep(uav);
+  }
+  if (tick_ % epoch_every_ == 0 && tick_ / epoch_every_ <= scenario_.plan.epochs()) {
+    // The epoch just ended: score the realized state with the common objective.
+    const scheduler::State state = Snapshot(static_cast<int>(tick_ / epoch_every_) - 1);
+    scheduler::Prediction realized;
+    for (const auto& u : state.uavs) {
+      realized.energy_j.push_back(u.alive ? u.energy_j : 0.0);
+      realized.buffer_frames.push_back(u.alive ? u.buffer_frames : 0.0);
+    }
+    for (const auto& t : state.towers) realized.tower_frames.push_back(t.data_frames);
+    epoch_objectives_.push_back(
+        scheduler::Reward(state, realized, kObjectiveEpsilon, scheduler::RewardKind::kNormalized).reward);
   }
 }
 
@@ -109,33 +344,81 @@ void Simulation::AfterStep(UavState& uav) {
   }
   uav.distance_m += (uav.body.p_W - previous.p_W).norm();
 
-  const vehicles::RotorSet& rotors = rotors_[uav.id];
-  uav.thrust_n = rotors.TotalThrust();
-  const bool motors_running = uav.mode == FlightMode::kSurvey || uav.mode == FlightMode::kTransit;
-  if (motors_running) {
+  uav.thrust_n = rotors_[uav.id].TotalThrust();
+  if (MotorsRunning(uav.mode)) {
     const double v = uav.body.horizontal_speed();
     uav.power_w = scenario_.thrust_coupled_power ? power_model_.PowerAtThrust(v, uav.thrust_n)
                                                  : power_model_.Power(v);
     uav.battery.Drain(uav.power_w, dt);
     if (uav.battery.empty()) {
       rotors_[uav.id].Stop();
+      ReleasePanel(uav);
+      uav.trip = {};
       uav.mode = FlightMode::kFalling;
     }
   } else {
-    // Motors stopped. On a panel the avionics may still draw a small load; falling or dead, nothing.
-    const bool on_panel = uav.mode == FlightMode::kLanded || uav.mode == FlightMode::kCharging;
     uav.power_w = 0.0;
-    if (on_panel) uav.battery.Drain(scenario_.battery.avionics_w, dt);
+  }
+  if (uav.trip.phase == TripPhase::kOnPanel) {
+    // Wireless charging at P_tx eta_T eta_U, capped at capacity (DESIGN 3.4); the avionics may draw.
+    const world::TowerSpec& tower = scenario_.towers[uav.trip.tower];
+    const double charge_w = tower.tx_power_w * tower.eta_t * scenario_.eta_u;
+    const double before = uav.battery.energy_j;
+    uav.battery.energy_j = std::min(uav.battery.energy_j + charge_w * dt, uav.battery.capacity_j);
+    uav.battery.Drain(scenario_.battery.avionics_w, dt);
+    uav.charged_j += uav.battery.energy_j - before;
+    uav.mode = uav.battery.energy_j < uav.battery.capacity_j ? FlightMode::kCharging : FlightMode::kLanded;
   }
 
-  // Touching the ground or a tower other than by landing is the end of the vehicle.
   const Contact contact = physics_->LastContact(uav.id);
-  if (contact == Contact::kGround || (contact == Contact::kTower && uav.mode == FlightMode::kFalling)) {
+  if (contact == Contact::kTower && uav.trip.phase == TripPhase::kDescending) {
+    Land(uav);
+  } else if (contact == Contact::kGround ||
+             (contact == Contact::kTower && uav.mode == FlightMode::kFalling)) {
+    // Touching the ground, or a tower other than by landing, is the end of the vehicle.
     Kill(uav);
   }
 }
 
+void Simulation::Land(UavState& uav) {
+  rotors_[uav.id].Stop();
+  uav.control = {};
+  uav.trip.phase = TripPhase::kOnPanel;
+  uav.mode = FlightMode::kCharging;
+  ++uav.charging_sessions;
+  // Upload every content on board (DESIGN 3.2).
+  TowerState& tower = towers_[uav.trip.tower];
+  for (int id : uav.buffer) {
+    world::Content& c = contents_[id];
+    c.tower = tower.id;
+    c.delivered_t_s = time_s();
+    tower.frames += c.frames;
+    ++tower.contents;
+  }
+  uav.buffer.clear();
+  uav.buffer_frames = 0;
+  // Leave in time to be back at the waypoint by the end of the epoch.
+  const int epoch = scenario_.plan.EpochAt(time_s());
+  const double epoch_end = (epoch + 1) * scenario_.plan.epoch_s;
+  uav.trip.depart_s = std::max(time_s(), epoch_end - ReturnFlightTime(uav, epoch));
+}
+
+void Simulation::TakeOff(UavState& uav) {
+  uav.trip.phase = TripPhase::kClimbing;
+  uav.mode = FlightMode::kTransit;
+  uav.control = {};
+}
+
+void Simulation::ReleasePanel(UavState& uav) {
+  if (uav.trip.tower < 0 || uav.trip.panel < 0) return;
+  // The trip keeps its panel index: the way back still starts above it.
+  int& holder = towers_[uav.trip.tower].panel_uav[uav.trip.panel];
+  if (holder == uav.id) holder = -1;
+}
+
 void Simulation::Kill(UavState& uav) {
+  ReleasePanel(uav);
+  uav.trip = {};
   uav.mode = FlightMode::kDead;
   uav.death_time_s = time_s();
   uav.power_w = 0.0;

@@ -189,7 +189,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unknown_policy",
                  nullptr,
                  {"--policy", "greedy"},
-                 {"--policy greedy", "allowed: none"}},
+                 {"--policy greedy", "allowed: none, proposed"}},
+        BadInput{"epsilon_above_one",
+                 nullptr,
+                 {"--epsilon", "1.5"},
+                 {"--epsilon 1.5", "'scheduler.epsilon' = 1.5", "[0, 1]"}},
+        BadInput{"unknown_reward",
+                 nullptr,
+                 {"--reward", "fair"},
+                 {"--reward fair", "allowed: normalized, paper"}},
         BadInput{"seed_beyond_int64",
                  nullptr,
                  {"--seed", "18446744073709551615"},
@@ -208,8 +216,9 @@ TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output, "");  // --quiet: nothing at all, on either stream
   const fs::path run = dir_ / "run1";
-  EXPECT_EQ(Entries(run),
-            (std::set<std::string>{"scenario.toml", "summary.json", "telemetry.csv"}));
+  EXPECT_EQ(Entries(run), (std::set<std::string>{"contents.csv", "decisions.csv", "events.csv",
+                                                 "scenario.toml", "summary.json", "telemetry.csv",
+                                                 "towers.csv"}));
 
   // The resolved scenario repeats the run: it is the paper scenario's.
   EXPECT_EQ(ReadFile(run / "scenario.toml"), LoadPaperScenario().resolved_toml);

@@ -18,9 +18,15 @@ namespace {
 constexpr double kG = 9.80665;
 constexpr double kDt = 1.0 / 240.0;
 
+/// The paper scenario with `overrides` and no charging: the flight core alone.
+Scenario FlightOnly(std::vector<ScenarioOverride> overrides = {}) {
+  overrides.push_back({"scheduler.policy", "none"});
+  return LoadPaperScenario(overrides);
+}
+
 /// One UAV with no air drag, for the closed forms.
 Scenario DraglessSingleUav(const std::string& waypoints = "[[[600, 600]]]") {
-  return LoadPaperScenario({{"fleet.waypoints_m", waypoints},
+  return FlightOnly({{"fleet.waypoints_m", waypoints},
                             {"vehicle.drag_linear", "[0, 0, 0]"},
                             {"vehicle.drag_quadratic", "[0, 0, 0]"}});
 }
@@ -82,7 +88,7 @@ TEST(ClosedForm, TakeOffAtTwoGAcceleratesAtOneG) {
 }
 
 TEST(ClosedForm, HoverHoldsThrustAtWeightWithoutDrift) {
-  const Scenario s = LoadPaperScenario({{"fleet.waypoints_m", "[[[600, 600]]]"}});
+  const Scenario s = FlightOnly({{"fleet.waypoints_m", "[[[600, 600]]]"}});
   Simulation sim(s);
   const Eigen::Vector3d start = sim.uavs()[0].body.p_W;
   double worst_drift = 0.0;
@@ -104,7 +110,7 @@ TEST(ClosedForm, HoverHoldsThrustAtWeightWithoutDrift) {
 
 TEST(ClosedForm, EnergyOverAConstantSpeedLegIsPowerTimesTime) {
   // A 4.8 km straight leg on a 5 km map: about 230 s at cruise speed.
-  const Scenario s = LoadPaperScenario({{"map.size_m", "5000"},
+  const Scenario s = FlightOnly({{"map.size_m", "5000"},
                                         {"towers.positions_m", "[]"},
                                         {"fleet.epoch_s", "300"},
                                         {"fleet.waypoints_m", "[[[100, 2500]], [[4900, 2500]]]"}});
@@ -129,7 +135,7 @@ TEST(ClosedForm, ThrustCoupledPowerChargesForManoeuvres) {
   // The same 500 m leg, with W fixed at m g and with W the actual rotor thrust. Returns the
   // energy of the 60 s hover before the leg and of the 5 s acceleration at its start.
   auto energies = [](const char* coupled) {
-    const Scenario s = LoadPaperScenario({{"fleet.epoch_s", "60"},
+    const Scenario s = FlightOnly({{"fleet.epoch_s", "60"},
                                           {"fleet.waypoints_m", "[[[100, 600]], [[600, 600]]]"},
                                           {"power.thrust_coupled", coupled}});
     Simulation sim(s);
@@ -150,7 +156,7 @@ TEST(ClosedForm, ThrustCoupledPowerChargesForManoeuvres) {
 
 TEST(Flight, EveryUavReachesEveryWaypointAndSettles) {
   // A battery large enough for 100 minutes, so every epoch is flown.
-  const Scenario s = LoadPaperScenario({{"battery.capacity_mah", "100000"}});
+  const Scenario s = FlightOnly({{"battery.capacity_mah", "100000"}});
   Simulation sim(s);
   const int m = s.uav_count();
   std::vector<double> max_speed(m, 0.0);
@@ -184,7 +190,7 @@ TEST(Flight, EveryUavReachesEveryWaypointAndSettles) {
 
 TEST(Flight, EmptyBatteryStopsTheMotorsAndTheFallEndsDead) {
   // 5 mAh at 17.4 V = 313 J: empty after about 2.4 s of hover.
-  const Scenario s = LoadPaperScenario({{"fleet.waypoints_m", "[[[600, 600]]]"},
+  const Scenario s = FlightOnly({{"fleet.waypoints_m", "[[[600, 600]]]"},
                                         {"battery.capacity_mah", "5"}});
   Simulation sim(s);
   double empty_at = -1.0;
@@ -217,7 +223,7 @@ TEST(Flight, NumericalBlowUpIsCaughtAndTheRunGoesOn) {
   // A feather-light body under a rate gain far beyond what a 48 Hz loop can hold: the loop
   // oscillates into motor saturation, and saturated torque on 1e-7 kg m^2 spins the body up by
   // thousands of rad/s within one step. Epochs of 2 s make the UAVs leave their perfect hover.
-  const Scenario s = LoadPaperScenario({{"vehicle.inertia_kgm2", "[1e-7, 1e-7, 1e-7]"},
+  const Scenario s = FlightOnly({{"vehicle.inertia_kgm2", "[1e-7, 1e-7, 1e-7]"},
                                         {"controller.rate_gain", "1e5"},
                                         {"fleet.epoch_s", "2"}});
   Simulation sim(s);
@@ -238,10 +244,10 @@ std::string ReadFile(const std::filesystem::path& p) {
 
 TEST(Determinism, SameScenarioAndSeedGiveByteIdenticalTelemetry) {
   // Short epochs so the two minutes include cruising, braking and hovering.
-  const Scenario s = LoadPaperScenario({{"fleet.epoch_s", "40"}, {"scenario.seed", "7"}});
+  const Scenario s = FlightOnly({{"fleet.epoch_s", "40"}, {"scenario.seed", "7"}});
   const auto dir = std::filesystem::temp_directory_path() / ("uavsim_determinism_" + std::to_string(::getpid()));
-  RunOptions a{dir / "a", "none", 120.0};
-  RunOptions b{dir / "b", "none", 120.0};
+  RunOptions a{dir / "a", 120.0};
+  RunOptions b{dir / "b", 120.0};
   RunToFolder(s, a);
   RunToFolder(s, b);
   const std::string ta = ReadFile(a.out_dir / "telemetry.csv");

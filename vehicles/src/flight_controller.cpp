@@ -38,7 +38,10 @@ std::array<double, 4> FlightController::Update(const FlightTarget& target, const
     const double speed = std::min({spec_.max_speed_mps, spec_.position_gain * dist_h, brake_speed});
     v_cmd.head<2>() = e_h * (speed / dist_h);
   }
-  v_cmd.z() = std::clamp(spec_.position_gain * e_p.z(), -spec_.max_climb_mps, spec_.max_climb_mps);
+  const double max_vertical = target.max_vertical_mps > 0.0
+                                  ? std::min(target.max_vertical_mps, spec_.max_climb_mps)
+                                  : spec_.max_climb_mps;
+  v_cmd.z() = std::clamp(spec_.position_gain * e_p.z(), -max_vertical, max_vertical);
 
   // Velocity loop (PI) with drag feed-forward, giving the wanted acceleration.
   const Eigen::Vector3d e_v = v_cmd - state.v_W;

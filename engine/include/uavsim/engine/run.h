@@ -1,4 +1,6 @@
-// One whole run into a run folder: the resolved scenario, telemetry.csv and summary.json.
+// One whole run into a run folder: the resolved scenario, telemetry.csv, towers.csv,
+// decisions.csv, events.csv, contents.csv, summary.json, and with dump_states the scheduler's
+// input of every epoch.
 // Every file is written under a temporary name and renamed when complete, so an interrupted or
 // failed run never leaves a half-written file behind.
 #pragma once
@@ -14,8 +16,8 @@ namespace uavsim::engine {
 
 struct RunOptions {
   std::filesystem::path out_dir;  ///< created if missing
-  std::string policy = "none";    ///< the scheduling policy (only "none" until the scheduler lands)
   double duration_s = 0.0;        ///< stop early; 0 runs every epoch of the plan
+  bool dump_states = false;       ///< write states/epoch_<k>.json, the scheduler's input
 };
 
 /// Called once per simulated second with the running simulation (progress display).
@@ -27,9 +29,14 @@ struct RunResult {
   int uavs_alive = 0;
 };
 
-/// The telemetry header, exactly as written.
+/// The CSV headers, exactly as written.
 inline constexpr const char* kTelemetryHeader =
     "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode";
+inline constexpr const char* kTowersHeader = "t_s,tower,frames,contents";
+inline constexpr const char* kDecisionsHeader = "epoch,t_s,uav,tower,reward,r_data,r_power";
+inline constexpr const char* kEventsHeader = "epoch,t_s,region,x_m,y_m,state";
+inline constexpr const char* kContentsHeader =
+    "content,uav,region,state,t_s,frames,x_m,y_m,z_m,qw,qx,qy,qz,tower,delivered_t_s";
 
 /// Runs `scenario` and writes the run folder. Throws std::runtime_error if a file cannot be
 /// written (the folder then holds only files from complete earlier runs).

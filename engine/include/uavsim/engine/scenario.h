@@ -8,16 +8,20 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "uavsim/scheduler/reward.h"
 #include "uavsim/vehicles/battery.h"
 #include "uavsim/vehicles/flight_controller.h"
 #include "uavsim/vehicles/quadrotor.h"
 #include "uavsim/vehicles/rotor_power_model.h"
+#include "uavsim/world/content.h"
 #include "uavsim/world/flight_plan.h"
 #include "uavsim/world/grid_map.h"
+#include "uavsim/world/region_events.h"
 #include "uavsim/world/tower.h"
 
 namespace uavsim::engine {
@@ -38,6 +42,21 @@ struct SimulationSpec {
   double control_dt_s() const { return 1.0 / control_hz; }
 };
 
+/// How a matched UAV flies its charging trip (DESIGN 3.4).
+struct ChargingSpec {
+  double reserve_fraction = 0.0;   ///< f_res: a trip must leave this share of the capacity
+  double approach_height_m = 0.0;  ///< the vertical descent onto the panel starts this high above it
+  double landing_speed_mps = 0.0;  ///< descent speed of that last stretch
+  double return_margin_s = 0.0;    ///< take-off this much earlier than the estimated return needs
+};
+
+/// Which policy schedules the UAVs, and with which reward.
+struct SchedulingSpec {
+  std::string policy;                  ///< "none" or a scheduler::PolicyNames() entry
+  std::optional<double> epsilon;       ///< weight on R_data; absent: the policy's own
+  scheduler::RewardKind reward = scheduler::RewardKind::kNormalized;
+};
+
 struct Scenario {
   std::string name;
   std::uint64_t seed = 0;
@@ -47,11 +66,17 @@ struct Scenario {
   world::FlightPlan plan;
   double cruise_speed_mps = 0.0;  ///< v
   double eta_u = 0.0;             ///< UAV-side charging efficiency eta_U,j
+  double initial_soc = 1.0;       ///< state of charge every UAV starts with
   vehicles::QuadrotorSpec airframe;
   vehicles::ControllerSpec controller;
   vehicles::RotorPowerParams power;
   bool thrust_coupled_power = false;
   vehicles::BatterySpec battery;
+  world::RegionEventSpec events;
+  world::ContentSpec content;
+  ChargingSpec charging;
+  SchedulingSpec scheduling;
+  double tower_record_period_s = 0.0;  ///< towers.csv sample period [s]
 
   /// The merged TOML (base, file, overrides) as loaded: enough to repeat the run.
   std::string resolved_toml;
@@ -64,6 +89,7 @@ struct Scenario {
 struct ScenarioOverride {
   std::string key;
   std::string value;
+  std::string origin;  ///< how messages name it; empty: "--set key=value"
 };
 
 /// Parses "key=value" as given on the command line. Throws ScenarioError when '=' is missing.

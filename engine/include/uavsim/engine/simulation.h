@@ -1,10 +1,15 @@
 // The simulation clock and step order. One physics tick:
-//   1. on a control tick, every flying UAV's controller turns its target into rotor commands;
-//   2. every UAV's rotors advance their motor lag and give a wrench, applied to its body;
-//   3. Bullet takes one fixed step;
-//   4. every UAV reads its new state back: propulsion power from the horizontal speed drains the
-//      battery, an empty battery stops the motors, a contact while falling ends the UAV, and a
-//      non-finite or runaway state is recorded as a numerical fault.
+//   1. at an epoch boundary: regions change state, the policy decides a matching of UAVs to
+//      tower panels, and matched UAVs start their charging trips;
+//   2. on a control tick, every flying UAV's controller turns its target (its waypoint, or the
+//      next point of its charging trip) into rotor commands, and surveying UAVs capture content;
+//      a UAV on a panel takes off when its departure time comes;
+//   3. every UAV's rotors advance their motor lag and give a wrench, applied to its body;
+//   4. Bullet takes one fixed step;
+//   5. every UAV reads its new state back: propulsion power from the horizontal speed drains the
+//      battery (an empty battery stops the motors), a UAV on a panel charges, a descending UAV
+//      that touches its panel lands and uploads its content, a contact while falling ends the
+//      UAV, and a non-finite or runaway state is recorded as a numerical fault.
 #pragma once
 
 #include <cstdint>
@@ -14,11 +19,16 @@
 #include <vector>
 
 #include "uavsim/engine/scenario.h"
+#include "uavsim/scheduler/matching.h"
+#include "uavsim/scheduler/policy.h"
+#include "uavsim/scheduler/state.h"
 #include "uavsim/vehicles/battery.h"
 #include "uavsim/vehicles/body_state.h"
 #include "uavsim/vehicles/flight_controller.h"
 #include "uavsim/vehicles/quadrotor.h"
 #include "uavsim/vehicles/rotor_power_model.h"
+#include "uavsim/world/content.h"
+#include "uavsim/world/region_events.h"
 
 namespace uavsim::engine {
 
@@ -27,12 +37,29 @@ class PhysicsWorld;
 enum class FlightMode {
   kSurvey,    ///< on its own trajectory: flying to or hovering at its waypoint
   kTransit,   ///< flying to or from a tower
-  kLanded,    ///< on a panel, motors stopped
+  kLanded,    ///< on a panel, motors stopped, battery full
   kCharging,  ///< on a panel, charging
   kFalling,   ///< battery empty, motors stopped, airborne
   kDead,      ///< on the ground after a fall, or removed after a numerical fault
 };
 std::string_view ModeName(FlightMode mode);
+
+/// Where a UAV is in its charging trip.
+enum class TripPhase {
+  kNone,        ///< not on a trip
+  kOutbound,    ///< to the approach point above its panel
+  kDescending,  ///< straight down onto the panel at the landing speed
+  kOnPanel,     ///< landed: uploads on arrival, charges until departure
+  kClimbing,    ///< straight up to the approach point
+  kReturning,   ///< to its waypoint
+};
+
+struct ChargingTrip {
+  TripPhase phase = TripPhase::kNone;
+  int tower = -1;
+  int panel = -1;
+  double depart_s = 0.0;  ///< take-off time, set on landing [s]
+};
 
 /// Evolving state of one UAV, copyable.
 struct UavState {
@@ -41,10 +68,25 @@ struct UavState {
   vehicles::Battery battery;
   vehicles::ControllerState control;
   FlightMode mode = FlightMode::kSurvey;
-  double power_w = 0.0;       ///< propulsion power drawn in the last step [W]
-  double thrust_n = 0.0;      ///< total rotor thrust in the last step [N]
-  double distance_m = 0.0;    ///< path flown [m]
-  double death_time_s = -1.0; ///< when it became dead, or -1
+  ChargingTrip trip;
+  double power_w = 0.0;        ///< propulsion power drawn in the last step [W]
+  double thrust_n = 0.0;       ///< total rotor thrust in the last step [N]
+  double distance_m = 0.0;     ///< path flown [m]
+  double death_time_s = -1.0;  ///< when it became dead, or -1
+  double charged_j = 0.0;      ///< energy received from panels [J]
+  int charging_sessions = 0;   ///< landings on a panel
+  int region = -1;             ///< region being surveyed, -1 when none
+  double last_content_s = 0.0; ///< time of its last content [s]
+  std::vector<int> buffer;     ///< ids of the contents on board
+  int buffer_frames = 0;       ///< frames of those contents
+};
+
+/// Evolving state of one tower.
+struct TowerState {
+  int id = 0;
+  int frames = 0;               ///< d_i, frames received
+  int contents = 0;             ///< contents received
+  std::vector<int> panel_uav;   ///< UAV on (or bound for) each panel, -1 if free
 };
 
 /// A state that went non-finite or ran away, caught and handled by taking the UAV out.
@@ -52,6 +94,14 @@ struct NumericalFault {
   double t_s = 0.0;
   int uav = 0;
   std::string what;
+};
+
+/// One epoch's decision, with the state it was taken in.
+struct DecisionRecord {
+  int epoch = 0;  ///< 0-based
+  double t_s = 0.0;
+  scheduler::State state;
+  scheduler::Decision decision;
 };
 
 class Simulation {
@@ -74,30 +124,58 @@ class Simulation {
   const Scenario& scenario() const { return scenario_; }
   const vehicles::RotorPowerModel& power_model() const { return power_model_; }
   const std::vector<UavState>& uavs() const { return uavs_; }
+  const std::vector<TowerState>& towers() const { return towers_; }
+  const std::vector<world::Content>& contents() const { return contents_; }
+  const std::vector<DecisionRecord>& decisions() const { return decisions_; }
+  /// Region states of every epoch that has begun: region_history()[k][r].
+  const std::vector<std::vector<world::RegionState>>& region_history() const { return region_history_; }
+  /// The normalized objective (epsilon 0.5) of the realized state at the end of each epoch.
+  const std::vector<double>& epoch_objectives() const { return epoch_objectives_; }
   int uavs_alive() const;
   /// Earliest death, or a negative value if every UAV lives.
   double first_death_s() const;
   int uav_collisions() const { return uav_collisions_; }
   const std::vector<NumericalFault>& numerical_faults() const { return faults_; }
 
+  /// The scheduler's snapshot for 0-based epoch `epoch`, taken now.
+  scheduler::State Snapshot(int epoch) const;
+
   /// The rotor set of UAV j (tests read rotor speeds; scenarios never need it).
   const vehicles::RotorSet& rotors(int uav) const { return rotors_[uav]; }
 
  private:
+  void BeginEpoch(int epoch);
   void ControlTick();
+  vehicles::FlightTarget TripTarget(UavState& uav, int epoch);
+  void Survey(UavState& uav);
+  int SurveyedRegion(const UavState& uav) const;
   void AfterStep(UavState& uav);
+  void Land(UavState& uav);
+  void TakeOff(UavState& uav);
+  void ReleasePanel(UavState& uav);
   void Kill(UavState& uav);
+  Eigen::Vector3d PanelTop(const ChargingTrip& trip) const;
+  double ReturnFlightTime(const UavState& uav, int epoch) const;
+  double ExpectedFrames(int uav, int epoch, int now_epoch, const Eigen::Vector3d& from) const;
 
   Scenario scenario_;
   vehicles::RotorPowerModel power_model_;
   vehicles::FlightController controller_;
   std::unique_ptr<PhysicsWorld> physics_;
+  std::unique_ptr<scheduler::Policy> policy_;  ///< null for "none"
+  world::RegionEvents events_;
   std::vector<UavState> uavs_;
   std::vector<vehicles::RotorSet> rotors_;
+  std::vector<TowerState> towers_;
+  std::vector<world::Content> contents_;
+  std::vector<DecisionRecord> decisions_;
+  std::vector<std::vector<world::RegionState>> region_history_;
+  std::vector<double> epoch_objectives_;
   std::vector<NumericalFault> faults_;
   std::int64_t tick_ = 0;
   int control_every_ = 1;
   int telemetry_every_ = 1;
+  std::int64_t epoch_every_ = 1;
   int uav_collisions_ = 0;
 };
 

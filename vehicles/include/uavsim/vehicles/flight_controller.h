@@ -30,6 +30,7 @@ struct ControllerSpec {
 struct FlightTarget {
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();  ///< [m]
   double yaw_rad = 0.0;                                  ///< heading held [rad]
+  double max_vertical_mps = 0.0;  ///< a tighter vertical speed limit (landing); 0: the spec's
 };
 
 /// Evolving controller memory (integrator), copyable with the rest of the vehicle state.

@@ -1,0 +1,28 @@
+// `uavsim bench scheduler`: latency of the scheduler's solvers on seeded random paper-like states,
+// with brute-force enumeration as the baseline in the same process, and the large-fleet gap.
+#pragma once
+
+#include <string>
+
+namespace uavsim::bench {
+
+struct SchedulerBenchResult {
+  int repeats = 0;                  ///< instances per figure (seeds 1..repeats); figures are medians
+  double exact_10x5_ms = 0.0;       ///< SolveExact, 10 UAVs x 5 towers x 1 panel, normalized reward
+  double exact_10x5_paper_ms = 0.0;  ///< the same states with the paper reward
+  double bruteforce_10x5_ms = 0.0;  ///< SolveBruteForce on the same states (63,591 matchings each)
+  double exact_20x10_ms = 0.0;      ///< SolveExact, 20 UAVs x 10 towers x 1-2 panels
+  double large_1000x100_ms = 0.0;   ///< SolveLargeFleet, 1000 UAVs x 100 towers x 1-2 panels
+  /// Largest relative gap (R_exact - R_large) / R_exact of SolveLargeFleet over the 20 x 10 states
+  /// (the largest size where SolveExact is quick), and its mean.
+  double large_gap = 0.0;
+  double large_gap_mean = 0.0;
+  std::string large_gap_instances;  ///< which states the gap was measured on
+  double lookahead_10x5_ms = 0.0;   ///< lookahead policy, 10 x 5, 3 later waypoints known
+};
+
+/// Runs every figure on `repeats` seeded instances (all policies use epsilon 0.5 and, unless
+/// named, the normalized reward).
+SchedulerBenchResult RunSchedulerBench(int repeats = 5);
+
+}  // namespace uavsim::bench

@@ -1,0 +1,51 @@
+// Scheduling policies (DESIGN.md 3.5, paper §IV-A): the paper's proposed / comp1 / comp2 / comp3,
+// an exact one-step optimum with any epsilon, a finite-horizon lookahead, and two baselines a
+// practitioner tries first. docs/scheduler.md describes each.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "uavsim/scheduler/matching.h"
+#include "uavsim/scheduler/reward.h"
+#include "uavsim/scheduler/state.h"
+
+namespace uavsim::scheduler {
+
+/// Pass as MakePolicy's epsilon to get the policy's own default.
+inline constexpr double kPolicyDefaultEpsilon = -1.0;
+
+/// A policy maps a state to a matching. Decide validates the state (StateError) and may keep
+/// state between calls (comp3's random generator).
+class Policy {
+ public:
+  virtual ~Policy();
+  /// The matching for this epoch, with its one-step reward (policy's epsilon and reward kind).
+  virtual Decision Decide(const State& state) = 0;
+  /// The name MakePolicy knows it by.
+  virtual std::string name() const = 0;
+};
+
+/// Makes a policy by name:
+///   proposed   exact one-step optimum, eps = 0.5          (paper)
+///   comp1      exact one-step optimum, eps = 0            (paper: energy only)
+///   comp2      exact one-step optimum, eps = 1            (paper: data only)
+///   comp3      uniformly random feasible matching, from `seed`   (paper)
+///   exact      exact one-step optimum with the given eps (required)
+///   lookahead  finite-horizon MDP over 3 epochs, discount 0.95, eps = 0.5 by default
+///   nearest    lowest state of charge first, each to its nearest free feasible tower
+///   threshold  UAVs below state of charge 0.5, lowest first, each to its nearest free tower
+/// `epsilon` < 0 (kPolicyDefaultEpsilon) means the policy's default above; epsilon in [0, 1]
+/// overrides it, also for proposed, comp1 and comp2. Policies that do not optimize a reward
+/// (comp3, nearest, threshold) use epsilon, default 0.5, only to report their decision's reward.
+/// `reward` is the reward the policy optimizes and reports. Throws std::invalid_argument naming
+/// the allowed names for an unknown name, and for epsilon above 1, NaN, or missing for "exact".
+std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, RewardKind reward,
+                                   std::uint64_t seed);
+
+/// The names MakePolicy accepts, in the order above.
+std::vector<std::string> PolicyNames();
+
+}  // namespace uavsim::scheduler

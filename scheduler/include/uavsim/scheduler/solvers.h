@@ -1,0 +1,39 @@
+// Solvers of the one-step problem: the feasible matching of maximum reward R = eps R_data +
+// (1 - eps) R_power (DESIGN.md 3.5). docs/scheduler.md derives the bounds and gives the measured
+// speed and gap.
+//
+// All of them validate the state (ValidateState: StateError) and epsilon (in [0, 1], else
+// std::invalid_argument), and return a Decision whose reward terms are Reward(Predict(matching)).
+// Ties are broken deterministically: the same state gives the same matching.
+#pragma once
+
+#include <vector>
+
+#include "uavsim/scheduler/matching.h"
+#include "uavsim/scheduler/reward.h"
+#include "uavsim/scheduler/state.h"
+
+namespace uavsim::scheduler {
+
+/// The exact optimum by branch and bound: UAVs in order of their best possible contribution,
+/// branches in order of their upper bound, a subtree pruned when its upper bound (power: each
+/// remaining UAV's best gain, limited to the free panels; data: a water-filling relaxation of the
+/// towers' frames) cannot beat the incumbent, which starts from SolveLargeFleet. Exact up to a
+/// relative 1e-14 (the pruning slack that absorbs the rounding of the bounds).
+Decision SolveExact(const State& state, double epsilon, RewardKind kind);
+
+/// The `count` best feasible matchings (fewer when fewer exist), best first, by the same branch
+/// and bound pruned against the count-th best found so far.
+std::vector<Decision> SolveTopMatchings(const State& state, double epsilon, RewardKind kind,
+                                        int count);
+
+/// The exact optimum by enumerating every feasible matching (ForEachFeasibleMatching) and
+/// evaluating each with Reward(Predict(...)): the reference for SolveExact. Exponential.
+Decision SolveBruteForce(const State& state, double epsilon, RewardKind kind);
+
+/// A scalable heuristic for large fleets (1000 UAVs x 100 towers): a greedy pass by marginal
+/// reward, then local search (add, drop, move, replace, swap) to a local optimum with O(1) move
+/// evaluation from running sums. Not exact.
+Decision SolveLargeFleet(const State& state, double epsilon, RewardKind kind);
+
+}  // namespace uavsim::scheduler

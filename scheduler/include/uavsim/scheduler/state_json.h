@@ -1,0 +1,26 @@
+// The state and decision JSON formats of DESIGN.md 4 (`uavsim schedule --state FILE.json`, the
+// states a run dumps every epoch). docs/scheduler.md documents the format with an example.
+#pragma once
+
+#include <string>
+
+#include "uavsim/scheduler/matching.h"
+#include "uavsim/scheduler/state.h"
+
+namespace uavsim::scheduler {
+
+/// Parses a state strictly: malformed JSON (with the parser's line and column), a duplicate key,
+/// a missing or unknown field, a wrong type, a non-integer id or panel count, and every violation
+/// of ValidateState throw StateError naming the field path, e.g.
+/// "uavs[3].energy_j = -5: must be in [0, capacity_j = 367697]".
+State StateFromJson(const std::string& text);
+
+/// Writes the DESIGN.md 4 format, fields in its order, plus `later_waypoints_xyz` and
+/// `expected_frames_per_epoch` for UAVs where they are not empty. Numbers round-trip exactly
+/// through StateFromJson.
+std::string StateToJson(const State& state);
+
+/// `{"matching": [{"uav": 0, "tower": 0}], "reward": ..., "r_data": ..., "r_power": ...}`.
+std::string DecisionToJson(const Decision& decision);
+
+}  // namespace uavsim::scheduler

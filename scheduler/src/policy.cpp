@@ -1,0 +1,159 @@
+#include "uavsim/scheduler/policy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <utility>
+
+#include "field_error.h"
+#include "lookahead_policy.h"
+#include "matching_problem.h"
+#include "random_matching.h"
+#include "uavsim/scheduler/prediction.h"
+#include "uavsim/scheduler/solvers.h"
+
+namespace uavsim::scheduler {
+
+Policy::~Policy() = default;
+
+namespace {
+
+// Epsilon the reward-free policies report their decisions with when none is given.
+constexpr double kReportEpsilon = 0.5;
+// The threshold policy's state of charge below which a UAV goes to charge.
+constexpr double kThresholdSoc = 0.5;
+
+// proposed, comp1, comp2, exact: the exact one-step optimum.
+class ExactPolicy : public Policy {
+ public:
+  ExactPolicy(std::string name, double epsilon, RewardKind kind)
+      : name_(std::move(name)), epsilon_(epsilon), kind_(kind) {}
+  Decision Decide(const State& state) override { return SolveExact(state, epsilon_, kind_); }
+  std::string name() const override { return name_; }
+
+ private:
+  std::string name_;
+  double epsilon_;
+  RewardKind kind_;
+};
+
+// comp3: a uniformly random feasible matching; the generator carries over between epochs.
+class RandomPolicy : public Policy {
+ public:
+  RandomPolicy(double epsilon, RewardKind kind, std::uint64_t seed)
+      : epsilon_(epsilon), kind_(kind), rng_(seed) {}
+  Decision Decide(const State& state) override {
+    ValidateState(state);
+    return DecisionFor(state, RandomFeasibleMatching(state, rng_), epsilon_, kind_);
+  }
+  std::string name() const override { return "comp3"; }
+
+ private:
+  double epsilon_;
+  RewardKind kind_;
+  std::mt19937_64 rng_;
+};
+
+// nearest and threshold: UAVs below `soc_below`, lowest state of charge first (ties by index),
+// each to the nearest tower (ties by index) that is feasible and has a free panel.
+class NearestTowerPolicy : public Policy {
+ public:
+  NearestTowerPolicy(std::string name, double soc_below, double epsilon, RewardKind kind)
+      : name_(std::move(name)), soc_below_(soc_below), epsilon_(epsilon), kind_(kind) {}
+
+  Decision Decide(const State& state) override {
+    ValidateState(state);
+    std::vector<int> order;
+    for (int j = 0; j < static_cast<int>(state.uavs.size()); ++j) {
+      if (state.uavs[j].alive && Soc(state, j) < soc_below_) order.push_back(j);
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return Soc(state, a) < Soc(state, b); });
+    std::vector<int> free_panels;
+    for (const TowerSnapshot& t : state.towers) free_panels.push_back(t.panels);
+    std::vector<Assignment> matching;
+    for (int j : order) {
+      int nearest = -1;
+      double nearest_m = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < static_cast<int>(state.towers.size()); ++i) {
+        if (free_panels[i] == 0 || !Feasible(state, j, i)) continue;
+        const double distance_m = (state.towers[i].panel_xyz - state.uavs[j].xyz).norm();
+        if (distance_m < nearest_m) {
+          nearest = i;
+          nearest_m = distance_m;
+        }
+      }
+      if (nearest < 0) continue;
+      --free_panels[nearest];
+      matching.push_back({state.uavs[j].id, state.towers[nearest].id});
+    }
+    return DecisionFor(state, std::move(matching), epsilon_, kind_);
+  }
+  std::string name() const override { return name_; }
+
+ private:
+  static double Soc(const State& state, int j) {
+    return state.uavs[j].energy_j / state.uavs[j].capacity_j;
+  }
+
+  std::string name_;
+  double soc_below_;
+  double epsilon_;
+  RewardKind kind_;
+};
+
+std::string AllowedNames() {
+  std::string names;
+  for (const std::string& n : PolicyNames()) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
+}  // namespace
+
+std::vector<std::string> PolicyNames() {
+  return {"proposed", "comp1", "comp2", "comp3", "exact", "lookahead", "nearest", "threshold"};
+}
+
+std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, RewardKind reward,
+                                   std::uint64_t seed) {
+  const auto names = PolicyNames();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    throw std::invalid_argument("unknown policy '" + name + "'; allowed: " + AllowedNames());
+  }
+  if (std::isnan(epsilon) || epsilon > 1.0) {
+    throw std::invalid_argument("epsilon = " + NumberText(epsilon) +
+                                ": must be in [0, 1], or negative for the policy's default");
+  }
+  const bool given = epsilon >= 0.0;
+  const auto or_default = [&](double fallback) { return given ? epsilon : fallback; };
+  if (name == "proposed") return std::make_unique<ExactPolicy>(name, or_default(0.5), reward);
+  if (name == "comp1") return std::make_unique<ExactPolicy>(name, or_default(0.0), reward);
+  if (name == "comp2") return std::make_unique<ExactPolicy>(name, or_default(1.0), reward);
+  if (name == "exact") {
+    if (!given) {
+      throw std::invalid_argument("policy 'exact' needs an epsilon in [0, 1]; 'proposed', "
+                                  "'comp1' and 'comp2' are exact with 0.5, 0 and 1");
+    }
+    return std::make_unique<ExactPolicy>(name, epsilon, reward);
+  }
+  if (name == "comp3") {
+    return std::make_unique<RandomPolicy>(or_default(kReportEpsilon), reward, seed);
+  }
+  if (name == "lookahead") {
+    LookaheadOptions options;
+    options.epsilon = or_default(options.epsilon);
+    options.reward = reward;
+    return MakeLookaheadPolicy(options);
+  }
+  if (name == "nearest") {
+    // Everyone qualifies: the threshold is above any state of charge.
+    return std::make_unique<NearestTowerPolicy>(
+        name, std::numeric_limits<double>::infinity(), or_default(kReportEpsilon), reward);
+  }
+  return std::make_unique<NearestTowerPolicy>(name, kThresholdSoc, or_default(kReportEpsilon),
+                                              reward);
+}
+
+}  // namespace uavsim::scheduler

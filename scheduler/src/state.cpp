@@ -1,0 +1,128 @@
+#include <charconv>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "field_error.h"
+#include "state_index.h"
+#include "uavsim/scheduler/state.h"
+
+namespace uavsim::scheduler {
+
+std::string NumberText(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
+}
+
+void ThrowFieldError(const std::string& path, const std::string& value,
+                     const std::string& requirement) {
+  throw StateError(path + " = " + value + ": " + requirement);
+}
+
+namespace {
+
+// Every check fails for NaN, and the ranges are finite, so "finite" comes with each of them.
+void CheckPositive(const std::string& path, double value) {
+  if (!(value > 0.0 && std::isfinite(value))) {
+    ThrowFieldError(path, NumberText(value), "must be finite and > 0");
+  }
+}
+
+void CheckNonNegative(const std::string& path, double value) {
+  if (!(value >= 0.0 && std::isfinite(value))) {
+    ThrowFieldError(path, NumberText(value), "must be finite and >= 0");
+  }
+}
+
+void CheckUnitInterval(const std::string& path, double value) {
+  if (!(value >= 0.0 && value <= 1.0)) ThrowFieldError(path, NumberText(value), "must be in [0, 1]");
+}
+
+void CheckPoint(const std::string& path, const Eigen::Vector3d& xyz) {
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(xyz[k])) {
+      ThrowFieldError(path + "[" + std::to_string(k) + "]", NumberText(xyz[k]), "must be finite");
+    }
+  }
+}
+
+// Position of each id of `items` ("towers" or "uavs"); the ids must be 0..n-1, each once.
+template <typename Snapshot>
+std::vector<int> IndexIds(const std::string& kind, const std::vector<Snapshot>& items) {
+  const int n = static_cast<int>(items.size());
+  std::vector<int> index(n, -1);
+  for (int k = 0; k < n; ++k) {
+    const int id = items[k].id;
+    if (id >= 0 && id < n && index[id] < 0) {
+      index[id] = k;
+      continue;
+    }
+    const std::string path = kind + "[" + std::to_string(k) + "].id";
+    if (id < 0 || id >= n) {
+      ThrowFieldError(path, std::to_string(id),
+                      "unknown id; " + kind + " ids must be 0.." + std::to_string(n - 1) +
+                          ", each once");
+    }
+    ThrowFieldError(path, std::to_string(id),
+                      "duplicate id; " + kind + "[" + std::to_string(index[id]) + "] has it");
+  }
+  return index;
+}
+
+}  // namespace
+
+StateIndex::StateIndex(const State& state)
+    : tower_of_id(IndexIds("towers", state.towers)), uav_of_id(IndexIds("uavs", state.uavs)) {}
+
+void ValidateState(const State& state) {
+  CheckPositive("epoch_s", state.epoch_s);
+  CheckPositive("cruise_speed_mps", state.cruise_speed_mps);
+  CheckUnitInterval("reserve_fraction", state.reserve_fraction);
+  CheckNonNegative("power.hover_w", state.power.hover_w);
+  CheckNonNegative("power.cruise_w", state.power.cruise_w);
+  if (state.towers.empty()) throw StateError("towers: must hold at least one tower");
+  if (state.uavs.empty()) throw StateError("uavs: must hold at least one UAV");
+
+  const StateIndex index(state);  // checks the ids
+
+  for (std::size_t i = 0; i < state.towers.size(); ++i) {
+    const TowerSnapshot& t = state.towers[i];
+    const std::string path = "towers[" + std::to_string(i) + "].";
+    CheckPoint(path + "panel_xyz", t.panel_xyz);
+    if (t.panels < 1) ThrowFieldError(path + "panels", std::to_string(t.panels), "must be >= 1");
+    CheckNonNegative(path + "data_frames", t.data_frames);
+    CheckNonNegative(path + "tx_power_w", t.tx_power_w);
+    CheckUnitInterval(path + "eta_t", t.eta_t);
+  }
+  for (std::size_t j = 0; j < state.uavs.size(); ++j) {
+    const UavSnapshot& u = state.uavs[j];
+    const std::string path = "uavs[" + std::to_string(j) + "].";
+    CheckPoint(path + "xyz", u.xyz);
+    CheckPoint(path + "next_waypoint_xyz", u.next_waypoint_xyz);
+    CheckPositive(path + "capacity_j", u.capacity_j);
+    if (!(u.energy_j >= 0.0 && u.energy_j <= u.capacity_j)) {
+      ThrowFieldError(path + "energy_j", NumberText(u.energy_j),
+                      "must be in [0, capacity_j = " + NumberText(u.capacity_j) + "]");
+    }
+    CheckUnitInterval(path + "eta_u", u.eta_u);
+    CheckNonNegative(path + "buffer_frames", u.buffer_frames);
+    for (std::size_t k = 0; k < u.later_waypoints_xyz.size(); ++k) {
+      CheckPoint(path + "later_waypoints_xyz[" + std::to_string(k) + "]", u.later_waypoints_xyz[k]);
+    }
+    const std::size_t frames = u.expected_frames_per_epoch.size();
+    if (frames != 0 && frames != 1 + u.later_waypoints_xyz.size()) {
+      ThrowFieldError(path + "expected_frames_per_epoch", std::to_string(frames) + " entries",
+                      "must be empty or hold 1 + size of later_waypoints_xyz = " +
+                          std::to_string(1 + u.later_waypoints_xyz.size()) + " entries");
+    }
+    for (std::size_t k = 0; k < frames; ++k) {
+      CheckNonNegative(path + "expected_frames_per_epoch[" + std::to_string(k) + "]",
+                       u.expected_frames_per_epoch[k]);
+    }
+  }
+}
+
+}  // namespace uavsim::scheduler

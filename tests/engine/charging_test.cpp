@@ -1,0 +1,180 @@
+// Charging trips flown for real: a matched UAV flies to its tower, lands on the panel, uploads,
+// charges at P_tx eta_T eta_U up to capacity, takes off and rejoins its trajectory; region events
+// and content; whole-run determinism and the paper's policies against each other.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "uavsim/engine/run.h"
+#include "uavsim/engine/scenario.h"
+#include "uavsim/engine/simulation.h"
+
+namespace uavsim::engine {
+namespace {
+
+// One UAV 200 m from a single tower, charged to half; comp1 (energy only) sends it to charge.
+Scenario OneUavOneTower(double epoch_s, double initial_soc) {
+  return LoadPaperScenario({{"towers.positions_m", "[[600, 600]]"},
+                            {"fleet.waypoints_m", "[[[400, 600]], [[400, 600]]]"},
+                            {"fleet.epoch_s", std::to_string(epoch_s)},
+                            {"fleet.initial_soc", std::to_string(initial_soc)},
+                            {"scheduler.policy", "comp1"}});
+}
+
+TEST(Charging, TheTripLandsChargesAtTheExpectedRateAndRejoins) {
+  const Scenario s = OneUavOneTower(600.0, 0.5);
+  Simulation sim(s);
+  const double rate_w = 150.0 * 0.9 * 0.9;  // P_tx eta_T eta_U (DESIGN 3.4): 121.5 W
+  const Eigen::Vector3d panel = s.towers[0].PanelTop(0);
+  bool landed = false, charged = false;
+  double e_first = 0, t_first = 0, e_last = 0, t_last = 0;
+  while (sim.time_s() < 600.0) {
+    sim.Step();
+    const UavState& u = sim.uavs()[0];
+    if (u.mode == FlightMode::kCharging) {
+      if (!charged) {
+        charged = true;
+        e_first = u.battery.energy_j;
+        t_first = sim.time_s();
+        // On the panel: the hull rests on its top face, at rest.
+        EXPECT_NEAR(u.body.p_W.z(), panel.z() + 0.5 * s.airframe.collision_box_m.z(), 0.02);
+        EXPECT_LT((u.body.p_W.head<2>() - panel.head<2>()).norm(), 0.5);
+      }
+      e_last = u.battery.energy_j;
+      t_last = sim.time_s();
+      landed = true;
+    }
+  }
+  ASSERT_TRUE(landed);
+  EXPECT_EQ(sim.decisions().front().decision.matching.size(), 1u);
+  // While on the panel the battery gains exactly the charging power (no avionics load here).
+  EXPECT_NEAR((e_last - e_first) / (t_last - t_first), rate_w, 1e-6 * rate_w);
+  const UavState& u = sim.uavs()[0];
+  EXPECT_EQ(u.charging_sessions, 1);
+  EXPECT_GT(u.charged_j, 0.5 * rate_w * 600.0);  // it charged for most of the epoch
+  // Back on its trajectory by the end of the epoch.
+  EXPECT_EQ(u.mode, FlightMode::kSurvey);
+  EXPECT_LT((u.body.p_W - s.plan.Waypoint(0, 0)).norm(), 2.0);
+  EXPECT_EQ(sim.towers()[0].panel_uav[0], -1);  // panel released
+}
+
+TEST(Charging, ChargingStopsAtCapacity) {
+  // 0.9 of 367,697 J misses 36,770 J: full after about 300 s of a 1,000 s epoch.
+  const Scenario s = OneUavOneTower(1000.0, 0.9);
+  Simulation sim(s);
+  bool was_full_on_panel = false;
+  while (sim.time_s() < 1000.0) {
+    sim.Step();
+    const UavState& u = sim.uavs()[0];
+    EXPECT_LE(u.battery.energy_j, u.battery.capacity_j);
+    if (u.mode == FlightMode::kLanded) {
+      was_full_on_panel = true;
+      EXPECT_EQ(u.battery.energy_j, u.battery.capacity_j);  // capped exactly
+    }
+  }
+  EXPECT_TRUE(was_full_on_panel);
+}
+
+TEST(Charging, LandingUploadsEveryContentOnBoard) {
+  const Scenario s = OneUavOneTower(600.0, 0.5);
+  Simulation sim(s);
+  sim.RunUntil(1200.0);
+  const TowerState& tower = sim.towers()[0];
+  int frames_delivered = 0, contents_delivered = 0;
+  for (const world::Content& c : sim.contents()) {
+    if (c.tower == 0) {
+      frames_delivered += c.frames;
+      ++contents_delivered;
+      EXPECT_GE(c.delivered_t_s, c.t_s);
+    }
+  }
+  EXPECT_GT(contents_delivered, 0);
+  EXPECT_EQ(tower.frames, frames_delivered);
+  EXPECT_EQ(tower.contents, contents_delivered);
+  // Everything captured is either delivered or still on board.
+  EXPECT_EQ(static_cast<int>(sim.contents().size()), contents_delivered + static_cast<int>(sim.uavs()[0].buffer.size()));
+}
+
+TEST(Content, AHoveringUavCapturesOnArrivalAndEveryPeriod) {
+  const Scenario s = LoadPaperScenario({{"fleet.waypoints_m", "[[[610, 610]]]"},
+                                        {"towers.positions_m", "[]"},
+                                        {"scheduler.policy", "none"}});
+  Simulation sim(s);
+  sim.RunUntil(599.0);
+  // t = 0, 60, ..., 540 s: ten contents of region (4, 4), all on board.
+  ASSERT_EQ(sim.contents().size(), 10u);
+  for (size_t k = 0; k < sim.contents().size(); ++k) {
+    const world::Content& c = sim.contents()[k];
+    EXPECT_NEAR(c.t_s, 60.0 * k, s.simulation.control_dt_s());
+    EXPECT_EQ(c.region, 44);
+    EXPECT_EQ(c.frames, s.content.frames[static_cast<int>(c.state)]);
+    EXPECT_EQ(c.tower, -1);
+  }
+}
+
+std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class PaperRuns : public ::testing::Test {
+ protected:
+  static std::filesystem::path Run(const std::string& policy, double duration_s = 0.0) {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("uavsim_runs_" + std::to_string(::getpid())) / (policy + std::to_string(duration_s));
+    if (!std::filesystem::exists(dir / "summary.json")) {
+      RunToFolder(LoadPaperScenario({{"scheduler.policy", policy}}), {dir, duration_s});
+    }
+    return dir;
+  }
+  static nlohmann::json Summary(const std::filesystem::path& dir) {
+    return nlohmann::json::parse(ReadFile(dir / "summary.json"));
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(std::filesystem::temp_directory_path() / ("uavsim_runs_" + std::to_string(::getpid())));
+  }
+};
+
+TEST_F(PaperRuns, Comp1KeepsMoreEnergyAndComp2DeliversFairerData) {
+  const nlohmann::json comp1 = Summary(Run("comp1"));
+  const nlohmann::json comp2 = Summary(Run("comp2"));
+  EXPECT_GT(comp1["mean_soc"].get<double>(), comp2["mean_soc"].get<double>());
+  EXPECT_GT(comp2["jain_index"].get<double>(), comp1["jain_index"].get<double>());
+  EXPECT_EQ(comp1["uav_collisions"].get<int>(), 0);
+  EXPECT_EQ(comp2["uav_collisions"].get<int>(), 0);
+}
+
+TEST_F(PaperRuns, ProposedKeepsTheFleetAliveWhereNoChargingLosesIt) {
+  const nlohmann::json proposed = Summary(Run("proposed"));
+  const nlohmann::json none = Summary(Run("none"));
+  EXPECT_EQ(none["uavs_alive"].get<int>(), 0);
+  EXPECT_EQ(proposed["uavs_alive"].get<int>(), 10);
+  EXPECT_TRUE(proposed["first_death_s"].is_null());
+  EXPECT_EQ(proposed["uav_collisions"].get<int>(), 0);
+  EXPECT_TRUE(proposed["numerical_faults"].empty());
+  EXPECT_GT(proposed["frames_delivered"].get<int>(), 0);
+}
+
+TEST_F(PaperRuns, AWholeRunIsByteIdenticalForTheSameSeed) {
+  const auto a = std::filesystem::temp_directory_path() / ("uavsim_det_a_" + std::to_string(::getpid()));
+  const auto b = std::filesystem::temp_directory_path() / ("uavsim_det_b_" + std::to_string(::getpid()));
+  const Scenario s = LoadPaperScenario({{"scheduler.policy", "comp3"}, {"scenario.seed", "9"}});
+  RunToFolder(s, {a, 1800.0, true});
+  RunToFolder(s, {b, 1800.0, true});
+  for (const char* file : {"telemetry.csv", "towers.csv", "decisions.csv", "events.csv", "contents.csv",
+                           "scenario.toml", "states/epoch_3.json"}) {
+    const std::string text = ReadFile(a / file);
+    EXPECT_FALSE(text.empty()) << file;
+    EXPECT_EQ(text, ReadFile(b / file)) << file;
+  }
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+}
+
+}  // namespace
+}  // namespace uavsim::engine
