@@ -1,19 +1,18 @@
 // Charging trips flown for real: a matched UAV flies to its tower, lands on the panel, uploads,
 // charges at P_tx eta_T eta_U up to capacity, takes off and rejoins its trajectory; region events
 // and content; whole-run determinism and the paper's policies against each other.
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
+#include "support/files.h"
 
 namespace uavsim::engine {
 namespace {
+
+using testing::ReadFile;
 
 // One UAV 200 m from a single tower, charged to half; comp1 (energy only) sends it to charge.
 Scenario OneUavOneTower(double epoch_s, double initial_soc) {
@@ -115,43 +114,25 @@ TEST(Content, AHoveringUavCapturesOnArrivalAndEveryPeriod) {
   }
 }
 
-std::string ReadFile(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+/// The summary of a whole paper-scenario run of `policy`.
+nlohmann::json PaperRun(const std::string& policy) {
+  const testing::ScratchDir dir("paper_" + policy);
+  RunToFolder(LoadPaperScenario({{"scheduler.policy", policy}}), {dir.path()});
+  return nlohmann::json::parse(ReadFile(dir / "summary.json"));
 }
 
-class PaperRuns : public ::testing::Test {
- protected:
-  static std::filesystem::path Run(const std::string& policy, double duration_s = 0.0) {
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("uavsim_runs_" + std::to_string(::getpid())) / (policy + std::to_string(duration_s));
-    if (!std::filesystem::exists(dir / "summary.json")) {
-      RunToFolder(LoadPaperScenario({{"scheduler.policy", policy}}), {dir, duration_s});
-    }
-    return dir;
-  }
-  static nlohmann::json Summary(const std::filesystem::path& dir) {
-    return nlohmann::json::parse(ReadFile(dir / "summary.json"));
-  }
-  static void TearDownTestSuite() {
-    std::filesystem::remove_all(std::filesystem::temp_directory_path() / ("uavsim_runs_" + std::to_string(::getpid())));
-  }
-};
-
-TEST_F(PaperRuns, Comp1KeepsMoreEnergyAndComp2DeliversFairerData) {
-  const nlohmann::json comp1 = Summary(Run("comp1"));
-  const nlohmann::json comp2 = Summary(Run("comp2"));
+TEST(PaperRuns, Comp1KeepsMoreEnergyAndComp2DeliversFairerData) {
+  const nlohmann::json comp1 = PaperRun("comp1");
+  const nlohmann::json comp2 = PaperRun("comp2");
   EXPECT_GT(comp1["mean_soc"].get<double>(), comp2["mean_soc"].get<double>());
   EXPECT_GT(comp2["jain_index"].get<double>(), comp1["jain_index"].get<double>());
   EXPECT_EQ(comp1["uav_collisions"].get<int>(), 0);
   EXPECT_EQ(comp2["uav_collisions"].get<int>(), 0);
 }
 
-TEST_F(PaperRuns, ProposedKeepsTheFleetAliveWhereNoChargingLosesIt) {
-  const nlohmann::json proposed = Summary(Run("proposed"));
-  const nlohmann::json none = Summary(Run("none"));
+TEST(PaperRuns, ProposedKeepsTheFleetAliveWhereNoChargingLosesIt) {
+  const nlohmann::json proposed = PaperRun("proposed");
+  const nlohmann::json none = PaperRun("none");
   EXPECT_EQ(none["uavs_alive"].get<int>(), 0);
   EXPECT_EQ(proposed["uavs_alive"].get<int>(), 10);
   EXPECT_TRUE(proposed["first_death_s"].is_null());
@@ -160,9 +141,10 @@ TEST_F(PaperRuns, ProposedKeepsTheFleetAliveWhereNoChargingLosesIt) {
   EXPECT_GT(proposed["frames_delivered"].get<int>(), 0);
 }
 
-TEST_F(PaperRuns, AWholeRunIsByteIdenticalForTheSameSeed) {
-  const auto a = std::filesystem::temp_directory_path() / ("uavsim_det_a_" + std::to_string(::getpid()));
-  const auto b = std::filesystem::temp_directory_path() / ("uavsim_det_b_" + std::to_string(::getpid()));
+TEST(PaperRuns, AWholeRunIsByteIdenticalForTheSameSeed) {
+  const testing::ScratchDir dir("whole_run_determinism");
+  const auto a = dir / "a";
+  const auto b = dir / "b";
   const Scenario s = LoadPaperScenario({{"scheduler.policy", "comp3"}, {"scenario.seed", "9"}});
   RunToFolder(s, {a, 1800.0, true});
   RunToFolder(s, {b, 1800.0, true});
@@ -172,8 +154,6 @@ TEST_F(PaperRuns, AWholeRunIsByteIdenticalForTheSameSeed) {
     EXPECT_FALSE(text.empty()) << file;
     EXPECT_EQ(text, ReadFile(b / file)) << file;
   }
-  std::filesystem::remove_all(a);
-  std::filesystem::remove_all(b);
 }
 
 }  // namespace

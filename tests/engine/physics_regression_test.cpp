@@ -1,9 +1,6 @@
 // Physics regression tests: closed forms first (free fall, take-off, hover, energy over a leg),
 // then invariants of whole flights (every waypoint reached, a battery-empty fall, determinism).
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -11,9 +8,12 @@
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
+#include "support/files.h"
 
 namespace uavsim::engine {
 namespace {
+
+using testing::ReadFile;
 
 constexpr double kG = 9.80665;
 constexpr double kDt = 1.0 / 240.0;
@@ -235,17 +235,10 @@ TEST(Flight, NumericalBlowUpIsCaughtAndTheRunGoesOn) {
   EXPECT_DOUBLE_EQ(sim.time_s(), 10.0);
 }
 
-std::string ReadFile(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(Determinism, SameScenarioAndSeedGiveByteIdenticalTelemetry) {
   // Short epochs so the two minutes include cruising, braking and hovering.
   const Scenario s = FlightOnly({{"fleet.epoch_s", "40"}, {"scenario.seed", "7"}});
-  const auto dir = std::filesystem::temp_directory_path() / ("uavsim_determinism_" + std::to_string(::getpid()));
+  const testing::ScratchDir dir("determinism");
   RunOptions a{dir / "a", 120.0};
   RunOptions b{dir / "b", 120.0};
   RunToFolder(s, a);
@@ -254,7 +247,6 @@ TEST(Determinism, SameScenarioAndSeedGiveByteIdenticalTelemetry) {
   EXPECT_GT(ta.size(), 100000u);  // 121 s x 10 UAVs of rows: a real comparison
   EXPECT_EQ(ta, ReadFile(b.out_dir / "telemetry.csv"));
   EXPECT_EQ(ReadFile(a.out_dir / "scenario.toml"), ReadFile(b.out_dir / "scenario.toml"));
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
