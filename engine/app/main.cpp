@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "uavsim/bench/physics_bench.h"
+#include "uavsim/bench/scheduler_bench.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/scheduler/policy.h"
@@ -243,6 +244,28 @@ int BenchPhysics(bool json, double seconds, int repeats) {
   return 0;
 }
 
+int BenchScheduler(bool json, int repeats) {
+  if (!json) std::fprintf(stderr, "bench scheduler: %d seeded instances per figure...\n", repeats);
+  const uavsim::bench::SchedulerBenchResult r = uavsim::bench::RunSchedulerBench(repeats);
+  if (json) {
+    std::printf("{\"exact_10x5_ms\": %.4f, \"bruteforce_10x5_ms\": %.3f, \"exact_20x10_ms\": %.3f, "
+                "\"large_1000x100_ms\": %.3f, \"large_gap\": %.6f, \"lookahead_10x5_ms\": %.3f}\n",
+                r.exact_10x5_ms, r.bruteforce_10x5_ms, r.exact_20x10_ms, r.large_1000x100_ms, r.large_gap,
+                r.lookahead_10x5_ms);
+    return 0;
+  }
+  std::printf("scheduler benchmark: median latency over %d seeded paper-like instances\n", r.repeats);
+  std::printf("  exact 10 x 5            %10.4f ms   (paper reward %.4f ms)\n", r.exact_10x5_ms, r.exact_10x5_paper_ms);
+  std::printf("  brute force 10 x 5      %10.3f ms   (%.0fx the exact solver)\n", r.bruteforce_10x5_ms,
+              r.bruteforce_10x5_ms / r.exact_10x5_ms);
+  std::printf("  exact 20 x 10           %10.3f ms\n", r.exact_20x10_ms);
+  std::printf("  large fleet 1000 x 100  %10.3f ms\n", r.large_1000x100_ms);
+  std::printf("  large-fleet gap         %10.4f %% worst, %.4f %% mean (%s)\n", 100.0 * r.large_gap,
+              100.0 * r.large_gap_mean, r.large_gap_instances.c_str());
+  std::printf("  lookahead 10 x 5        %10.3f ms\n", r.lookahead_10x5_ms);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -295,12 +318,21 @@ int main(int argc, char** argv) {
   bench_physics->add_option("--seconds", bench_seconds, "Simulated seconds per timed run")->check(Positive("a number of seconds"))->capture_default_str();
   bench_physics->add_option("--repeats", bench_repeats, "Timed runs of each loop (medians are reported)")->check(CLI::Range(1, 100))->capture_default_str();
 
+  bool scheduler_json = false;
+  int scheduler_repeats = 5;
+  CLI::App* bench_scheduler = bench_cmd->add_subcommand("scheduler", "Exact, brute-force, large-fleet and lookahead decision latency");
+  bench_scheduler->add_flag("--json", scheduler_json,
+                            "Print one JSON object: exact_10x5_ms, bruteforce_10x5_ms, exact_20x10_ms, large_1000x100_ms, large_gap");
+  bench_scheduler->add_option("--repeats", scheduler_repeats, "Seeded instances per figure (medians are reported)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+
   try {
     app.parse(argc, argv);
     if (*run_cmd) return Run(run);
     if (*power_cmd) return Power(preset, speeds, power_sets);
     if (*schedule_cmd) return Schedule(schedule);
     if (*bench_physics) return BenchPhysics(bench_json, bench_seconds, bench_repeats);
+    if (*bench_scheduler) return BenchScheduler(scheduler_json, scheduler_repeats);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
