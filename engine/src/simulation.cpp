@@ -318,17 +318,22 @@ void Simulation::Step() {
     if (physics_->HasBody(uav.id)) AfterStep(uav);
   }
   if (tick_ % epoch_every_ == 0 && tick_ / epoch_every_ <= scenario_.plan.epochs()) {
-    // The epoch just ended: score the realized state with the common objective.
-    const scheduler::State state = Snapshot(static_cast<int>(tick_ / epoch_every_) - 1);
-    scheduler::Prediction realized;
-    for (const auto& u : state.uavs) {
-      realized.energy_j.push_back(u.alive ? u.energy_j : 0.0);
-      realized.buffer_frames.push_back(u.alive ? u.buffer_frames : 0.0);
-    }
-    for (const auto& t : state.towers) realized.tower_frames.push_back(t.data_frames);
-    epoch_objectives_.push_back(
-        scheduler::Reward(state, realized, kObjectiveEpsilon, scheduler::RewardKind::kNormalized).reward);
+    ScoreEpoch(static_cast<int>(tick_ / epoch_every_) - 1);
   }
+}
+
+void Simulation::ScoreEpoch(int epoch) {
+  // The common objective of the realized state at the epoch's end: what the prediction would
+  // have been, had it been perfect. Dead UAVs count 0 and their storage is lost.
+  const scheduler::State state = Snapshot(epoch);
+  scheduler::Prediction realized;
+  for (const scheduler::UavSnapshot& u : state.uavs) {
+    realized.energy_j.push_back(u.alive ? u.energy_j : 0.0);
+    realized.buffer_frames.push_back(u.alive ? u.buffer_frames : 0.0);
+  }
+  for (const scheduler::TowerSnapshot& t : state.towers) realized.tower_frames.push_back(t.data_frames);
+  epoch_objectives_.push_back(
+      scheduler::Reward(state, realized, kObjectiveEpsilon, scheduler::RewardKind::kNormalized).reward);
 }
 
 void Simulation::AfterStep(UavState& uav) {

@@ -145,6 +145,7 @@ class Simulation {
 
  private:
   void BeginEpoch(int epoch);
+  void ScoreEpoch(int epoch);
   void ControlTick();
   vehicles::FlightTarget TripTarget(UavState& uav, int epoch);
   void Survey(UavState& uav);
