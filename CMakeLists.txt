@@ -19,6 +19,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# The renderer: OSMesa (Mesa's llvmpipe, exports the GL API), assimp for meshes, libpng for images.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(assimp 5 REQUIRED CONFIG)
+find_package(PNG REQUIRED)
 
 # Project-wide compile settings carried by an interface target instead of global flags.
 add_library(uavsim_options INTERFACE)

@@ -29,3 +29,14 @@ add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BI
 uavsim_add_test(world_test
   SOURCES world/region_events_test.cpp
   LIBS uavsim::world)
+
+uavsim_add_test(scheduler_test
+  SOURCES scheduler/matching_test.cpp
+          scheduler/policy_test.cpp
+          scheduler/prediction_test.cpp
+          scheduler/reward_test.cpp
+          scheduler/scheduler_fixtures.cpp
+          scheduler/solvers_test.cpp
+          scheduler/state_json_test.cpp
+          scheduler/state_test.cpp
+  LIBS uavsim::scheduler uavsim::assets tomlplusplus::tomlplusplus)

@@ -49,8 +49,8 @@ State RandomPaperLikeState(int uavs, int towers, int max_panels, int later_epoch
     return Eigen::Vector3d(side_m * unit(rng), side_m * unit(rng), z);
   };
   const auto step_from = [&](const Eigen::Vector3d& from) {
-    Eigen::Vector3d to = from + Eigen::Vector3d(1000.0 * unit(rng) - 500.0,
-                                                1000.0 * unit(rng) - 500.0, 0.0);
+    Eigen::Vector3d to =
+        from + Eigen::Vector3d(1000.0 * unit(rng) - 500.0, 1000.0 * unit(rng) - 500.0, 0.0);
     to.x() = std::clamp(to.x(), 0.0, side_m);
     to.y() = std::clamp(to.y(), 0.0, side_m);
     return to;
@@ -109,24 +109,23 @@ SchedulerBenchResult RunSchedulerBench(int repeats) {
         TimeMs([&] { scheduler::SolveExact(paper_size, kEpsilon, RewardKind::kNormalized); }));
     paper_10x5.push_back(
         TimeMs([&] { scheduler::SolveExact(paper_size, kEpsilon, RewardKind::kPaper); }));
-    brute_10x5.push_back(TimeMs(
-        [&] { scheduler::SolveBruteForce(paper_size, kEpsilon, RewardKind::kNormalized); }));
+    brute_10x5.push_back(
+        TimeMs([&] { scheduler::SolveBruteForce(paper_size, kEpsilon, RewardKind::kNormalized); }));
 
     const State medium = RandomPaperLikeState(20, 10, 2, 0, seed);
     scheduler::Decision exact;
-    exact_20x10.push_back(TimeMs(
-        [&] { exact = scheduler::SolveExact(medium, kEpsilon, RewardKind::kNormalized); }));
+    exact_20x10.push_back(
+        TimeMs([&] { exact = scheduler::SolveExact(medium, kEpsilon, RewardKind::kNormalized); }));
     const scheduler::Decision heuristic =
         scheduler::SolveLargeFleet(medium, kEpsilon, RewardKind::kNormalized);
     gaps.push_back((exact.reward - heuristic.reward) / exact.reward);
 
     const State fleet = RandomPaperLikeState(1000, 100, 2, 0, seed);
-    large.push_back(TimeMs(
-        [&] { scheduler::SolveLargeFleet(fleet, kEpsilon, RewardKind::kNormalized); }));
+    large.push_back(
+        TimeMs([&] { scheduler::SolveLargeFleet(fleet, kEpsilon, RewardKind::kNormalized); }));
 
     const State planned = RandomPaperLikeState(10, 5, 1, 3, seed);
-    const auto policy =
-        scheduler::MakePolicy("lookahead", kEpsilon, RewardKind::kNormalized, seed);
+    const auto policy = scheduler::MakePolicy("lookahead", kEpsilon, RewardKind::kNormalized, seed);
     lookahead.push_back(TimeMs([&] { policy->Decide(planned); }));
   }
   r.exact_10x5_ms = MedianOf(exact_10x5);

@@ -1,17 +1,18 @@
 // Exact one-step optimum by branch and bound. docs/scheduler.md derives the bounds.
 //
-// Depth d decides candidate order_[d] (by optimistic value, largest first): not scheduled, or one
-// of its feasible towers with a free panel. A node's upper bound is the smaller of
-//   (1) data_weight * DataBound + soc_weight * (soc so far + idle soc of the rest + the k largest
-//       soc gains of the rest), k = min(free panels, candidates left): every remaining candidate
-//       ends idle or charging, and at most k of them charge;
-//   (2) data_weight * data_scale * (S so far) + soc_weight * (soc so far + idle soc of the rest)
-//       + the k largest optimistic values of the rest: R_data <= data_scale * S' (J <= 1, or
-//       sigma >= 0), which makes the whole objective a sum over the candidates that charge;
-// where DataBound maximizes R_data over a water-filling relaxation: at most R_max frames more
-// (the k largest buffers left), poured into the towers that still have a free panel, lowest
-// first, which gives the least sum of squares for each total. Children are searched best bound
-// first and cut when their bound cannot beat the incumbent by more than kPruneSlack.
+// Depth d decides candidate order_[d] (largest buffer first): not scheduled, or one of its
+// feasible towers with a free panel. With k = min(free panels, candidates left), at most k of the
+// remaining candidates charge; a node's upper bound is the smaller of
+//   (1) split:  data_weight * DataBound + soc_weight * (soc so far + idle soc of the rest)
+//               + PricedGains::GainsBound  (the soc gains of at most k charging candidates);
+//   (2) joint:  data_weight * per_frame * S + soc_weight * (soc so far + idle soc of the rest)
+//               + PricedGains::JointBound  (gains plus frames at per_frame each),
+// where DataBound maximizes R_data over a water-filling relaxation of where the remaining frames
+// can go, and per_frame bounds R_data / S over the same relaxation (J / T, or
+// 1 / (sigma + sigma_0)); R_data <= per_frame * S turns (2) into a bound that is a sum over the
+// candidates that charge, so it sees the competition for panels between frames and energy.
+// Children are searched best bound first and cut when their bound cannot beat the incumbent (the
+// count-th best so far) by more than kPruneSlack.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -49,6 +50,116 @@ std::vector<std::vector<double>> SuffixTopSums(const std::vector<double>& values
   return table;
 }
 
+// Coordinate-descent sweeps for the panel prices. Any prices >= 0 give a valid bound; these only
+// tighten it (on the benchmark states the bound stops improving after about 10 sweeps).
+constexpr int kPriceSweeps = 20;
+
+// Bounds on what the remaining candidates can add through their matching, at most k of them
+// matched (k = min(free panels, candidates left)), with the panel limits relaxed by prices
+// p_i >= 0 (a Lagrangian relaxation; any prices give a valid bound, good ones a tight one):
+//   gains:  sum_i p_i free_i + the k largest over the candidates left of max(0, best_r)
+//   joint:  sum_i p_i free_i + the k largest of max(0, slope b_r + best_r)
+// with best_r = max over r's feasible towers of (soc_weight * soc gain at i - p_i): the first
+// bounds the soc gains, the second the soc gains plus the frames valued at `slope` each (an upper
+// bound of R_data per frame). With all prices 0, "each candidate's best tower". Otherwise the
+// prices minimize the root's bound for the weights soc gain + price_slope b_r by coordinate
+// descent: given the others, the best p_i is the (H_i + 1)-th largest margin of tower i over each
+// candidate's next best choice, as in an auction.
+class PricedGains {
+ public:
+  PricedGains(const MatchingProblem& problem, const std::vector<int>& order, bool priced,
+              double price_slope)
+      : price_(problem.towers(), 0.0), best_(order.size()), buffer_(order.size()) {
+    const int n = problem.towers();
+    const auto feasible = [&](int r, int i) {
+      return problem.pair_soc[static_cast<std::size_t>(r) * n + i] != MatchingProblem::kInfeasible;
+    };
+    const auto gain = [&](int r, int i) {
+      return problem.soc_weight *
+             (problem.pair_soc[static_cast<std::size_t>(r) * n + i] - problem.idle_soc[r]);
+    };
+    const auto weight = [&](int r, int i) { return gain(r, i) + price_slope * problem.buffer[r]; };
+    std::vector<double> margins;
+    for (int sweep = 0; priced && sweep < kPriceSweeps; ++sweep) {
+      for (int i = 0; i < n; ++i) {
+        margins.clear();
+        for (int r = 0; r < problem.candidates(); ++r) {
+          if (!feasible(r, i)) continue;
+          double other = 0.0;
+          for (int k = 0; k < n; ++k) {
+            if (k != i && feasible(r, k)) other = std::max(other, weight(r, k) - price_[k]);
+          }
+          if (weight(r, i) - other > 0.0) margins.push_back(weight(r, i) - other);
+        }
+        const std::size_t panels = problem.panels[i];
+        if (margins.size() <= panels) {
+          price_[i] = 0.0;
+          continue;
+        }
+        std::nth_element(margins.begin(), margins.begin() + static_cast<std::ptrdiff_t>(panels),
+                         margins.end(), std::greater<>());
+        price_[i] = margins[panels];
+      }
+    }
+    std::vector<double> surplus(order.size());
+    for (std::size_t d = 0; d < order.size(); ++d) {
+      const int r = order[d];
+      best_[d] = -std::numeric_limits<double>::infinity();
+      for (int i = 0; i < n; ++i) {
+        if (feasible(r, i)) best_[d] = std::max(best_[d], gain(r, i) - price_[i]);
+      }
+      buffer_[d] = problem.buffer[r];
+      surplus[d] = std::max(best_[d], 0.0);
+    }
+    top_gains_ = SuffixTopSums(surplus);
+  }
+
+  double GainsBound(int depth, int k, const std::vector<int>& free_panels) const {
+    return PanelValue(free_panels) + top_gains_[depth][k];
+  }
+
+  double JointBound(int depth, int k, const std::vector<int>& free_panels, double slope,
+                    std::vector<double>& scratch) const {
+    scratch.clear();
+    for (std::size_t d = depth; d < best_.size(); ++d) {
+      scratch.push_back(std::max(slope * buffer_[d] + best_[d], 0.0));
+    }
+    std::nth_element(scratch.begin(), scratch.begin() + k, scratch.end(), std::greater<>());
+    double total = PanelValue(free_panels);
+    for (int m = 0; m < k; ++m) total += scratch[m];
+    return total;
+  }
+
+ private:
+  double PanelValue(const std::vector<int>& free_panels) const {
+    double value = 0.0;
+    for (std::size_t i = 0; i < price_.size(); ++i) value += price_[i] * free_panels[i];
+    return value;
+  }
+
+  std::vector<double> price_;                   // p_i per tower
+  std::vector<double> best_;                    // best_r by depth
+  std::vector<double> buffer_;                  // b_r by depth
+  std::vector<std::vector<double>> top_gains_;  // [depth][k]
+};
+
+// DataBound's result: the largest R_data over the relaxation, and the largest R_data per frame
+// delivered in all (J / T for the normalized form, 1 / (sigma + sigma_0) for the paper's).
+struct DataLimits {
+  double value = 0.0;
+  double per_frame = 0.0;
+};
+
+// Candidates by buffer, largest first, ties by optimistic value then index: the large buffers
+// shape R_data most, and deciding them first tightens the data bound soonest (on 12 random
+// 20 x 10 states this order needs 2 to 4 times fewer nodes than by optimistic value).
+std::vector<int> CandidatesByBuffer(const MatchingProblem& problem) {
+  std::vector<int> order = problem.CandidatesByValue();
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return problem.buffer[a] > problem.buffer[b]; });
+  return order;
+}
+
 struct Incumbent {
   double value = kMinusInfinity;
   std::vector<int> tower_of;  // per candidate
@@ -63,38 +174,37 @@ class BranchAndBound {
   BranchAndBound(const MatchingProblem& problem, int count)
       : p_(problem),
         count_(count),
-        order_(problem.CandidatesByValue()),
+        order_(CandidatesByBuffer(problem)),
         frames_(problem.tower_frames),
         free_(problem.panels),
         tower_of_(problem.candidates(), -1),
         children_(problem.candidates()) {
     const int c = p_.candidates();
-    std::vector<double> gains(c);
     std::vector<double> buffers(c);
-    std::vector<double> joint(c);
     idle_suffix_.assign(c + 1, 0.0);
     for (int d = c - 1; d >= 0; --d) {
       const int r = order_[d];
-      gains[d] = p_.best_gain(r);
       buffers[d] = p_.buffer[r];
-      joint[d] = p_.optimistic_value(r);
       idle_suffix_[d] = idle_suffix_[d + 1] + p_.idle_soc[r];
     }
-    top_gain_ = SuffixTopSums(gains);
     top_buffer_ = SuffixTopSums(buffers);
-    top_joint_ = SuffixTopSums(joint);
+    // Prices: none; tuned to the soc gains; tuned to the gains plus the frames at their largest
+    // worth (R_data <= data_scale * S).
+    gains_.emplace_back(p_, order_, false, 0.0);
+    gains_.emplace_back(p_, order_, true, 0.0);
+    gains_.emplace_back(p_, order_, true, p_.data_weight * p_.data_scale());
+    BuildTowerCaps();
     for (int f : free_) free_total_ += f;
     for (double d : frames_) {
       sum_ += d;
       sum_sq_ += d * d;
     }
-    free_frames_.reserve(frames_.size());
+    lowest_.reserve(frames_.size());
+    filling_.reserve(frames_.size());
   }
 
   // A known matching to start from (an incumbent for count 1).
-  void Seed(const std::vector<int>& tower_of) {
-    Offer(EvaluateMatching(p_, tower_of), tower_of);
-  }
+  void Seed(const std::vector<int>& tower_of) { Offer(EvaluateMatching(p_, tower_of), tower_of); }
 
   // The best matchings found, best first.
   std::vector<Incumbent> Run() {
@@ -113,6 +223,39 @@ class BranchAndBound {
     double bound = 0.0;
     int tower = -1;  // -1: not scheduled
   };
+
+  // tower_caps_[(depth * N + i) * (max_panels_ + 1) + k]: the sum of the k largest buffers of the
+  // candidates order_[depth..] that may charge at tower i, k = 0..H_i: the most frames tower i can
+  // still receive with k free panels.
+  void BuildTowerCaps() {
+    const int c = p_.candidates();
+    const int n = p_.towers();
+    max_panels_ = *std::max_element(p_.panels.begin(), p_.panels.end());
+    tower_caps_.assign(static_cast<std::size_t>(c + 1) * n * (max_panels_ + 1), 0.0);
+    std::vector<double> buffers;
+    for (int depth = 0; depth < c; ++depth) {
+      for (int i = 0; i < n; ++i) {
+        buffers.clear();
+        for (int d = depth; d < c; ++d) {
+          const int r = order_[d];
+          if (p_.pair_soc[static_cast<std::size_t>(r) * n + i] != MatchingProblem::kInfeasible) {
+            buffers.push_back(p_.buffer[r]);
+          }
+        }
+        const int keep = std::min<int>(p_.panels[i], static_cast<int>(buffers.size()));
+        std::partial_sort(buffers.begin(), buffers.begin() + keep, buffers.end(), std::greater<>());
+        double* caps = &tower_caps_[(static_cast<std::size_t>(depth) * n + i) * (max_panels_ + 1)];
+        for (int k = 1; k <= p_.panels[i]; ++k) {
+          caps[k] = caps[k - 1] + (k <= keep ? buffers[k - 1] : 0.0);
+        }
+      }
+    }
+  }
+
+  double TowerCap(int depth, int tower) const {
+    return tower_caps_[(static_cast<std::size_t>(depth) * p_.towers() + tower) * (max_panels_ + 1) +
+                       free_[tower]];
+  }
 
   double Threshold() const {
     if (static_cast<int>(best_.size()) < count_) return kMinusInfinity;
@@ -165,14 +308,14 @@ class BranchAndBound {
     };
     // -1 (not scheduled) first, then the feasible towers by index: ties keep this order.
     for (int k = p_.option_begin[r] - 1; k < p_.option_begin[r + 1]; ++k) {
-      const int tower = k < p_.option_begin[r] ? -1 : p_.options[k].tower;
+      const int tower = k < p_.option_begin[r] ? -1 : p_.options[k];
       if (tower >= 0 && free_[tower] == 0) continue;
       const double saved_frames = tower >= 0 ? frames_[tower] : 0.0;
       Assign(r, tower);
       if (last) {
         Offer(p_.Objective(frames_, soc_), tower_of_);
       } else {
-        children.push_back({Bound(depth + 1), tower});
+        children.push_back({Bound(depth + 1, Threshold()), tower});
       }
       restore(tower, saved_frames);
     }
@@ -188,67 +331,147 @@ class BranchAndBound {
     }
   }
 
-  // Upper bound of the objective over every completion of candidates order_[0..depth).
-  double Bound(int depth) {
+  // Upper bound of the objective over every completion of candidates order_[0..depth), the
+  // smaller of (1) and (2) of the file comment; (2) only when (1) does not reach `threshold`.
+  double Bound(int depth, double threshold) {
     const int left = p_.candidates() - depth;
     const int k = std::min(free_total_, left);
-    const double soc_base = p_.fixed_soc + soc_ + idle_suffix_[depth];
-    const double joint = p_.data_weight * p_.data_scale() * sum_ + p_.soc_weight * soc_base +
-                         top_joint_[depth][k];
-    const double data = p_.data_weight > 0.0 ? DataBound(top_buffer_[depth][k]) : 0.0;
-    const double split =
-        p_.data_weight * data + p_.soc_weight * (soc_base + top_gain_[depth][k]);
-    return std::min(joint, split);
+    const double soc_base = p_.soc_weight * (p_.fixed_soc + soc_ + idle_suffix_[depth]);
+    double gains = std::numeric_limits<double>::infinity();
+    for (const PricedGains& g : gains_) gains = std::min(gains, g.GainsBound(depth, k, free_));
+    if (p_.data_weight == 0.0) return soc_base + gains;
+    const DataLimits data = DataBound(depth, top_buffer_[depth][k]);
+    const double split = p_.data_weight * data.value + soc_base + gains;
+    if (split <= threshold || k == 0) return split;
+    const double slope = p_.data_weight * data.per_frame;
+    double joint = std::numeric_limits<double>::infinity();
+    for (const PricedGains& g : gains_) {
+      joint = std::min(joint, g.JointBound(depth, k, free_, slope, joint_scratch_));
+    }
+    return std::min(split, slope * sum_ + soc_base + joint);
   }
 
-  // Largest R_data over the water-filling relaxation with at most `extra` frames added.
-  double DataBound(double extra) {
-    free_frames_.clear();
+  // Largest R_data over a water-filling relaxation of where the remaining frames can go. Frames
+  // are poured into the free towers lowest level first (for a given total, the least sum of
+  // squares), under three valid limits: at most `extra` frames in all; tower i at most
+  // TowerCap(depth, i); and the towers below any level together at most the largest buffers left
+  // that their free panels can take (top_buffer_ of their panel count), since each UAV charges at
+  // one tower only. When that last limit binds, the towers below freeze and pouring moves on to
+  // the higher ones. The sweep evaluates R_data's bound on every piece of constant filling set.
+  DataLimits DataBound(int depth, double extra) {
+    // R = 0 is in the relaxation: R_data as it stands, computed as the leaves compute it.
+    DataLimits best = Current();
+    if (!(extra > 0.0)) return best;
+    lowest_.clear();
     for (int i = 0; i < p_.towers(); ++i) {
-      if (free_[i] > 0) free_frames_.push_back(frames_[i]);
+      if (free_[i] > 0 && TowerCap(depth, i) > 0.0) lowest_.push_back(i);
     }
-    // No more frames can arrive: R_data is what it is, computed as the leaves compute it.
-    if (free_frames_.empty() || !(extra > 0.0)) {
-      return DataReward(p_.kind, frames_, p_.total_frames);
+    std::sort(lowest_.begin(), lowest_.end(),
+              [&](int a, int b) { return frames_[a] < frames_[b]; });
+    const int towers = static_cast<int>(lowest_.size());
+    const int left = p_.candidates() - depth;
+    filling_.clear();        // towers rising with the level
+    int started = 0;         // towers of lowest_ reached by the level
+    int started_panels = 0;  // their free panels
+    double poured = 0.0;     // R, frames added so far
+    double done = 0.0;       // frames added to the towers that stopped (full or frozen)
+    double done_sq = 0.0;    // their increase of Q
+    double rising = 0.0;     // sum of the start frames of the filling towers
+    double rising_sq = 0.0;  // and of their squares
+    double level = towers > 0 ? frames_[lowest_.front()] : 0.0;
+    while (true) {
+      while (started < towers && frames_[lowest_[started]] <= level) {
+        const int i = lowest_[started++];
+        started_panels += free_[i];
+        filling_.push_back(i);
+        rising += frames_[i];
+        rising_sq += frames_[i] * frames_[i];
+      }
+      const int t = static_cast<int>(filling_.size());
+      if (t == 0) {
+        if (started == towers) return best;
+        level = frames_[lowest_[started]];
+        continue;
+      }
+      // The level rises until the next tower starts, a filling one is full, `extra` is poured,
+      // or the towers reached so far hold all the frames their panels can take.
+      double to =
+          started < towers ? frames_[lowest_[started]] : std::numeric_limits<double>::infinity();
+      for (int i : filling_) to = std::min(to, frames_[i] + TowerCap(depth, i));
+      const double below_limit = top_buffer_[depth][std::min(started_panels, left)];
+      const double budget = std::min(extra, below_limit) - poured;
+      const bool stops = level + budget / t <= to;
+      if (stops) to = level + std::max(budget, 0.0) / t;
+      const DataLimits piece =
+          PieceBound(t, sum_ - rising + done, sum_sq_ - rising_sq + done_sq, level, to);
+      best.value = std::max(best.value, piece.value);
+      best.per_frame = std::max(best.per_frame, piece.per_frame);
+      poured += t * (to - level);
+      level = to;
+      if (stops) {
+        if (extra <= below_limit) return best;  // all of `extra` is poured
+        // The towers reached so far are full together: they freeze at this level.
+        done += t * level - rising;
+        done_sq += t * level * level - rising_sq;
+        rising = 0.0;
+        rising_sq = 0.0;
+        filling_.clear();
+        continue;
+      }
+      for (std::size_t k = 0; k < filling_.size();) {
+        const int i = filling_[k];
+        const double cap = TowerCap(depth, i);
+        if (frames_[i] + cap > level) {
+          ++k;
+          continue;
+        }
+        done += cap;
+        done_sq += (2.0 * frames_[i] + cap) * cap;
+        rising -= frames_[i];
+        rising_sq -= frames_[i] * frames_[i];
+        filling_[k] = filling_.back();
+        filling_.pop_back();
+      }
     }
-    std::sort(free_frames_.begin(), free_frames_.end());
-    const int m = static_cast<int>(free_frames_.size());
-    double best = kMinusInfinity;
-    double filled_sum = 0.0;
-    double filled_sum_sq = 0.0;
-    // Piece t: the t lowest free towers are raised to a common level in [lo, hi]; with the
-    // others' sums a = S - filled and c = Q - filled squares, S = a + t level and
-    // Q = c + t level^2.
-    for (int t = 1; t <= m; ++t) {
-      const double lo = free_frames_[t - 1];
-      filled_sum += lo;
-      filled_sum_sq += lo * lo;
-      const double next = t < m ? free_frames_[t] : std::numeric_limits<double>::infinity();
-      const double reach = (extra + filled_sum) / t;  // the level when all `extra` is poured
-      const double hi = std::min(next, reach);
-      const double a = sum_ - filled_sum;
-      const double c = sum_sq_ - filled_sum_sq;
-      best = std::max(best, PieceBound(t, a, c, lo, hi));
-      if (reach <= next) break;
-    }
-    return best;
   }
 
-  double PieceBound(int t, double a, double c, double lo, double hi) const {
+  // DataLimits of the towers' frames as they stand.
+  DataLimits Current() const {
+    const double value = DataReward(p_.kind, frames_, p_.total_frames);
+    if (p_.kind == RewardKind::kNormalized) {
+      return {value, p_.total_frames > 0.0 ? JainIndex(frames_) / p_.total_frames : 0.0};
+    }
+    // value = S / (sigma + sigma_0); with no frames sigma = 0.
+    return {value, sum_ > 0.0 ? value / sum_ : 1.0 / kPaperSigma0Frames};
+  }
+
+  // DataLimits along one piece of the sweep: t towers at the level x in [lo, hi], the others'
+  // sums a and c, so S = a + t x and Q = c + t x^2.
+  DataLimits PieceBound(int t, double a, double c, double lo, double hi) const {
     const double n = static_cast<double>(p_.towers());
     if (p_.kind == RewardKind::kNormalized) {
-      // S^3 / (N Q T) along the piece; its stationary points solve t x^2 - 2 a x + 3 c = 0.
-      const auto value = [&](double x) {
+      // R_data = S^3 / (N Q T): stationary where t x^2 - 2 a x + 3 c = 0. J / T = S^2 / (N Q T):
+      // stationary at x = c / a.
+      const double total = p_.total_frames;
+      const auto data = [&](double x) {
         const double s = a + t * x;
         const double q = c + t * x * x;
-        return q > 0.0 ? s * s * s / (n * q * p_.total_frames) : 0.0;
+        return q > 0.0 ? s * s * s / (n * q * total) : 0.0;
       };
-      double best = std::max(value(lo), value(hi));
+      const auto per_frame = [&](double x) {
+        const double s = a + t * x;
+        const double q = c + t * x * x;
+        return q > 0.0 ? s * s / (n * q * total) : 1.0 / total;
+      };
+      DataLimits best{std::max(data(lo), data(hi)), std::max(per_frame(lo), per_frame(hi))};
       const double disc = a * a - 3.0 * t * c;
       if (disc >= 0.0) {
         for (double root : {(a - std::sqrt(disc)) / t, (a + std::sqrt(disc)) / t}) {
-          if (root > lo && root < hi) best = std::max(best, value(root));
+          if (root > lo && root < hi) best.value = std::max(best.value, data(root));
         }
+      }
+      if (a > 0.0 && c / a > lo && c / a < hi) {
+        best.per_frame = std::max(best.per_frame, per_frame(c / a));
       }
       return best;
     }
@@ -258,26 +481,30 @@ class BranchAndBound {
     const double mean_sq = (c + t * x * x) / n;
     const double mean = (a + t * x) / n;
     const double variance = mean_sq - mean * mean - kVarianceSafety * mean_sq;
-    return (a + t * hi) / (std::sqrt(std::max(variance, 0.0)) + kPaperSigma0Frames);
+    const double per_frame = 1.0 / (std::sqrt(std::max(variance, 0.0)) + kPaperSigma0Frames);
+    return {(a + t * hi) * per_frame, per_frame};
   }
 
   const MatchingProblem& p_;
   const int count_;
   const std::vector<int> order_;  // candidate decided at each depth
   std::vector<double> idle_suffix_;
-  std::vector<std::vector<double>> top_gain_;    // [depth][k], soc units
   std::vector<std::vector<double>> top_buffer_;  // [depth][k], frames
-  std::vector<std::vector<double>> top_joint_;   // [depth][k], objective units
+  std::vector<PricedGains> gains_;               // three price sets
+  std::vector<double> joint_scratch_;            // PricedGains::JointBound's
 
   std::vector<double> frames_;  // d'_i with the decided candidates
   std::vector<int> free_;       // free panels per tower
   int free_total_ = 0;
-  std::vector<int> tower_of_;  // per candidate; -1 for undecided or idle
-  double sum_ = 0.0;           // S
-  double sum_sq_ = 0.0;        // Q
-  double soc_ = 0.0;           // soc total of the decided candidates
+  std::vector<int> tower_of_;                 // per candidate; -1 for undecided or idle
+  double sum_ = 0.0;                          // S
+  double sum_sq_ = 0.0;                       // Q
+  double soc_ = 0.0;                          // soc total of the decided candidates
   std::vector<std::vector<Child>> children_;  // per depth, reused
-  std::vector<double> free_frames_;           // DataBound's scratch
+  std::vector<double> tower_caps_;
+  int max_panels_ = 0;
+  std::vector<int> lowest_;   // DataBound's scratch: free towers, lowest first
+  std::vector<int> filling_;  // DataBound's scratch: towers rising with the level
   std::priority_queue<Incumbent, std::vector<Incumbent>, WorseFirst> best_;
 };
 

@@ -36,7 +36,7 @@ class LocalSearch {
     for (int r : p_.CandidatesByValue()) {
       Move best;
       for (int k = p_.option_begin[r]; k < p_.option_begin[r + 1]; ++k) {
-        const int i = p_.options[k].tower;
+        const int i = p_.options[k];
         if (Full(i)) continue;
         Consider(best, Add(r, i), {Move::kAdd, r, i, -1});
       }
@@ -52,7 +52,7 @@ class LocalSearch {
       const int at = tower_of_[r];
       if (at < 0) {
         for (int k = p_.option_begin[r]; k < p_.option_begin[r + 1]; ++k) {
-          const int i = p_.options[k].tower;
+          const int i = p_.options[k];
           if (!Full(i)) {
             Consider(best, Add(r, i), {Move::kAdd, r, i, -1});
           } else {
@@ -64,7 +64,7 @@ class LocalSearch {
       } else {
         Consider(best, Drop(r), {Move::kDrop, r, -1, -1});
         for (int k = p_.option_begin[r]; k < p_.option_begin[r + 1]; ++k) {
-          const int i = p_.options[k].tower;
+          const int i = p_.options[k];
           if (i == at) continue;
           if (!Full(i)) Consider(best, Relocate(r, i), {Move::kRelocate, r, i, -1});
           for (int other : occupants_[i]) {
@@ -201,13 +201,13 @@ class LocalSearch {
 
   const MatchingProblem& p_;
   const int towers_;
-  std::vector<int> tower_of_;               // tower index per candidate, -1 none
-  std::vector<double> frames_;              // d'_i
+  std::vector<int> tower_of_;                // tower index per candidate, -1 none
+  std::vector<double> frames_;               // d'_i
   std::vector<std::vector<int>> occupants_;  // candidates matched to each tower
-  double sum_ = 0.0;                        // S = sum d'_i
-  double sum_sq_ = 0.0;                     // Q = sum d'_i^2
-  double soc_ = 0.0;                        // candidates' soc total
-  double value_ = 0.0;                      // objective of the current matching
+  double sum_ = 0.0;                         // S = sum d'_i
+  double sum_sq_ = 0.0;                      // Q = sum d'_i^2
+  double soc_ = 0.0;                         // candidates' soc total
+  double value_ = 0.0;                       // objective of the current matching
 };
 
 }  // namespace

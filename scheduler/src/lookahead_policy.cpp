@@ -26,12 +26,12 @@ class LookaheadPolicy : public Policy {
 
   Decision Decide(const State& state) override {
     ValidateState(state);
-    std::size_t later = std::numeric_limits<std::size_t>::max();
+    // Epochs after this one that every alive UAV has a waypoint for, at most H - 1.
+    std::size_t later = static_cast<std::size_t>(options_.horizon_epochs - 1);
     for (const UavSnapshot& uav : state.uavs) {
       if (uav.alive) later = std::min(later, uav.later_waypoints_xyz.size());
     }
-    const int horizon =
-        static_cast<int>(std::min<std::size_t>(options_.horizon_epochs, 1 + later));
+    const int horizon = 1 + static_cast<int>(later);
     return BestPlan(state, horizon).first;
   }
 
@@ -45,8 +45,8 @@ class LookaheadPolicy : public Policy {
       const double value = best.reward;
       return {std::move(best), value};
     }
-    std::vector<Decision> actions = SolveTopMatchings(state, options_.epsilon, options_.reward,
-                                                      options_.matchings_per_stage);
+    std::vector<Decision> actions =
+        SolveTopMatchings(state, options_.epsilon, options_.reward, options_.matchings_per_stage);
     const bool has_empty = std::any_of(actions.begin(), actions.end(),
                                        [](const Decision& d) { return d.matching.empty(); });
     if (!has_empty) actions.push_back(DecisionFor(state, {}, options_.epsilon, options_.reward));

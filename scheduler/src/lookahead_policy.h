@@ -10,7 +10,7 @@ namespace uavsim::scheduler {
 struct LookaheadOptions {
   int horizon_epochs = 3;        ///< H, epochs planned (fewer when the waypoints run out)
   double discount = 0.95;        ///< gamma, weight of the next epoch's reward
-  int matchings_per_stage = 8;   ///< K, best one-step matchings tried at each non-final stage
+  int matchings_per_stage = 16;  ///< K, best one-step matchings tried at each non-final stage
   double epsilon = 0.5;          ///< weight of R_data in every stage's reward
   RewardKind reward = RewardKind::kNormalized;
 };

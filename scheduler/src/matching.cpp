@@ -45,12 +45,13 @@ void CheckMatching(const State& state, const StateIndex& index,
     if (matched[j]) ThrowBadAssignment(a, "the UAV is matched twice");
     matched[j] = true;
     if (++used_panels[i] > state.towers[i].panels) {
-      ThrowBadAssignment(a, "the tower has only " + std::to_string(state.towers[i].panels) +
-                                " panel(s)");
+      ThrowBadAssignment(
+          a, "the tower has only " + std::to_string(state.towers[i].panels) + " panel(s)");
     }
     if (!Feasible(state, j, i)) {
-      ThrowBadAssignment(a, "infeasible pair (dead UAV, round trip longer than the epoch, or "
-                            "below the energy reserve on arrival)");
+      ThrowBadAssignment(a,
+                         "infeasible pair (dead UAV, round trip longer than the epoch, or "
+                         "below the energy reserve on arrival)");
     }
   }
 }

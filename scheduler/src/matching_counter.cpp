@@ -7,9 +7,7 @@
 
 namespace uavsim::scheduler {
 MatchingCounter::MatchingCounter(const State& state)
-    : state_(state),
-      feasible_(FeasiblePairs(state)),
-      memo_(state.uavs.size()) {
+    : state_(state), feasible_(FeasiblePairs(state)), memo_(state.uavs.size()) {
   for (const TowerSnapshot& t : state.towers) free_panels_.push_back(t.panels);
 }
 

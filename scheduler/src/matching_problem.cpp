@@ -27,7 +27,8 @@ double MatchingProblem::DataFromSums(double sum, double sum_sq) const {
 double MatchingProblem::best_gain(int r) const {
   double gain = 0.0;
   for (int k = option_begin[r]; k < option_begin[r + 1]; ++k) {
-    gain = std::max(gain, options[k].soc - idle_soc[r]);
+    gain =
+        std::max(gain, pair_soc[static_cast<std::size_t>(r) * towers() + options[k]] - idle_soc[r]);
   }
   return gain;
 }
@@ -77,7 +78,7 @@ MatchingProblem BuildMatchingProblem(const State& state, double epsilon, RewardK
     }
     p.option_begin.push_back(static_cast<int>(p.options.size()));
     for (int i = 0; i < towers; ++i) {
-      if (row[i] != MatchingProblem::kInfeasible) p.options.push_back({i, row[i]});
+      if (row[i] != MatchingProblem::kInfeasible) p.options.push_back(i);
     }
     p.pair_soc.insert(p.pair_soc.end(), row.begin(), row.end());
     p.uav_index.push_back(j);
@@ -85,6 +86,8 @@ MatchingProblem BuildMatchingProblem(const State& state, double epsilon, RewardK
     p.idle_soc.push_back(idle_soc);
   }
   p.option_begin.push_back(static_cast<int>(p.options.size()));
+  // More panels than candidates are never all used: the solvers' tables stay small.
+  for (int& panels : p.panels) panels = std::min(panels, std::max(p.candidates(), 1));
   return p;
 }
 
@@ -107,7 +110,8 @@ Decision MakeDecision(const State& state, const MatchingProblem& problem,
   return DecisionFor(state, std::move(matching), problem.epsilon, problem.kind);
 }
 
-double EvaluateMatching(const MatchingProblem& problem, const std::vector<int>& tower_of_candidate) {
+double EvaluateMatching(const MatchingProblem& problem,
+                        const std::vector<int>& tower_of_candidate) {
   std::vector<double> frames = problem.tower_frames;
   double soc = 0.0;
   for (int r = 0; r < problem.candidates(); ++r) {

@@ -21,12 +21,6 @@
 
 namespace uavsim::scheduler {
 
-/// A feasible tower of a candidate and the candidate's E'_j / E_j if it charges there.
-struct TowerOption {
-  int tower = 0;  ///< tower index
-  double soc = 0.0;
-};
-
 struct MatchingProblem {
   RewardKind kind = RewardKind::kNormalized;
   double epsilon = 0.0;
@@ -36,13 +30,14 @@ struct MatchingProblem {
   double total_frames = 0.0;  ///< sum_i d_i + sum over alive UAVs of b_j
 
   std::vector<double> tower_frames;  ///< d_i by tower index
-  std::vector<int> panels;           ///< H_i by tower index
+  std::vector<int> panels;           ///< H_i by tower index, at most the number of candidates
 
   std::vector<int> uav_index;    ///< state index of each candidate, in state order
   std::vector<double> buffer;    ///< b_j of each candidate
   std::vector<double> idle_soc;  ///< E'_j / E_j of each candidate when not scheduled
-  /// Candidate r's feasible towers are options[option_begin[r] .. option_begin[r + 1]), by tower.
-  std::vector<TowerOption> options;
+  /// Candidate r's feasible towers (indices, increasing) are
+  /// options[option_begin[r] .. option_begin[r + 1]).
+  std::vector<int> options;
   std::vector<int> option_begin;
   /// pair_soc[r * towers() + i]: candidate r's E'_j / E_j at tower i, or kInfeasible.
   std::vector<double> pair_soc;
@@ -57,8 +52,7 @@ struct MatchingProblem {
   /// R_data <= data_scale() * sum_i d'_i for every matching (J <= 1 over the constant total; sigma
   /// >= 0 for the paper form), which makes R_data's bound a sum over the delivered buffers.
   double data_scale() const {
-    return kind == RewardKind::kNormalized ? (total_frames > 0.0 ? 1.0 / total_frames : 0.0)
-                                           : 1.0;
+    return kind == RewardKind::kNormalized ? (total_frames > 0.0 ? 1.0 / total_frames : 0.0) : 1.0;
   }
   /// Candidate r's largest soc gain over staying idle, at least 0.
   double best_gain(int r) const;
@@ -67,8 +61,7 @@ struct MatchingProblem {
   double optimistic_value(int r) const {
     return data_weight * data_scale() * buffer[r] + soc_weight * best_gain(r);
   }
-  /// Candidates by optimistic_value, largest first (ties by index): the order the greedy pass and
-  /// the branch and bound take them in.
+  /// Candidates by optimistic_value, largest first (ties by index): the greedy pass's order.
   std::vector<int> CandidatesByValue() const;
 
   /// R_data from the sums S = sum d'_i and Q = sum d'_i^2 alone (O(1), for incremental search;

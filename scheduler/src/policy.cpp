@@ -133,8 +133,9 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, Rewa
   if (name == "comp2") return std::make_unique<ExactPolicy>(name, or_default(1.0), reward);
   if (name == "exact") {
     if (!given) {
-      throw std::invalid_argument("policy 'exact' needs an epsilon in [0, 1]; 'proposed', "
-                                  "'comp1' and 'comp2' are exact with 0.5, 0 and 1");
+      throw std::invalid_argument(
+          "policy 'exact' needs an epsilon in [0, 1]; 'proposed', "
+          "'comp1' and 'comp2' are exact with 0.5, 0 and 1");
     }
     return std::make_unique<ExactPolicy>(name, epsilon, reward);
   }
@@ -149,8 +150,8 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, Rewa
   }
   if (name == "nearest") {
     // Everyone qualifies: the threshold is above any state of charge.
-    return std::make_unique<NearestTowerPolicy>(
-        name, std::numeric_limits<double>::infinity(), or_default(kReportEpsilon), reward);
+    return std::make_unique<NearestTowerPolicy>(name, std::numeric_limits<double>::infinity(),
+                                                or_default(kReportEpsilon), reward);
   }
   return std::make_unique<NearestTowerPolicy>(name, kThresholdSoc, or_default(kReportEpsilon),
                                               reward);

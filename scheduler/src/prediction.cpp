@@ -55,8 +55,8 @@ double UnscheduledEnergy(const State& state, int uav_index) {
   if (!uav.alive) return 0.0;
   const double flight_s = (uav.next_waypoint_xyz - uav.xyz).norm() / state.cruise_speed_mps;
   const double hover_s = std::max(state.epoch_s - flight_s, 0.0);
-  return std::max(
-      uav.energy_j - state.power.cruise_w * flight_s - state.power.hover_w * hover_s, 0.0);
+  return std::max(uav.energy_j - state.power.cruise_w * flight_s - state.power.hover_w * hover_s,
+                  0.0);
 }
 
 Prediction Predict(const State& state, const std::vector<Assignment>& matching) {

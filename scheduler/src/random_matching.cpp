@@ -13,7 +13,9 @@ constexpr double kMaxExactEntries = 200'000;
 constexpr std::uint64_t kProposalsPerOption = 20;
 
 // Uniform in [0, n); the modulo bias, n / 2^64, is far below anything a run could detect.
-int UniformIndex(std::mt19937_64& rng, std::uint64_t n) { return static_cast<int>(rng() % n); }
+int UniformIndex(std::mt19937_64& rng, std::uint64_t n) {
+  return static_cast<int>(rng() % n);
+}
 
 std::vector<Assignment> RandomWalkMatching(const State& state, std::mt19937_64& rng) {
   const std::vector<std::vector<bool>> feasible = FeasiblePairs(state);

@@ -1,3 +1,5 @@
+#include "uavsim/scheduler/state.h"
+
 #include <charconv>
 #include <cmath>
 #include <string>
@@ -5,16 +7,19 @@
 
 #include "field_error.h"
 #include "state_index.h"
-#include "uavsim/scheduler/state.h"
 
 namespace uavsim::scheduler {
 
 std::string NumberText(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char text[32];
-  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
-  return std::string(text, end);
+  // Plain digits where they stay short (400000, not 4e+05), exponents for the rest.
+  const double magnitude = std::abs(value);
+  const bool plain = magnitude == 0.0 || (magnitude >= 1e-4 && magnitude < 1e16);
+  char text[64];
+  const auto end = plain ? std::to_chars(text, text + sizeof text, value, std::chars_format::fixed)
+                         : std::to_chars(text, text + sizeof text, value);
+  return std::string(text, end.ptr);
 }
 
 void ThrowFieldError(const std::string& path, const std::string& value,
@@ -38,7 +43,8 @@ void CheckNonNegative(const std::string& path, double value) {
 }
 
 void CheckUnitInterval(const std::string& path, double value) {
-  if (!(value >= 0.0 && value <= 1.0)) ThrowFieldError(path, NumberText(value), "must be in [0, 1]");
+  if (!(value >= 0.0 && value <= 1.0))
+    ThrowFieldError(path, NumberText(value), "must be in [0, 1]");
 }
 
 void CheckPoint(const std::string& path, const Eigen::Vector3d& xyz) {
@@ -62,12 +68,12 @@ std::vector<int> IndexIds(const std::string& kind, const std::vector<Snapshot>& 
     }
     const std::string path = kind + "[" + std::to_string(k) + "].id";
     if (id < 0 || id >= n) {
-      ThrowFieldError(path, std::to_string(id),
-                      "unknown id; " + kind + " ids must be 0.." + std::to_string(n - 1) +
-                          ", each once");
+      ThrowFieldError(
+          path, std::to_string(id),
+          "unknown id; " + kind + " ids must be 0.." + std::to_string(n - 1) + ", each once");
     }
     ThrowFieldError(path, std::to_string(id),
-                      "duplicate id; " + kind + "[" + std::to_string(index[id]) + "] has it");
+                    "duplicate id; " + kind + "[" + std::to_string(index[id]) + "] has it");
   }
   return index;
 }

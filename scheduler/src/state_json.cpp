@@ -1,7 +1,8 @@
 #include "uavsim/scheduler/state_json.h"
 
-#include <climits>
+#include <cstdint>
 #include <initializer_list>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -75,8 +76,7 @@ Json ParseStrict(const std::string& text) {
   }
 }
 
-[[noreturn]] void ThrowType(const std::string& path, const std::string& expected,
-                            const Json& got) {
+[[noreturn]] void ThrowType(const std::string& path, const std::string& expected, const Json& got) {
   const std::string what = got.is_number() ? got.dump() : got.type_name();
   throw StateError(path + ": expected " + expected + ", got " + what);
 }
@@ -93,7 +93,8 @@ void ExpectFields(const Json& object, const std::string& path,
     for (const char* name : optional) known = known || key == name;
     if (!known) {
       std::string allowed;
-      for (const char* name : required) allowed += (allowed.empty() ? "" : ", ") + std::string(name);
+      for (const char* name : required)
+        allowed += (allowed.empty() ? "" : ", ") + std::string(name);
       for (const char* name : optional) allowed += ", " + std::string(name);
       throw StateError(Join(path, key) + ": unknown field; allowed: " + allowed);
     }
@@ -112,11 +113,14 @@ double ReadNumber(const Json& value, const std::string& path) {
 
 int ReadInteger(const Json& value, const std::string& path) {
   if (!value.is_number_integer()) ThrowType(path, "an integer", value);
-  if (value.is_number_unsigned() ? value.get<std::uint64_t>() > INT_MAX
-                                 : value.get<std::int64_t>() < INT_MIN ||
-                                       value.get<std::int64_t>() > INT_MAX) {
-    ThrowFieldError(path, value.dump(), "out of the integer range");
-  }
+  // Unsigned JSON integers are those above INT64_MAX or plain non-negative ones: compare in the
+  // type the value is stored in.
+  const bool in_range = value.is_number_unsigned()
+                            ? value.get<std::uint64_t>() <=
+                                  static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+                            : value.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                  value.get<std::int64_t>() <= std::numeric_limits<int>::max();
+  if (!in_range) ThrowFieldError(path, value.dump(), "out of the integer range");
   return value.get<int>();
 }
 
@@ -179,7 +183,9 @@ UavSnapshot ReadUav(const Json& json, const std::string& path) {
   return u;
 }
 
-OrderedJson PointJson(const Eigen::Vector3d& xyz) { return {xyz.x(), xyz.y(), xyz.z()}; }
+OrderedJson PointJson(const Eigen::Vector3d& xyz) {
+  return {xyz.x(), xyz.y(), xyz.z()};
+}
 
 }  // namespace
 

@@ -7,12 +7,12 @@
 namespace uavsim::bench {
 
 struct SchedulerBenchResult {
-  int repeats = 0;                  ///< instances per figure (seeds 1..repeats); figures are medians
-  double exact_10x5_ms = 0.0;       ///< SolveExact, 10 UAVs x 5 towers x 1 panel, normalized reward
+  int repeats = 0;             ///< instances per figure (seeds 1..repeats); figures are medians
+  double exact_10x5_ms = 0.0;  ///< SolveExact, 10 UAVs x 5 towers x 1 panel, normalized reward
   double exact_10x5_paper_ms = 0.0;  ///< the same states with the paper reward
-  double bruteforce_10x5_ms = 0.0;  ///< SolveBruteForce on the same states (63,591 matchings each)
-  double exact_20x10_ms = 0.0;      ///< SolveExact, 20 UAVs x 10 towers x 1-2 panels
-  double large_1000x100_ms = 0.0;   ///< SolveLargeFleet, 1000 UAVs x 100 towers x 1-2 panels
+  double bruteforce_10x5_ms = 0.0;   ///< SolveBruteForce on the same states (63,591 matchings each)
+  double exact_20x10_ms = 0.0;       ///< SolveExact, 20 UAVs x 10 towers x 1-2 panels
+  double large_1000x100_ms = 0.0;    ///< SolveLargeFleet, 1000 UAVs x 100 towers x 1-2 panels
   /// Largest relative gap (R_exact - R_large) / R_exact of SolveLargeFleet over the 20 x 10 states
   /// (the largest size where SolveExact is quick), and its mean.
   double large_gap = 0.0;

@@ -15,11 +15,12 @@
 
 namespace uavsim::scheduler {
 
-/// The exact optimum by branch and bound: UAVs in order of their best possible contribution,
-/// branches in order of their upper bound, a subtree pruned when its upper bound (power: each
-/// remaining UAV's best gain, limited to the free panels; data: a water-filling relaxation of the
-/// towers' frames) cannot beat the incumbent, which starts from SolveLargeFleet. Exact up to a
-/// relative 1e-14 (the pruning slack that absorbs the rounding of the bounds).
+/// The exact optimum by branch and bound: UAVs by buffer (largest first), branches by upper bound;
+/// a subtree is pruned when its upper bound cannot beat the incumbent, which starts from
+/// SolveLargeFleet. The bounds (docs/scheduler.md): R_power by each remaining UAV's best gain
+/// with the panels priced by a Lagrangian relaxation, R_data by a water-filling relaxation of
+/// where the remaining frames can go, and a joint bound that values frames at the largest R_data
+/// per frame. Exact up to a relative 1e-14 (the pruning slack that absorbs the bounds' rounding).
 Decision SolveExact(const State& state, double epsilon, RewardKind kind);
 
 /// The `count` best feasible matchings (fewer when fewer exist), best first, by the same branch

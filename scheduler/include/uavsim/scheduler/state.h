@@ -29,8 +29,8 @@ struct UavSnapshot {
   int id = 0;
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();                ///< p_j, position now [m]
   Eigen::Vector3d next_waypoint_xyz = Eigen::Vector3d::Zero();  ///< w_j, where the epoch ends [m]
-  double energy_j = 0.0;       ///< e_j, battery energy now [J]
-  double capacity_j = 0.0;     ///< E_j, battery capacity [J]
+  double energy_j = 0.0;                                        ///< e_j, battery energy now [J]
+  double capacity_j = 0.0;                                      ///< E_j, battery capacity [J]
   double eta_u = 0.0;          ///< eta_U,j, receiver efficiency [-]
   double buffer_frames = 0.0;  ///< b_j, frames stored on board, not yet uploaded
   bool alive = true;           ///< false once the battery ran out: never scheduled, counts 0
