@@ -9,17 +9,12 @@
 
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
+#include "statistics.h"
 
 namespace uavsim::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /// The baseline: the same number of bodies with the UAVs' mass, inertia and hull, a force that
 /// holds each against gravity, stepped the same way (one explicit fixed step per call).

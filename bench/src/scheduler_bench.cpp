@@ -11,6 +11,7 @@
 
 #include "uavsim/scheduler/policy.h"
 #include "uavsim/scheduler/solvers.h"
+#include "statistics.h"
 
 namespace uavsim::bench {
 namespace {
@@ -20,12 +21,6 @@ using scheduler::RewardKind;
 using scheduler::State;
 
 constexpr double kEpsilon = 0.5;
-
-double MedianOf(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 // Wall time of one call [ms].
 double TimeMs(const std::function<void()>& call) {
@@ -128,17 +123,17 @@ SchedulerBenchResult RunSchedulerBench(int repeats) {
     const auto policy = scheduler::MakePolicy("lookahead", kEpsilon, RewardKind::kNormalized, seed);
     lookahead.push_back(TimeMs([&] { policy->Decide(planned); }));
   }
-  r.exact_10x5_ms = MedianOf(exact_10x5);
-  r.exact_10x5_paper_ms = MedianOf(paper_10x5);
-  r.bruteforce_10x5_ms = MedianOf(brute_10x5);
-  r.exact_20x10_ms = MedianOf(exact_20x10);
-  r.large_1000x100_ms = MedianOf(large);
+  r.exact_10x5_ms = Median(exact_10x5);
+  r.exact_10x5_paper_ms = Median(paper_10x5);
+  r.bruteforce_10x5_ms = Median(brute_10x5);
+  r.exact_20x10_ms = Median(exact_20x10);
+  r.large_1000x100_ms = Median(large);
   r.large_gap = *std::max_element(gaps.begin(), gaps.end());
   double gap_sum = 0.0;
   for (double g : gaps) gap_sum += g;
   r.large_gap_mean = gap_sum / static_cast<double>(gaps.size());
   r.large_gap_instances = "the exact_20x10 states (20 UAVs x 10 towers x 1-2 panels)";
-  r.lookahead_10x5_ms = MedianOf(lookahead);
+  r.lookahead_10x5_ms = Median(lookahead);
   return r;
 }
 
