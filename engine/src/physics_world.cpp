@@ -40,7 +40,7 @@ struct PhysicsWorld::Impl {
   std::vector<vehicles::BodyState> last_state;     // kept for removed bodies
   std::vector<Contact> contacts;
   std::vector<std::pair<int, int>> touching_pairs, previous_pairs;
-  int new_collisions = 0;
+  std::vector<std::pair<int, int>> new_collisions;
 
   btCollisionShape* Shape(std::unique_ptr<btCollisionShape> shape) {
     shapes.push_back(std::move(shape));
@@ -177,10 +177,10 @@ void PhysicsWorld::Step() {
     note(b, a);
     if (a >= 0 && b >= 0) m.touching_pairs.emplace_back(std::min(a, b), std::max(a, b));
   }
-  m.new_collisions = 0;
+  m.new_collisions.clear();
   for (const auto& pair : m.touching_pairs) {
     if (std::find(m.previous_pairs.begin(), m.previous_pairs.end(), pair) == m.previous_pairs.end()) {
-      ++m.new_collisions;
+      m.new_collisions.push_back(pair);
     }
   }
 }
@@ -191,7 +191,9 @@ vehicles::BodyState PhysicsWorld::State(int body) const {
 }
 
 Contact PhysicsWorld::LastContact(int body) const { return impl_->contacts.at(body); }
-int PhysicsWorld::NewUavCollisions() const { return impl_->new_collisions; }
+const std::vector<std::pair<int, int>>& PhysicsWorld::NewUavCollisions() const {
+  return impl_->new_collisions;
+}
 double PhysicsWorld::dt_s() const { return impl_->dt; }
 
 }  // namespace uavsim::engine

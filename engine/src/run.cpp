@@ -177,7 +177,12 @@ nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
   j["frames_generated"] = frames_generated;
   j["frames_delivered"] = frames_delivered;
   j["bytes_delivered"] = static_cast<double>(frames_delivered) * s.content.bytes_per_frame;
-  j["uav_collisions"] = sim.uav_collisions();
+  j["uav_collisions"] = sim.uav_collisions().size();
+  ordered_json collisions = ordered_json::array();
+  for (const UavCollision& c : sim.uav_collisions()) {
+    collisions.push_back({{"t_s", c.t_s}, {"uavs", {c.uav_a, c.uav_b}}});
+  }
+  j["uav_collision_events"] = collisions;
   ordered_json faults = ordered_json::array();
   for (const NumericalFault& f : sim.numerical_faults()) {
     faults.push_back({{"t_s", f.t_s}, {"uav", f.uav}, {"what", f.what}});

@@ -18,11 +18,15 @@ constexpr double kRunawayRateRadps = 100.0;
 // the vertical descent starts over the middle of a 1.5 m panel.
 constexpr double kTripPointReachedM = 0.5;
 constexpr double kTripPointSettledMps = 0.5;
+// The last stretch of a descent onto a panel, flown at the landing speed [m].
+constexpr double kFinalDescentM = 3.0;
 // A returning UAV is back on its trajectory within this distance of its waypoint.
 constexpr double kRejoinedM = 2.0;
 // Region borders: a UAV hovering on a border jitters across it by millimetres; it must be this
 // far into the next region before it counts as having entered it.
 constexpr double kRegionHysteresisM = 1.0;
+// Two UAVs apart this long after touching make a new collision when they touch again [s].
+constexpr double kCollisionApartS = 1.0;
 // The weight and reward of the objective every run reports, whatever its policy optimizes.
 constexpr double kObjectiveEpsilon = 0.5;
 
@@ -198,13 +202,22 @@ Eigen::Vector3d Simulation::PanelTop(const ChargingTrip& trip) const {
   return scenario_.towers[trip.tower].PanelTop(trip.panel);
 }
 
+Eigen::Vector3d Simulation::ApproachPoint(const UavState& uav) const {
+  // Each UAV approaches at its own height, its survey layer's offset above the lowest layer, so
+  // two trips crossing on their way to or from towers never share an altitude; all of them stay
+  // below the survey layers, so no trip crosses a surveying UAV's altitude near a tower.
+  const std::vector<double>& layers = scenario_.plan.altitude_m;
+  const double offset_m = layers[uav.id] - *std::min_element(layers.begin(), layers.end());
+  return PanelTop(uav.trip) + Eigen::Vector3d(0, 0, scenario_.charging.approach_height_m + offset_m);
+}
+
 double Simulation::ReturnFlightTime(const UavState& uav, int epoch) const {
   // Climb to the approach point, then fly to the waypoint: horizontally at cruise speed plus the
   // time lost accelerating and braking (v / a_max), or climbing, whichever takes longer.
   const vehicles::ControllerSpec& c = scenario_.controller;
-  const Eigen::Vector3d approach = PanelTop(uav.trip) + Eigen::Vector3d(0, 0, scenario_.charging.approach_height_m);
+  const Eigen::Vector3d approach = ApproachPoint(uav);
   const Eigen::Vector3d w = scenario_.plan.Waypoint(epoch, uav.id);
-  const double climb_s = scenario_.charging.approach_height_m / c.max_climb_mps;
+  const double climb_s = (approach.z() - PanelTop(uav.trip).z()) / c.max_climb_mps;
   const double cruise_s = std::max((w - approach).head<2>().norm() / scenario_.cruise_speed_mps +
                                        scenario_.cruise_speed_mps / c.max_accel_mps2,
                                    std::abs(w.z() - approach.z()) / c.max_climb_mps);
@@ -219,7 +232,7 @@ vehicles::FlightTarget Simulation::TripTarget(UavState& uav, int epoch) {
     return target;
   }
   const Eigen::Vector3d panel = PanelTop(uav.trip);
-  const Eigen::Vector3d approach = panel + Eigen::Vector3d(0, 0, scenario_.charging.approach_height_m);
+  const Eigen::Vector3d approach = ApproachPoint(uav);
   const bool at_approach = (uav.body.p_W - approach).norm() < kTripPointReachedM &&
                            uav.body.v_W.norm() < kTripPointSettledMps;
   switch (uav.trip.phase) {
@@ -247,9 +260,12 @@ vehicles::FlightTarget Simulation::TripTarget(UavState& uav, int epoch) {
       target.position_W = approach;
       break;
     case TripPhase::kDescending:
-      // Aim below the surface so the descent speed holds until the hull touches the panel.
+      // Aim below the surface so the descent speed holds until the hull touches the panel; the
+      // last few metres at the landing speed.
       target.position_W = panel - Eigen::Vector3d(0, 0, 1.0);
-      target.max_vertical_mps = scenario_.charging.landing_speed_mps;
+      if (uav.body.p_W.z() - panel.z() < kFinalDescentM) {
+        target.max_vertical_mps = scenario_.charging.landing_speed_mps;
+      }
       break;
     default:
       target.position_W = waypoint;
@@ -313,7 +329,17 @@ void Simulation::Step() {
   }
   physics_->Step();
   ++tick_;
-  uav_collisions_ += physics_->NewUavCollisions();
+  for (const auto& [a, b] : physics_->NewUavCollisions()) {
+    // Bodies resting on each other make and break contact every few steps: one collision per
+    // pair until they have been apart for a second.
+    const auto same_pair = [&](const UavCollision& c) { return c.uav_a == a && c.uav_b == b; };
+    const auto last = std::find_if(collisions_.rbegin(), collisions_.rend(), same_pair);
+    if (last == collisions_.rend() || time_s() - last->last_contact_s > kCollisionApartS) {
+      collisions_.push_back({time_s(), a, b, time_s()});
+    } else {
+      last->last_contact_s = time_s();
+    }
+  }
   for (UavState& uav : uavs_) {
     if (physics_->HasBody(uav.id)) AfterStep(uav);
   }
@@ -379,8 +405,9 @@ void Simulation::AfterStep(UavState& uav) {
   if (contact == Contact::kTower && uav.trip.phase == TripPhase::kDescending) {
     Land(uav);
   } else if (contact == Contact::kGround ||
-             (contact == Contact::kTower && uav.mode == FlightMode::kFalling)) {
-    // Touching the ground, or a tower other than by landing, is the end of the vehicle.
+             (contact != Contact::kNone && uav.mode == FlightMode::kFalling)) {
+    // Touching the ground is the end of the vehicle, and so is a falling UAV hitting anything:
+    // a tower, or a UAV below it (which flies on, its collision recorded).
     Kill(uav);
   }
 }

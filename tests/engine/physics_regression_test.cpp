@@ -184,7 +184,7 @@ TEST(Flight, EveryUavReachesEveryWaypointAndSettles) {
     EXPECT_LT(max_speed[j], 1.01 * s.cruise_speed_mps) << "UAV " << j;
   }
   EXPECT_EQ(sim.uavs_alive(), m);
-  EXPECT_EQ(sim.uav_collisions(), 0);
+  EXPECT_TRUE(sim.uav_collisions().empty());
   EXPECT_TRUE(sim.numerical_faults().empty());
 }
 

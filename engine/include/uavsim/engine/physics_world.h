@@ -44,8 +44,8 @@ class PhysicsWorld {
   vehicles::BodyState State(int body) const;
   /// The most important contact of `body` in the last step (ground over tower over UAV).
   Contact LastContact(int body) const;
-  /// Number of UAV-UAV contact pairs that began in the last step.
-  int NewUavCollisions() const;
+  /// UAV-UAV contact pairs (lower handle first) that began in the last step.
+  const std::vector<std::pair<int, int>>& NewUavCollisions() const;
 
   double dt_s() const;
 

@@ -96,6 +96,14 @@ struct NumericalFault {
   std::string what;
 };
 
+/// Two UAVs touching: recorded when the contact begins.
+struct UavCollision {
+  double t_s = 0.0;
+  int uav_a = 0;
+  int uav_b = 0;
+  double last_contact_s = 0.0;  ///< contacts within a second of each other are one collision
+};
+
 /// One epoch's decision, with the state it was taken in.
 struct DecisionRecord {
   int epoch = 0;  ///< 0-based
@@ -134,7 +142,7 @@ class Simulation {
   int uavs_alive() const;
   /// Earliest death, or a negative value if every UAV lives.
   double first_death_s() const;
-  int uav_collisions() const { return uav_collisions_; }
+  const std::vector<UavCollision>& uav_collisions() const { return collisions_; }
   const std::vector<NumericalFault>& numerical_faults() const { return faults_; }
 
   /// The scheduler's snapshot for 0-based epoch `epoch`, taken now.
@@ -156,6 +164,7 @@ class Simulation {
   void ReleasePanel(UavState& uav);
   void Kill(UavState& uav);
   Eigen::Vector3d PanelTop(const ChargingTrip& trip) const;
+  Eigen::Vector3d ApproachPoint(const UavState& uav) const;
   double ReturnFlightTime(const UavState& uav, int epoch) const;
   double ExpectedFrames(int uav, int epoch, int now_epoch, const Eigen::Vector3d& from) const;
 
@@ -177,7 +186,7 @@ class Simulation {
   int control_every_ = 1;
   int telemetry_every_ = 1;
   std::int64_t epoch_every_ = 1;
-  int uav_collisions_ = 0;
+  std::vector<UavCollision> collisions_;
 };
 
 }  // namespace uavsim::engine
