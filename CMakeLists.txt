@@ -23,6 +23,9 @@ find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(assimp 5 REQUIRED CONFIG)
 find_package(PNG REQUIRED)
+# Video: H.264 in MP4 through FFmpeg's libraries (libx264 encoder); HUD text through FreeType.
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+find_package(Freetype REQUIRED)
 
 # Project-wide compile settings carried by an interface target instead of global flags.
 add_library(uavsim_options INTERFACE)

@@ -1,4 +1,28 @@
-# The OSMesa renderer arrives with the rendering issue; the target exists now so the dependency
-# graph is fixed from the start.
-add_library(uavsim_render INTERFACE)
+# The renderer: an OSMesa context (Mesa's llvmpipe; no display, no GPU), a scene built from
+# assimp-loaded assets, cameras, frame read-back and PNG files. OSMesa, GL, assimp and libpng stay
+# inside; the public headers speak plain structs.
+add_library(uavsim_render
+  src/asset_library.cpp
+  src/camera.cpp
+  src/derived_meshes.cpp
+  src/gl_program.cpp
+  src/gl_scene.cpp
+  src/null_backend.cpp
+  src/osmesa_backend.cpp
+  src/osmesa_context.cpp
+  src/png_io.cpp
+  src/raw_gl_loop.cpp
+  src/scene_builder.cpp
+  src/segmentation.cpp
+  src/shaders.cpp
+  src/sun.cpp
+  src/hud.cpp
+  src/video_writer.cpp)
 add_library(uavsim::render ALIAS uavsim_render)
+target_include_directories(uavsim_render PUBLIC include PRIVATE src)
+target_link_libraries(uavsim_render
+  PUBLIC uavsim::world Eigen3::Eigen
+  PRIVATE PkgConfig::OSMESA assimp::assimp PNG::PNG PkgConfig::LIBAV Freetype::Freetype
+          uavsim_options)
+# The source tree's assets, for the engine and tests to hand to an AssetLibrary.
+target_compile_definitions(uavsim_render PUBLIC UAVSIM_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

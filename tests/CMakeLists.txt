@@ -40,3 +40,18 @@ uavsim_add_test(scheduler_test
           scheduler/state_json_test.cpp
           scheduler/state_test.cpp
   LIBS uavsim::scheduler uavsim::assets tomlplusplus::tomlplusplus)
+
+# The video test decodes what it wrote, so it uses libavformat/libavcodec itself.
+uavsim_add_test(video_test SOURCES render/video_writer_test.cpp render/hud_test.cpp
+  LIBS uavsim::render PkgConfig::LIBAV)
+
+# The renderer, on its own tiny assets (and on the authored ones where they are there). libpng
+# reads 16-bit depth files back.
+uavsim_add_test(render_test
+  SOURCES render/asset_library_test.cpp
+          render/camera_test.cpp
+          render/osmesa_backend_test.cpp
+          render/png_io_test.cpp
+          render/scene_builder_test.cpp
+          render/sun_test.cpp
+  LIBS uavsim::render PNG::PNG)

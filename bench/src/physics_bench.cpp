@@ -66,7 +66,7 @@ double TimeSimulator(const engine::Scenario& s, double simulated_s) {
 
 PhysicsBenchResult RunPhysicsBench(double simulated_s, int repeats) {
   const engine::Scenario s = engine::LoadPaperScenario(
-      {{"simulation.physics_hz", "240"}, {"simulation.control_hz", "48"}});
+      {{"simulation.physics_hz", "240"}, {"simulation.control_hz", "48"}, {"scheduler.policy", "none"}});
   PhysicsBenchResult r;
   r.simulated_s = simulated_s;
   r.steps = static_cast<long>(simulated_s * s.simulation.physics_hz);

@@ -140,6 +140,18 @@ void PhysicsWorld::RemoveBody(int body) {
 
 bool PhysicsWorld::HasBody(int body) const { return impl_->uavs.at(body) != nullptr; }
 
+void PhysicsWorld::SetResting(int body, bool resting) {
+  btRigidBody* b = impl_->uavs.at(body).get();
+  if (!b) return;
+  if (resting) {
+    // Forced: a flying body is DISABLE_DEACTIVATION, which setActivationState will not leave.
+    b->forceActivationState(WANTS_DEACTIVATION);
+  } else {
+    b->forceActivationState(DISABLE_DEACTIVATION);
+    b->activate(true);
+  }
+}
+
 void PhysicsWorld::ApplyWrench(int body, const vehicles::Wrench& wrench) {
   btRigidBody* b = impl_->uavs[body].get();
   assert(b);

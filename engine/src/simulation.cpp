@@ -414,6 +414,7 @@ void Simulation::AfterStep(UavState& uav) {
 
 void Simulation::Land(UavState& uav) {
   rotors_[uav.id].Stop();
+  physics_->SetResting(uav.id, true);  // a still body on a panel costs Bullet nothing once asleep
   uav.control = {};
   uav.trip.phase = TripPhase::kOnPanel;
   uav.mode = FlightMode::kCharging;
@@ -436,6 +437,7 @@ void Simulation::Land(UavState& uav) {
 }
 
 void Simulation::TakeOff(UavState& uav) {
+  physics_->SetResting(uav.id, false);
   uav.trip.phase = TripPhase::kClimbing;
   uav.mode = FlightMode::kTransit;
   uav.control = {};

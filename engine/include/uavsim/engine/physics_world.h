@@ -36,6 +36,9 @@ class PhysicsWorld {
   void RemoveBody(int body);
   bool HasBody(int body) const;
 
+  /// A body at rest on a panel with its motors stopped may sleep (Bullet skips it until woken);
+  /// `false` wakes it and keeps it awake, as every flying body is.
+  void SetResting(int body, bool resting);
   /// Applies a wrench for the next step only (Bullet clears forces after every step).
   void ApplyWrench(int body, const vehicles::Wrench& wrench);
   /// One fixed step of dt_s, then the contact report of every body is refreshed.

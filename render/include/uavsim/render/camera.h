@@ -1,0 +1,56 @@
+// Cameras: intrinsics (CameraSpec), pose (CameraPose) and the matrices the renderer draws with.
+// Frames: world W is x east, y north, z up [m]; camera C is x right, y down, z along the optical
+// axis (the computer-vision convention), so a point with z_C > 0 is in front of the camera.
+// Pixel coordinates: u right, v down, from the top-left corner of the image; pixel (i, j) covers
+// [i, i + 1) x [j, j + 1) and its centre is (i + 0.5, j + 0.5).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <numbers>
+#include <optional>
+
+namespace uavsim::render {
+
+/// Intrinsics and mounting of a camera; constant through a run.
+struct CameraSpec {
+  int width = 224;                                          ///< [pixels]
+  int height = 224;                                         ///< [pixels]
+  double vertical_fov_rad = 84.0 * std::numbers::pi / 180;  ///< Phantom 4 Pro's 84 deg
+  double near_m = 0.5;    ///< near clip plane; clears the UAV's own airframe
+  double far_m = 4000.0;  ///< far clip plane; a 1250 m map seen across its diagonal
+  /// Gimbal pitch from the horizontal, negative down: -pi/2 is nadir.
+  double gimbal_pitch_rad = -std::numbers::pi / 2;
+
+  double aspect() const { return static_cast<double>(width) / height; }
+};
+
+/// Where a camera is and how it is turned: p_WC, and q_WC taking C vectors to W.
+struct CameraPose {
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WC = Eigen::Quaterniond::Identity();
+};
+
+/// A stabilised gimbal camera at the UAV's body origin: it follows the body's heading (the
+/// horizontal direction of its x axis), ignores its roll and pitch, and tilts by
+/// `gimbal_pitch_rad`. At nadir the top of the image points along the heading.
+CameraPose GimbalCameraPose(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB,
+                            double gimbal_pitch_rad);
+
+/// A camera at `eye_W` looking at `target_W`, the top of the image towards `up_W` (overview
+/// cameras). `up_W` must not be parallel to the line of sight.
+CameraPose LookAtCameraPose(const Eigen::Vector3d& eye_W, const Eigen::Vector3d& target_W,
+                            const Eigen::Vector3d& up_W = Eigen::Vector3d::UnitZ());
+
+/// OpenGL view matrix: world to GL eye coordinates (x right, y up, looking down -z).
+Eigen::Matrix4d ViewMatrix(const CameraPose& pose);
+/// OpenGL perspective projection for the spec's vertical FoV, aspect and clip planes.
+Eigen::Matrix4d ProjectionMatrix(const CameraSpec& spec);
+
+/// Pixel coordinates of world point `p_W` as the renderer draws it (same matrices), or nullopt
+/// when the point is behind the camera or outside the near/far range. Points outside the image
+/// give coordinates outside [0, width] x [0, height].
+std::optional<Eigen::Vector2d> ProjectToPixel(const CameraSpec& spec, const CameraPose& pose,
+                                              const Eigen::Vector3d& p_W);
+
+}  // namespace uavsim::render

@@ -1,0 +1,112 @@
+// The heads-up display painted over video frames on the CPU: text through FreeType (DejaVu fonts),
+// translucent panels, battery and data bars. FreeType types stay inside render/src/hud.cpp.
+//
+// Pixel coordinates are those of RgbImage: x right, y down, from the top-left corner; a rectangle
+// (x, y, w, h) covers [x, x + w) x [y, y + h). Everything drawn is clipped to the image.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "uavsim/render/image.h"
+
+namespace uavsim::render {
+
+/// An 8-bit sRGB colour.
+struct Rgb {
+  std::uint8_t r, g, b;
+};
+
+/// What the HUD shows at one instant of a run. The per-UAV vectors are indexed by UAV (UAV 1 is
+/// index 0) and have one length; the tower vector by tower.
+struct HudState {
+  double t_s = 0;                    ///< simulated time [s]
+  std::string policy;                ///< the scheduling policy's name
+  std::vector<double> uav_soc;       ///< state of charge, a fraction of full [0, 1]
+  std::vector<bool> uav_charging;    ///< on a charging panel now
+  std::vector<bool> uav_dead;        ///< battery exhausted: out of the run
+  std::vector<double> tower_frames;  ///< frames each tower has received [frames]
+  /// The length of a full data bar [frames]; at most 0 leaves every bar empty.
+  double max_tower_frames = 0;
+};
+
+/// The fonts the HUD draws with.
+struct HudFonts {
+  std::filesystem::path sans = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  std::filesystem::path mono = "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf";
+};
+
+enum class HudFont { kSans, kMono };
+
+/// The box a line of text covers [pixels]: the line box (advances x ascender to descender)
+/// widened to any ink outside it; DrawText at (x, y) paints inside [x, x + width) x
+/// [y, y + height), with the baseline at y + baseline.
+struct TextExtent {
+  int width = 0;
+  int height = 0;
+  int baseline = 0;
+};
+
+/// Battery bar colours by state of charge: green above 50 %, amber from 20 % to 50 %, red below.
+inline constexpr Rgb kBatteryGreen{76, 175, 80};
+inline constexpr Rgb kBatteryAmber{255, 179, 0};
+inline constexpr Rgb kBatteryRed{229, 57, 53};
+/// Dead UAVs' labels and bars.
+inline constexpr Rgb kDeadGrey{128, 128, 128};
+/// The charging mark (a lightning bolt).
+inline constexpr Rgb kChargingYellow{255, 221, 0};
+
+/// The battery colour for a state of charge `soc` in [0, 1].
+Rgb BatteryColour(double soc);
+
+/// "t = HH:MM:SS" for a simulated time [s], whole seconds rounded down; hours run past 99 if
+/// needed, negative times show as 00:00:00.
+std::string FormatClock(double t_s);
+
+/// Blends `colour` over the rectangle with opacity `alpha` in [0, 1] (clamped).
+void FillRect(RgbImage& image, int x, int y, int w, int h, Rgb colour, double alpha);
+
+/// A battery bar in the rectangle: a dark track, filled from the left by `soc` (clamped to [0, 1],
+/// NaN as 0) in BatteryColour(soc); a dead UAV's bar is an empty grey track.
+void DrawBatteryBar(RgbImage& image, int x, int y, int w, int h, double soc, bool dead);
+
+/// A lightning bolt filling the rectangle, anti-aliased, in kChargingYellow.
+void DrawChargingMark(RgbImage& image, int x, int y, int w, int h);
+
+/// Draws text and the composed HUD. Holds the loaded fonts and a cache of rendered glyphs, so
+/// keep one for a whole video. Not thread-safe.
+class Hud {
+ public:
+  /// Loads both fonts; std::runtime_error naming the file (and FreeType's reason) if one is
+  /// missing or unreadable.
+  explicit Hud(const HudFonts& fonts = {});
+  ~Hud();
+  Hud(Hud&&) noexcept;
+  Hud& operator=(Hud&&) noexcept;
+  Hud(const Hud&) = delete;
+  Hud& operator=(const Hud&) = delete;
+
+  /// The box DrawText would paint for one line of UTF-8 `text` at `pixel_size` [pixels, the em
+  /// height]. pixel_size must be positive: std::invalid_argument otherwise.
+  TextExtent MeasureText(const std::string& text, int pixel_size, HudFont font = HudFont::kSans);
+
+  /// Paints one line of UTF-8 `text` with its box's top-left corner at (x, y), glyph coverage
+  /// alpha-blended over the image (anti-aliased, no kerning).
+  void DrawText(RgbImage& image, int x, int y, const std::string& text, int pixel_size, Rgb colour,
+                HudFont font = HudFont::kSans);
+
+  /// The whole HUD: clock and policy at the top left, a battery bar per UAV along the left (with
+  /// the charging mark, or "dead"), a data bar per tower at the bottom right. Laid out for
+  /// 1280 x 720 and scaled with the image's size. Per-UAV vectors of unequal length:
+  /// std::invalid_argument with the lengths.
+  void DrawHud(RgbImage& image, const HudState& state);
+
+ private:
+  struct Fonts;  // FreeType state and glyph cache
+  std::unique_ptr<Fonts> fonts_;
+};
+
+}  // namespace uavsim::render

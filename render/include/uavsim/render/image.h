@@ -1,0 +1,53 @@
+// Images as plain buffers (row-major, top row first) and their PNG files. PNG output is
+// deterministic: the same image gives the same bytes (fixed compression, no time chunk).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace uavsim::render {
+
+/// 8-bit RGB, 3 bytes a pixel.
+struct RgbImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+
+/// 8-bit RGBA, 4 bytes a pixel, straight (not premultiplied) alpha.
+struct RgbaImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;
+};
+
+/// Planar depth: distance along the optical axis to the nearest opaque surface [m]; +infinity
+/// where the ray meets nothing (sky). Smoke and flames leave no depth.
+struct DepthImage {
+  int width = 0;
+  int height = 0;
+  std::vector<float> depth_m;
+};
+
+/// One SegClass value a pixel.
+struct SegmentationImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> class_id;
+};
+
+/// Writes 8-bit RGB. Throws std::runtime_error naming the file if it cannot be written.
+void WritePng(const std::filesystem::path& file, const RgbImage& image);
+/// Writes 8-bit RGBA (textures, overlays).
+void WritePng(const std::filesystem::path& file, const RgbaImage& image);
+/// Writes 16-bit grey in millimetres, rounded, clipped to [0, 65535] (65.535 m; sky is 65535).
+void WriteDepthPng(const std::filesystem::path& file, const DepthImage& image);
+/// Writes 8-bit grey class ids.
+void WriteSegmentationPng(const std::filesystem::path& file, const SegmentationImage& image);
+
+/// Reads any PNG (grey, palette, RGB, with or without alpha, 8 or 16 bits) as 8-bit RGBA.
+/// Throws std::runtime_error naming the file and libpng's reason.
+RgbaImage ReadPng(const std::filesystem::path& file);
+
+}  // namespace uavsim::render

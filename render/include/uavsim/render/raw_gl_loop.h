@@ -1,0 +1,11 @@
+// The baseline of `uavsim bench render`: what bare OSMesa does with the same work.
+#pragma once
+
+namespace uavsim::render {
+
+/// Frames per second of a bare loop on a fresh OSMesa context: one trivial shader, one draw call
+/// of a `triangles`-triangle grid covering the screen, then the same RGBA read-back a frame ends
+/// with; `frames` frames timed after a warm-up.
+double RawOsMesaFps(long triangles, int width, int height, int frames);
+
+}  // namespace uavsim::render

@@ -1,0 +1,86 @@
+// Render backends: the interface the engine draws frames through, the OSMesa backend that makes
+// pixels (Mesa's llvmpipe, no display, no GPU) and a null backend for runs that need none.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "uavsim/render/asset_library.h"
+#include "uavsim/render/camera.h"
+#include "uavsim/render/image.h"
+#include "uavsim/render/scene.h"
+
+namespace uavsim::render {
+
+/// One camera's view of the scene.
+struct CameraView {
+  CameraSpec spec;
+  CameraPose pose;
+  int hidden_uav = -1;  ///< a UAV not drawn (the camera's own carrier), or -1
+};
+
+/// What a frame holds besides RGB.
+struct FrameOutputs {
+  bool depth = false;
+  bool segmentation = false;
+};
+
+/// What a frame cost: how much of the scene was drawn after culling.
+struct FrameStats {
+  int instances_drawn = 0;   ///< meshes drawn (ground tiles, props, towers, UAVs)
+  int instances_culled = 0;  ///< meshes outside the view frustum
+  int sprites_drawn = 0;     ///< flames, glows and smoke puffs
+  int draw_calls = 0;
+  long triangles = 0;  ///< mesh and sprite triangles submitted
+};
+
+/// A rendered frame. Images are top row first; those not requested are left empty (0 x 0).
+struct Frame {
+  RgbImage rgb;
+  DepthImage depth;
+  SegmentationImage segmentation;
+  FrameStats stats;
+};
+
+class RenderBackend {
+ public:
+  virtual ~RenderBackend() = default;
+
+  /// Replaces the scene; static geometry is built here, once, not per frame.
+  virtual void SetScene(const SceneSpec& scene) = 0;
+  /// Renders one frame into `frame`, reusing its buffers.
+  virtual void Render(const SceneSnapshot& snapshot, const CameraView& view,
+                      const FrameOutputs& outputs, Frame* frame) = 0;
+  /// What draws: the GL version and renderer, or "null".
+  virtual std::string Describe() const = 0;
+};
+
+/// Draws nothing: frames come back empty and free. For runs and tests that need no pixels.
+class NullBackend final : public RenderBackend {
+ public:
+  void SetScene(const SceneSpec& scene) override;
+  void Render(const SceneSnapshot& snapshot, const CameraView& view, const FrameOutputs& outputs,
+              Frame* frame) override;
+  std::string Describe() const override;
+};
+
+/// Draws with OpenGL 3.3 core on an OSMesa context of its own. Models and textures come from
+/// `assets`, which must outlive the backend. Throws std::runtime_error if no context can be made.
+class OsMesaBackend final : public RenderBackend {
+ public:
+  explicit OsMesaBackend(AssetLibrary& assets);
+  ~OsMesaBackend() override;
+  OsMesaBackend(const OsMesaBackend&) = delete;
+  OsMesaBackend& operator=(const OsMesaBackend&) = delete;
+
+  void SetScene(const SceneSpec& scene) override;
+  void Render(const SceneSnapshot& snapshot, const CameraView& view, const FrameOutputs& outputs,
+              Frame* frame) override;
+  std::string Describe() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace uavsim::render

@@ -1,0 +1,875 @@
+#include "gl_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "derived_meshes.h"
+#include "fixed_hash.h"
+#include "frustum.h"
+#include "shaders.h"
+#include "uavsim/world/tower.h"
+
+namespace uavsim::render {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kFlameFps = 12.0;  // flame frames shown per second: a flicker, not a blur
+constexpr int kUavHeadroom = 64;    // UAV instances the buffers hold before they must grow
+constexpr int kScorchSides = 24;
+constexpr int kGroundGridCells = 8;  // per region side: 16 m squares for the macro modulation
+constexpr int kApronRegions = 2;     // rings of ground tiles around the map: 250 m at 125 m regions
+// A fragment of a flame or of embers is fire where it is at least half opaque: the faint rims
+// of the textures do not count.
+constexpr float kFireClassOpacity = 0.5f;
+constexpr float kNoClass = 2.0f;  // an opacity no fragment reaches: the class buffer is kept
+constexpr std::uint8_t kSmokeClassCoverage = 102;  // 40% of 255
+// Sizes relative to a fire's radius, as the assets' fire models have them: embers 1.15 times the
+// burning patch, glow 1.8 times; scorched ground beyond the embers.
+constexpr double kEmberScale = 1.15;
+constexpr double kGlowScale = 1.8;
+constexpr double kScorchScale = 1.3;
+constexpr double kFlameLeap = 0.12;  // flames grow and shrink by this fraction as they flicker
+// Heights above the ground of what lies flat on it, clear of depth fighting at 100 m with a 24-bit
+// depth buffer and a 0.5 m near plane (1.2 mm a step), as the assets lay their roads (2 and 3 cm).
+constexpr double kScorchLiftM = 0.01;
+constexpr double kEmberLiftM = 0.04;
+constexpr double kGlowLiftM = 0.05;
+// A puff this faint changes no pixel by more than a few steps of 8-bit colour, yet fills as much
+// as any: it is left out.
+constexpr double kFaintestPuff = 0.04;
+// Level of detail: an instance whose bounding sphere projects to a radius under 8 pixels is drawn
+// from its model clustered to 3 x 3 x 3 cells (cells of 5 pixels at most, and the vertices move
+// less), which cuts trees, bushes and vehicles to a third of their triangles or less. Models
+// already this coarse are drawn as they are.
+constexpr double kCoarseBelowPx = 8.0;
+constexpr int kCoarseCells = 3;
+constexpr long kCoarseFromTriangles = 48;
+
+/// Bilinear resampling, so the layers of a sprite array share one size.
+RgbaImage Resample(const RgbaImage& in, int width, int height) {
+  if (in.width == width && in.height == height) return in;
+  RgbaImage out;
+  out.width = width;
+  out.height = height;
+  out.rgba.resize(static_cast<std::size_t>(width) * height * 4);
+  for (int y = 0; y < height; ++y) {
+    const double sy = std::clamp((y + 0.5) * in.height / height - 0.5, 0.0, in.height - 1.0);
+    const int y0 = static_cast<int>(sy), y1 = std::min(y0 + 1, in.height - 1);
+    const double fy = sy - y0;
+    for (int x = 0; x < width; ++x) {
+      const double sx = std::clamp((x + 0.5) * in.width / width - 0.5, 0.0, in.width - 1.0);
+      const int x0 = static_cast<int>(sx), x1 = std::min(x0 + 1, in.width - 1);
+      const double fx = sx - x0;
+      for (int c = 0; c < 4; ++c) {
+        const auto at = [&](int xx, int yy) {
+          return static_cast<double>(
+              in.rgba[(static_cast<std::size_t>(yy) * in.width + xx) * 4 + c]);
+        };
+        const double v = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) +
+                         fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+        out.rgba[(static_cast<std::size_t>(y) * width + x) * 4 + c] =
+            static_cast<std::uint8_t>(std::lround(v));
+      }
+    }
+  }
+  return out;
+}
+
+Eigen::Vector3f HazeColour(const Atmosphere& a, const SunLight& sun) {
+  // Haze is lit air: it darkens with the light, to 8% of its day colour at night.
+  return a.haze_rgb * (0.08f + 0.92f * sun.daylight);
+}
+
+void SetVec3(GLint location, const Eigen::Vector3f& v) {
+  glUniform3f(location, v.x(), v.y(), v.z());
+}
+
+void InstanceAttributes(GLuint first_location, std::size_t first_instance, int vec4s) {
+  const std::size_t stride = vec4s * 4 * sizeof(float);
+  for (int k = 0; k < vec4s; ++k) {
+    glVertexAttribPointer(
+        first_location + k, 4, GL_FLOAT, GL_FALSE, static_cast<GLsizei>(stride),
+        reinterpret_cast<const void*>(first_instance * stride + k * 4 * sizeof(float)));
+  }
+}
+
+}  // namespace
+
+/// Vertices and indices of every mesh of a scene, each model's geometry stored once.
+struct GlScene::Geometry {
+  std::vector<Vertex> vertices;
+  std::vector<std::uint32_t> indices;
+  std::map<const Model*, std::pair<GLint, std::size_t>> placed;  ///< base vertex, first index
+};
+
+GlScene::GlScene(AssetLibrary& assets)
+    : assets_(assets),
+      mesh_program_(shaders::kMeshVertex, shaders::kMeshFragment),
+      cutout_program_(shaders::kMeshVertex, shaders::kMeshFragment, "#define ALPHA_CUTOUT 1\n"),
+      sprite_program_(shaders::kSpriteVertex, shaders::kSpriteFragment),
+      scorch_disc_(ScorchDisc(kScorchSides)) {
+  const auto mesh_uniforms = [](const GlProgram& p) {
+    MeshUniforms u;
+    u.view_proj = p.Uniform("u_view_proj");
+    u.eye = p.Uniform("u_eye");
+    u.sun_dir = p.Uniform("u_sun_dir");
+    u.sun_rgb = p.Uniform("u_sun_rgb");
+    u.ambient_rgb = p.Uniform("u_ambient_rgb");
+    u.haze_rgb = p.Uniform("u_haze_rgb");
+    u.haze_density = p.Uniform("u_haze_density");
+    u.diffuse = p.Uniform("u_diffuse");
+    u.emissive = p.Uniform("u_emissive");
+    u.emissive_only = p.Uniform("u_emissive_only");
+    u.macro = p.Uniform("u_macro");
+    u.class_value = p.Uniform("u_class");
+    glUseProgram(p.id());
+    glUniform1i(p.Uniform("u_diffuse_map"), 0);
+    glUniform1i(p.Uniform("u_emissive_map"), 1);
+    glUniform1i(p.Uniform("u_macro_map"), 2);
+    return u;
+  };
+  mesh_uniforms_ = mesh_uniforms(mesh_program_);
+  cutout_uniforms_ = mesh_uniforms(cutout_program_);
+  const GlProgram& s = sprite_program_;
+  sprite_uniforms_ = {s.Uniform("u_view_proj"),    s.Uniform("u_axis_right"),
+                      s.Uniform("u_axis_up"),      s.Uniform("u_eye"),
+                      s.Uniform("u_haze_density"), s.Uniform("u_light"),
+                      s.Uniform("u_haze_rgb"),     s.Uniform("u_mode"),
+                      s.Uniform("u_class"),        s.Uniform("u_class_opacity")};
+  glUseProgram(s.id());
+  glUniform1i(s.Uniform("u_sprites"), 0);
+
+  const std::uint8_t white[4] = {255, 255, 255, 255};
+  glGenTextures(1, &white_texture_);
+  glBindTexture(GL_TEXTURE_2D, white_texture_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+
+  // Meshes: vertex attributes 0-2 from the mesh buffer, per-instance 3-5 from the instance
+  // buffer (their offsets are set per draw).
+  glGenVertexArrays(1, &mesh_vao_);
+  glGenBuffers(1, &mesh_vbo_);
+  glGenBuffers(1, &mesh_ibo_);
+  glGenBuffers(1, &instance_vbo_);
+  glBindVertexArray(mesh_vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ibo_);
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                        reinterpret_cast<const void*>(offsetof(Vertex, position_m)));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                        reinterpret_cast<const void*>(offsetof(Vertex, normal)));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                        reinterpret_cast<const void*>(offsetof(Vertex, uv)));
+  glBindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+  for (GLuint k = 3; k < 6; ++k) {
+    glEnableVertexAttribArray(k);
+    glVertexAttribDivisor(k, 1);
+  }
+  InstanceAttributes(3, 0, 3);
+
+  // Sprites: a unit quad (triangle strip) and per-instance attributes 1-3.
+  const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};
+  glGenVertexArrays(1, &sprite_vao_);
+  glGenBuffers(1, &quad_vbo_);
+  glGenBuffers(1, &sprite_vbo_);
+  glBindVertexArray(sprite_vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, sprite_vbo_);
+  for (GLuint k = 1; k < 4; ++k) {
+    glEnableVertexAttribArray(k);
+    glVertexAttribDivisor(k, 1);
+  }
+  InstanceAttributes(1, 0, 3);
+  glBindVertexArray(0);
+}
+
+GlScene::~GlScene() {
+  for (const auto& [texture, id] : textures_) glDeleteTextures(1, &id);
+  const GLuint textures[] = {white_texture_, effects_array_};
+  glDeleteTextures(2, textures);
+  const GLuint buffers[] = {mesh_vbo_, mesh_ibo_, instance_vbo_, quad_vbo_, sprite_vbo_};
+  glDeleteBuffers(5, buffers);
+  const GLuint arrays[] = {mesh_vao_, sprite_vao_};
+  glDeleteVertexArrays(2, arrays);
+}
+
+GLuint GlScene::TextureOf(const Texture* texture) {
+  if (texture == nullptr) return white_texture_;
+  auto it = textures_.find(texture);
+  if (it != textures_.end()) return it->second;
+  GLuint id = 0;
+  glGenTextures(1, &id);
+  glBindTexture(GL_TEXTURE_2D, id);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, texture->image.width, texture->image.height, 0, GL_RGBA,
+               GL_UNSIGNED_BYTE, texture->image.rgba.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  // Mipmapped, as a nadir frame sees ground textures far smaller than authored; the nearest
+  // level rather than a blend of two, which halves llvmpipe's texture cost for no visible loss
+  // in frames whose pixels are all about the same distance away.
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  textures_.emplace(texture, id);
+  return id;
+}
+
+void GlScene::BuildEffects(const EffectTextures& effects) {
+  if (effects.flame_frames.empty() || effects.ember.empty() || effects.glow.empty() ||
+      effects.smoke.empty()) {
+    throw std::invalid_argument(
+        "scene has fire or smoke but its effect textures are incomplete (flame frames, ember, "
+        "glow and smoke are all needed)");
+  }
+  std::vector<std::string> files = effects.flame_frames;
+  files.push_back(effects.ember);
+  files.push_back(effects.glow);
+  files.insert(files.end(), effects.smoke.begin(), effects.smoke.end());
+  flame_layers_ = static_cast<int>(effects.flame_frames.size());
+  ember_layer_ = flame_layers_;
+  glow_layer_ = flame_layers_ + 1;
+  first_smoke_layer_ = flame_layers_ + 2;
+  if (files == effect_files_) return;
+
+  glDeleteTextures(1, &effects_array_);
+  const RgbaImage& first = assets_.LoadTexture(files.front()).image;
+  const int w = first.width, h = first.height;
+  glGenTextures(1, &effects_array_);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, effects_array_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, w, h, static_cast<GLsizei>(files.size()), 0,
+               GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const RgbaImage layer = Resample(assets_.LoadTexture(files[k]).image, w, h);
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, static_cast<GLint>(k), w, h, 1, GL_RGBA,
+                    GL_UNSIGNED_BYTE, layer.rgba.data());
+  }
+  glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  effect_files_ = files;
+}
+
+int GlScene::AddMaterial(const Material& m) {
+  auto it = material_index_.find(&m);
+  if (it != material_index_.end()) return it->second;
+  GpuMaterial g;
+  g.diffuse_texture = TextureOf(m.diffuse_map);
+  g.emissive_texture = TextureOf(m.emissive_map);
+  g.diffuse = m.diffuse;
+  g.emissive = m.emissive;
+  g.emissive_only = m.emissive.maxCoeff() > 0.0f;
+  g.cutout = m.diffuse_map != nullptr && m.diffuse_map->has_alpha;
+  g.class_value = static_cast<float>(m.seg_class) / 255.0f;
+  materials_.push_back(g);
+  return material_index_[&m] = static_cast<int>(materials_.size()) - 1;
+}
+
+int GlScene::AddMesh(const Model& model, int material_override, Layer layer, Geometry* geometry) {
+  auto placed = geometry->placed.find(&model);
+  if (placed == geometry->placed.end()) {
+    const auto base = static_cast<GLint>(geometry->vertices.size());
+    const std::size_t first = geometry->indices.size();
+    geometry->vertices.insert(geometry->vertices.end(), model.vertices.begin(),
+                              model.vertices.end());
+    geometry->indices.insert(geometry->indices.end(), model.indices.begin(), model.indices.end());
+    placed = geometry->placed.emplace(&model, std::make_pair(base, first)).first;
+  }
+  GpuMesh mesh;
+  mesh.layer = layer;
+  mesh.sphere_centre = model.sphere_centre;
+  mesh.sphere_radius_m = model.sphere_radius_m;
+  for (const Submesh& s : model.submeshes) {
+    GpuSubmesh g;
+    g.material =
+        AddMaterial(model.materials[material_override >= 0 ? material_override : s.material]);
+    g.index_count = static_cast<GLsizei>(s.index_count);
+    g.index_offset_bytes = (placed->second.second + s.first_index) * sizeof(std::uint32_t);
+    g.base_vertex = placed->second.first;
+    mesh.submeshes.push_back(g);
+  }
+  meshes_.push_back(std::move(mesh));
+  return static_cast<int>(meshes_.size()) - 1;
+}
+
+void GlScene::AddInstance(int mesh, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q,
+                          const Eigen::Vector3d& scale, std::vector<Instance>* out) const {
+  const GpuMesh& m = meshes_[mesh];
+  Instance i;
+  i.mesh = mesh;
+  i.data = {static_cast<float>(p_W.x()),   static_cast<float>(p_W.y()),
+            static_cast<float>(p_W.z()),   0.0f,
+            static_cast<float>(q.x()),     static_cast<float>(q.y()),
+            static_cast<float>(q.z()),     static_cast<float>(q.w()),
+            static_cast<float>(scale.x()), static_cast<float>(scale.y()),
+            static_cast<float>(scale.z()), 0.0f};
+  i.centre_W = (p_W + q * scale.cwiseProduct(m.sphere_centre.cast<double>())).cast<float>();
+  i.radius_m = static_cast<float>(m.sphere_radius_m * scale.cwiseAbs().maxCoeff());
+  out->push_back(i);
+}
+
+void GlScene::SetScene(const SceneSpec& scene) {
+  const world::GridMap& map = scene.map;
+  if (map.size_m <= 0.0 || map.regions_per_side <= 0) {
+    throw std::invalid_argument("scene map: size " + std::to_string(map.size_m) + " m with " +
+                                std::to_string(map.regions_per_side) +
+                                " regions a side (both must be positive)");
+  }
+  if (static_cast<int>(scene.regions.size()) != map.region_count()) {
+    throw std::invalid_argument("scene: " + std::to_string(scene.regions.size()) +
+                                " region looks for a map of " + std::to_string(map.region_count()) +
+                                " regions");
+  }
+  materials_.clear();
+  material_index_.clear();
+  meshes_.clear();
+  Geometry geometry;
+  std::vector<Instance> instances;
+
+  // Ground: the tile model with each region's material, scaled to the region; as a grid when
+  // a macro texture modulates it per vertex.
+  const Model& ground = assets_.LoadModel(scene.ground_asset);
+  ground_grid_ = GroundGrid(ground, kGroundGridCells);
+  const Model& ground_mesh = scene.ground_macro.empty() ? ground : ground_grid_;
+  const Eigen::Vector3f extent = ground.bounds_max - ground.bounds_min;
+  const double cell_m = map.region_size_m();
+  const Eigen::Vector3d tile_scale(cell_m / extent.x(), cell_m / extent.y(), 1.0);
+  const Eigen::Vector3d tile_centre =
+      tile_scale.cwiseProduct((0.5f * (ground.bounds_min + ground.bounds_max)).cast<double>());
+  macro_texture_ = scene.ground_macro.empty() ? white_texture_
+                                              : TextureOf(&assets_.LoadTexture(scene.ground_macro));
+  std::map<std::string, int> ground_meshes;
+  for (int r = 0; r < map.region_count(); ++r) {
+    const std::string& name = scene.regions[r].ground_material;
+    auto it = ground_meshes.find(name);
+    if (it == ground_meshes.end()) {
+      const int material = ground.FindMaterial(name);
+      if (material < 0) {
+        throw std::invalid_argument("region " + std::to_string(r) + ": ground material '" + name +
+                                    "' is not in " + ground.file.string());
+      }
+      it = ground_meshes.emplace(name, AddMesh(ground_mesh, material, Layer::kGround, &geometry))
+               .first;
+    }
+    const Eigen::Vector2d c = map.RegionCentre(r);
+    AddInstance(it->second, Eigen::Vector3d(c.x() - tile_centre.x(), c.y() - tile_centre.y(), 0.0),
+                Eigen::Quaterniond::Identity(), tile_scale, &instances);
+  }
+  // An apron of bare ground around the map, continuing its edge regions, so cameras over the
+  // border see land rather than sky.
+  const int side = map.regions_per_side;
+  for (int iy = -kApronRegions; iy < side + kApronRegions; ++iy) {
+    for (int ix = -kApronRegions; ix < side + kApronRegions; ++ix) {
+      if (ix >= 0 && iy >= 0 && ix < side && iy < side) continue;
+      const int edge = std::clamp(iy, 0, side - 1) * side + std::clamp(ix, 0, side - 1);
+      const Eigen::Vector2d c((ix + 0.5) * cell_m, (iy + 0.5) * cell_m);
+      AddInstance(ground_meshes.at(scene.regions[edge].ground_material),
+                  Eigen::Vector3d(c.x() - tile_centre.x(), c.y() - tile_centre.y(), 0.0),
+                  Eigen::Quaterniond::Identity(), tile_scale, &instances);
+    }
+  }
+
+  std::map<std::string, int> prop_meshes;
+  const auto prop_mesh = [&](const std::string& asset) {
+    auto it = prop_meshes.find(asset);
+    if (it == prop_meshes.end()) {
+      const Model& model = assets_.LoadModel(asset);
+      const int mesh = AddMesh(model, -1, Layer::kProp, &geometry);
+      if (model.triangles() >= kCoarseFromTriangles) {
+        auto coarse = coarse_models_.find(&model);
+        if (coarse == coarse_models_.end()) {
+          coarse = coarse_models_.emplace(&model, ClusterVertices(model, kCoarseCells)).first;
+        }
+        const int coarse_mesh = AddMesh(coarse->second, -1, Layer::kProp, &geometry);
+        meshes_[mesh].coarse = coarse_mesh;
+      }
+      it = prop_meshes.emplace(asset, mesh).first;
+    }
+    return it->second;
+  };
+  for (const PropPlacement& p : scene.props) {
+    AddInstance(prop_mesh(p.asset), p.position_m,
+                Eigen::Quaterniond(Eigen::AngleAxisd(p.yaw_rad, Eigen::Vector3d::UnitZ())), p.scale,
+                &instances);
+  }
+  if (!scene.towers.empty()) {
+    const int mesh = prop_mesh(scene.tower_asset);
+    // The model's mast top is its panel's thickness below its top; stretch the mast to height.
+    const double mast_m =
+        assets_.LoadModel(scene.tower_asset).bounds_max.z() - world::TowerSpec::kPanelThicknessM;
+    for (const TowerPlacement& t : scene.towers) {
+      AddInstance(mesh, Eigen::Vector3d(t.base_xy_m.x(), t.base_xy_m.y(), 0.0),
+                  Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.0, 1.0, t.height_m / mast_m),
+                  &instances);
+    }
+  }
+  if (!scene.fires.empty()) {
+    const int burnt = ground.FindMaterial("ground_burnt");
+    if (burnt < 0) {
+      throw std::invalid_argument("scene has fires but " + ground.file.string() +
+                                  " has no ground_burnt material for their scorched ground");
+    }
+    scorch_disc_.materials = {ground.materials[burnt]};
+    const int mesh = AddMesh(scorch_disc_, -1, Layer::kProp, &geometry);
+    for (std::size_t f = 0; f < scene.fires.size(); ++f) {
+      const FireSpec& fire = scene.fires[f];
+      const double r = kScorchScale * fire.radius_m;
+      AddInstance(
+          mesh, fire.centre_m + Eigen::Vector3d(0, 0, kScorchLiftM),
+          Eigen::Quaterniond(Eigen::AngleAxisd(kTwoPi * Hash01(f), Eigen::Vector3d::UnitZ())),
+          Eigen::Vector3d(r, r, 1.0), &instances);
+    }
+  }
+  uav_mesh_ = assets_.HasModel(scene.uav_asset) ? prop_mesh(scene.uav_asset) : -1;
+
+  // Cells: one per region; an instance belongs to the region under its origin (clamped).
+  cells_.assign(map.region_count(), Cell{});
+  std::vector<int> cell_of(instances.size());
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    const int ix =
+        std::clamp(static_cast<int>(std::floor(instances[i].data[0] / cell_m)), 0, side - 1);
+    const int iy =
+        std::clamp(static_cast<int>(std::floor(instances[i].data[1] / cell_m)), 0, side - 1);
+    cell_of[i] = iy * side + ix;
+    ++cells_[cell_of[i]].count;
+  }
+  for (std::size_t c = 1; c < cells_.size(); ++c)
+    cells_[c].first = cells_[c - 1].first + cells_[c - 1].count;
+  instances_.resize(instances.size());
+  std::vector<int> fill(cells_.size(), 0);
+  for (Cell& c : cells_) {
+    c.lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+    c.hi = -c.lo;
+  }
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    Cell& c = cells_[cell_of[i]];
+    instances_[c.first + fill[cell_of[i]]++] = instances[i];
+    const Eigen::Vector3f r = Eigen::Vector3f::Constant(instances[i].radius_m);
+    c.lo = c.lo.cwiseMin(instances[i].centre_W - r);
+    c.hi = c.hi.cwiseMax(instances[i].centre_W + r);
+  }
+
+  glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(geometry.vertices.size() * sizeof(Vertex)),
+               geometry.vertices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(mesh_vao_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(geometry.indices.size() * sizeof(std::uint32_t)),
+               geometry.indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+
+  // Fire and smoke.
+  fires_ = scene.fires;
+  fire_bounds_.clear();
+  std::size_t sprites = 0;
+  for (const FireSpec& f : fires_) {
+    double top = 0.0;
+    for (const Flame& flame : f.flames) top = std::max(top, flame.height_m);
+    const double reach = std::max(kGlowScale * f.radius_m, f.radius_m + (1.0 + kFlameLeap) * top);
+    fire_bounds_.push_back({f.centre_m.cast<float>(), static_cast<float>(reach + 1.0)});
+    sprites += f.flames.size() + 2;
+  }
+  plumes_ = scene.smoke;
+  plume_bounds_.clear();
+  std::size_t puffs = 0;
+  for (const SmokePlume& p : plumes_) {
+    if (p.texture < 0 || p.texture >= static_cast<int>(scene.effects.smoke.size())) {
+      throw std::invalid_argument("smoke plume texture " + std::to_string(p.texture) + " of " +
+                                  std::to_string(scene.effects.smoke.size()) + " smoke textures");
+    }
+    const Eigen::Vector3d mid =
+        p.source_m + 0.5 * Eigen::Vector3d(p.drift_m.x(), p.drift_m.y(), p.height_m);
+    const double reach = 0.5 * std::hypot(p.height_m, p.drift_m.norm()) + 1.5 * p.top_radius_m;
+    plume_bounds_.push_back({mid.cast<float>(), static_cast<float>(reach)});
+    puffs += static_cast<std::size_t>(std::max(p.puffs, 0));
+  }
+  sprites += puffs;
+  if (!fires_.empty() || !plumes_.empty()) BuildEffects(scene.effects);
+
+  // Per-frame work space, so frames allocate nothing.
+  visible_.assign(meshes_.size(), {});
+  std::vector<std::size_t> per_mesh(meshes_.size(), 0);
+  for (const Instance& i : instances_) {
+    ++per_mesh[i.mesh];
+    if (meshes_[i.mesh].coarse >= 0) ++per_mesh[meshes_[i.mesh].coarse];
+  }
+  for (std::size_t m = 0; m < meshes_.size(); ++m) visible_[m].reserve(per_mesh[m]);
+  mesh_offsets_.assign(meshes_.size(), 0);
+  uav_instances_.reserve(kUavHeadroom);
+  instance_capacity_ = instances_.size() + kUavHeadroom;
+  instance_staging_.reserve(instance_capacity_ * kInstanceFloats);
+  glBindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(instance_capacity_ * kInstanceFloats * sizeof(float)),
+               nullptr, GL_STREAM_DRAW);
+  puffs_.reserve(puffs);
+  sprite_capacity_ = std::max<std::size_t>(sprites, 1);
+  sprite_staging_.reserve(sprite_capacity_ * kSpriteFloats);
+  glBindBuffer(GL_ARRAY_BUFFER, sprite_vbo_);
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(sprite_capacity_ * kSpriteFloats * sizeof(float)), nullptr,
+               GL_STREAM_DRAW);
+}
+
+std::array<float, 3> GlScene::Background(const SceneSnapshot& snapshot) const {
+  const SunLight sun = SunAt(snapshot.atmosphere.hour);
+  const Eigen::Vector3f c = 0.5f * (sun.sky + HazeColour(snapshot.atmosphere, sun));
+  return {c.x(), c.y(), c.z()};
+}
+
+void GlScene::LabelSmoke(const std::vector<std::uint8_t>& coverage, SegmentationImage* image) {
+  for (std::size_t i = 0; i < image->class_id.size(); ++i) {
+    if (coverage[i] >= kSmokeClassCoverage)
+      image->class_id[i] = static_cast<std::uint8_t>(SegClass::kSmoke);
+  }
+}
+
+void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, FrameStats* stats) {
+  *stats = FrameStats{};
+  const Eigen::Matrix4d view_proj = ProjectionMatrix(view.spec) * ViewMatrix(view.pose);
+  const Frustum frustum(view_proj);
+
+  // Cull: whole regions first, then each instance's bounding sphere; pick each visible
+  // instance's level of detail from its size on screen.
+  for (std::vector<int>& v : visible_) v.clear();
+  const Eigen::Vector3f eye_W = view.pose.p_WC.cast<float>();
+  const Eigen::Vector3f forward_W = (view.pose.q_WC * Eigen::Vector3d::UnitZ()).cast<float>();
+  const float focal_px =
+      static_cast<float>(0.5 * view.spec.height / std::tan(0.5 * view.spec.vertical_fov_rad));
+  for (const Cell& c : cells_) {
+    if (c.count == 0) continue;
+    if (!frustum.BoxVisible(c.lo, c.hi)) {
+      stats->instances_culled += c.count;
+      continue;
+    }
+    for (int i = c.first; i < c.first + c.count; ++i) {
+      const Instance& inst = instances_[i];
+      if (frustum.SphereVisible(inst.centre_W, inst.radius_m)) {
+        const int coarse = meshes_[inst.mesh].coarse;
+        const float depth_m = (inst.centre_W - eye_W).dot(forward_W);
+        const bool small = depth_m > 0.0f && inst.radius_m * focal_px < kCoarseBelowPx * depth_m;
+        visible_[coarse >= 0 && small ? coarse : inst.mesh].push_back(i);
+      } else {
+        ++stats->instances_culled;
+      }
+    }
+  }
+  uav_instances_.clear();
+  if (!snapshot.uavs.empty() && uav_mesh_ < 0) {
+    throw std::invalid_argument("snapshot has UAVs but the assets have no UAV model");
+  }
+  for (std::size_t j = 0; j < snapshot.uavs.size(); ++j) {
+    if (static_cast<int>(j) == view.hidden_uav) continue;
+    const UavPose& u = snapshot.uavs[j];
+    AddInstance(uav_mesh_, u.p_W, u.q_WB.normalized(), Eigen::Vector3d::Ones(), &uav_instances_);
+    const Instance& inst = uav_instances_.back();
+    if (!frustum.SphereVisible(inst.centre_W, inst.radius_m)) {
+      uav_instances_.pop_back();
+      ++stats->instances_culled;
+    }
+  }
+  stats->instances_drawn = static_cast<int>(uav_instances_.size());
+  for (const std::vector<int>& v : visible_) stats->instances_drawn += static_cast<int>(v.size());
+
+  // Stage the visible instances, grouped by mesh, in one upload.
+  instance_staging_.clear();
+  std::size_t staged = 0;
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    mesh_offsets_[m] = staged;
+    for (int i : visible_[m]) {
+      instance_staging_.insert(instance_staging_.end(), instances_[i].data.begin(),
+                               instances_[i].data.end());
+    }
+    staged += visible_[m].size();
+    if (static_cast<int>(m) == uav_mesh_) {
+      for (const Instance& inst : uav_instances_) {
+        instance_staging_.insert(instance_staging_.end(), inst.data.begin(), inst.data.end());
+      }
+      staged += uav_instances_.size();
+    }
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+  if (staged > instance_capacity_) {
+    instance_capacity_ = staged;
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(staged * kInstanceFloats * sizeof(float)),
+                 nullptr, GL_STREAM_DRAW);
+  }
+  glBufferSubData(GL_ARRAY_BUFFER, 0,
+                  static_cast<GLsizeiptr>(instance_staging_.size() * sizeof(float)),
+                  instance_staging_.data());
+
+  const SunLight sun = SunAt(snapshot.atmosphere.hour);
+  const Eigen::Vector3f haze = HazeColour(snapshot.atmosphere, sun);
+  const Eigen::Matrix4f vp = view_proj.cast<float>();
+  const Eigen::Vector3f eye = view.pose.p_WC.cast<float>();
+  for (const auto& [program, u] : {std::pair{&mesh_program_, &mesh_uniforms_},
+                                   std::pair{&cutout_program_, &cutout_uniforms_}}) {
+    glUseProgram(program->id());
+    glUniformMatrix4fv(u->view_proj, 1, GL_FALSE, vp.data());
+    SetVec3(u->eye, eye);
+    SetVec3(u->sun_dir, sun.direction_W.cast<float>());
+    SetVec3(u->sun_rgb, sun.colour);
+    SetVec3(u->ambient_rgb, sun.ambient);
+    SetVec3(u->haze_rgb, haze);
+    glUniform1f(u->haze_density, static_cast<float>(snapshot.atmosphere.haze_density_per_m));
+  }
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  // The assets wind counter-clockwise seen from outside and close their volumes.
+  glEnable(GL_CULL_FACE);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, macro_texture_);
+  glBindVertexArray(mesh_vao_);
+  DrawMeshes(mesh_uniforms_, false, stats);
+  DrawMeshes(cutout_uniforms_, true, stats);
+  glDisable(GL_CULL_FACE);
+  DrawSprites(snapshot, view, view_proj, stats);
+  glBindVertexArray(0);
+}
+
+void GlScene::DrawMeshes(const MeshUniforms& u, bool cutout, FrameStats* stats) {
+  glUseProgram(cutout ? cutout_program_.id() : mesh_program_.id());
+  int bound_material = -1;
+  for (Layer layer : {Layer::kProp, Layer::kGround}) {
+    glUniform1i(u.macro, layer == Layer::kGround && macro_texture_ != white_texture_);
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      const GpuMesh& mesh = meshes_[m];
+      if (mesh.layer != layer) continue;
+      const int count =
+          static_cast<int>(visible_[m].size()) +
+          (static_cast<int>(m) == uav_mesh_ ? static_cast<int>(uav_instances_.size()) : 0);
+      if (count == 0) continue;
+      bool attributes_set = false;
+      for (const GpuSubmesh& s : mesh.submeshes) {
+        const GpuMaterial& material = materials_[s.material];
+        if (material.cutout != cutout) continue;
+        if (!attributes_set) {
+          InstanceAttributes(3, mesh_offsets_[m], 3);
+          attributes_set = true;
+        }
+        if (s.material != bound_material) {
+          glActiveTexture(GL_TEXTURE0);
+          glBindTexture(GL_TEXTURE_2D, material.diffuse_texture);
+          glActiveTexture(GL_TEXTURE1);
+          glBindTexture(GL_TEXTURE_2D, material.emissive_texture);
+          SetVec3(u.diffuse, material.diffuse);
+          SetVec3(u.emissive, material.emissive);
+          glUniform1i(u.emissive_only, material.emissive_only);
+          glUniform1f(u.class_value, material.class_value);
+          bound_material = s.material;
+        }
+        glDrawElementsInstancedBaseVertex(GL_TRIANGLES, s.index_count, GL_UNSIGNED_INT,
+                                          reinterpret_cast<const void*>(s.index_offset_bytes),
+                                          count, s.base_vertex);
+        ++stats->draw_calls;
+        stats->triangles += static_cast<long>(s.index_count / 3) * count;
+      }
+    }
+  }
+}
+
+void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
+                          const Eigen::Matrix4d& view_proj, FrameStats* stats) {
+  const double t = snapshot.t_s;
+  const Frustum frustum(view_proj);
+  const Eigen::Vector3d forward = view.pose.q_WC * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d cam_right = view.pose.q_WC * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d cam_up = view.pose.q_WC * -Eigen::Vector3d::UnitY();
+  // Flames stand up: seen from the side they are upright (about the vertical), seen from above
+  // they face the camera, in between they lean.
+  const double from_above = std::abs(forward.z());
+  const Eigen::Vector3d flame_up =
+      (from_above * cam_up + (1.0 - from_above) * Eigen::Vector3d::UnitZ()).normalized();
+  const auto push = [this](const Eigen::Vector3d& centre, double half_h, double half_w,
+                           double rotation, double layer, double opacity,
+                           const Eigen::Vector3f& tint) {
+    const float v[kSpriteFloats] = {static_cast<float>(centre.x()),
+                                    static_cast<float>(centre.y()),
+                                    static_cast<float>(centre.z()),
+                                    static_cast<float>(half_h),
+                                    static_cast<float>(half_w),
+                                    static_cast<float>(rotation),
+                                    static_cast<float>(layer),
+                                    static_cast<float>(opacity),
+                                    tint.x(),
+                                    tint.y(),
+                                    tint.z(),
+                                    0.0f};
+    sprite_staging_.insert(sprite_staging_.end(), v, v + kSpriteFloats);
+  };
+  sprite_staging_.clear();
+
+  // Embers and glows: decals on the ground, turned a fixed way per fire.
+  int embers = 0, glows = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t f = 0; f < fires_.size(); ++f) {
+      const FireSpec& fire = fires_[f];
+      if (fire.glow <= 0.0 ||
+          !frustum.SphereVisible(fire_bounds_[f].centre_W, fire_bounds_[f].radius_m))
+        continue;
+      const double turn = kTwoPi * Hash01(f + 7);
+      if (pass == 0) {
+        const double half = kEmberScale * fire.radius_m;
+        push(fire.centre_m + Eigen::Vector3d(0, 0, kEmberLiftM), half, half, turn, ember_layer_,
+             std::min(1.0, fire.glow), Eigen::Vector3f::Ones());
+        ++embers;
+      } else {
+        const double flicker = 0.85 + 0.15 * std::sin(kTwoPi * (1.3 * t + Hash01(f + 11)));
+        const double half = kGlowScale * fire.radius_m;
+        push(fire.centre_m + Eigen::Vector3d(0, 0, kGlowLiftM), half, half, turn, glow_layer_,
+             fire.glow * flicker, Eigen::Vector3f::Ones());
+        ++glows;
+      }
+    }
+  }
+  // Flames: a frame of the animation each, flickering in height, standing on their base.
+  int flames = 0;
+  for (std::size_t f = 0; f < fires_.size(); ++f) {
+    if (fires_[f].flames.empty() ||
+        !frustum.SphereVisible(fire_bounds_[f].centre_W, fire_bounds_[f].radius_m)) {
+      continue;
+    }
+    for (const Flame& flame : fires_[f].flames) {
+      const double h =
+          flame.height_m * (1.0 + kFlameLeap * std::sin(kTwoPi * (1.7 * t + flame.phase)));
+      const double frame = std::floor(t * kFlameFps + flame.phase * flame_layers_);
+      const double layer = frame - flame_layers_ * std::floor(frame / flame_layers_);
+      push(flame.base_m + 0.5 * h * flame_up, 0.5 * h, 0.5 * flame.width_m, 0.0, layer, 1.0,
+           Eigen::Vector3f::Ones());
+      ++flames;
+    }
+  }
+  // Smoke: puffs climb from the source to the top, widening, drifting and fading; drawn back to
+  // front.
+  puffs_.clear();
+  for (std::size_t p = 0; p < plumes_.size(); ++p) {
+    const SmokePlume& plume = plumes_[p];
+    if (!frustum.SphereVisible(plume_bounds_[p].centre_W, plume_bounds_[p].radius_m)) continue;
+    for (int i = 0; i < plume.puffs; ++i) {
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(p) << 20) ^ static_cast<std::uint64_t>(i);
+      const double u =
+          static_cast<double>(i) / plume.puffs + plume.phase + t * plume.rise_mps / plume.height_m;
+      const double s = u - std::floor(u);  // height fraction along the plume, in [0, 1)
+      const double radius =
+          plume.base_radius_m + (plume.top_radius_m - plume.base_radius_m) * std::sqrt(s);
+      const Eigen::Vector3d jitter(Hash01(4 * key) - 0.5, Hash01(4 * key + 1) - 0.5, 0.0);
+      const Eigen::Vector3d centre =
+          plume.source_m +
+          Eigen::Vector3d(plume.drift_m.x() * s, plume.drift_m.y() * s, s * plume.height_m) +
+          jitter * (0.8 * radius) + Eigen::Vector3d(0, 0, 0.5 * radius);
+      // Fades in over the plume's first rise and out towards the top.
+      const double opacity =
+          plume.opacity * std::min(1.0, s / plume.fade_in) * (1.0 - s) * (1.0 - s);
+      if (opacity < kFaintestPuff) continue;
+      const double spin = kTwoPi * Hash01(4 * key + 2) + 0.1 * t * (Hash01(4 * key + 3) - 0.5);
+      Puff puff;
+      puff.depth_m = static_cast<float>((centre - view.pose.p_WC).dot(forward));
+      const float v[kSpriteFloats] = {static_cast<float>(centre.x()),
+                                      static_cast<float>(centre.y()),
+                                      static_cast<float>(centre.z()),
+                                      static_cast<float>(radius),
+                                      static_cast<float>(radius),
+                                      static_cast<float>(spin),
+                                      static_cast<float>(first_smoke_layer_ + plume.texture),
+                                      static_cast<float>(opacity),
+                                      plume.tint.x(),
+                                      plume.tint.y(),
+                                      plume.tint.z(),
+                                      0.0f};
+      std::copy(v, v + kSpriteFloats, puff.data.begin());
+      puffs_.push_back(puff);
+    }
+  }
+  std::sort(puffs_.begin(), puffs_.end(),
+            [](const Puff& a, const Puff& b) { return a.depth_m > b.depth_m; });
+  for (const Puff& puff : puffs_)
+    sprite_staging_.insert(sprite_staging_.end(), puff.data.begin(), puff.data.end());
+  const int sprites = embers + glows + flames + static_cast<int>(puffs_.size());
+  if (sprites == 0) return;
+
+  glBindBuffer(GL_ARRAY_BUFFER, sprite_vbo_);
+  if (static_cast<std::size_t>(sprites) > sprite_capacity_) {
+    sprite_capacity_ = sprites;
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(sprite_capacity_ * kSpriteFloats * sizeof(float)), nullptr,
+                 GL_STREAM_DRAW);
+  }
+  glBufferSubData(GL_ARRAY_BUFFER, 0,
+                  static_cast<GLsizeiptr>(sprite_staging_.size() * sizeof(float)),
+                  sprite_staging_.data());
+
+  const SunLight sun = SunAt(snapshot.atmosphere.hour);
+  const SpriteUniforms& u = sprite_uniforms_;
+  glUseProgram(sprite_program_.id());
+  const Eigen::Matrix4f vp = view_proj.cast<float>();
+  glUniformMatrix4fv(u.view_proj, 1, GL_FALSE, vp.data());
+  SetVec3(u.eye, view.pose.p_WC.cast<float>());
+  // Smoke scatters the light it sits in: sky light plus part of the sun, more from a high sun.
+  const float sun_share = 0.45f + 0.35f * static_cast<float>(std::max(sun.direction_W.z(), 0.0));
+  SetVec3(u.light, sun.ambient + sun_share * sun.colour);
+  SetVec3(u.haze_rgb, HazeColour(snapshot.atmosphere, sun));
+  glUniform1f(u.haze_density, static_cast<float>(snapshot.atmosphere.haze_density_per_m));
+  glBindVertexArray(sprite_vao_);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, effects_array_);
+  glEnable(GL_BLEND);
+  glDepthMask(GL_FALSE);  // sprites are tested against opaque depth but leave none
+  // Only smoke writes the colour buffer's alpha, which so ends up as the smoke's coverage.
+  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
+  int first = 0;
+  const auto draw = [&](int count, int mode, const Eigen::Vector3d& right,
+                        const Eigen::Vector3d& up, SegClass seg_class, float class_opacity) {
+    if (count == 0) return;
+    InstanceAttributes(1, static_cast<std::size_t>(first), 3);
+    SetVec3(u.axis_right, right.cast<float>());
+    SetVec3(u.axis_up, up.cast<float>());
+    glUniform1i(u.mode, mode);
+    glUniform1f(u.class_value, static_cast<float>(seg_class) / 255.0f);
+    glUniform1f(u.class_opacity, class_opacity);
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, count);
+    first += count;
+    ++stats->draw_calls;
+    stats->triangles += 2L * count;
+  };
+  // One blend for both draw buffers: each output's own alpha weighs it, so the class buffer
+  // (alpha 0 or 1) is kept or replaced exactly.
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  draw(embers, 0, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kFire,
+       kFireClassOpacity);
+  glBlendFunc(GL_ONE, GL_ONE);
+  // Glow and smoke leave the class buffer alone (smoke is labelled from its coverage): masking it
+  // spares llvmpipe the blend there.
+  glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  draw(glows, 1, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kBackground,
+       kNoClass);
+  glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  draw(flames, 0, cam_right, flame_up, SegClass::kFire, kFireClassOpacity);
+  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  // Smoke's coverage accumulates in alpha: a' = a + (1 - a) a_dst.
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  draw(static_cast<int>(puffs_.size()), 2, cam_right, cam_up, SegClass::kBackground, kNoClass);
+  glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  stats->sprites_drawn = sprites;
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+}
+
+}  // namespace uavsim::render

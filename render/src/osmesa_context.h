@@ -1,0 +1,73 @@
+// The OSMesa context and the framebuffer frames are drawn into. The only place that talks to
+// OSMesa; drawing lives in gl_scene.cpp.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gl.h"
+#include "uavsim/render/image.h"
+
+struct osmesa_context;  // OSMesaContext, from <GL/osmesa.h>
+
+namespace uavsim::render {
+
+/// An OpenGL 3.3 (or later) core-profile context on Mesa's software rasteriser, current on the
+/// calling thread after construction and after MakeCurrent().
+class OsMesaContext {
+ public:
+  /// Throws std::runtime_error saying what is needed if Mesa cannot make the context.
+  OsMesaContext();
+  ~OsMesaContext();
+  OsMesaContext(const OsMesaContext&) = delete;
+  OsMesaContext& operator=(const OsMesaContext&) = delete;
+
+  void MakeCurrent();
+  /// GL_VERSION and GL_RENDERER, e.g. "4.5 (Core Profile) Mesa 22.3.6; llvmpipe (LLVM 15.0.6,
+  /// ...)".
+  std::string Describe() const;
+
+ private:
+  osmesa_context* context_ = nullptr;
+  // The window-system framebuffer OSMesa requires; frames go to a Framebuffer instead, so one
+  // pixel is enough.
+  std::array<std::uint8_t, 4> default_pixel_{};
+};
+
+/// An off-screen framebuffer object, single-sampled: RGBA8 colour (attachment 0), R8 segmentation
+/// class ids (attachment 1) and a 24-bit depth buffer, read back top row first.
+class Framebuffer {
+ public:
+  Framebuffer();
+  ~Framebuffer();
+  Framebuffer(const Framebuffer&) = delete;
+  Framebuffer& operator=(const Framebuffer&) = delete;
+
+  /// Reallocates the attachments if the size changes.
+  void Resize(int width, int height);
+  /// Binds it for drawing, with the segmentation attachment written or not, and clears it.
+  void BindAndClear(const std::array<float, 3>& background_rgb, bool segmentation);
+
+  /// The colour attachment: RGB into `image`, and its alpha channel into `alpha` unless null.
+  void ReadColour(RgbImage* image, std::vector<std::uint8_t>* alpha);
+  /// Planar depth in metres for the projection's near and far planes; +infinity where cleared.
+  void ReadDepth(double near_m, double far_m, DepthImage* image);
+  void ReadSegmentation(SegmentationImage* image);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  GLuint fbo_ = 0;
+  GLuint colour_ = 0;
+  GLuint segmentation_ = 0;
+  GLuint depth_ = 0;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::uint8_t> staging_bytes_;  // read-back before the flip, kept between frames
+  std::vector<float> staging_depth_;
+};
+
+}  // namespace uavsim::render

@@ -1,0 +1,543 @@
+#include "uavsim/render/scene_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string_view>
+
+#include "uavsim/world/random.h"
+
+namespace uavsim::render {
+namespace {
+
+using world::RegionState;
+using world::Rng;
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kHouseMaxSideM = 14.0;    // a larger footprint is a block of flats or offices
+constexpr double kBushMaxSideM = 3.0;      // a smaller plant is a bush
+constexpr double kTowerClearanceM = 20.0;  // nothing is built this close to a tower's foot
+constexpr double kRoadMarginM = 2.0;       // verges between a road and what stands beside it
+constexpr int kRoadEvery = 3;              // a road along every third row and column of regions
+
+// Random streams of one seed (world::Rng's `stream`), apart so that, say, a region's fires move
+// with the event seed while its houses stay with the layout seed.
+constexpr std::uint64_t kDistrictStream = 1;
+constexpr std::uint64_t kWindStream = 2;
+constexpr std::uint64_t kRegionLayoutStream = 1000;    // + region index
+constexpr std::uint64_t kRegionEventStream = 1000000;  // + region index
+
+enum class LandUse { kUrban, kSuburban, kFarmland, kForest, kScrub };
+
+double Between(Rng& rng, double lo, double hi) {
+  return lo + (hi - lo) * rng.Uniform();
+}
+
+template <typename T>
+const T& Pick(Rng& rng, const std::vector<T>& v) {
+  return v[rng.Below(v.size())];
+}
+
+/// A circle already taken on the ground.
+struct Taken {
+  Eigen::Vector2d centre;
+  double radius_m;
+};
+
+/// One road line across the map: along x at `offset_m` in y (or along y at `offset_m` in x).
+struct RoadLine {
+  bool along_x;
+  double offset_m;
+};
+
+}  // namespace
+
+SceneBuilder::SceneBuilder(AssetLibrary& assets, const std::string& ground_asset)
+    : ground_asset_(ground_asset) {
+  const Model& ground = assets.LoadModel(ground_asset);
+  for (const Material& m : ground.materials) {
+    if (m.name.starts_with("ground_") && m.name != "ground_burnt")
+      catalog_.ground_materials.push_back(m.name);
+  }
+  if (catalog_.ground_materials.empty()) {
+    throw std::invalid_argument("ground tile " + ground.file.string() +
+                                " has no ground_* material");
+  }
+  std::sort(catalog_.ground_materials.begin(), catalog_.ground_materials.end());
+  const auto relative = [&](const std::filesystem::path& file) {
+    return file.lexically_relative(assets.dir().lexically_normal()).generic_string();
+  };
+  std::vector<std::pair<std::string, std::string>> smoke;  // material, texture
+  for (const std::string& name : assets.ModelNames()) {
+    const Model& model = assets.LoadModel(name);
+    for (const Material& m : model.materials) {
+      if (m.diffuse_map == nullptr) continue;
+      const std::string file = relative(m.diffuse_map->file);
+      if (m.name == "fire_ember") catalog_.effects.ember = file;
+      if (m.name == "fire_glow") catalog_.effects.glow = file;
+      if (m.seg_class == SegClass::kSmoke &&
+          std::find_if(smoke.begin(), smoke.end(),
+                       [&](const auto& e) { return e.first == m.name; }) == smoke.end()) {
+        smoke.emplace_back(m.name, file);
+      }
+    }
+    Footprint f;
+    f.half_x_m = std::max(-model.bounds_min.x(), model.bounds_max.x());
+    f.half_y_m = std::max(-model.bounds_min.y(), model.bounds_max.y());
+    const double long_side = 2.0 * std::max(f.half_x_m, f.half_y_m);
+    const double short_side = 2.0 * std::min(f.half_x_m, f.half_y_m);
+    switch (model.MainClass()) {
+      case SegClass::kBuilding:
+        (long_side < kHouseMaxSideM ? catalog_.houses : catalog_.blocks).push_back(name);
+        break;
+      case SegClass::kTree:
+        (long_side < kBushMaxSideM ? catalog_.bushes : catalog_.trees).push_back(name);
+        break;
+      case SegClass::kRoad:
+        // A straight segment is long and narrow; a crossing is square.
+        (long_side >= 2.0 * short_side ? catalog_.roads : catalog_.crossings).push_back(name);
+        break;
+      case SegClass::kVehicle:
+        catalog_.vehicles.push_back(name);
+        break;
+      default:
+        continue;  // ground, towers, UAVs, markers, fire and smoke are placed otherwise
+    }
+    footprints_.emplace_back(name, f);
+  }
+  std::sort(smoke.begin(), smoke.end());
+  for (const auto& [material, file] : smoke) {
+    catalog_.smoke_materials.push_back(material);
+    catalog_.effects.smoke.push_back(file);
+  }
+  for (int k = 0;; ++k) {
+    const std::string file = "textures/flame_" + std::to_string(k) + ".png";
+    if (!std::filesystem::is_regular_file(assets.dir() / file)) break;
+    catalog_.effects.flame_frames.push_back(file);
+  }
+  if (std::filesystem::is_regular_file(assets.dir() / "textures/ground_macro.png")) {
+    catalog_.ground_macro = "textures/ground_macro.png";
+  }
+}
+
+SceneBuilder::Footprint SceneBuilder::FootprintOf(const std::string& model) const {
+  const auto it = std::lower_bound(
+      footprints_.begin(), footprints_.end(), model,
+      [](const auto& entry, const std::string& name) { return entry.first < name; });
+  return it != footprints_.end() && it->first == model ? it->second : Footprint{};
+}
+
+SceneSpec SceneBuilder::Build(const SceneLayout& layout) const {
+  const world::GridMap& map = layout.map;
+  if (map.size_m <= 0.0 || map.regions_per_side <= 0) {
+    throw std::invalid_argument("scene layout: map of " + std::to_string(map.size_m) + " m and " +
+                                std::to_string(map.regions_per_side) + " regions a side");
+  }
+  if (static_cast<int>(layout.states.size()) != map.region_count()) {
+    throw std::invalid_argument("scene layout: " + std::to_string(layout.states.size()) +
+                                " region states for a map of " +
+                                std::to_string(map.region_count()) + " regions");
+  }
+  SceneSpec spec;
+  spec.map = map;
+  spec.ground_asset = ground_asset_;
+  spec.towers = layout.towers;
+  spec.effects = catalog_.effects;
+  spec.ground_macro = catalog_.ground_macro;
+  const double cell = map.region_size_m();
+  const int side = map.regions_per_side;
+
+  // Land use: districts scattered over the map, each region taking its nearest district's use,
+  // so towns, fields and forests come in patches larger than a region.
+  Rng district_rng(layout.layout_seed, kDistrictStream);
+  const int districts = std::max(3, map.region_count() / 6);
+  std::vector<std::pair<Eigen::Vector2d, LandUse>> centres;
+  for (int d = 0; d < districts; ++d) {
+    const Eigen::Vector2d at(district_rng.Uniform() * map.size_m,
+                             district_rng.Uniform() * map.size_m);
+    const double u = district_rng.Uniform();
+    const LandUse use = u < 0.15   ? LandUse::kUrban
+                        : u < 0.45 ? LandUse::kSuburban
+                        : u < 0.70 ? LandUse::kFarmland
+                        : u < 0.90 ? LandUse::kForest
+                                   : LandUse::kScrub;
+    centres.emplace_back(at, use);
+  }
+  const auto ground_for = [&](LandUse use, Rng& rng) {
+    std::vector<std::string> wanted;
+    switch (use) {
+      case LandUse::kUrban:
+        wanted = {"ground_concrete"};
+        break;
+      case LandUse::kSuburban:
+        wanted = {"ground_grass"};
+        break;
+      case LandUse::kFarmland:
+        wanted = {rng.Uniform() < 0.6 ? "ground_field" : "ground_dry_grass", "ground_grass"};
+        break;
+      case LandUse::kForest:
+        wanted = {"ground_forest_floor", "ground_grass"};
+        break;
+      case LandUse::kScrub:
+        wanted = {rng.Uniform() < 0.5 ? "ground_dirt" : "ground_dry_grass", "ground_grass"};
+        break;
+    }
+    for (const std::string& w : wanted) {
+      if (std::binary_search(catalog_.ground_materials.begin(), catalog_.ground_materials.end(), w))
+        return w;
+    }
+    return catalog_.ground_materials.front();
+  };
+
+  // Roads: straight lines along every third row and column of regions, through the centres.
+  std::vector<RoadLine> roads;
+  double road_length_m = 0.0, road_half_width_m = 0.0;
+  bool road_long_x = true;
+  if (!catalog_.roads.empty()) {
+    const Footprint f = FootprintOf(catalog_.roads.front());
+    road_long_x = f.half_x_m >= f.half_y_m;
+    road_length_m = 2.0 * std::max(f.half_x_m, f.half_y_m);
+    road_half_width_m = std::min(f.half_x_m, f.half_y_m);
+    for (int k = 1; k < side; k += kRoadEvery) {
+      roads.push_back({true, (k + 0.5) * cell});
+      roads.push_back({false, (k + 0.5) * cell});
+    }
+  }
+
+  spec.regions.resize(map.region_count());
+  for (int r = 0; r < map.region_count(); ++r) {
+    const Eigen::Vector2d centre = map.RegionCentre(r);
+    const Eigen::Vector2d lo = centre - Eigen::Vector2d::Constant(0.5 * cell);
+    const Eigen::Vector2d hi = centre + Eigen::Vector2d::Constant(0.5 * cell);
+    Rng rng(layout.layout_seed, kRegionLayoutStream + static_cast<std::uint64_t>(r));
+    LandUse use = centres.front().second;
+    double best = std::numeric_limits<double>::max();
+    for (const auto& [at, u] : centres) {
+      if ((at - centre).squaredNorm() < best) {
+        best = (at - centre).squaredNorm();
+        use = u;
+      }
+    }
+    spec.regions[r].ground_material = ground_for(use, rng);
+    spec.regions[r].state = layout.states[r];
+
+    std::vector<Taken> taken;
+    for (const TowerPlacement& t : layout.towers) taken.push_back({t.base_xy_m, kTowerClearanceM});
+    std::vector<RoadLine> region_roads;
+    for (const RoadLine& line : roads) {
+      const double c = line.along_x ? centre.y() : centre.x();
+      if (std::abs(line.offset_m - c) < 0.5 * cell) region_roads.push_back(line);
+    }
+    const auto clear_of_roads = [&](const Eigen::Vector2d& p, double radius) {
+      for (const RoadLine& line : region_roads) {
+        const double across = line.along_x ? p.y() : p.x();
+        if (std::abs(across - line.offset_m) < road_half_width_m + kRoadMarginM + radius)
+          return false;
+      }
+      return true;
+    };
+    // Places `model` if its footprint circle (shrunk by `overlap`, 1 for none) is inside the
+    // region, off the roads and clear of what is there.
+    const auto place = [&](const std::string& model, const Eigen::Vector2d& p, double yaw,
+                           double scale, double overlap = 1.0) {
+      const Footprint f = FootprintOf(model);
+      const double radius = std::hypot(f.half_x_m, f.half_y_m) * scale * overlap;
+      if (p.x() - radius < lo.x() || p.y() - radius < lo.y() || p.x() + radius > hi.x() ||
+          p.y() + radius > hi.y() || !clear_of_roads(p, radius)) {
+        return false;
+      }
+      for (const Taken& t : taken) {
+        if ((t.centre - p).norm() < t.radius_m + radius) return false;
+      }
+      taken.push_back({p, radius});
+      spec.props.push_back(
+          {model, Eigen::Vector3d(p.x(), p.y(), 0.0), yaw, Eigen::Vector3d::Constant(scale)});
+      return true;
+    };
+    const auto random_point = [&]() {
+      return Eigen::Vector2d(Between(rng, lo.x(), hi.x()), Between(rng, lo.y(), hi.y()));
+    };
+
+    // Road segments end to end, stretched a little so whole segments fill the region.
+    for (const RoadLine& line : region_roads) {
+      const int segments = std::max(1, static_cast<int>(std::lround(cell / road_length_m)));
+      const double stretch = cell / (segments * road_length_m);
+      for (int s = 0; s < segments; ++s) {
+        const double along = (line.along_x ? lo.x() : lo.y()) + (s + 0.5) * cell / segments;
+        const Eigen::Vector3d p = line.along_x ? Eigen::Vector3d(along, line.offset_m, 0.0)
+                                               : Eigen::Vector3d(line.offset_m, along, 0.0);
+        const double yaw = (line.along_x == road_long_x) ? 0.0 : 0.5 * kPi;
+        const Eigen::Vector3d scale =
+            road_long_x ? Eigen::Vector3d(stretch, 1.0, 1.0) : Eigen::Vector3d(1.0, stretch, 1.0);
+        spec.props.push_back({Pick(rng, catalog_.roads), p, yaw, scale});
+      }
+    }
+    // A crossing square where an east-west and a north-south road meet in this region.
+    if (!catalog_.crossings.empty()) {
+      for (const RoadLine& a : region_roads) {
+        for (const RoadLine& b : region_roads) {
+          if (!a.along_x || b.along_x) continue;
+          spec.props.push_back({Pick(rng, catalog_.crossings),
+                                Eigen::Vector3d(b.offset_m, a.offset_m, 0.0), 0.0,
+                                Eigen::Vector3d::Ones()});
+        }
+      }
+    }
+    // Vehicles on the roads, in either lane, facing along it.
+    const auto road_traffic = [&](int count) {
+      if (catalog_.vehicles.empty()) return;
+      for (const RoadLine& line : region_roads) {
+        for (int k = 0; k < count; ++k) {
+          const double along =
+              Between(rng, line.along_x ? lo.x() : lo.y(), line.along_x ? hi.x() : hi.y());
+          const bool forward = rng.Uniform() < 0.5;
+          const double lane = (forward ? -0.5 : 0.5) * road_half_width_m;
+          const Eigen::Vector3d p = line.along_x
+                                        ? Eigen::Vector3d(along, line.offset_m + lane, 0.0)
+                                        : Eigen::Vector3d(line.offset_m + lane, along, 0.0);
+          const double yaw = (line.along_x ? 0.0 : 0.5 * kPi) + (forward ? 0.0 : kPi);
+          const std::string& model = Pick(rng, catalog_.vehicles);
+          const bool by_tower =
+              std::any_of(layout.towers.begin(), layout.towers.end(), [&](const TowerPlacement& t) {
+                return (t.base_xy_m - p.head<2>()).norm() < kTowerClearanceM;
+              });
+          if (!by_tower) spec.props.push_back({model, p, yaw, Eigen::Vector3d::Ones()});
+        }
+      }
+    };
+    const auto scatter = [&](const std::vector<std::string>& models, int count, double scale_lo,
+                             double scale_hi, double overlap) {
+      if (models.empty()) return;
+      for (int k = 0; k < count; ++k) {
+        place(Pick(rng, models), random_point(), Between(rng, 0.0, 2.0 * kPi),
+              Between(rng, scale_lo, scale_hi), overlap);
+      }
+    };
+    // Houses in rows facing the roads, both sides.
+    const auto street_houses = [&](double fill) {
+      if (catalog_.houses.empty()) return;
+      for (const RoadLine& line : region_roads) {
+        for (double side_sign : {-1.0, 1.0}) {
+          double along = (line.along_x ? lo.x() : lo.y()) + Between(rng, 4.0, 12.0);
+          const double end = line.along_x ? hi.x() : hi.y();
+          while (along < end) {
+            const std::string& model = Pick(rng, catalog_.houses);
+            const Footprint f = FootprintOf(model);
+            const double setback = road_half_width_m + kRoadMarginM + 5.0 + f.half_y_m;
+            const double across = line.offset_m + side_sign * setback;
+            const Eigen::Vector2d p =
+                line.along_x ? Eigen::Vector2d(along, across) : Eigen::Vector2d(across, along);
+            // The model's +y side faces the road.
+            const double yaw = (line.along_x ? 0.0 : -0.5 * kPi) + (side_sign > 0 ? kPi : 0.0);
+            if (rng.Uniform() < fill)
+              place(model, p, yaw + Between(rng, -0.05, 0.05), Between(rng, 0.9, 1.1));
+            along += 2.0 * f.half_x_m + Between(rng, 6.0, 14.0);
+          }
+        }
+      }
+    };
+
+    switch (use) {
+      case LandUse::kUrban: {
+        const std::vector<std::string>& buildings =
+            catalog_.blocks.empty() ? catalog_.houses : catalog_.blocks;
+        const int grid = 4;
+        for (int i = 0; i < grid * grid; ++i) {
+          const Eigen::Vector2d p =
+              lo + cell * Eigen::Vector2d((i % grid + 0.5) / grid, (i / grid + 0.5) / grid);
+          if (!buildings.empty() && rng.Uniform() < 0.8) {
+            place(Pick(rng, buildings), p, 0.5 * kPi * static_cast<double>(rng.Below(4)),
+                  Between(rng, 0.85, 1.1));
+          }
+        }
+        scatter(catalog_.trees, 6, 0.7, 1.0, 0.6);
+        scatter(catalog_.bushes, 8, 0.8, 1.2, 0.8);
+        scatter(catalog_.vehicles, 6, 1.0, 1.0, 1.0);
+        road_traffic(static_cast<int>(3 + rng.Below(6)));
+        break;
+      }
+      case LandUse::kSuburban:
+        street_houses(0.85);
+        scatter(catalog_.houses, region_roads.empty() ? 14 : 6, 0.9, 1.1, 1.0);
+        scatter(catalog_.trees, static_cast<int>(25 + rng.Below(20)), 0.7, 1.3, 0.7);
+        scatter(catalog_.bushes, static_cast<int>(15 + rng.Below(20)), 0.7, 1.4, 0.8);
+        scatter(catalog_.vehicles, static_cast<int>(2 + rng.Below(4)), 1.0, 1.0, 1.0);
+        road_traffic(static_cast<int>(2 + rng.Below(4)));
+        break;
+      case LandUse::kFarmland: {
+        // A farmstead of a house or two, and a line of trees along one field edge.
+        const Eigen::Vector2d yard = random_point();
+        const int buildings = static_cast<int>(rng.Below(3));
+        for (int k = 0; k < buildings && !catalog_.houses.empty(); ++k) {
+          place(Pick(rng, catalog_.houses),
+                yard + Eigen::Vector2d(Between(rng, -15, 15), Between(rng, -15, 15)),
+                Between(rng, 0.0, 2.0 * kPi), 1.0);
+        }
+        if (!catalog_.vehicles.empty() && rng.Uniform() < 0.5) {
+          place(Pick(rng, catalog_.vehicles),
+                yard + Eigen::Vector2d(Between(rng, -20, 20), Between(rng, -20, 20)),
+                Between(rng, 0.0, 2.0 * kPi), 1.0);
+        }
+        if (!catalog_.trees.empty()) {
+          const bool along_x = rng.Uniform() < 0.5;
+          const double at = Between(rng, 8.0, cell - 8.0);
+          for (double s = 5.0; s < cell - 5.0; s += Between(rng, 5.0, 8.0)) {
+            const Eigen::Vector2d p =
+                lo + (along_x ? Eigen::Vector2d(s, at) : Eigen::Vector2d(at, s));
+            place(Pick(rng, catalog_.trees), p, Between(rng, 0.0, 2.0 * kPi),
+                  Between(rng, 0.8, 1.2), 0.4);
+          }
+        }
+        road_traffic(static_cast<int>(rng.Below(3)));
+        break;
+      }
+      case LandUse::kForest:
+        scatter(catalog_.trees, static_cast<int>(90 + rng.Below(50)), 0.7, 1.4, 0.45);
+        scatter(catalog_.bushes, static_cast<int>(10 + rng.Below(15)), 0.8, 1.5, 0.6);
+        road_traffic(static_cast<int>(rng.Below(2)));
+        break;
+      case LandUse::kScrub:
+        scatter(catalog_.trees, static_cast<int>(8 + rng.Below(18)), 0.6, 1.1, 0.6);
+        scatter(catalog_.bushes, static_cast<int>(20 + rng.Below(30)), 0.6, 1.5, 0.8);
+        scatter(catalog_.houses, static_cast<int>(rng.Below(2)), 0.9, 1.0, 1.0);
+        scatter(catalog_.vehicles, static_cast<int>(rng.Below(2)), 1.0, 1.0, 1.0);
+        road_traffic(static_cast<int>(rng.Below(3)));
+        break;
+    }
+  }
+
+  AddFiresAndSmoke(layout, &spec);
+  return spec;
+}
+
+void SceneBuilder::AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene) const {
+  SceneSpec& spec = *scene;
+  const world::GridMap& map = layout.map;
+  const double cell = map.region_size_m();
+  Rng wind_rng(layout.event_seed, kWindStream);
+  const double wind_dir = Between(wind_rng, 0.0, 2.0 * kPi);
+  // Horizontal drift of a plume per metre of rise: a light breeze bends it by 15 deg, a fresh one
+  // by 45 deg.
+  const double lean = std::tan(Between(wind_rng, 15.0, 45.0) * kPi / 180.0);
+  const Eigen::Vector2d downwind(std::cos(wind_dir), std::sin(wind_dir));
+  for (int r = 0; r < map.region_count(); ++r) {
+    const RegionState state = layout.states[r];
+    if (state == RegionState::kDefault) continue;
+    Rng rng(layout.event_seed, kRegionEventStream + static_cast<std::uint64_t>(r));
+    const Eigen::Vector2d lo = map.RegionCentre(r) - Eigen::Vector2d::Constant(0.5 * cell);
+    // A spot in the region `margin` in from its sides; now and then hard against one side, so
+    // some fires and plumes sit at the edge of a frame centred on the region.
+    const auto spot = [&](double margin) {
+      Eigen::Vector2d p(Between(rng, margin, cell - margin), Between(rng, margin, cell - margin));
+      if (rng.Uniform() < 0.3) {
+        const int axis = static_cast<int>(rng.Below(2));
+        p[axis] = rng.Uniform() < 0.5 ? Between(rng, 0.0, 6.0) : cell - Between(rng, 0.0, 6.0);
+      }
+      return Eigen::Vector2d(lo + p);
+    };
+    // A puff texture among those whose material is one of `wanted` (any, if none is).
+    const auto smoke_texture = [&](std::initializer_list<std::string_view> wanted) {
+      std::vector<int> choices;
+      for (std::size_t k = 0; k < catalog_.smoke_materials.size(); ++k) {
+        for (std::string_view w : wanted) {
+          if (catalog_.smoke_materials[k] == w) choices.push_back(static_cast<int>(k));
+        }
+      }
+      if (choices.empty()) {
+        return catalog_.smoke_materials.empty()
+                   ? 0
+                   : static_cast<int>(rng.Below(catalog_.smoke_materials.size()));
+      }
+      return Pick(rng, choices);
+    };
+    const auto plume = [&](const Eigen::Vector3d& source, double base_radius, double height,
+                           int texture, double opacity, double drift_per_m, double fade_in) {
+      SmokePlume p;
+      p.fade_in = fade_in;
+      p.source_m = source;
+      p.base_radius_m = base_radius;
+      p.top_radius_m = 1.8 * base_radius + Between(rng, 4.0, 10.0);
+      p.height_m = height;
+      p.drift_m = downwind * (drift_per_m * height);
+      p.texture = texture;
+      // Tinted within 8% of the texture's colour, so no two plumes are quite the same grey.
+      p.tint = Eigen::Vector3f(static_cast<float>(Between(rng, 0.92, 1.08)),
+                               static_cast<float>(Between(rng, 0.92, 1.08)),
+                               static_cast<float>(Between(rng, 0.92, 1.08)));
+      p.opacity = opacity;
+      // Enough puffs that they overlap into one plume; every puff costs its area in fill.
+      p.puffs = static_cast<int>(10 + std::min(10.0, base_radius));
+      p.rise_mps = Between(rng, 1.0, 3.0);
+      p.phase = rng.Uniform();
+      spec.smoke.push_back(p);
+    };
+    if (state == RegionState::kFire) {
+      const double u = rng.Uniform();
+      const int clusters = u < 0.45 ? 1 : u < 0.75 ? 2 : u < 0.92 ? 3 : 4;
+      for (int c = 0; c < clusters; ++c) {
+        FireSpec fire;
+        // From spot fires to fronts: radius 3 m to 25 m, more often small.
+        fire.radius_m = 3.0 + 22.0 * std::pow(rng.Uniform(), 1.5);
+        const Eigen::Vector2d at = spot(fire.radius_m);
+        fire.centre_m = Eigen::Vector3d(at.x(), at.y(), 0.0);
+        fire.glow = Between(rng, 0.7, 1.3);
+        // A flame per 4 m^2 of burning ground, within limits that keep a fire's cost bounded.
+        const int flames =
+            std::clamp(static_cast<int>(kPi * fire.radius_m * fire.radius_m / 4.0), 4, 120);
+        double mean_height = 0.0;
+        for (int k = 0; k < flames; ++k) {
+          Flame flame;
+          const double a = Between(rng, 0.0, 2.0 * kPi),
+                       d = 0.9 * fire.radius_m * std::sqrt(rng.Uniform());
+          flame.base_m = fire.centre_m + Eigen::Vector3d(d * std::cos(a), d * std::sin(a), 0.0);
+          // Bigger fires burn taller: about 2 m for a 3 m fire, 5 m for a 25 m one.
+          flame.height_m = (1.0 + 0.45 * std::pow(fire.radius_m, 0.7)) * Between(rng, 0.6, 1.4);
+          flame.width_m = flame.height_m * Between(rng, 0.5, 0.8);
+          flame.phase = rng.Uniform();
+          mean_height += flame.height_m / flames;
+          fire.flames.push_back(flame);
+        }
+        // Smoke over most fires, thin where it leaves the flames and carried off downwind, so a
+        // camera above still sees the fire.
+        if (rng.Uniform() < 0.85) {
+          plume(fire.centre_m + Eigen::Vector3d(0, 0, 1.5 * mean_height),
+                std::max(2.0, 0.5 * fire.radius_m), Between(rng, 20.0, 45.0),
+                smoke_texture({"smoke_dark", "smoke_brown", "smoke_grey"}), Between(rng, 0.6, 0.9),
+                lean + 0.3, 0.35);
+        }
+        spec.fires.push_back(std::move(fire));
+      }
+    } else {
+      // Columns of smoke from smouldering spots, and low trails of it drifting over the ground.
+      const int columns = 1 + static_cast<int>(rng.Below(3));
+      const int trails = static_cast<int>(rng.Below(3));
+      for (int k = 0; k < columns + trails; ++k) {
+        const bool trail = k >= columns;
+        const double base_radius = Between(rng, 4.0, 12.0);
+        const Eigen::Vector2d at = spot(base_radius);
+        // Smouldering ground under some columns: scorched, no flames, no glow.
+        if (!trail && rng.Uniform() < 0.5) {
+          FireSpec embers;
+          embers.centre_m = Eigen::Vector3d(at.x(), at.y(), 0.0);
+          embers.radius_m = base_radius;
+          embers.glow = 0.0;
+          spec.fires.push_back(embers);
+        }
+        const int texture = smoke_texture({"smoke_white", "smoke_grey", "smoke_brown"});
+        if (trail) {
+          // A trail rises 6 to 15 m while it drifts 4 to 8 times as far.
+          plume(Eigen::Vector3d(at.x(), at.y(), 0.5), base_radius, Between(rng, 6.0, 15.0), texture,
+                Between(rng, 0.6, 1.0), Between(rng, 4.0, 8.0), 0.1);
+        } else {
+          plume(Eigen::Vector3d(at.x(), at.y(), 0.5), base_radius, Between(rng, 15.0, 40.0),
+                texture, Between(rng, 0.7, 1.0), lean, 0.08);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace uavsim::render

@@ -1,0 +1,374 @@
+// The OSMesa backend end to end: a headless core context; frames with known content checked with
+// tolerances (not goldens, which break with Mesa versions); markers where the camera model says;
+// segmentation that follows the materials; depth in metres; the same scene and seed giving the
+// same bytes; culling; and the null backend.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "render/tiny_assets.h"
+#include "uavsim/render/render_backend.h"
+#include "uavsim/render/scene_builder.h"
+
+namespace uavsim::render {
+namespace {
+
+using world::RegionState;
+constexpr double kPi = std::numbers::pi;
+
+const std::uint8_t* Pixel(const RgbImage& image, int x, int y) {
+  return &image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3];
+}
+int ClassAt(const Frame& f, double u, double v) {
+  const int x = static_cast<int>(u), y = static_cast<int>(v);
+  return f.segmentation.class_id[static_cast<std::size_t>(y) * f.segmentation.width + x];
+}
+/// The test's idea of fire colour: bright red, more red than green, more green than blue.
+bool FireColoured(const std::uint8_t* p) {
+  return p[0] > 150 && p[0] > p[1] && p[1] > p[2];
+}
+
+/// One 125 m region of grass, no haze, midday.
+SceneSpec OneRegion() {
+  SceneSpec s;
+  s.map = {125.0, 1};
+  s.regions = {{"ground_grass", RegionState::kDefault}};
+  s.effects.flame_frames = {"textures/flame_0.png", "textures/flame_1.png"};
+  s.effects.ember = "textures/ember.png";
+  s.effects.glow = "textures/glow.png";
+  s.effects.smoke = {"textures/smoke.png"};
+  return s;
+}
+
+FireSpec FireAt(const Eigen::Vector3d& centre, double radius) {
+  FireSpec fire;
+  fire.centre_m = centre;
+  fire.radius_m = radius;
+  for (int k = 0; k < 24; ++k) {
+    const double a = 2.39996 * k, d = radius * std::sqrt((k + 0.5) / 24.0) * 0.9;
+    fire.flames.push_back(
+        {centre + Eigen::Vector3d(d * std::cos(a), d * std::sin(a), 0.0), 3.0, 2.0, k / 24.0});
+  }
+  return fire;
+}
+
+SceneSnapshot ClearNoon(double t_s = 1.0) {
+  SceneSnapshot s;
+  s.t_s = t_s;
+  s.atmosphere.haze_density_per_m = 0.0;
+  return s;
+}
+
+/// A default camera at `p`, heading `yaw`, its gimbal at `pitch` (nadir unless given).
+CameraView Gimbal(const Eigen::Vector3d& p, double yaw = 0.0, double pitch = -kPi / 2) {
+  CameraView view;
+  view.spec.gimbal_pitch_rad = pitch;
+  view.pose = GimbalCameraPose(
+      p, Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())), pitch);
+  return view;
+}
+
+class OsMesaBackendTest : public ::testing::Test {
+ protected:
+  OsMesaBackendTest() : assets_("osmesa_backend"), library_(assets_.dir()), backend_(library_) {}
+
+  Frame Render(const SceneSpec& scene, const SceneSnapshot& snapshot, const CameraView& view,
+               FrameOutputs outputs = {true, true}) {
+    backend_.SetScene(scene);
+    Frame frame;
+    backend_.Render(snapshot, view, outputs, &frame);
+    return frame;
+  }
+
+  testing::TinyAssets assets_;
+  AssetLibrary library_;
+  OsMesaBackend backend_;
+};
+
+TEST_F(OsMesaBackendTest, HeadlessContextIsACoreProfile) {
+  EXPECT_NE(backend_.Describe().find("Core"), std::string::npos) << backend_.Describe();
+}
+
+TEST_F(OsMesaBackendTest, AFireSeenFromAboveIsFireColouredAroundTheCentre) {
+  SceneSpec scene = OneRegion();
+  scene.regions[0].state = RegionState::kFire;
+  scene.fires = {FireAt({62.5, 62.5, 0.0}, 8.0)};
+  const Frame f = Render(scene, ClearNoon(), Gimbal({62.5, 62.5, 100.0}));
+  ASSERT_EQ(f.rgb.width, 224);
+  ASSERT_EQ(f.rgb.height, 224);
+  // Within 10 px of the centre (8 m at 100 m): inside the burning patch of 8 m radius.
+  int fire = 0, near_centre = 0;
+  for (int y = 102; y < 122; ++y) {
+    for (int x = 102; x < 122; ++x) {
+      if (std::hypot(x + 0.5 - 112, y + 0.5 - 112) > 10) continue;
+      ++near_centre;
+      fire += FireColoured(Pixel(f.rgb, x, y));
+    }
+  }
+  // Flames, embers and glow cover the patch; a pixel between sprites may show scorched ground.
+  EXPECT_GT(fire, near_centre * 6 / 10) << fire << " of " << near_centre;
+  // A corner of the frame (60 m from the fire) is grass.
+  EXPECT_FALSE(FireColoured(Pixel(f.rgb, 5, 5)));
+  EXPECT_GT(Pixel(f.rgb, 5, 5)[1], Pixel(f.rgb, 5, 5)[0]);
+}
+
+TEST_F(OsMesaBackendTest, AMarkerAppearsAtThePredictedPixel) {
+  SceneSpec scene = OneRegion();
+  const std::vector<Eigen::Vector3d> points = {
+      {40.0, 50.0, 0.1}, {70.0, 80.0, 0.1}, {90.0, 35.0, 0.1}};
+  for (const Eigen::Vector3d& p : points)
+    scene.props.push_back({"marker", p, 0.3, Eigen::Vector3d(5, 5, 1)});
+  CameraView view;
+  view.spec.width = 320;
+  view.spec.height = 240;
+  view.spec.vertical_fov_rad = 60.0 * kPi / 180;
+  view.pose = GimbalCameraPose({-20.0, 10.0, 70.0},
+                               Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ())),
+                               -35.0 * kPi / 180);
+  const Frame f = Render(scene, ClearNoon(), view);
+  for (const Eigen::Vector3d& p : points) {
+    const auto predicted = ProjectToPixel(view.spec, view.pose, p);
+    ASSERT_TRUE(predicted.has_value());
+    // Centroid of the marker's pixels in a window around the prediction (markers are 5 m, some
+    // 10 px here, and far apart).
+    double sx = 0, sy = 0;
+    int n = 0;
+    for (int y = static_cast<int>(predicted->y()) - 15; y <= static_cast<int>(predicted->y()) + 15;
+         ++y) {
+      for (int x = static_cast<int>(predicted->x()) - 15;
+           x <= static_cast<int>(predicted->x()) + 15; ++x) {
+        if (x < 0 || y < 0 || x >= view.spec.width || y >= view.spec.height) continue;
+        if (ClassAt(f, x, y) != static_cast<int>(SegClass::kMarker)) continue;
+        sx += x + 0.5;
+        sy += y + 0.5;
+        ++n;
+      }
+    }
+    ASSERT_GT(n, 10) << p.transpose();
+    // Within a pixel: the centroid of a rasterised square lies within half a pixel of its true
+    // centre, and perspective moves a 5 m square's centroid by hundredths of a pixel here.
+    EXPECT_NEAR(sx / n, predicted->x(), 1.0) << p.transpose();
+    EXPECT_NEAR(sy / n, predicted->y(), 1.0) << p.transpose();
+    const std::uint8_t* c = Pixel(f.rgb, static_cast<int>(sx / n), static_cast<int>(sy / n));
+    EXPECT_EQ(c[0], testing::kMarkerRgb[0]);  // emissive, unlit, no haze: the texture's colour
+    EXPECT_EQ(c[1], testing::kMarkerRgb[1]);
+    EXPECT_EQ(c[2], testing::kMarkerRgb[2]);
+  }
+}
+
+TEST_F(OsMesaBackendTest, SegmentationFollowsTheMaterials) {
+  SceneSpec scene = OneRegion();
+  scene.props = {{"building_box", {30, 30, 0}, 0.0, Eigen::Vector3d::Ones()},
+                 {"tree_box", {30, 95, 0}, 0.0, Eigen::Vector3d::Ones()},
+                 {"vehicle_box", {95, 30, 0}, 0.0, Eigen::Vector3d::Ones()},
+                 {"marker", {62.5, 35, 0.1}, 0.0, Eigen::Vector3d(4, 4, 1)}};
+  scene.towers = {{{62.5, 62.5}, 30.0}};
+  scene.fires = {FireAt({95, 95, 0}, 6.0)};
+  SmokePlume plume;
+  plume.source_m = {20, 62.5, 20};
+  plume.height_m = 4.0;
+  plume.base_radius_m = 6.0;
+  plume.top_radius_m = 6.0;
+  plume.opacity = 1.0;
+  scene.smoke = {plume};
+  SceneSnapshot snapshot = ClearNoon();
+  // 10 m under the camera: 0.5 m across is some 6 pixels.
+  snapshot.uavs = {{{66.0, 64.0, 110.0}, Eigen::Quaterniond::Identity()}};
+  CameraView view = Gimbal({62.5, 62.5, 120.0});
+  Frame f = Render(scene, snapshot, view);
+  const auto class_at = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d px = *ProjectToPixel(view.spec, view.pose, p);
+    return static_cast<SegClass>(ClassAt(f, px.x(), px.y()));
+  };
+  EXPECT_EQ(class_at({30, 30, 6}), SegClass::kBuilding);
+  EXPECT_EQ(class_at({30, 95, 6}), SegClass::kTree);
+  EXPECT_EQ(class_at({95, 30, 1.5}), SegClass::kVehicle);
+  EXPECT_EQ(class_at({62.5, 35, 0.1}), SegClass::kMarker);
+  EXPECT_EQ(class_at({62.5, 62.5, 30.1}), SegClass::kTower);
+  EXPECT_EQ(class_at({66.0, 64.0, 110.0}), SegClass::kUav);
+  EXPECT_EQ(class_at({95, 95, 0}), SegClass::kFire);
+  EXPECT_EQ(class_at({20, 62.5, 26}), SegClass::kSmoke);
+  EXPECT_EQ(class_at({62.5, 110, 0}), SegClass::kBackground);
+  // Fire pixels are fire-coloured: all but the rims where a flame blends into the ground.
+  int fire = 0, coloured = 0;
+  for (int i = 0; i < f.rgb.width * f.rgb.height; ++i) {
+    if (f.segmentation.class_id[i] != static_cast<int>(SegClass::kFire)) continue;
+    ++fire;
+    coloured += FireColoured(&f.rgb.rgb[3 * i]);
+  }
+  EXPECT_GT(fire, 50);
+  EXPECT_GE(coloured, fire * 9 / 10) << coloured << " of " << fire;
+
+  // The camera's own UAV is not drawn.
+  view.hidden_uav = 0;
+  backend_.Render(snapshot, view, {false, true}, &f);
+  EXPECT_EQ(class_at({66.0, 64.0, 110.0}), SegClass::kBackground);
+}
+
+TEST_F(OsMesaBackendTest, DepthIsTheDistanceAlongTheOpticalAxis) {
+  const SceneSpec scene = OneRegion();
+  const Frame nadir = Render(scene, ClearNoon(), Gimbal({62.5, 62.5, 100.0}));
+  // 24-bit depth at 100 m with a 0.5 m near plane resolves about a millimetre.
+  for (float d : nadir.depth.depth_m) ASSERT_NEAR(d, 100.0, 0.01);
+
+  const CameraView oblique = Gimbal({62.5, -37.5, 100.0}, kPi / 2, -kPi / 4);
+  const Frame f = Render(scene, ClearNoon(), oblique, {true, false});
+  EXPECT_TRUE(f.segmentation.class_id.empty());
+  // Pixel (111, 111)'s ray, half a pixel up and left of the axis, meets the ground at a planar
+  // depth of about 100 sqrt(2) m; 24-bit depth resolves 2.4 mm at 141 m.
+  const double f_px = 112.0 / std::tan(0.5 * oblique.spec.vertical_fov_rad);
+  const Eigen::Vector3d ray_W = oblique.pose.q_WC * Eigen::Vector3d(-0.5 / f_px, -0.5 / f_px, 1.0);
+  EXPECT_NEAR(f.depth.depth_m[111 * 224 + 111], -100.0 / ray_W.z(), 0.02);
+  // The sky has no depth.
+  EXPECT_TRUE(std::isinf(f.depth.depth_m[0]));
+}
+
+TEST_F(OsMesaBackendTest, TheSameSceneAndSeedGiveByteIdenticalFrames) {
+  SceneLayout layout;
+  layout.map = {375.0, 3};
+  layout.states = {RegionState::kFire,    RegionState::kSmoke,   RegionState::kDefault,
+                   RegionState::kDefault, RegionState::kFire,    RegionState::kSmoke,
+                   RegionState::kSmoke,   RegionState::kDefault, RegionState::kFire};
+  layout.layout_seed = 11;
+  layout.event_seed = 12;
+  const CameraView view = Gimbal({187.5, 187.5, 100.0}, 0.4);
+  SceneSnapshot snapshot;
+  snapshot.t_s = 3.7;
+  const auto frame = [&](std::uint64_t seed) {
+    AssetLibrary library(assets_.dir());
+    OsMesaBackend backend(library);  // a fresh context each time
+    SceneLayout l = layout;
+    l.event_seed = seed;
+    backend.SetScene(SceneBuilder(library).Build(l));
+    Frame f;
+    backend.Render(snapshot, view, {true, true}, &f);
+    return f;
+  };
+  const Frame a = frame(12), b = frame(12), c = frame(13);
+  EXPECT_EQ(a.rgb.rgb, b.rgb.rgb);
+  EXPECT_EQ(a.depth.depth_m, b.depth.depth_m);
+  EXPECT_EQ(a.segmentation.class_id, b.segmentation.class_id);
+  EXPECT_NE(a.rgb.rgb, c.rgb.rgb);
+}
+
+TEST_F(OsMesaBackendTest, AFrameDrawsOnlyWhatTheCameraSees) {
+  SceneLayout layout;
+  layout.map = {375.0, 3};
+  layout.states.assign(9, RegionState::kDefault);
+  layout.layout_seed = 3;
+  const SceneSpec scene = SceneBuilder(library_).Build(layout);
+  backend_.SetScene(scene);
+  Frame f;
+  // 9 ground tiles, 40 apron tiles, the props.
+  const int total = static_cast<int>(scene.props.size()) + 9 + 40;
+  backend_.Render(ClearNoon(), Gimbal({375.0 / 2, 375.0 / 2, 3000.0}), {}, &f);
+  EXPECT_EQ(f.stats.instances_culled, 0);
+  EXPECT_EQ(f.stats.instances_drawn, total);
+  backend_.Render(ClearNoon(), Gimbal({62.5, 62.5, 60.0}), {}, &f);
+  EXPECT_GT(f.stats.instances_drawn, 0);
+  EXPECT_LT(f.stats.instances_drawn, total / 3);
+  EXPECT_EQ(f.stats.instances_drawn + f.stats.instances_culled, total);
+  const CameraView sky = Gimbal({187.5, 187.5, 100.0}, 0.0, kPi / 2);  // straight up
+  backend_.Render(ClearNoon(), sky, {}, &f);
+  EXPECT_EQ(f.stats.instances_drawn, 0);
+  EXPECT_EQ(f.stats.triangles, 0);
+}
+
+TEST_F(OsMesaBackendTest, FramesFollowTheCamerasSize) {
+  const SceneSpec scene = OneRegion();
+  Frame f;
+  backend_.SetScene(scene);
+  for (const auto& [w, h] : {std::pair{224, 224}, std::pair{64, 48}, std::pair{320, 200}}) {
+    CameraView view = Gimbal({62.5, 62.5, 100.0});
+    view.spec.width = w;
+    view.spec.height = h;
+    backend_.Render(ClearNoon(), view, {true, true}, &f);
+    EXPECT_EQ(f.rgb.rgb.size(), static_cast<std::size_t>(w * h * 3));
+    EXPECT_EQ(f.depth.depth_m.size(), static_cast<std::size_t>(w * h));
+    EXPECT_EQ(f.segmentation.class_id.size(), static_cast<std::size_t>(w * h));
+  }
+  backend_.Render(ClearNoon(), Gimbal({62.5, 62.5, 100.0}), {}, &f);
+  EXPECT_TRUE(f.depth.depth_m.empty());
+  EXPECT_TRUE(f.segmentation.class_id.empty());
+}
+
+TEST_F(OsMesaBackendTest, BadScenesAreRefusedWithTheirReason) {
+  SceneSpec scene = OneRegion();
+  scene.regions[0].ground_material = "ground_lava";
+  try {
+    backend_.SetScene(scene);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ground_lava"), std::string::npos) << e.what();
+  }
+  scene = OneRegion();
+  scene.props = {{"spaceship", Eigen::Vector3d::Zero(), 0.0, Eigen::Vector3d::Ones()}};
+  EXPECT_THROW(backend_.SetScene(scene), std::runtime_error);
+  Frame f;
+  AssetLibrary library(assets_.dir());
+  EXPECT_THROW(OsMesaBackend(library).Render(ClearNoon(), Gimbal({0, 0, 100}), {}, &f),
+               std::logic_error);
+}
+
+TEST(OsMesaBackendAuthored, FireAndSmokeRegionsSeenFromAboveShowAndAreLabelled) {
+  if (!testing::AuthoredAssetsPresent())
+    GTEST_SKIP() << "no authored assets in " << UAVSIM_ASSETS_DIR;
+  AssetLibrary library(UAVSIM_ASSETS_DIR);
+  const SceneBuilder builder(library);
+  OsMesaBackend backend(library);
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    for (RegionState state : {RegionState::kFire, RegionState::kSmoke}) {
+      // Default regions around one in `state`, seen from 100 m over its centre.
+      SceneLayout layout;
+      layout.map = {375.0, 3};
+      layout.states.assign(9, RegionState::kDefault);
+      layout.states[4] = state;
+      layout.layout_seed = seed;
+      layout.event_seed = seed + 100;
+      backend.SetScene(builder.Build(layout));
+      Frame f;
+      backend.Render(SceneSnapshot{}, Gimbal({187.5, 187.5, 100.0}), {false, true}, &f);
+      int fire = 0, fire_coloured = 0, smoke = 0;
+      for (int i = 0; i < f.rgb.width * f.rgb.height; ++i) {
+        const int c = f.segmentation.class_id[i];
+        fire += c == static_cast<int>(SegClass::kFire);
+        fire_coloured += c == static_cast<int>(SegClass::kFire) && FireColoured(&f.rgb.rgb[3 * i]);
+        smoke += c == static_cast<int>(SegClass::kSmoke);
+      }
+      if (state == RegionState::kFire) {
+        EXPECT_GT(fire, 0) << seed;
+        // Fire pixels look like fire, but for the odd one dimmed by smoke drifting over it.
+        EXPECT_GE(fire_coloured, fire * 9 / 10) << seed;
+      } else {
+        EXPECT_EQ(fire, 0) << seed;
+        EXPECT_GT(smoke, 0) << seed;
+      }
+    }
+  }
+}
+
+TEST(NullBackend, DrawsNothingAndCostsNothing) {
+  NullBackend backend;
+  backend.SetScene(SceneSpec{});
+  Frame f;
+  f.rgb = RgbImage{2, 2, std::vector<std::uint8_t>(12, 7)};
+  CameraView view;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 100000; ++i) backend.Render(SceneSnapshot{}, view, {true, true}, &f);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_TRUE(f.rgb.rgb.empty());
+  EXPECT_EQ(f.rgb.width, 0);
+  EXPECT_TRUE(f.depth.depth_m.empty());
+  EXPECT_TRUE(f.segmentation.class_id.empty());
+  EXPECT_EQ(f.stats.triangles, 0);
+  // A hundred thousand empty frames take microseconds each at most; a second leaves room for a
+  // loaded machine and sanitiser builds.
+  EXPECT_LT(wall_s, 1.0);
+  EXPECT_EQ(backend.Describe(), "null");
+}
+
+}  // namespace
+}  // namespace uavsim::render

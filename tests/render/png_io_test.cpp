@@ -1,0 +1,103 @@
+// PNG files: what is written reads back, the same image gives the same bytes, depth is stored in
+// millimetres and clipped, and unreadable files name themselves.
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "support/files.h"
+#include "uavsim/render/image.h"
+
+namespace uavsim::render {
+namespace {
+
+using uavsim::testing::ReadFile;
+using uavsim::testing::ScratchDir;
+
+RgbImage Gradient(int w, int h) {
+  RgbImage image{w, h, {}};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      image.rgb.insert(image.rgb.end(), {static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(y),
+                                         static_cast<std::uint8_t>(x ^ y)});
+    }
+  }
+  return image;
+}
+
+/// 16-bit grey samples of a PNG, read with libpng's simplified API.
+std::vector<std::uint16_t> ReadGrey16(const std::filesystem::path& file) {
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  EXPECT_TRUE(png_image_begin_read_from_file(&png, file.c_str())) << png.message;
+  png.format = PNG_FORMAT_LINEAR_Y;
+  std::vector<std::uint16_t> samples(PNG_IMAGE_SIZE(png) / 2);
+  EXPECT_TRUE(png_image_finish_read(&png, nullptr, samples.data(), 0, nullptr)) << png.message;
+  return samples;
+}
+
+TEST(PngIo, RgbReadsBackAsWritten) {
+  const ScratchDir dir("png_rgb");
+  const RgbImage image = Gradient(37, 23);
+  WritePng(dir / "a.png", image);
+  const RgbaImage back = ReadPng(dir / "a.png");
+  ASSERT_EQ(back.width, 37);
+  ASSERT_EQ(back.height, 23);
+  for (int i = 0; i < 37 * 23; ++i) {
+    ASSERT_EQ(back.rgba[4 * i], image.rgb[3 * i]);
+    ASSERT_EQ(back.rgba[4 * i + 1], image.rgb[3 * i + 1]);
+    ASSERT_EQ(back.rgba[4 * i + 2], image.rgb[3 * i + 2]);
+    ASSERT_EQ(back.rgba[4 * i + 3], 255);
+  }
+}
+
+TEST(PngIo, TheSameImageGivesTheSameBytes) {
+  const ScratchDir dir("png_bytes");
+  WritePng(dir / "a.png", Gradient(64, 64));
+  WritePng(dir / "b.png", Gradient(64, 64));
+  const std::string a = ReadFile(dir / "a.png");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, ReadFile(dir / "b.png"));
+  EXPECT_EQ(a.find("tIME"), std::string::npos);  // no time stamp
+}
+
+TEST(PngIo, DepthIsMillimetresRoundedAndClipped) {
+  const ScratchDir dir("png_depth");
+  const float inf = std::numeric_limits<float>::infinity();
+  const DepthImage depth{5, 1, {1.2344f, 1.2346f, -1.0f, 70.0f, inf}};
+  WriteDepthPng(dir / "d.png", depth);
+  const std::vector<std::uint16_t> mm = ReadGrey16(dir / "d.png");
+  ASSERT_EQ(mm.size(), 5u);
+  EXPECT_EQ(mm[0], 1234);
+  EXPECT_EQ(mm[1], 1235);
+  EXPECT_EQ(mm[2], 0);
+  EXPECT_EQ(mm[3], 65535);
+  EXPECT_EQ(mm[4], 65535);
+}
+
+TEST(PngIo, SegmentationIsOneByteAPixel) {
+  const ScratchDir dir("png_seg");
+  WriteSegmentationPng(dir / "s.png", SegmentationImage{3, 1, {0, 1, 9}});
+  const RgbaImage back = ReadPng(dir / "s.png");
+  EXPECT_EQ(back.rgba[0], 0);
+  EXPECT_EQ(back.rgba[4], 1);
+  EXPECT_EQ(back.rgba[8], 9);
+}
+
+TEST(PngIo, ErrorsNameTheFile) {
+  const ScratchDir dir("png_errors");
+  try {
+    ReadPng(dir / "missing.png");
+    ADD_FAILURE() << "no error for a missing file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.png"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(WritePng(dir / "no_such_folder" / "a.png", Gradient(2, 2)), std::runtime_error);
+  EXPECT_THROW(WritePng(dir / "a.png", RgbImage{4, 4, std::vector<std::uint8_t>(5)}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace uavsim::render

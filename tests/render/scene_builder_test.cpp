@@ -1,0 +1,142 @@
+// The scene builder: the same inputs give the same scene; props stay with the layout seed while
+// fires and smoke follow the event seed and the region states.
+#include "uavsim/render/scene_builder.h"
+
+#include <gtest/gtest.h>
+
+#include "render/tiny_assets.h"
+
+namespace uavsim::render {
+namespace {
+
+using world::RegionState;
+
+SceneLayout ThreeByThree(std::uint64_t layout_seed, std::uint64_t event_seed) {
+  SceneLayout layout;
+  layout.map = {375.0, 3};
+  layout.states = {RegionState::kDefault, RegionState::kFire,    RegionState::kSmoke,
+                   RegionState::kSmoke,   RegionState::kDefault, RegionState::kFire,
+                   RegionState::kFire,    RegionState::kDefault, RegionState::kDefault};
+  layout.towers = {{{187.5, 187.5}, 30.0}};
+  layout.layout_seed = layout_seed;
+  layout.event_seed = event_seed;
+  return layout;
+}
+
+bool SameProps(const SceneSpec& a, const SceneSpec& b) {
+  if (a.props.size() != b.props.size()) return false;
+  for (std::size_t i = 0; i < a.props.size(); ++i) {
+    if (a.props[i].asset != b.props[i].asset || a.props[i].position_m != b.props[i].position_m ||
+        a.props[i].yaw_rad != b.props[i].yaw_rad || a.props[i].scale != b.props[i].scale) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool SameEvents(const SceneSpec& a, const SceneSpec& b) {
+  if (a.fires.size() != b.fires.size() || a.smoke.size() != b.smoke.size()) return false;
+  for (std::size_t i = 0; i < a.fires.size(); ++i) {
+    if (a.fires[i].centre_m != b.fires[i].centre_m ||
+        a.fires[i].flames.size() != b.fires[i].flames.size()) {
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < a.smoke.size(); ++i) {
+    if (a.smoke[i].source_m != b.smoke[i].source_m || a.smoke[i].drift_m != b.smoke[i].drift_m)
+      return false;
+  }
+  return true;
+}
+
+TEST(SceneBuilder, SortsTheModelsByWhatTheyShow) {
+  const testing::TinyAssets assets("builder_catalog");
+  AssetLibrary library(assets.dir());
+  const SceneBuilder builder(library);
+  const PropCatalog& c = builder.catalog();
+  EXPECT_EQ(c.houses, std::vector<std::string>{"building_box"});
+  EXPECT_EQ(c.trees, std::vector<std::string>{"tree_box"});
+  EXPECT_EQ(c.vehicles, std::vector<std::string>{"vehicle_box"});
+  EXPECT_EQ(c.ground_materials, (std::vector<std::string>{"ground_dirt", "ground_grass"}));
+  EXPECT_EQ(c.effects.flame_frames,
+            (std::vector<std::string>{"textures/flame_0.png", "textures/flame_1.png"}));
+  EXPECT_EQ(c.effects.ember, "textures/ember.png");
+  EXPECT_EQ(c.effects.glow, "textures/glow.png");
+  EXPECT_EQ(c.effects.smoke, std::vector<std::string>{"textures/smoke.png"});
+}
+
+TEST(SceneBuilder, SameInputsSameScene) {
+  const testing::TinyAssets assets("builder_same");
+  AssetLibrary library(assets.dir());
+  const SceneBuilder builder(library);
+  const SceneSpec a = builder.Build(ThreeByThree(5, 9)), b = builder.Build(ThreeByThree(5, 9));
+  EXPECT_FALSE(a.props.empty());
+  EXPECT_TRUE(SameProps(a, b));
+  EXPECT_TRUE(SameEvents(a, b));
+  for (int r = 0; r < 9; ++r) EXPECT_EQ(a.regions[r].ground_material, b.regions[r].ground_material);
+}
+
+TEST(SceneBuilder, TheTownStaysWhenOnlyTheEventsChange) {
+  const testing::TinyAssets assets("builder_events");
+  AssetLibrary library(assets.dir());
+  const SceneBuilder builder(library);
+  const SceneSpec a = builder.Build(ThreeByThree(5, 9)), b = builder.Build(ThreeByThree(5, 10));
+  EXPECT_TRUE(SameProps(a, b));
+  EXPECT_FALSE(SameEvents(a, b));
+  const SceneSpec c = builder.Build(ThreeByThree(6, 9));
+  EXPECT_FALSE(SameProps(a, c));
+}
+
+TEST(SceneBuilder, FiresBurnInFireRegionsAndSmokeRisesOnlyWhereThereIsFireOrSmoke) {
+  const testing::TinyAssets assets("builder_states");
+  AssetLibrary library(assets.dir());
+  const SceneLayout layout = ThreeByThree(1, 2);
+  const SceneSpec spec = SceneBuilder(library).Build(layout);
+  std::vector<int> flaming(9, 0), smoky(9, 0);
+  for (const FireSpec& f : spec.fires) {
+    const int r = layout.map.RegionAt(f.centre_m.head<2>());
+    ASSERT_GE(r, 0);
+    if (!f.flames.empty()) ++flaming[r];
+    for (const Flame& flame : f.flames) {
+      // Flames stand on the burning patch.
+      EXPECT_LE((flame.base_m - f.centre_m).norm(), f.radius_m + 1e-9);
+    }
+  }
+  for (const SmokePlume& p : spec.smoke) {
+    const int r = layout.map.RegionAt(p.source_m.head<2>());
+    ASSERT_GE(r, 0);
+    ++smoky[r];
+  }
+  for (int r = 0; r < 9; ++r) {
+    const RegionState s = layout.states[r];
+    EXPECT_EQ(flaming[r] > 0, s == RegionState::kFire) << r;
+    if (s == RegionState::kSmoke) {
+      EXPECT_GT(smoky[r], 0) << r;
+    }
+    if (s == RegionState::kDefault) {
+      EXPECT_EQ(smoky[r], 0) << r;
+    }
+  }
+}
+
+TEST(SceneBuilder, NothingIsBuiltOnATowersFoot) {
+  const testing::TinyAssets assets("builder_tower");
+  AssetLibrary library(assets.dir());
+  const SceneLayout layout = ThreeByThree(3, 4);
+  const SceneSpec spec = SceneBuilder(library).Build(layout);
+  for (const PropPlacement& p : spec.props) {
+    // A house's footprint reaches 6.4 m from its origin; the clearance is 20 m.
+    EXPECT_GT((p.position_m.head<2>() - layout.towers[0].base_xy_m).norm(), 20.0) << p.asset;
+  }
+}
+
+TEST(SceneBuilder, StatesThatDoNotMatchTheMapAreRefused) {
+  const testing::TinyAssets assets("builder_refuse");
+  AssetLibrary library(assets.dir());
+  SceneLayout layout = ThreeByThree(1, 1);
+  layout.states.pop_back();
+  EXPECT_THROW(SceneBuilder(library).Build(layout), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace uavsim::render
