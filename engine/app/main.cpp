@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "uavsim/bench/physics_bench.h"
+#include "uavsim/bench/render_bench.h"
 #include "uavsim/bench/scheduler_bench.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
@@ -266,6 +267,24 @@ int BenchScheduler(bool json, int repeats) {
   return 0;
 }
 
+int BenchRender(bool json, int frames, int repeats) {
+  if (!json) std::fprintf(stderr, "bench render: %d x (renderer, raw OSMesa) over %d frames...\n", repeats, frames);
+  const uavsim::bench::RenderBenchResult r = uavsim::bench::RunRenderBench(frames, repeats);
+  if (json) {
+    std::printf("{\"dataset_fps_224\": %.1f, \"raw_osmesa_fps\": %.1f, \"ratio\": %.4f}\n", r.dataset_fps_224,
+                r.raw_osmesa_fps, r.ratio);
+    return 0;
+  }
+  std::printf("render benchmark: %d nadir 224 x 224 frames (RGB + segmentation) of the paper scene, median of %d\n",
+              r.frames, r.repeats);
+  std::printf("  renderer     %8.1f frames/s  (%.0f triangles, %.0f draw calls a frame)\n", r.dataset_fps_224,
+              r.triangles_per_frame, r.draw_calls_per_frame);
+  std::printf("  raw OSMesa   %8.1f frames/s  (the same triangles, one shader, one draw)\n", r.raw_osmesa_fps);
+  std::printf("  ratio        %8.3f\n", r.ratio);
+  std::printf("  on           %s\n", r.renderer.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -326,6 +345,14 @@ int main(int argc, char** argv) {
   bench_scheduler->add_option("--repeats", scheduler_repeats, "Seeded instances per figure (medians are reported)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
 
+  bool render_json = false;
+  int render_frames = 1000, render_repeats = 3;
+  CLI::App* bench_render = bench_cmd->add_subcommand("render", "Dataset frames per second against a raw OSMesa loop");
+  bench_render->add_flag("--json", render_json, "Print one JSON object: dataset_fps_224, raw_osmesa_fps, ratio");
+  bench_render->add_option("--frames", render_frames, "Frames per timed run")->check(CLI::Range(10, 100000))->capture_default_str();
+  bench_render->add_option("--repeats", render_repeats, "Timed runs of each loop (medians are reported)")
+      ->check(CLI::Range(1, 100))->capture_default_str();
+
   try {
     app.parse(argc, argv);
     if (*run_cmd) return Run(run);
@@ -333,6 +360,7 @@ int main(int argc, char** argv) {
     if (*schedule_cmd) return Schedule(schedule);
     if (*bench_physics) return BenchPhysics(bench_json, bench_seconds, bench_repeats);
     if (*bench_scheduler) return BenchScheduler(scheduler_json, scheduler_repeats);
+    if (*bench_render) return BenchRender(render_json, render_frames, render_repeats);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -266,6 +266,42 @@ TEST_F(CliTest, RunWithoutQuietReportsTheFolder) {
 // ---------------------------------------------------------------------------------------------
 // uavsim power.
 
+TEST_F(CliTest, ScheduleDecidesADumpedStateAndRejectsBadOnes) {
+  ASSERT_EQ(Uavsim({"run", "--duration", "601", "--dump-states", "--out", "s", "--quiet"}).status, 0);
+  const fs::path state = dir_ / "s" / "states" / "epoch_2.json";
+  ASSERT_TRUE(fs::exists(state));
+  const Result r = Uavsim({"schedule", "--state", state.string(), "--policy", "comp1"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json decision = nlohmann::json::parse(r.output);
+  ASSERT_TRUE(decision.at("matching").is_array());
+  for (const auto& a : decision["matching"]) {
+    EXPECT_GE(a.at("uav").get<int>(), 0);
+    EXPECT_LT(a.at("tower").get<int>(), 5);
+  }
+  // comp1 weighs energy only: its reward is its power term.
+  EXPECT_DOUBLE_EQ(decision.at("reward").get<double>(), decision.at("r_power").get<double>());
+
+  // Bad input: exit status 2 and a message naming the file and the problem.
+  nlohmann::json bad = nlohmann::json::parse(ReadFile(state));
+  bad["uavs"][3]["energy_j"] = -5;
+  {
+    std::ofstream(dir_ / "negative.json") << bad.dump();
+  }
+  const Result negative = Uavsim({"schedule", "--state", "negative.json"});
+  EXPECT_EQ(negative.status, kBadInput);
+  EXPECT_TRUE(Mentions(negative.output, "negative.json")) << negative.output;
+  EXPECT_TRUE(Mentions(negative.output, "uavs[3].energy_j")) << negative.output;
+  {
+    std::ofstream(dir_ / "broken.json") << "{\"epoch_s\": 600,";
+  }
+  const Result broken = Uavsim({"schedule", "--state", "broken.json"});
+  EXPECT_EQ(broken.status, kBadInput);
+  EXPECT_TRUE(Mentions(broken.output, "broken.json")) << broken.output;
+  const Result policy = Uavsim({"schedule", "--state", state.string(), "--policy", "greedy"});
+  EXPECT_EQ(policy.status, kBadInput);
+  EXPECT_TRUE(Mentions(policy.output, "--policy greedy")) << policy.output;
+}
+
 TEST_F(CliTest, PowerPrintsTheZeng2019Curve) {
   const Result r = Uavsim({"power", "--preset", "zeng2019", "--speeds", "0:20:10"});
   ASSERT_EQ(r.status, 0) << r.output;
