@@ -4,6 +4,7 @@
 add_library(uavsim_render
   src/asset_library.cpp
   src/camera.cpp
+  src/dataset.cpp
   src/derived_meshes.cpp
   src/gl_program.cpp
   src/gl_scene.cpp

@@ -165,9 +165,16 @@ scheduler::State Simulation::Snapshot(int epoch) const {
 void Simulation::BeginEpoch(int epoch) {
   if (epoch > 0) events_.Advance();
   region_history_.push_back(events_.states());
-  // A UAV still on a panel at the boundary leaves now: every panel is free for the new decision.
+  // Every panel is free for the new decision. Trips should end within their epoch; one that is
+  // late ends here: a UAV still on its panel takes off, one not yet landed turns back to its
+  // trajectory, and climbing or returning UAVs fly on without holding their panel.
   for (UavState& uav : uavs_) {
+    ReleasePanel(uav);
     if (uav.trip.phase == TripPhase::kOnPanel) TakeOff(uav);
+    if (uav.trip.phase == TripPhase::kOutbound || uav.trip.phase == TripPhase::kDescending) {
+      uav.trip = {};
+      uav.mode = FlightMode::kSurvey;
+    }
   }
 
   DecisionRecord record;
@@ -187,7 +194,6 @@ void Simulation::BeginEpoch(int epoch) {
     const auto free_panel = std::find(tower.panel_uav.begin(), tower.panel_uav.end(), -1);
     // The matching respects panel counts, and every panel was freed above.
     if (free_panel == tower.panel_uav.end()) throw std::logic_error("scheduler over-filled a tower");
-    if (uav.trip.phase != TripPhase::kNone) ReleasePanel(uav);
     *free_panel = uav.id;
     uav.trip = {TripPhase::kOutbound, a.tower, static_cast<int>(free_panel - tower.panel_uav.begin()), 0.0};
     uav.mode = FlightMode::kTransit;

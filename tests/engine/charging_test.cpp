@@ -97,6 +97,31 @@ TEST(Charging, LandingUploadsEveryContentOnBoard) {
   EXPECT_EQ(static_cast<int>(sim.contents().size()), contents_delivered + static_cast<int>(sim.uavs()[0].buffer.size()));
 }
 
+TEST(Charging, ALateTripEndsAtTheEpochBoundaryAndNoPanelIsShared) {
+  // Epochs of 60 s with the tower 420 m away: the prediction (straight lines at 20 m/s) calls the
+  // trip feasible, but the real flight with its accelerations, descent and climb cannot finish
+  // it in time, so trips are still under way when the next decision comes.
+  std::string rows;  // ten epochs over the same two waypoints
+  for (int k = 0; k < 10; ++k) rows += std::string(k ? ", " : "") + "[[200, 560], [200, 640]]";
+  const Scenario s = LoadPaperScenario({{"towers.positions_m", "[[600, 600]]"},
+                                        {"fleet.waypoints_m", "[" + rows + "]"},
+                                        {"fleet.epoch_s", "60"},
+                                        {"fleet.initial_soc", "0.5"},
+                                        {"scheduler.policy", "nearest"}});
+  Simulation sim(s);
+  while (sim.time_s() < 600.0) {
+    sim.Step();
+    int on_panel = 0;
+    for (const UavState& u : sim.uavs()) on_panel += u.trip.phase == TripPhase::kOnPanel;
+    ASSERT_LE(on_panel, 1) << "t = " << sim.time_s();
+  }
+  int trips = 0;
+  for (const DecisionRecord& d : sim.decisions()) trips += static_cast<int>(d.decision.matching.size());
+  EXPECT_GE(trips, 5);  // the tower was in demand every epoch
+  EXPECT_TRUE(sim.uav_collisions().empty());
+  EXPECT_EQ(sim.uavs_alive(), 2);
+}
+
 TEST(Content, AHoveringUavCapturesOnArrivalAndEveryPeriod) {
   const Scenario s = LoadPaperScenario({{"fleet.waypoints_m", "[[[610, 610]]]"},
                                         {"towers.positions_m", "[]"},

@@ -1,0 +1,87 @@
+// The dataset writer (DESIGN 3.6): every content's frames rendered from the UAV's pose at capture
+// time, sorted into torchvision ImageFolder trees by the tower that received them, with a manifest
+// and a held-out test set from random poses over random region states.
+//
+// Layout under `out_dir/dataset/`:
+//   tower_<i>/<class>/c<content>_f<k>.png   frames delivered to tower i
+//   undelivered/<class>/c<content>_f<k>.png frames still on a UAV at the end (tower -1)
+//   test/<class>/t<n>.png                   held-out set, test_frames_per_class per class
+//   manifest.jsonl                          one JSON object a frame, in the order written
+// Classes are `default`, `fire` and `smoke`, labelled from the frame's segmentation: `fire` if fire
+// pixels are at least kFireFraction of the frame, else `smoke` if smoke pixels are at least
+// kSmokeFraction, else `default`. The same request gives byte-identical PNGs and manifest.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+#include "uavsim/render/camera.h"
+#include "uavsim/render/render_backend.h"
+#include "uavsim/render/scene.h"
+#include "uavsim/render/scene_builder.h"
+#include "uavsim/world/grid_map.h"
+#include "uavsim/world/region_events.h"
+
+namespace uavsim::render {
+
+inline constexpr double kFireFraction = 0.005;  ///< fire pixels for class `fire` (0.5 %)
+inline constexpr double kSmokeFraction = 0.02;  ///< smoke pixels for class `smoke` (2 %)
+
+/// One content of contents.csv: what a UAV captured of one region at one time.
+struct Capture {
+  int content = 0;
+  int uav = 0;
+  int region = 0;
+  world::RegionState state = world::RegionState::kDefault;
+  double t_s = 0.0;
+  int frames = 0;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  int tower = -1;  ///< tower that received it, -1 if undelivered
+};
+
+struct DatasetRequest {
+  world::GridMap map;
+  std::vector<TowerPlacement> towers;
+  /// Region states per epoch: region_history[e] holds from e * epoch_s (one entry per region).
+  std::vector<std::vector<world::RegionState>> region_history;
+  double epoch_s = 1.0;
+  std::vector<Capture> captures;
+  CameraSpec camera;
+  std::uint64_t seed = 0;  ///< the town, the fires, the jitter and the test set
+  double hour = 12.0;      ///< local solar time of the light
+  int test_frames_per_class = 300;
+  std::filesystem::path out_dir;  ///< the dataset goes to out_dir / "dataset"
+};
+
+struct DatasetSummary {
+  int frames = 0;                        ///< content frames written
+  std::array<int, 3> per_class{};        ///< content frames by class (RegionState order)
+  int test_frames = 0;                   ///< held-out frames written
+  std::array<int, 3> test_per_class{};   ///< always test_frames_per_class each
+  int test_renders = 0;                  ///< frames rendered to fill the test set (some dropped)
+  double render_s = 0.0;                 ///< wall time spent rendering and writing content frames
+};
+
+/// Writes the dataset. The backend's scene is replaced. A previous `dataset/` is replaced as a
+/// whole once the new one is complete (it is written to `dataset.partial/` first). Throws
+/// std::invalid_argument on a request that does not fit the map, std::runtime_error if a file
+/// cannot be written or the test set cannot be filled.
+DatasetSummary WriteDataset(const DatasetRequest& request, RenderBackend& backend,
+                            const SceneBuilder& builder);
+
+/// The class a segmentation is labelled with (thresholds above).
+world::RegionState LabelOf(const SegmentationImage& segmentation);
+
+/// Reads a run folder's contents.csv (columns by header name). Throws std::runtime_error naming
+/// `file:line` on a malformed row or a missing column.
+std::vector<Capture> ReadCaptures(const std::filesystem::path& contents_csv);
+
+/// Reads a run folder's events.csv (epoch 1-based, one row per region) into per-epoch states.
+/// Throws std::runtime_error naming `file:line` on a malformed row.
+std::vector<std::vector<world::RegionState>> ReadRegionHistory(
+    const std::filesystem::path& events_csv);
+
+}  // namespace uavsim::render

@@ -1,0 +1,454 @@
+#include "uavsim/render/dataset.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "uavsim/render/image.h"
+#include "uavsim/render/segmentation.h"
+
+namespace uavsim::render {
+namespace {
+
+namespace fs = std::filesystem;
+using world::RegionState;
+
+// splitmix64: a portable, seedable stream (std distributions differ between standard libraries).
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+std::uint64_t Mix(std::uint64_t a, std::uint64_t b) { return Mix(Mix(a) ^ (b * 0xd6e8feb86659fd93ULL)); }
+
+struct Rng {
+  std::uint64_t state;
+  std::uint64_t Next() { return state = Mix(state); }
+  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+  int Below(int n) { return static_cast<int>(Next() % static_cast<std::uint64_t>(n)); }
+};
+
+constexpr double kJitterYawRad = 20.0 * std::numbers::pi / 180;  // frames k > 0: +- yaw
+constexpr double kJitterXyM = 3.0;                               // and +- position, per axis
+constexpr double kJitterZM = 1.0;
+constexpr double kFrameDtS = 0.1;  // frame k is rendered at t_s + k * kFrameDtS (flames move)
+
+std::string ClassName(RegionState s) { return std::string(world::RegionStateName(s)); }
+
+struct Counts {
+  long fire = 0;
+  long smoke = 0;
+  std::optional<std::array<int, 4>> fire_box, smoke_box;  // [x0, y0, x1, y1), pixels
+};
+
+Counts Count(const SegmentationImage& seg) {
+  Counts c;
+  std::array<int, 4> fb{seg.width, seg.height, -1, -1}, sb = fb;
+  for (int y = 0; y < seg.height; ++y) {
+    for (int x = 0; x < seg.width; ++x) {
+      const auto id = static_cast<SegClass>(seg.class_id[static_cast<size_t>(y) * seg.width + x]);
+      std::array<int, 4>* b = nullptr;
+      if (id == SegClass::kFire) {
+        ++c.fire;
+        b = &fb;
+      } else if (id == SegClass::kSmoke) {
+        ++c.smoke;
+        b = &sb;
+      }
+      if (b) {
+        (*b)[0] = std::min((*b)[0], x);
+        (*b)[1] = std::min((*b)[1], y);
+        (*b)[2] = std::max((*b)[2], x + 1);
+        (*b)[3] = std::max((*b)[3], y + 1);
+      }
+    }
+  }
+  if (c.fire > 0) c.fire_box = fb;
+  if (c.smoke > 0) c.smoke_box = sb;
+  return c;
+}
+
+RegionState LabelOfCounts(const Counts& c, long pixels) {
+  if (pixels > 0 && c.fire >= kFireFraction * pixels) return RegionState::kFire;
+  if (pixels > 0 && c.smoke >= kSmokeFraction * pixels) return RegionState::kSmoke;
+  return RegionState::kDefault;
+}
+
+std::string Box(const std::optional<std::array<int, 4>>& b) {
+  if (!b) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "[%d,%d,%d,%d]", (*b)[0], (*b)[1], (*b)[2], (*b)[3]);
+  return buf;
+}
+
+double Round(double x, double unit) { return std::round(x / unit) * unit + 0.0; }
+
+std::string ManifestLine(const std::string& file, RegionState label, int tower, int uav, int content,
+                         int region, RegionState region_state, double t_s, const CameraSpec& spec,
+                         const CameraPose& pose, const Counts& c) {
+  const double fy = spec.height / (2.0 * std::tan(spec.vertical_fov_rad / 2));
+  const double fx = fy;  // square pixels
+  char buf[1024];
+  std::snprintf(
+      buf, sizeof buf,
+      "{\"file\":\"%s\",\"class\":\"%s\",\"tower\":%d,\"uav\":%d,\"content\":%d,\"region\":%d,"
+      "\"region_state\":\"%s\",\"t_s\":%.3f,\"camera\":{\"p_W\":[%.3f,%.3f,%.3f],"
+      "\"q_WC\":[%.9f,%.9f,%.9f,%.9f],\"width\":%d,\"height\":%d,\"fov_deg\":%.6f,\"fx\":%.6f,"
+      "\"fy\":%.6f,\"cx\":%.6f,\"cy\":%.6f},\"fire_pixels\":%ld,\"smoke_pixels\":%ld,"
+      "\"fire_box\":%s,\"smoke_box\":%s}\n",
+      file.c_str(), ClassName(label).c_str(), tower, uav, content, region,
+      ClassName(region_state).c_str(), Round(t_s, 1e-3), Round(pose.p_WC.x(), 1e-3),
+      Round(pose.p_WC.y(), 1e-3), Round(pose.p_WC.z(), 1e-3), Round(pose.q_WC.w(), 1e-9),
+      Round(pose.q_WC.x(), 1e-9), Round(pose.q_WC.y(), 1e-9), Round(pose.q_WC.z(), 1e-9),
+      spec.width, spec.height, spec.vertical_fov_rad * 180.0 / std::numbers::pi, fx, fy,
+      spec.width / 2.0, spec.height / 2.0, c.fire, c.smoke, Box(c.fire_box).c_str(),
+      Box(c.smoke_box).c_str());
+  return buf;
+}
+
+void WritePngAtomic(const fs::path& file, const RgbImage& image) {
+  fs::path tmp = file;
+  tmp += ".tmp";
+  WritePng(tmp, image);
+  fs::rename(tmp, file);
+}
+
+Eigen::Quaterniond Yaw(double rad) { return Eigen::Quaterniond(Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitZ())); }
+
+SceneSpec BuildScene(const DatasetRequest& r, const SceneBuilder& builder,
+                     const std::vector<RegionState>& states, std::uint64_t layout_seed,
+                     std::uint64_t event_seed) {
+  SceneLayout layout;
+  layout.map = r.map;
+  layout.states = states;
+  layout.towers = r.towers;
+  layout.layout_seed = layout_seed;
+  layout.event_seed = event_seed;
+  return builder.Build(layout);
+}
+
+}  // namespace
+
+world::RegionState LabelOf(const SegmentationImage& segmentation) {
+  return LabelOfCounts(Count(segmentation),
+                       static_cast<long>(segmentation.width) * segmentation.height);
+}
+
+DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
+                            const SceneBuilder& builder) {
+  if (r.region_history.empty()) throw std::invalid_argument("WriteDataset: no region history");
+  if (!(r.epoch_s > 0)) throw std::invalid_argument("WriteDataset: epoch_s must be positive");
+  for (const auto& states : r.region_history) {
+    if (static_cast<int>(states.size()) != r.map.region_count())
+      throw std::invalid_argument("WriteDataset: region states do not match the map");
+  }
+  const std::uint64_t layout_seed = Mix(r.seed, 1);
+  const std::uint64_t event_seed = Mix(r.seed, 2);
+  const fs::path final_dir = r.out_dir / "dataset";
+  const fs::path dir = r.out_dir / "dataset.partial";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+
+  const long pixels = static_cast<long>(r.camera.width) * r.camera.height;
+  const int last_epoch = static_cast<int>(r.region_history.size()) - 1;
+  auto EpochOf = [&](const Capture& c) {
+    const int e = static_cast<int>(std::floor(c.t_s / r.epoch_s));
+    return std::clamp(e, 0, last_epoch);
+  };
+  std::vector<Capture> captures = r.captures;
+  std::stable_sort(captures.begin(), captures.end(), [&](const Capture& a, const Capture& b) {
+    const int ea = EpochOf(a), eb = EpochOf(b);
+    return ea != eb ? ea < eb : a.content < b.content;
+  });
+
+  std::string manifest;
+  DatasetSummary summary;
+  const FrameOutputs outputs{false, true};
+  Frame frame;
+  const auto start = std::chrono::steady_clock::now();
+  int scene_epoch = -1;
+  for (const Capture& c : captures) {
+    if (c.region < 0 || c.region >= r.map.region_count())
+      throw std::invalid_argument("WriteDataset: content " + std::to_string(c.content) +
+                                  " has no region on the map");
+    const int e = EpochOf(c);
+    if (e != scene_epoch) {  // captures are sorted by epoch: one scene per epoch
+      backend.SetScene(BuildScene(r, builder, r.region_history[e], layout_seed, event_seed));
+      scene_epoch = e;
+    }
+    const std::string tower_dir =
+        c.tower >= 0 ? "tower_" + std::to_string(c.tower) : std::string("undelivered");
+    for (int k = 0; k < c.frames; ++k) {
+      Eigen::Vector3d p = c.p_W;
+      Eigen::Quaterniond q = c.q_WB;
+      if (k > 0) {  // frame 0 is the recorded pose; later ones are jittered around it
+        Rng rng{Mix(Mix(r.seed, static_cast<std::uint64_t>(c.content)), static_cast<std::uint64_t>(k))};
+        q = Yaw(rng.Uniform(-kJitterYawRad, kJitterYawRad)) * q;
+        p += Eigen::Vector3d(rng.Uniform(-kJitterXyM, kJitterXyM), rng.Uniform(-kJitterXyM, kJitterXyM),
+                             rng.Uniform(-kJitterZM, kJitterZM));
+      }
+      CameraView view;
+      view.spec = r.camera;
+      view.pose = GimbalCameraPose(p, q, r.camera.gimbal_pitch_rad);
+      SceneSnapshot snap;
+      snap.t_s = c.t_s + k * kFrameDtS;
+      snap.atmosphere.hour = r.hour;
+      backend.Render(snap, view, outputs, &frame);
+      const Counts counts = Count(frame.segmentation);
+      const RegionState label = LabelOfCounts(counts, pixels);
+      const std::string rel = tower_dir + "/" + ClassName(label) + "/c" + std::to_string(c.content) +
+                              "_f" + std::to_string(k) + ".png";
+      fs::create_directories((dir / rel).parent_path());
+      WritePngAtomic(dir / rel, frame.rgb);
+      manifest += ManifestLine(rel, label, c.tower, c.uav, c.content, c.region, c.state, snap.t_s,
+                               r.camera, view.pose, counts);
+      ++summary.frames;
+      ++summary.per_class[static_cast<int>(label)];
+    }
+  }
+  summary.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Held-out set: random region states (a fresh draw every kRendersPerDraw renders), poses over a
+  // random region of the state still wanted; a frame is kept under the class its pixels give, if
+  // that class still wants frames. Its own town and fires (other seeds) so it is not the training
+  // scene again.
+  const int want = r.test_frames_per_class;
+  if (want > 0) {
+    for (const char* cls : {"default", "smoke", "fire"}) fs::create_directories(dir / "test" / cls);
+    Rng rng{Mix(r.seed, 3)};
+    const std::uint64_t test_layout_seed = Mix(r.seed, 4);
+    constexpr int kRendersPerDraw = 24;
+    const long max_renders = 200L * 3 * want + 1000;
+    std::vector<RegionState> states(static_cast<size_t>(r.map.region_count()));
+    int draw = 0, since_draw = kRendersPerDraw;
+    auto Missing = [&] {
+      for (int s = 0; s < 3; ++s)
+        if (summary.test_per_class[s] < want) return true;
+      return false;
+    };
+    const double region_m = r.map.region_size_m();
+    while (Missing()) {
+      if (summary.test_renders >= max_renders)
+        throw std::runtime_error("WriteDataset: could not fill the test set after " +
+                                 std::to_string(summary.test_renders) + " renders");
+      if (since_draw >= kRendersPerDraw) {
+        for (auto& s : states) s = static_cast<RegionState>(rng.Below(3));
+        backend.SetScene(BuildScene(r, builder, states, test_layout_seed, Mix(r.seed, 5 + draw)));
+        ++draw;
+        since_draw = 0;
+      }
+      // The class to aim at: the first one still short, then a region of that state.
+      int target = 0;
+      while (summary.test_per_class[target] >= want) ++target;
+      std::vector<int> candidates;
+      for (int i = 0; i < static_cast<int>(states.size()); ++i)
+        if (static_cast<int>(states[i]) == target) candidates.push_back(i);
+      if (candidates.empty()) {
+        since_draw = kRendersPerDraw;  // none of that state in this draw: draw again
+        ++summary.test_renders;
+        continue;
+      }
+      const int region = candidates[static_cast<size_t>(rng.Below(static_cast<int>(candidates.size())))];
+      const Eigen::Vector2d centre = r.map.RegionCentre(region);
+      const Eigen::Vector3d p(centre.x() + rng.Uniform(-0.4, 0.4) * region_m,
+                              centre.y() + rng.Uniform(-0.4, 0.4) * region_m, rng.Uniform(40.0, 100.0));
+      const Eigen::Quaterniond q = Yaw(rng.Uniform(-std::numbers::pi, std::numbers::pi));
+      const double t_s = rng.Uniform(0.0, 600.0);
+      CameraView view;
+      view.spec = r.camera;
+      view.pose = GimbalCameraPose(p, q, r.camera.gimbal_pitch_rad);
+      SceneSnapshot snap;
+      snap.t_s = t_s;
+      snap.atmosphere.hour = r.hour;
+      backend.Render(snap, view, outputs, &frame);
+      ++summary.test_renders;
+      ++since_draw;
+      const Counts counts = Count(frame.segmentation);
+      const RegionState label = LabelOfCounts(counts, pixels);
+      int& have = summary.test_per_class[static_cast<int>(label)];
+      if (have >= want) continue;
+      char name[32];
+      std::snprintf(name, sizeof name, "t%06d.png", summary.test_frames);
+      const std::string rel = "test/" + ClassName(label) + "/" + name;
+      WritePngAtomic(dir / rel, frame.rgb);
+      manifest += ManifestLine(rel, label, -1, -1, -1, region, states[static_cast<size_t>(region)],
+                               t_s, r.camera, view.pose, counts);
+      ++have;
+      ++summary.test_frames;
+    }
+  }
+
+  {
+    const fs::path tmp = dir / "manifest.jsonl.tmp";
+    std::ofstream out(tmp, std::ios::binary);
+    out << manifest;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    fs::rename(tmp, dir / "manifest.jsonl");
+  }
+  fs::remove_all(final_dir);
+  fs::rename(dir, final_dir);
+  return summary;
+}
+
+namespace {
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+[[noreturn]] void Fail(const fs::path& file, int line, const std::string& why) {
+  throw std::runtime_error(file.string() + ":" + std::to_string(line) + ": " + why);
+}
+
+long ToInt(const std::string& s, const fs::path& f, int line, const char* col) {
+  try {
+    size_t n = 0;
+    const long v = std::stol(s, &n);
+    if (n == s.size()) return v;
+  } catch (const std::exception&) {
+  }
+  Fail(f, line, std::string("bad integer in column ") + col + ": '" + s + "'");
+}
+
+double ToDouble(const std::string& s, const fs::path& f, int line, const char* col) {
+  try {
+    size_t n = 0;
+    const double v = std::stod(s, &n);
+    if (n == s.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  Fail(f, line, std::string("bad number in column ") + col + ": '" + s + "'");
+}
+
+RegionState ToState(const std::string& s, const fs::path& f, int line) {
+  for (int k = 0; k < world::kRegionStateCount; ++k) {
+    if (s == world::RegionStateName(static_cast<RegionState>(k))) return static_cast<RegionState>(k);
+  }
+  Fail(f, line, "bad region state '" + s + "'");
+}
+
+struct Csv {
+  fs::path file;
+  std::ifstream in;
+  std::map<std::string, size_t> columns;
+  int line_no = 1;
+
+  explicit Csv(const fs::path& f) : file(f), in(f) {
+    if (!in) throw std::runtime_error("cannot read " + f.string());
+    std::string header;
+    if (!std::getline(in, header)) Fail(file, 1, "no header");
+    if (!header.empty() && header.back() == '\r') header.pop_back();
+    const auto names = SplitCsv(header);
+    for (size_t i = 0; i < names.size(); ++i) columns[names[i]] = i;
+  }
+  size_t Column(const char* name) {
+    const auto it = columns.find(name);
+    if (it == columns.end()) Fail(file, 1, std::string("no column '") + name + "'");
+    return it->second;
+  }
+  // The next non-empty row, or false at the end.
+  bool Next(std::vector<std::string>* cells) {
+    std::string line;
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.empty()) continue;
+      *cells = SplitCsv(line);
+      if (cells->size() != columns.size())
+        Fail(file, line_no, "expected " + std::to_string(columns.size()) + " fields, got " +
+                                std::to_string(cells->size()));
+      return true;
+    }
+    return false;
+  }
+};
+
+}  // namespace
+
+std::vector<Capture> ReadCaptures(const fs::path& contents_csv) {
+  Csv csv(contents_csv);
+  const size_t c_content = csv.Column("content"), c_uav = csv.Column("uav"),
+               c_region = csv.Column("region"), c_state = csv.Column("state"),
+               c_t = csv.Column("t_s"), c_frames = csv.Column("frames"), c_x = csv.Column("x_m"),
+               c_y = csv.Column("y_m"), c_z = csv.Column("z_m"), c_qw = csv.Column("qw"),
+               c_qx = csv.Column("qx"), c_qy = csv.Column("qy"), c_qz = csv.Column("qz"),
+               c_tower = csv.Column("tower");
+  std::vector<Capture> out;
+  std::vector<std::string> row;
+  while (csv.Next(&row)) {
+    const int n = csv.line_no;
+    const fs::path& f = csv.file;
+    Capture c;
+    c.content = static_cast<int>(ToInt(row[c_content], f, n, "content"));
+    c.uav = static_cast<int>(ToInt(row[c_uav], f, n, "uav"));
+    c.region = static_cast<int>(ToInt(row[c_region], f, n, "region"));
+    c.state = ToState(row[c_state], f, n);
+    c.t_s = ToDouble(row[c_t], f, n, "t_s");
+    c.frames = static_cast<int>(ToInt(row[c_frames], f, n, "frames"));
+    if (c.frames < 0) Fail(f, n, "negative frames");
+    c.p_W = {ToDouble(row[c_x], f, n, "x_m"), ToDouble(row[c_y], f, n, "y_m"),
+             ToDouble(row[c_z], f, n, "z_m")};
+    c.q_WB = Eigen::Quaterniond(ToDouble(row[c_qw], f, n, "qw"), ToDouble(row[c_qx], f, n, "qx"),
+                                ToDouble(row[c_qy], f, n, "qy"), ToDouble(row[c_qz], f, n, "qz"));
+    if (c.q_WB.norm() < 1e-6) Fail(f, n, "zero quaternion");
+    c.q_WB.normalize();
+    c.tower = static_cast<int>(ToInt(row[c_tower], f, n, "tower"));
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<std::vector<RegionState>> ReadRegionHistory(const fs::path& events_csv) {
+  Csv csv(events_csv);
+  const size_t c_epoch = csv.Column("epoch"), c_region = csv.Column("region"),
+               c_state = csv.Column("state");
+  std::vector<std::vector<RegionState>> history;
+  std::vector<std::vector<bool>> seen;
+  std::vector<std::string> row;
+  while (csv.Next(&row)) {
+    const int n = csv.line_no;
+    const long epoch = ToInt(row[c_epoch], csv.file, n, "epoch");
+    const long region = ToInt(row[c_region], csv.file, n, "region");
+    if (epoch < 1 || epoch > 1000000) Fail(csv.file, n, "epoch out of range");
+    if (region < 0 || region > 1000000) Fail(csv.file, n, "region out of range");
+    const RegionState s = ToState(row[c_state], csv.file, n);
+    if (static_cast<size_t>(epoch) > history.size()) {
+      history.resize(static_cast<size_t>(epoch));
+      seen.resize(static_cast<size_t>(epoch));
+    }
+    auto& h = history[static_cast<size_t>(epoch - 1)];
+    auto& sn = seen[static_cast<size_t>(epoch - 1)];
+    if (static_cast<size_t>(region) >= h.size()) {
+      h.resize(static_cast<size_t>(region) + 1, RegionState::kDefault);
+      sn.resize(static_cast<size_t>(region) + 1, false);
+    }
+    if (sn[static_cast<size_t>(region)]) Fail(csv.file, n, "region listed twice in one epoch");
+    h[static_cast<size_t>(region)] = s;
+    sn[static_cast<size_t>(region)] = true;
+  }
+  for (size_t e = 0; e < history.size(); ++e) {
+    if (history[e].size() != history.front().size() ||
+        std::find(seen[e].begin(), seen[e].end(), false) != seen[e].end())
+      throw std::runtime_error(events_csv.string() + ": epoch " + std::to_string(e + 1) +
+                               " does not list every region");
+  }
+  return history;
+}
+
+}  // namespace uavsim::render

@@ -1,0 +1,236 @@
+// The dataset writer on the authored assets: ImageFolder layout, a manifest that agrees with the
+// files, byte-identical rewrites, fire frames labelled fire, and csv rows read back or refused.
+#include "uavsim/render/dataset.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace uavsim::render {
+namespace {
+
+namespace fs = std::filesystem;
+using world::RegionState;
+
+DatasetRequest Request(const fs::path& out) {
+  DatasetRequest r;
+  r.map = {375.0, 3};
+  r.towers = {{{187.5, 187.5}, 30.0}};
+  const std::vector<RegionState> e0 = {RegionState::kDefault, RegionState::kFire,    RegionState::kSmoke,
+                                       RegionState::kDefault, RegionState::kDefault, RegionState::kFire,
+                                       RegionState::kSmoke,   RegionState::kDefault, RegionState::kDefault};
+  std::vector<RegionState> e1 = e0;
+  e1[0] = RegionState::kFire;
+  r.region_history = {e0, e1};
+  r.epoch_s = 100.0;
+  // content, uav, region, state, t_s, frames, p_W, q_WB, tower
+  auto C = [&](int id, int region, double t_s, int tower) {
+    const Eigen::Vector2d c = r.map.RegionCentre(region);
+    const int epoch = t_s < 100.0 ? 0 : 1;
+    return Capture{id, id % 2, region, r.region_history[epoch][region], t_s, 2,
+                   Eigen::Vector3d(c.x(), c.y(), 50.0), Eigen::Quaterniond::Identity(), tower};
+  };
+  r.captures = {C(5, 1, 10.0, 0), C(1, 0, 20.0, -1), C(2, 2, 30.0, 0),
+                C(3, 0, 150.0, 1), C(4, 4, 160.0, -1), C(0, 5, 40.0, 1)};
+  r.camera.width = 64;
+  r.camera.height = 64;
+  r.seed = 7;
+  r.test_frames_per_class = 3;
+  r.out_dir = out;
+  return r;
+}
+
+std::string Slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// Every regular file under `dir`, by path relative to it, with its bytes.
+std::map<std::string, std::string> Files(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).generic_string()] = Slurp(e.path());
+  }
+  return out;
+}
+
+std::string Field(const std::string& line, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  const size_t at = line.find(k);
+  if (at == std::string::npos) return {};
+  size_t b = at + k.size(), e = b;
+  if (line[b] == '"') {
+    e = line.find('"', b + 1);
+    return line.substr(b + 1, e - b - 1);
+  }
+  while (e < line.size() && line[e] != ',' && line[e] != '}') ++e;
+  return line.substr(b, e - b);
+}
+
+class DatasetTest : public ::testing::Test {
+ protected:
+  DatasetTest() : library_(UAVSIM_ASSETS_DIR), builder_(library_), backend_(library_) {
+    root_ = fs::temp_directory_path() /
+            ("uavsim_dataset_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+  }
+  ~DatasetTest() override { fs::remove_all(root_); }
+  AssetLibrary library_;
+  SceneBuilder builder_;
+  OsMesaBackend backend_;
+  fs::path root_;
+};
+
+TEST_F(DatasetTest, LayoutAndManifestAgree) {
+  const DatasetRequest r = Request(root_ / "a");
+  const auto t0 = std::chrono::steady_clock::now();
+  const DatasetSummary s = WriteDataset(r, backend_, builder_);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("dataset: %d content frames in %.3f s (%.1f frames/s at %dx%d); %d test renders; total %.3f s\n",
+              s.frames, s.render_s, s.frames / s.render_s, r.camera.width, r.camera.height,
+              s.test_renders, wall);
+  EXPECT_EQ(s.frames, 12);
+  EXPECT_EQ(s.per_class[0] + s.per_class[1] + s.per_class[2], 12);
+  EXPECT_EQ(s.test_frames, 9);
+  const fs::path d = r.out_dir / "dataset";
+  EXPECT_FALSE(fs::exists(r.out_dir / "dataset.partial"));
+  // ImageFolder: every top folder holds only class folders, which hold only PNGs.
+  std::set<std::string> tops;
+  for (const auto& top : fs::directory_iterator(d)) {
+    if (!top.is_directory()) {
+      EXPECT_EQ(top.path().filename(), "manifest.jsonl");
+      continue;
+    }
+    tops.insert(top.path().filename().string());
+    for (const auto& cls : fs::directory_iterator(top.path())) {
+      ASSERT_TRUE(cls.is_directory()) << cls.path();
+      const std::string name = cls.path().filename().string();
+      EXPECT_TRUE(name == "default" || name == "fire" || name == "smoke") << cls.path();
+      for (const auto& f : fs::directory_iterator(cls.path())) {
+        EXPECT_TRUE(f.is_regular_file());
+        EXPECT_EQ(f.path().extension(), ".png") << f.path();
+      }
+    }
+  }
+  EXPECT_EQ(tops, (std::set<std::string>{"test", "tower_0", "tower_1", "undelivered"}));
+  for (const char* cls : {"default", "fire", "smoke"}) {
+    const auto n = std::distance(fs::directory_iterator(d / "test" / cls), fs::directory_iterator());
+    EXPECT_EQ(n, 3) << cls;
+  }
+  // One manifest line a file, naming it, its class folder and its tower.
+  auto files = Files(d);
+  files.erase("manifest.jsonl");
+  std::istringstream manifest(Slurp(d / "manifest.jsonl"));
+  std::string line;
+  std::set<std::string> listed;
+  std::array<int, 3> per_class{};
+  while (std::getline(manifest, line)) {
+    const std::string file = Field(line, "file"), cls = Field(line, "class");
+    ASSERT_TRUE(files.count(file)) << file;
+    EXPECT_TRUE(listed.insert(file).second) << file;
+    const std::string top = file.substr(0, file.find('/'));
+    EXPECT_EQ(file.substr(top.size() + 1, cls.size() + 1), cls + "/") << file;
+    const int tower = std::stoi(Field(line, "tower"));
+    if (top != "test") {
+      EXPECT_EQ(top, tower >= 0 ? "tower_" + std::to_string(tower) : "undelivered");
+      for (int k = 0; k < 3; ++k) per_class[k] += cls == world::RegionStateName(static_cast<RegionState>(k));
+    }
+    EXPECT_EQ(Field(line, "width"), "64");
+    EXPECT_NE(Field(line, "fx"), "");
+    const long fire = std::stol(Field(line, "fire_pixels"));
+    EXPECT_EQ(Field(line, "fire_box") == "null", fire == 0) << line;
+    if (cls == "fire") {
+      EXPECT_GE(fire, kFireFraction * 64 * 64);
+    }
+  }
+  EXPECT_EQ(listed.size(), files.size());
+  EXPECT_EQ(per_class, s.per_class);
+}
+
+TEST_F(DatasetTest, TheSameRequestGivesByteIdenticalFiles) {
+  DatasetRequest r = Request(root_ / "a");
+  r.captures.resize(3);
+  r.test_frames_per_class = 1;
+  WriteDataset(r, backend_, builder_);
+  r.out_dir = root_ / "b";
+  WriteDataset(r, backend_, builder_);
+  const auto a = Files(root_ / "a" / "dataset"), b = Files(root_ / "b" / "dataset");
+  EXPECT_EQ(a.size(), b.size());
+  EXPECT_TRUE(a == b);
+  // And again into the same folder: the old dataset is replaced, not added to.
+  r.captures.resize(1);
+  WriteDataset(r, backend_, builder_);
+  EXPECT_EQ(Files(root_ / "b" / "dataset").size(), 2u + 3u + 1u);  // 2 frames, 3 test, manifest
+}
+
+TEST_F(DatasetTest, AFireCaptureOverAFireRegionIsFire) {
+  DatasetRequest r = Request(root_ / "a");
+  r.captures = {r.captures[0]};  // region 1 burns in epoch 0
+  ASSERT_EQ(r.captures[0].state, RegionState::kFire);
+  r.test_frames_per_class = 0;
+  const DatasetSummary s = WriteDataset(r, backend_, builder_);
+  EXPECT_EQ(s.per_class[static_cast<int>(RegionState::kFire)], 2);
+  EXPECT_TRUE(fs::exists(r.out_dir / "dataset" / "tower_0" / "fire" / "c5_f0.png"));
+  EXPECT_TRUE(fs::exists(r.out_dir / "dataset" / "tower_0" / "fire" / "c5_f1.png"));
+}
+
+TEST_F(DatasetTest, CsvFilesAreReadBackAndBadRowsNamed) {
+  fs::create_directories(root_);
+  const fs::path contents = root_ / "contents.csv";
+  {
+    std::ofstream out(contents);
+    out << "content,uav,region,state,t_s,frames,x_m,y_m,z_m,qw,qx,qy,qz,tower,delivered_t_s\n"
+        << "0,1,2,fire,12.500,3,1.000,2.000,50.000,1.000000000,0.000000000,0.000000000,0.000000000,0,30.000\n"
+        << "1,0,4,smoke,13.000,2,5.000,6.000,40.000,1.000000000,0.000000000,0.000000000,0.000000000,-1,-1.000\n";
+  }
+  const auto caps = ReadCaptures(contents);
+  ASSERT_EQ(caps.size(), 2u);
+  EXPECT_EQ(caps[0].region, 2);
+  EXPECT_EQ(caps[0].state, RegionState::kFire);
+  EXPECT_EQ(caps[0].frames, 3);
+  EXPECT_DOUBLE_EQ(caps[0].p_W.z(), 50.0);
+  EXPECT_EQ(caps[1].tower, -1);
+  {
+    std::ofstream out(contents, std::ios::app);
+    out << "2,0,4,smoke,abc,2,5.000,6.000,40.000,1,0,0,0,-1,-1.000\n";
+  }
+  try {
+    ReadCaptures(contents);
+    FAIL() << "a malformed row was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("contents.csv:4"), std::string::npos) << e.what();
+  }
+
+  const fs::path events = root_ / "events.csv";
+  {
+    std::ofstream out(events);
+    out << "epoch,t_s,region,x_m,y_m,state\n"
+        << "1,0.000,0,1.0,1.0,default\n1,0.000,1,2.0,1.0,fire\n"
+        << "2,100.000,0,1.0,1.0,smoke\n2,100.000,1,2.0,1.0,fire\n";
+  }
+  const auto h = ReadRegionHistory(events);
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_EQ(h[0], (std::vector<RegionState>{RegionState::kDefault, RegionState::kFire}));
+  EXPECT_EQ(h[1], (std::vector<RegionState>{RegionState::kSmoke, RegionState::kFire}));
+  {
+    std::ofstream out(events, std::ios::app);
+    out << "3,200.000,0,1.0,1.0,burning\n";
+  }
+  try {
+    ReadRegionHistory(events);
+    FAIL() << "a malformed row was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("events.csv:6"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace uavsim::render
