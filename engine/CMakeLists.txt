@@ -1,6 +1,7 @@
 # The simulation: scenario loading, Bullet world ownership and stepping, run recording, and the
 # `uavsim` command-line program (app/).
 add_library(uavsim_engine
+  src/dataset_run.cpp
   src/physics_world.cpp
   src/run.cpp
   src/scenario.cpp
@@ -8,7 +9,7 @@ add_library(uavsim_engine
 add_library(uavsim::engine ALIAS uavsim_engine)
 target_include_directories(uavsim_engine PUBLIC include)
 target_link_libraries(uavsim_engine
-  PUBLIC uavsim::scheduler uavsim::vehicles uavsim::world
+  PUBLIC uavsim::render uavsim::scheduler uavsim::vehicles uavsim::world
   PRIVATE uavsim::assets PkgConfig::BULLET tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
           uavsim_options)
 

@@ -22,6 +22,7 @@
 #include "uavsim/bench/physics_bench.h"
 #include "uavsim/bench/render_bench.h"
 #include "uavsim/bench/scheduler_bench.h"
+#include "uavsim/engine/dataset_run.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/scheduler/policy.h"
@@ -116,7 +117,20 @@ struct RunArgs {
   std::vector<std::string> sets;
   bool quiet = false;
   bool no_render = false;
+  int test_frames = 300;
 };
+
+/// Renders a run's dataset and reports it (unless quiet).
+void RenderDataset(const std::filesystem::path& run_dir, const engine::DatasetOptions& options, bool quiet) {
+  if (!quiet) std::fprintf(stderr, "rendering the dataset of %s ...\n", run_dir.c_str());
+  const uavsim::render::DatasetSummary d = engine::RenderRunDataset(run_dir, options);
+  if (quiet) return;
+  const std::filesystem::path out = (options.out_dir.empty() ? run_dir : options.out_dir) / "dataset";
+  std::printf("dataset written to %s: %d frames (default %d, smoke %d, fire %d) and %d held-out test frames "
+              "in %.1f s (%.0f frames/s)\n",
+              out.c_str(), d.frames, d.per_class[0], d.per_class[1], d.per_class[2], d.test_frames, d.render_s,
+              (d.frames + d.test_frames) / std::max(d.render_s, 1e-9));
+}
 
 int Run(const RunArgs& a) {
   // --policy, --epsilon and --reward are the scenario's [scheduler] keys, checked the same way.
@@ -141,6 +155,11 @@ int Run(const RunArgs& a) {
     std::printf("run written to %s: %.0f s simulated in %.2f s (%.0fx real time), %d/%d UAVs alive\n",
                 options.out_dir.c_str(), result.sim_time_s, result.wall_time_s,
                 result.sim_time_s / result.wall_time_s, result.uavs_alive, scenario.uav_count());
+  }
+  if (!a.no_render) {
+    engine::DatasetOptions dataset;
+    dataset.test_frames_per_class = a.test_frames;
+    RenderDataset(options.out_dir, dataset, a.quiet);
   }
   return 0;
 }
@@ -308,7 +327,21 @@ int main(int argc, char** argv) {
       ->check(Positive("a number of seconds"));
   run_cmd->add_option("--set", run.sets, "Override a scenario key, e.g. --set fleet.altitude_m=120 (repeatable)");
   run_cmd->add_flag("--quiet", run.quiet, "Print nothing but errors");
-  run_cmd->add_flag("--no-render", run.no_render, "Skip camera rendering (accepted; rendering arrives in a later release)");
+  run_cmd->add_flag("--no-render", run.no_render, "Skip rendering the dataset (the captures are still recorded)");
+  run_cmd->add_option("--test-frames", run.test_frames, "Held-out test frames per class in dataset/test")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
+
+  std::string render_dir;
+  engine::DatasetOptions render_options;
+  CLI::App* render_cmd = app.add_subcommand("render", "Render a run's dataset again from its recorded captures");
+  render_cmd->add_option("run_dir", render_dir, "Run folder written by uavsim run")->required()->check(CLI::ExistingDirectory);
+  render_cmd->add_option("--width", render_options.width, "Frame width in pixels")->check(CLI::Range(8, 4096))->capture_default_str();
+  render_cmd->add_option("--height", render_options.height, "Frame height in pixels")->check(CLI::Range(8, 4096))->capture_default_str();
+  render_cmd->add_option("--out", render_options.out_dir, "Folder for dataset/ (default: the run folder)");
+  render_cmd->add_option("--test-frames", render_options.test_frames_per_class, "Held-out test frames per class")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
+  bool render_quiet = false;
+  render_cmd->add_flag("--quiet", render_quiet, "Print nothing but errors");
 
   std::string preset, speeds = "0:30:1";
   std::vector<std::string> power_sets;
@@ -358,6 +391,10 @@ int main(int argc, char** argv) {
     if (*run_cmd) return Run(run);
     if (*power_cmd) return Power(preset, speeds, power_sets);
     if (*schedule_cmd) return Schedule(schedule);
+    if (*render_cmd) {
+      RenderDataset(render_dir, render_options, render_quiet);
+      return 0;
+    }
     if (*bench_physics) return BenchPhysics(bench_json, bench_seconds, bench_repeats);
     if (*bench_scheduler) return BenchScheduler(scheduler_json, scheduler_repeats);
     if (*bench_render) return BenchRender(render_json, render_frames, render_repeats);
@@ -369,6 +406,9 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kBadInput;
   } catch (const engine::ScenarioError& e) {
+    std::cerr << "uavsim: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const engine::RunFolderError& e) {
     std::cerr << "uavsim: " << e.what() << "\n";
     return kBadInput;
   } catch (const UsageError& e) {

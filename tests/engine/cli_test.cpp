@@ -208,7 +208,7 @@ INSTANTIATE_TEST_SUITE_P(
 // A short run.
 
 TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
-  const Result r = Uavsim({"run", "--duration", "5", "--out", "run1", "--quiet"});
+  const Result r = Uavsim({"run", "--duration", "5", "--out", "run1", "--quiet", "--no-render"});
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output, "");  // --quiet: nothing at all, on either stream
   const fs::path run = dir_ / "run1";
@@ -257,7 +257,7 @@ TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
 }
 
 TEST_F(CliTest, RunWithoutQuietReportsTheFolder) {
-  const Result r = Uavsim({"run", "--duration", "1", "--out", "run2"});
+  const Result r = Uavsim({"run", "--duration", "1", "--out", "run2", "--no-render"});
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(Mentions(r.output, "run written to run2")) << r.output;
   EXPECT_TRUE(fs::is_regular_file(dir_ / "run2" / "summary.json"));
@@ -267,7 +267,7 @@ TEST_F(CliTest, RunWithoutQuietReportsTheFolder) {
 // uavsim power.
 
 TEST_F(CliTest, ScheduleDecidesADumpedStateAndRejectsBadOnes) {
-  ASSERT_EQ(Uavsim({"run", "--duration", "601", "--dump-states", "--out", "s", "--quiet"}).status, 0);
+  ASSERT_EQ(Uavsim({"run", "--duration", "601", "--dump-states", "--out", "s", "--quiet", "--no-render"}).status, 0);
   const fs::path state = dir_ / "s" / "states" / "epoch_2.json";
   ASSERT_TRUE(fs::exists(state));
   const Result r = Uavsim({"schedule", "--state", state.string(), "--policy", "comp1"});
@@ -300,6 +300,41 @@ TEST_F(CliTest, ScheduleDecidesADumpedStateAndRejectsBadOnes) {
   const Result policy = Uavsim({"schedule", "--state", state.string(), "--policy", "greedy"});
   EXPECT_EQ(policy.status, kBadInput);
   EXPECT_TRUE(Mentions(policy.output, "--policy greedy")) << policy.output;
+}
+
+TEST_F(CliTest, RunRendersItsDatasetAndRenderRepeatsItFromTheRecords) {
+  // Two minutes of the paper scenario: every UAV captures over its first region.
+  ASSERT_EQ(Uavsim({"run", "--duration", "120", "--out", "r", "--quiet", "--test-frames", "2"}).status, 0);
+  const fs::path dataset = dir_ / "r" / "dataset";
+  ASSERT_TRUE(fs::exists(dataset / "manifest.jsonl"));
+  const std::vector<std::string> lines = Lines(ReadFile(dataset / "manifest.jsonl"));
+  // Contents on board at the end are undelivered; with 2 test frames a class, 6 test frames.
+  int undelivered = 0, test = 0;
+  for (const std::string& line : lines) {
+    const nlohmann::json frame = nlohmann::json::parse(line);
+    const std::string file = frame.at("file").get<std::string>();
+    EXPECT_TRUE(fs::exists(dataset / file)) << file;
+    undelivered += file.rfind("undelivered/", 0) == 0;
+    test += file.rfind("test/", 0) == 0;
+  }
+  EXPECT_GT(undelivered, 0);
+  EXPECT_EQ(test, 6);
+
+  // Rendering again from the records, at another size, twice: the same bytes.
+  for (const char* out : {"again1", "again2"}) {
+    const Result r = Uavsim({"render", "r", "--width", "64", "--height", "48", "--test-frames", "1",
+                             "--out", out, "--quiet"});
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  EXPECT_EQ(ReadFile(dir_ / "again1" / "dataset" / "manifest.jsonl"),
+            ReadFile(dir_ / "again2" / "dataset" / "manifest.jsonl"));
+  EXPECT_NE(ReadFile(dir_ / "again1" / "dataset" / "manifest.jsonl").find("\"width\":64"), std::string::npos);
+
+  // A run folder without its captures: a clear message and exit status 2.
+  fs::remove(dir_ / "r" / "contents.csv");
+  const Result broken = Uavsim({"render", "r"});
+  EXPECT_EQ(broken.status, kBadInput);
+  EXPECT_TRUE(Mentions(broken.output, "contents.csv")) << broken.output;
 }
 
 TEST_F(CliTest, PowerPrintsTheZeng2019Curve) {

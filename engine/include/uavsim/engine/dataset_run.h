@@ -1,0 +1,29 @@
+// The image dataset of a run: its recorded captures rendered from the UAVs' simulated poses into
+// <out>/dataset/ (tower folders by class, manifest.jsonl, the held-out test set). It reads only
+// the run folder, so a dataset can be rendered again at another size without simulating again.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "uavsim/render/dataset.h"
+
+namespace uavsim::engine {
+
+/// A run folder that cannot be rendered: a missing or malformed file, named in the message.
+class RunFolderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct DatasetOptions {
+  int width = 224;                   ///< [pixels]
+  int height = 224;                  ///< [pixels]
+  int test_frames_per_class = 300;   ///< held-out frames of each class
+  std::filesystem::path out_dir;     ///< where dataset/ goes; empty: the run folder
+};
+
+/// Renders the dataset of the run in `run_dir` (scenario.toml, contents.csv, events.csv).
+render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, const DatasetOptions& options);
+
+}  // namespace uavsim::engine
