@@ -206,6 +206,5 @@ Contact PhysicsWorld::LastContact(int body) const { return impl_->contacts.at(bo
 const std::vector<std::pair<int, int>>& PhysicsWorld::NewUavCollisions() const {
   return impl_->new_collisions;
 }
-double PhysicsWorld::dt_s() const { return impl_->dt; }
 
 }  // namespace uavsim::engine

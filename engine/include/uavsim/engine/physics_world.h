@@ -50,8 +50,6 @@ class PhysicsWorld {
   /// UAV-UAV contact pairs (lower handle first) that began in the last step.
   const std::vector<std::pair<int, int>>& NewUavCollisions() const;
 
-  double dt_s() const;
-
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

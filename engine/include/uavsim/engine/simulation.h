@@ -148,9 +148,6 @@ class Simulation {
   /// The scheduler's snapshot for 0-based epoch `epoch`, taken now.
   scheduler::State Snapshot(int epoch) const;
 
-  /// The rotor set of UAV j (tests read rotor speeds; scenarios never need it).
-  const vehicles::RotorSet& rotors(int uav) const { return rotors_[uav]; }
-
  private:
   void BeginEpoch(int epoch);
   void ScoreEpoch(int epoch);
