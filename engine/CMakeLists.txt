@@ -4,6 +4,7 @@ add_library(uavsim_engine
   src/dataset_run.cpp
   src/physics_world.cpp
   src/run.cpp
+  src/run_video.cpp
   src/scenario.cpp
   src/simulation.cpp)
 add_library(uavsim::engine ALIAS uavsim_engine)

@@ -25,6 +25,7 @@
 #include "uavsim/engine/dataset_run.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
+#include "uavsim/render/video_writer.h"
 #include "uavsim/scheduler/policy.h"
 #include "uavsim/scheduler/state_json.h"
 #include "uavsim/vehicles/rotor_power_model.h"
@@ -111,6 +112,7 @@ struct RunArgs {
   std::string epsilon;
   std::string reward;
   bool dump_states = false;
+  bool video = false;
   std::string seed_text;
   std::string out;
   double duration_s = 0.0;
@@ -142,6 +144,8 @@ int Run(const RunArgs& a) {
   engine::RunOptions options;
   options.duration_s = a.duration_s;
   options.dump_states = a.dump_states;
+  options.video = a.video;
+  if (a.video) uavsim::render::VideoWriter::QuietLibraryLogs();
   options.out_dir = a.out.empty() ? std::filesystem::path("runs") / (scenario.name + "-" + scenario.scheduling.policy +
                                                                      "-seed" + std::to_string(scenario.seed))
                                   : std::filesystem::path(a.out);
@@ -320,6 +324,8 @@ int main(int argc, char** argv) {
                       "lookahead, nearest, threshold");
   run_cmd->add_option("--epsilon", run.epsilon, "Weight on R_data in [0, 1] (default: the policy's own)");
   run_cmd->add_option("--reward", run.reward, "Reward the policy optimizes: normalized (default) or paper");
+  run_cmd->add_flag("--video", run.video,
+                    "Write video.mp4: H.264 1280 x 720, 30 frames/s, 60x time, overview camera and HUD");
   run_cmd->add_flag("--dump-states", run.dump_states, "Write the scheduler's input of every epoch to states/epoch_<k>.json");
   run_cmd->add_option("--seed", run.seed_text, "Seed of every random draw, 0 to 2^63 - 1 (overrides scenario.seed)");
   run_cmd->add_option("--out", run.out, "Run folder (default: runs/<scenario>-<policy>-seed<seed>)");

@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "uavsim/engine/run_video.h"
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state_json.h"
 
@@ -229,8 +231,14 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
   const SimulationSpec& spec = scenario.simulation;
   const std::int64_t end_tick = static_cast<std::int64_t>(std::floor(duration * spec.physics_hz + 1e-9));
   const std::int64_t towers_every = std::max<std::int64_t>(1, std::llround(scenario.tower_record_period_s * spec.physics_hz));
+  std::optional<RunVideo> video;
+  if (options.video) {
+    video.emplace(scenario);
+    video->Sample(sim);
+  }
   while (sim.tick() < end_tick) {
     sim.Step();
+    if (video && video->Due(sim)) video->Sample(sim);
     if (sim.TelemetryDue()) WriteTelemetryRows(telemetry.get(), sim);
     if (sim.tick() % towers_every == 0) WriteTowerRows(towers.get(), sim);
     if (progress && sim.tick() % spec.physics_hz == 0) progress(sim);
@@ -238,10 +246,13 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
   telemetry.Commit();
   towers.Commit();
   WriteRecords(sim, options.out_dir, options.dump_states);
+  const int video_frames = video ? video->Write(options.out_dir / "video.mp4", sim) : 0;
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   WriteText(options.out_dir / "scenario.toml", scenario.resolved_toml);
-  WriteText(options.out_dir / "summary.json", Summary(sim, wall_s).dump(2) + "\n");
+  nlohmann::ordered_json summary = Summary(sim, wall_s);
+  if (video) summary["video_frames"] = video_frames;
+  WriteText(options.out_dir / "summary.json", summary.dump(2) + "\n");
   return {sim.time_s(), wall_s, sim.uavs_alive()};
 }
 

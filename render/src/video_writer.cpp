@@ -7,6 +7,7 @@ extern "C" {
 #include <libavutil/dict.h>
 #include <libavutil/error.h>
 #include <libavutil/frame.h>
+#include <libavutil/log.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
@@ -241,6 +242,8 @@ void VideoWriter::Encoder::Discard() noexcept {
   std::error_code ignored;
   std::filesystem::remove(tmp_file, ignored);
 }
+
+void VideoWriter::QuietLibraryLogs() { av_log_set_level(AV_LOG_WARNING); }
 
 VideoWriter::VideoWriter(const std::filesystem::path& file, int width, int height, int fps)
     : encoder_(std::make_unique<Encoder>()) {

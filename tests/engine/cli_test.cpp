@@ -337,6 +337,19 @@ TEST_F(CliTest, RunRendersItsDatasetAndRenderRepeatsItFromTheRecords) {
   EXPECT_TRUE(Mentions(broken.output, "contents.csv")) << broken.output;
 }
 
+TEST_F(CliTest, RunWritesAVideoWhenAsked) {
+  // 120 s at 60x and 30 frames/s: a frame every 2 s, t = 0 included.
+  const Result r = Uavsim({"run", "--duration", "120", "--video", "--no-render", "--out", "v", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, "");  // --quiet silences libav's encoder log too
+  const std::string video = ReadFile(dir_ / "v" / "video.mp4");
+  ASSERT_GT(video.size(), 1000u);
+  EXPECT_EQ(video.substr(4, 4), "ftyp");  // an MP4 file
+  EXPECT_FALSE(fs::exists(dir_ / "v" / "video.mp4.tmp"));
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir_ / "v" / "summary.json"));
+  EXPECT_EQ(summary.at("video_frames").get<int>(), 61);
+}
+
 TEST_F(CliTest, PowerPrintsTheZeng2019Curve) {
   const Result r = Uavsim({"power", "--preset", "zeng2019", "--speeds", "0:20:10"});
   ASSERT_EQ(r.status, 0) << r.output;

@@ -18,6 +18,7 @@ struct RunOptions {
   std::filesystem::path out_dir;  ///< created if missing
   double duration_s = 0.0;        ///< stop early; 0 runs every epoch of the plan
   bool dump_states = false;       ///< write states/epoch_<k>.json, the scheduler's input
+  bool video = false;             ///< write video.mp4 (see run_video.h)
 };
 
 /// Called once per simulated second with the running simulation (progress display).

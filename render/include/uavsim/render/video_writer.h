@@ -20,6 +20,10 @@ namespace uavsim::render {
 /// or assigned to.
 class VideoWriter {
  public:
+  /// libav logs every encode's settings and statistics by default; this keeps it to warnings and
+  /// errors for the whole process (a program-wide choice, so the program makes it, not the writer).
+  static void QuietLibraryLogs();
+
   /// Opens `<file>.tmp` and the encoder. `width` and `height` [pixels] must be even and positive
   /// (4:2:0 chroma covers 2 x 2 pixels) and `fps` [frames/s] positive: std::invalid_argument
   /// otherwise, with the value. A libav failure (folder missing, encoder unavailable) throws
