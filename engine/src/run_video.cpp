@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/camera.h"
@@ -28,7 +29,7 @@ RunVideo::RunVideo(const Scenario& scenario)
     : every_(std::llround(kSpeedup / kFps * scenario.simulation.physics_hz)) {}
 
 void RunVideo::Sample(const Simulation& sim) {
-  Sample_ s;
+  VideoSample s;
   s.epoch = sim.scenario().plan.EpochAt(sim.time_s());
   s.scene.t_s = sim.time_s();
   s.scene.atmosphere.haze_density_per_m = kOverviewHazePerM;
@@ -55,7 +56,7 @@ int RunVideo::Write(const std::filesystem::path& file, const Simulation& sim) co
   render::CameraView view;
   view.spec.width = kWidth;
   view.spec.height = kHeight;
-  view.spec.vertical_fov_rad = 50.0 * std::acos(-1.0) / 180.0;
+  view.spec.vertical_fov_rad = 50.0 * std::numbers::pi / 180.0;
   view.spec.near_m = 2.0;
   // Every tower's data bar on one scale: the most any tower holds by the end.
   double max_frames = 1.0;
@@ -69,7 +70,7 @@ int RunVideo::Write(const std::filesystem::path& file, const Simulation& sim) co
   int scene_epoch = -1;
   render::Frame frame;
   Eigen::Vector3d centre(0.5 * scenario.map.size_m, 0.5 * scenario.map.size_m, 0.0);
-  for (const Sample_& s : samples_) {
+  for (const VideoSample& s : samples_) {
     if (s.epoch != scene_epoch && s.epoch < static_cast<int>(sim.region_history().size())) {
       layout.states = sim.region_history()[s.epoch];
       backend.SetScene(builder.Build(layout));

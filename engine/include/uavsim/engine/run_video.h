@@ -28,13 +28,13 @@ class RunVideo {
   int Write(const std::filesystem::path& file, const Simulation& sim) const;
 
  private:
-  struct Sample_ {
+  struct VideoSample {
     int epoch = 0;
     render::SceneSnapshot scene;
     render::HudState hud;
   };
   std::int64_t every_ = 1;
-  std::vector<Sample_> samples_;
+  std::vector<VideoSample> samples_;
 };
 
 }  // namespace uavsim::engine
