@@ -8,7 +8,7 @@
 namespace uavsim::engine {
 
 render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, const DatasetOptions& options) {
-  for (const char* file : {"scenario.toml", "contents.csv", "events.csv"}) {
+  for (const char* file : {"scenario.toml", "contents.csv", "events.csv", "telemetry.csv"}) {
     if (!std::filesystem::is_regular_file(run_dir / file)) {
       throw RunFolderError((run_dir / file).string() + ": missing; a run folder written by `uavsim run` holds it");
     }
@@ -26,6 +26,7 @@ render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, co
   try {
     request.captures = render::ReadCaptures(run_dir / "contents.csv");
     request.region_history = render::ReadRegionHistory(run_dir / "events.csv");
+    request.fleet = render::ReadFleetTrack(run_dir / "telemetry.csv");
   } catch (const std::runtime_error& e) {
     throw RunFolderError(e.what());
   }

@@ -139,6 +139,25 @@ SceneSpec BuildScene(const DatasetRequest& r, const SceneBuilder& builder,
 
 }  // namespace
 
+std::vector<UavPose> FleetAt(const FleetTrack& track, double t_s, int except_uav) {
+  std::vector<UavPose> poses;
+  for (std::size_t id = 0; id < track.uavs.size(); ++id) {
+    const std::vector<FleetTrack::Fix>& fixes = track.uavs[id];
+    if (static_cast<int>(id) == except_uav || fixes.empty()) continue;
+    const auto after = std::upper_bound(fixes.begin(), fixes.end(), t_s,
+                                        [](double t, const FleetTrack::Fix& f) { return t < f.t_s; });
+    const FleetTrack::Fix& before = after == fixes.begin() ? fixes.front() : *(after - 1);
+    if (before.dead) continue;
+    Eigen::Vector3d p_W = before.p_W;
+    if (after != fixes.begin() && after != fixes.end() && after->t_s > before.t_s) {
+      const double w = (t_s - before.t_s) / (after->t_s - before.t_s);
+      p_W += w * (after->p_W - before.p_W);
+    }
+    poses.push_back({p_W, Eigen::Quaterniond::Identity()});
+  }
+  return poses;
+}
+
 world::RegionState LabelOf(const SegmentationImage& segmentation) {
   return LabelOfCounts(Count(segmentation),
                        static_cast<long>(segmentation.width) * segmentation.height);
@@ -202,6 +221,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       view.pose = GimbalCameraPose(p, q, r.camera.gimbal_pitch_rad);
       SceneSnapshot snap;
       snap.t_s = c.t_s + k * kFrameDtS;
+      snap.uavs = FleetAt(r.fleet, snap.t_s, c.uav);
       snap.atmosphere.hour = r.hour;
       backend.Render(snap, view, outputs, &frame);
       const Counts counts = Count(frame.segmentation);
@@ -412,6 +432,31 @@ std::vector<Capture> ReadCaptures(const fs::path& contents_csv) {
     out.push_back(c);
   }
   return out;
+}
+
+FleetTrack ReadFleetTrack(const fs::path& telemetry_csv) {
+  Csv csv(telemetry_csv);
+  const size_t c_t = csv.Column("t_s"), c_uav = csv.Column("uav"), c_x = csv.Column("x_m"),
+               c_y = csv.Column("y_m"), c_z = csv.Column("z_m"), c_mode = csv.Column("mode");
+  FleetTrack track;
+  std::vector<std::string> row;
+  while (csv.Next(&row)) {
+    const int n = csv.line_no;
+    const fs::path& f = csv.file;
+    const long uav = ToInt(row[c_uav], f, n, "uav");
+    if (uav < 0 || uav > 1000000) Fail(f, n, "uav out of range");
+    if (static_cast<size_t>(uav) >= track.uavs.size()) track.uavs.resize(static_cast<size_t>(uav) + 1);
+    std::vector<FleetTrack::Fix>& fixes = track.uavs[static_cast<size_t>(uav)];
+    FleetTrack::Fix fix;
+    fix.t_s = ToDouble(row[c_t], f, n, "t_s");
+    if (!fixes.empty() && !(fix.t_s > fixes.back().t_s))
+      Fail(f, n, "rows of uav " + std::to_string(uav) + " out of time order");
+    fix.p_W = {ToDouble(row[c_x], f, n, "x_m"), ToDouble(row[c_y], f, n, "y_m"),
+               ToDouble(row[c_z], f, n, "z_m")};
+    fix.dead = row[c_mode] == "dead";
+    fixes.push_back(fix);
+  }
+  return track;
 }
 
 std::vector<std::vector<RegionState>> ReadRegionHistory(const fs::path& events_csv) {

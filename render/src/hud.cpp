@@ -1,6 +1,7 @@
 // The HUD: FreeType glyphs (8-bit coverage, hinted, cached per font, size and code point)
-// blended straight into the RgbImage, and rectangles and a polygon for panels, bars and the
-// charging bolt. Integer arithmetic throughout, so a HUD frame is the same on every machine.
+// blended straight into the RgbImage, and rectangles, a polygon and rings for panels, bars, the
+// charging bolt and the UAV markers. Blending is integer arithmetic and shapes are sampled on fixed
+// grids (with FMA contraction off), so a HUD frame is the same on every machine.
 #include <ft2build.h>
 #include FT_FREETYPE_H
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -78,6 +80,51 @@ std::vector<char32_t> DecodeUtf8(const std::string& text) {
     i += ok ? length : 1;
   }
   return out;
+}
+
+/// A design size [pixels at 1280 x 720] scaled to the image, at least 1 pixel.
+int ScaledPx(double design, double scale) {
+  return std::max(1, static_cast<int>(std::lround(design * scale)));
+}
+/// A design font size scaled to the image, at least kMinFontPx.
+int ScaledFontPx(double design, double scale) {
+  return std::max(kMinFontPx, static_cast<int>(std::lround(design * scale)));
+}
+
+/// Blends `colour` at opacity `alpha` over the ring of radii [r0, r1] around (cu, cv) [pixels],
+/// each pixel by the share of its 4 x 4 samples inside the ring.
+void FillRing(RgbImage& image, double cu, double cv, double r0, double r1, Rgb colour, double alpha) {
+  constexpr int kSamples = 4;
+  const int full = static_cast<int>(std::lround(std::clamp(alpha, 0.0, 1.0) * 255));
+  const int i0 = std::max(0, static_cast<int>(std::floor(cu - r1)));
+  const int i1 = std::min(image.width, static_cast<int>(std::ceil(cu + r1)) + 1);
+  const int j0 = std::max(0, static_cast<int>(std::floor(cv - r1)));
+  const int j1 = std::min(image.height, static_cast<int>(std::ceil(cv + r1)) + 1);
+  for (int j = j0; j < j1; ++j) {
+    for (int i = i0; i < i1; ++i) {
+      int hits = 0;
+      for (int sj = 0; sj < kSamples; ++sj) {
+        for (int si = 0; si < kSamples; ++si) {
+          const double du = i + (si + 0.5) / kSamples - cu, dv = j + (sj + 0.5) / kSamples - cv;
+          const double d2 = du * du + dv * dv;
+          hits += d2 >= r0 * r0 && d2 <= r1 * r1;
+        }
+      }
+      if (hits > 0) BlendPixel(image, i, j, colour, full * hits / (kSamples * kSamples));
+    }
+  }
+}
+
+Rgb MarkerColour(MarkerState state) {
+  switch (state) {
+    case MarkerState::kOnPanel:
+      return kChargingYellow;
+    case MarkerState::kFalling:
+      return kBatteryRed;
+    case MarkerState::kFlying:
+      break;
+  }
+  return kMarkerFlying;
 }
 
 std::string FreeTypeReason(FT_Error error) {
@@ -319,6 +366,56 @@ void Hud::DrawText(RgbImage& image, int x, int y, const std::string& text, int p
   }
 }
 
+int Hud::DrawClockPanel(RgbImage& image, double t_s, const std::string& caption, double scale) {
+  const int margin = ScaledPx(16, scale), pad = ScaledPx(10, scale);
+  const std::string clock = FormatClock(t_s);
+  const int clock_px = ScaledFontPx(30, scale), caption_px = ScaledFontPx(18, scale);
+  const TextExtent clock_box = MeasureText(clock, clock_px, HudFont::kMono);
+  const TextExtent caption_box = MeasureText(caption, caption_px);
+  const int line_gap = ScaledPx(4, scale);
+  const int panel_h = pad + clock_box.height + line_gap + caption_box.height + pad;
+  FillRect(image, margin, margin, std::max(clock_box.width, caption_box.width) + 2 * pad, panel_h,
+           kPanel, kPanelAlpha);
+  DrawText(image, margin + pad, margin + pad, clock, clock_px, kTextWhite, HudFont::kMono);
+  DrawText(image, margin + pad, margin + pad + clock_box.height + line_gap, caption, caption_px,
+           kTextSoft);
+  return panel_h;
+}
+
+void Hud::DrawClock(RgbImage& image, double t_s, const std::string& caption) {
+  CheckImage(image);
+  DrawClockPanel(image, t_s, caption, image.height / kDesignHeight);
+}
+
+void Hud::DrawMarkers(RgbImage& image, const std::vector<UavMarker>& markers) {
+  CheckImage(image);
+  const double scale = std::min(image.width / kDesignWidth, image.height / kDesignHeight);
+  // Below 3 pixels a ring is a blob; below 1 pixel thick it flickers in and out.
+  const double radius = std::max(kMarkerRadiusPx * scale, 3.0);
+  const double half_ring = 0.5 * std::max(kMarkerRingPx * scale, 1.0);
+  const double outline = std::max(scale, 1.0);
+  const int label_px = ScaledFontPx(14, scale), pad = ScaledPx(3, scale);
+  // Farther than this outside the image nothing of a marker shows; skipping it also keeps the
+  // pixel arithmetic far from integer overflow.
+  const double reach = radius + 8.0 * label_px;
+  for (const UavMarker& m : markers) {
+    if (!(m.u > -reach && m.u < image.width + reach && m.v > -reach && m.v < image.height + reach)) {
+      continue;  // NaN included
+    }
+    FillRing(image, m.u, m.v, radius - half_ring - outline, radius + half_ring + outline, kPanel,
+             0.8);
+    FillRing(image, m.u, m.v, radius - half_ring, radius + half_ring, MarkerColour(m.state), 1.0);
+    // The id at the ring's upper right (45 deg), clear of the ring and its outline.
+    const std::string id = std::to_string(m.uav);
+    const TextExtent box = MeasureText(id, label_px, HudFont::kMono);
+    const double corner = (radius + half_ring + outline) * std::numbers::sqrt2 / 2;
+    const int x = static_cast<int>(std::lround(m.u + corner));
+    const int y = static_cast<int>(std::lround(m.v - corner)) - box.height - 2 * pad;
+    FillRect(image, x, y, box.width + 2 * pad, box.height + 2 * pad, kPanel, kPanelAlpha);
+    DrawText(image, x + pad, y + pad, id, label_px, kTextWhite, HudFont::kMono);
+  }
+}
+
 void Hud::DrawHud(RgbImage& image, const HudState& state) {
   CheckImage(image);
   const std::size_t uavs = state.uav_soc.size();
@@ -331,26 +428,12 @@ void Hud::DrawHud(RgbImage& image, const HudState& state) {
   // Design sizes (for 1280 x 720) scaled by the tighter of the two axes, so nothing outgrows a
   // narrow or short image.
   const double scale = std::min(image.width / kDesignWidth, image.height / kDesignHeight);
-  auto px = [scale](double design) {
-    return std::max(1, static_cast<int>(std::lround(design * scale)));
-  };
-  auto font_px = [scale](double design) {
-    return std::max(kMinFontPx, static_cast<int>(std::lround(design * scale)));
-  };
+  auto px = [scale](double design) { return ScaledPx(design, scale); };
+  auto font_px = [scale](double design) { return ScaledFontPx(design, scale); };
   const int margin = px(16), pad = px(10), gap = px(8);
 
   // Clock and policy, top left.
-  const std::string clock = FormatClock(state.t_s);
-  const std::string policy = "policy: " + state.policy;
-  const int clock_px = font_px(30), policy_px = font_px(18);
-  const TextExtent clock_box = MeasureText(clock, clock_px, HudFont::kMono);
-  const TextExtent policy_box = MeasureText(policy, policy_px);
-  const int clock_panel_h = pad + clock_box.height + px(4) + policy_box.height + pad;
-  FillRect(image, margin, margin, std::max(clock_box.width, policy_box.width) + 2 * pad,
-           clock_panel_h, kPanel, kPanelAlpha);
-  DrawText(image, margin + pad, margin + pad, clock, clock_px, kTextWhite, HudFont::kMono);
-  DrawText(image, margin + pad, margin + pad + clock_box.height + px(4), policy, policy_px,
-           kTextSoft);
+  const int clock_panel_h = DrawClockPanel(image, state.t_s, "policy: " + state.policy, scale);
 
   const int title_px = font_px(15);
 
@@ -363,7 +446,7 @@ void Hud::DrawHud(RgbImage& image, const HudState& state) {
     const int rows_h = image.height - margin - top - 2 * pad - title_box.height - gap;
     const int row_h = std::clamp(rows_h / n, 1, px(28));
     const int label_px = std::max(kMinFontPx, std::min(font_px(15), row_h * 3 / 4));
-    const int label_w = MeasureText("UAV " + std::to_string(n), label_px).width;
+    const int label_w = MeasureText("UAV " + std::to_string(n - 1), label_px).width;
     const int value_w = std::max(MeasureText("100 %", label_px, HudFont::kMono).width,
                                  MeasureText("dead", label_px, HudFont::kMono).width);
     const int bar_w = px(150), bar_h = std::max(1, row_h / 2);
@@ -380,7 +463,7 @@ void Hud::DrawHud(RgbImage& image, const HudState& state) {
       const int row_y = top + pad + title_box.height + gap + i * row_h;
       const bool dead = state.uav_dead[i];
       const Rgb text_colour = dead ? kDeadGrey : kTextWhite;
-      const std::string label = "UAV " + std::to_string(i + 1);
+      const std::string label = "UAV " + std::to_string(i);
       const TextExtent label_box = MeasureText(label, label_px);
       DrawText(image, x_label, row_y + (row_h - label_box.height) / 2, label, label_px,
                text_colour);
@@ -408,7 +491,7 @@ void Hud::DrawHud(RgbImage& image, const HudState& state) {
     const int row_h =
         std::clamp((image.height / 2 - 2 * pad - title_box.height - gap) / n, 1, px(28));
     const int label_px = std::max(kMinFontPx, std::min(font_px(15), row_h * 3 / 4));
-    const int label_w = MeasureText("Tower " + std::to_string(n), label_px).width;
+    const int label_w = MeasureText("Tower " + std::to_string(n - 1), label_px).width;
     std::vector<std::string> counts;
     int count_w = 0;
     for (double frames : state.tower_frames) {
@@ -430,7 +513,7 @@ void Hud::DrawHud(RgbImage& image, const HudState& state) {
     const int x_count = x_bar + bar_w + gap;
     for (int i = 0; i < n; ++i) {
       const int row_y = panel_y + pad + title_box.height + gap + i * row_h;
-      const std::string label = "Tower " + std::to_string(i + 1);
+      const std::string label = "Tower " + std::to_string(i);
       const TextExtent label_box = MeasureText(label, label_px);
       const int text_y = row_y + (row_h - label_box.height) / 2;
       DrawText(image, x_label, text_y, label, label_px, kTextWhite);

@@ -1,5 +1,6 @@
 // The dataset writer on the authored assets: ImageFolder layout, a manifest that agrees with the
-// files, byte-identical rewrites, fire frames labelled fire, and csv rows read back or refused.
+// files, byte-identical rewrites, fire frames labelled fire, other UAVs in the frames where the
+// fleet's track has them, and csv rows read back or refused.
 #include "uavsim/render/dataset.h"
 
 #include <gtest/gtest.h>
@@ -182,6 +183,80 @@ TEST_F(DatasetTest, AFireCaptureOverAFireRegionIsFire) {
   EXPECT_TRUE(fs::exists(r.out_dir / "dataset" / "tower_0" / "fire" / "c5_f1.png"));
 }
 
+FleetTrack::Fix Fix(double t_s, double x, double y, double z, bool dead = false) {
+  return {t_s, Eigen::Vector3d(x, y, z), dead};
+}
+
+TEST(FleetAtTest, InterpolatesAndLeavesOutTheCameraAndTheDead) {
+  FleetTrack track;
+  track.uavs = {{Fix(0, 0, 0, 100), Fix(1, 10, 20, 90), Fix(2, 10, 20, 90)},
+                {Fix(0, 5, 5, 50)},
+                {Fix(0, 1, 1, 80), Fix(1, 1, 1, 0), Fix(2, 1, 1, 0, true)},
+                {}};
+  const std::vector<UavPose> at = FleetAt(track, 0.25, 1);  // UAV 1 is the camera
+  ASSERT_EQ(at.size(), 2u);
+  EXPECT_TRUE(at[0].p_W.isApprox(Eigen::Vector3d(2.5, 5.0, 97.5)));
+  EXPECT_TRUE(at[1].p_W.isApprox(Eigen::Vector3d(1.0, 1.0, 60.0)));
+  // Level and heading east: the controller holds yaw 0.
+  EXPECT_TRUE(at[0].q_WB.isApprox(Eigen::Quaterniond::Identity()));
+  // Before the first fix and after the last, held there; a dead UAV (from its dead fix on) and a
+  // UAV without fixes are left out.
+  const std::vector<UavPose> early = FleetAt(track, -3.0, -1);
+  ASSERT_EQ(early.size(), 3u);
+  EXPECT_TRUE(early[1].p_W.isApprox(Eigen::Vector3d(5, 5, 50)));
+  const std::vector<UavPose> late = FleetAt(track, 7.0, -1);
+  ASSERT_EQ(late.size(), 2u);
+  EXPECT_TRUE(late[0].p_W.isApprox(Eigen::Vector3d(10, 20, 90)));
+  EXPECT_EQ(FleetAt(track, 1.5, -1).size(), 3u);  // falling between its last live fix and death
+  EXPECT_EQ(FleetAt(track, 2.0, -1).size(), 2u);
+}
+
+TEST_F(DatasetTest, AnotherUavBelowTheCameraIsInTheFrame) {
+  DatasetRequest r = Request(root_ / "without");
+  // UAV 1 films a default region from 50 m at t = 10 s, while UAV 0 crosses 4 m below its camera
+  // (a 7.2 m wide view there: the 0.49 m quadrotor spans some 6 pixels of 96).
+  const Eigen::Vector2d c = r.map.RegionCentre(3);
+  r.captures = {Capture{0, 1, 3, RegionState::kDefault, 10.0, 1, Eigen::Vector3d(c.x(), c.y(), 50.0),
+                        Eigen::Quaterniond::Identity(), 0}};
+  r.camera.width = r.camera.height = 96;
+  r.test_frames_per_class = 0;
+  WriteDataset(r, backend_, builder_);
+  const RgbaImage without = ReadPng(r.out_dir / "dataset" / "tower_0" / "default" / "c0_f0.png");
+
+  r.fleet.uavs = {{Fix(0.0, c.x() - 10.0, c.y(), 46.0), Fix(20.0, c.x() + 10.0, c.y(), 46.0)},
+                  {Fix(0.0, c.x(), c.y(), 50.0)}};
+  r.out_dir = root_ / "with";
+  WriteDataset(r, backend_, builder_);
+  const fs::path frame = r.out_dir / "dataset" / "tower_0" / "default" / "c0_f0.png";
+  const RgbaImage with = ReadPng(frame);
+  ASSERT_EQ(with.rgba.size(), without.rgba.size());
+  double su = 0, sv = 0;
+  int changed = 0;
+  for (int y = 0; y < with.height; ++y) {
+    for (int x = 0; x < with.width; ++x) {
+      const std::size_t k = (static_cast<std::size_t>(y) * with.width + x) * 4;
+      if (with.rgba[k] == without.rgba[k] && with.rgba[k + 1] == without.rgba[k + 1] &&
+          with.rgba[k + 2] == without.rgba[k + 2])
+        continue;
+      su += x + 0.5;
+      sv += y + 0.5;
+      ++changed;
+    }
+  }
+  // The UAV, and only it: a few dozen pixels around the centre, straight below the camera.
+  ASSERT_GT(changed, 10);
+  EXPECT_LT(changed, 200);
+  // 2 pixels: the quadrotor's pixels are its rotors and arms, symmetric about its centre of mass
+  // up to its shading.
+  EXPECT_NEAR(su / changed, 48.0, 2.0);
+  EXPECT_NEAR(sv / changed, 48.0, 2.0);
+
+  // The same request again: the same bytes.
+  r.out_dir = root_ / "again";
+  WriteDataset(r, backend_, builder_);
+  EXPECT_TRUE(Files(root_ / "with" / "dataset") == Files(root_ / "again" / "dataset"));
+}
+
 TEST_F(DatasetTest, CsvFilesAreReadBackAndBadRowsNamed) {
   fs::create_directories(root_);
   const fs::path contents = root_ / "contents.csv";
@@ -229,6 +304,34 @@ TEST_F(DatasetTest, CsvFilesAreReadBackAndBadRowsNamed) {
     FAIL() << "a malformed row was read";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("events.csv:6"), std::string::npos) << e.what();
+  }
+
+  const fs::path telemetry = root_ / "telemetry.csv";
+  {
+    std::ofstream out(telemetry);
+    out << "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode\n"
+        << "0.000,0,1.000,2.000,100.000,0,0,0,0,12,130,367697,1.000000,survey\n"
+        << "0.000,1,5.000,6.000,98.000,0,0,0,0,12,130,367697,1.000000,transit\n"
+        << "1.000,0,1.500,2.000,100.000,0,0,0,0,12,130,367500,0.999000,survey\n"
+        << "1.000,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead\n";
+  }
+  const FleetTrack track = ReadFleetTrack(telemetry);
+  ASSERT_EQ(track.uavs.size(), 2u);
+  ASSERT_EQ(track.uavs[0].size(), 2u);
+  EXPECT_DOUBLE_EQ(track.uavs[0][1].t_s, 1.0);
+  EXPECT_DOUBLE_EQ(track.uavs[0][1].p_W.x(), 1.5);
+  EXPECT_FALSE(track.uavs[1][0].dead);
+  EXPECT_TRUE(track.uavs[1][1].dead);
+  {
+    std::ofstream out(telemetry, std::ios::app);
+    out << "0.500,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead\n";
+  }
+  try {
+    ReadFleetTrack(telemetry);
+    FAIL() << "rows out of time order were read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("telemetry.csv:6"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("time order"), std::string::npos) << e.what();
   }
 }
 

@@ -1,15 +1,22 @@
 // The HUD: text stays in its measured box and takes the asked colour, battery bars grow with the
-// charge and change colour at the thresholds, the composed HUD draws on large and tiny frames.
+// charge and change colour at the thresholds, the composed HUD draws on large and tiny frames, and
+// a UAV's marker rings the pixel where the renderer draws the UAV, in its state's colour.
 #include "uavsim/render/hud.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
+#include "uavsim/render/camera.h"
 #include "uavsim/render/image.h"
+#include "uavsim/render/render_backend.h"
+#include "uavsim/render/segmentation.h"
 
 namespace uavsim::render {
 namespace {
@@ -162,6 +169,151 @@ TEST(HudTest, MissingFontNamesTheFile) {
     EXPECT_NE(std::string(error.what()).find(fonts.mono.string()), std::string::npos)
         << error.what();
   }
+}
+
+/// The centroid of the pixels within `window` of (u, v) that `pick` accepts, and their count.
+struct Centroid {
+  double u = 0, v = 0;
+  int pixels = 0;
+};
+template <typename Pick>
+Centroid CentroidOf(int width, int height, double u, double v, int window, Pick pick) {
+  Centroid out;
+  for (int y = static_cast<int>(v) - window; y <= static_cast<int>(v) + window; ++y) {
+    for (int x = static_cast<int>(u) - window; x <= static_cast<int>(u) + window; ++x) {
+      if (x < 0 || y < 0 || x >= width || y >= height || !pick(x, y)) continue;
+      out.u += x + 0.5;
+      out.v += y + 0.5;
+      ++out.pixels;
+    }
+  }
+  if (out.pixels > 0) {
+    out.u /= out.pixels;
+    out.v /= out.pixels;
+  }
+  return out;
+}
+/// The centroid of the pixels of exactly colour `c` near (u, v).
+Centroid ColourCentroid(const RgbImage& image, Rgb c, double u, double v, int window) {
+  return CentroidOf(image.width, image.height, u, v, window, [&](int x, int y) {
+    return Near(&image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3], c, 0);
+  });
+}
+
+TEST(HudTest, AMarkerRingsItsPixelAndLeavesTheUavVisible) {
+  Hud hud;
+  const RgbImage before = Filled(1280, 720, 128);
+  RgbImage image = before;
+  const UavMarker marker{400.3, 250.7, 7, MarkerState::kFlying};
+  hud.DrawMarkers(image, {marker});
+  const Centroid ring = ColourCentroid(image, kMarkerFlying, marker.u, marker.v, 20);
+  // A ring 2.5 px thick of radius 9 px covers about 140 pixels, most of them fully.
+  ASSERT_GT(ring.pixels, 60);
+  // Half a pixel: full-coverage pixels lie symmetric about the centre up to the pixel grid.
+  EXPECT_NEAR(ring.u, marker.u, 0.5);
+  EXPECT_NEAR(ring.v, marker.v, 0.5);
+  int inside_changed = 0, label_white = 0, lower_left_changed = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const std::size_t k = (static_cast<std::size_t>(y) * image.width + x) * 3;
+      const bool changed = image.rgb[k] != before.rgb[k];
+      const double du = x + 0.5 - marker.u, dv = y + 0.5 - marker.v;
+      // Inside the ring's outline (2.25 px of ring, 1 px of outline, 0.75 px for a pixel's
+      // corner) the frame is untouched: the UAV itself still shows.
+      inside_changed += changed && std::hypot(du, dv) < kMarkerRadiusPx - 4.0;
+      // The id at the upper right, off the ring; nothing at the lower left beyond the ring.
+      label_white += du > 5 && du < 40 && dv < -5 && dv > -45 && image.rgb[k] > 220;
+      lower_left_changed += changed && du < -kMarkerRadiusPx - 3 && dv > kMarkerRadiusPx + 3;
+    }
+  }
+  EXPECT_EQ(inside_changed, 0);
+  EXPECT_GT(label_white, 10);
+  EXPECT_EQ(lower_left_changed, 0);
+}
+
+TEST(HudTest, AMarkersColourIsItsState) {
+  Hud hud;
+  RgbImage image = Filled(1280, 720, 128);
+  hud.DrawMarkers(image, {{200, 300, 0, MarkerState::kFlying},
+                          {600, 300, 1, MarkerState::kOnPanel},
+                          {1000, 300, 2, MarkerState::kFalling}});
+  const Rgb colours[] = {kMarkerFlying, kChargingYellow, kBatteryRed};
+  for (int m = 0; m < 3; ++m) {
+    for (int c = 0; c < 3; ++c) {
+      const int pixels = ColourCentroid(image, colours[c], 200 + 400 * m, 300, 20).pixels;
+      if (c == m) {
+        EXPECT_GT(pixels, 60) << "marker " << m;
+      } else {
+        EXPECT_EQ(pixels, 0) << "marker " << m << " in colour " << c;
+      }
+    }
+  }
+  // Off the image, far or near, or not a number: clipped or skipped, never out of bounds.
+  hud.DrawMarkers(image, {{-5, 3, 3, MarkerState::kFlying},
+                          {1e12, -1e12, 4, MarkerState::kFlying},
+                          {std::nan(""), 10, 5, MarkerState::kFlying}});
+  EXPECT_EQ(image.rgb.size(), 1280u * 720u * 3u);
+}
+
+// The chain the overview video takes: the renderer draws a UAV, ProjectToPixel gives the marker's
+// pixel, and the ring is centred on the UAV as drawn.
+TEST(HudTest, AMarkerIsDrawnWhereTheRendererDrawsTheUav) {
+  if (!std::filesystem::is_regular_file(std::filesystem::path(UAVSIM_ASSETS_DIR) / "models" / "quadrotor.obj")) {
+    GTEST_SKIP() << "no authored assets in " << UAVSIM_ASSETS_DIR;
+  }
+  AssetLibrary assets(UAVSIM_ASSETS_DIR);
+  OsMesaBackend backend(assets);
+  SceneSpec scene;
+  scene.map = {125.0, 1};
+  scene.regions = {{"ground_grass", world::RegionState::kDefault}};
+  backend.SetScene(scene);
+  SceneSnapshot snapshot;
+  snapshot.atmosphere.haze_density_per_m = 0.0;
+  const Eigen::Vector3d p_W(70.0, 55.0, 20.0);
+  snapshot.uavs = {{p_W, Eigen::Quaterniond::Identity()}};
+  // The overview's 50 deg at 1280 x 720, 40 m from the UAV: it spans some 8 pixels.
+  CameraView view;
+  view.spec.width = 1280;
+  view.spec.height = 720;
+  view.spec.vertical_fov_rad = 50.0 * std::numbers::pi / 180;
+  view.spec.near_m = 2.0;
+  view.pose = LookAtCameraPose(p_W + Eigen::Vector3d(-10.0, -30.0, 25.0), p_W + Eigen::Vector3d(3.0, 0.0, -2.0));
+  Frame frame;
+  backend.Render(snapshot, view, {false, true}, &frame);
+  const auto pixel = ProjectToPixel(view.spec, view.pose, p_W);
+  ASSERT_TRUE(pixel.has_value());
+  const Centroid uav = CentroidOf(frame.segmentation.width, frame.segmentation.height, pixel->x(), pixel->y(),
+                                  20, [&](int x, int y) {
+                                    return frame.segmentation.class_id[static_cast<std::size_t>(y) * 1280 + x] ==
+                                           static_cast<std::uint8_t>(SegClass::kUav);
+                                  });
+  ASSERT_GT(uav.pixels, 10);
+  Hud hud;
+  hud.DrawMarkers(frame.rgb, {{pixel->x(), pixel->y(), 0, MarkerState::kFlying}});
+  const Centroid ring = ColourCentroid(frame.rgb, kMarkerFlying, pixel->x(), pixel->y(), 20);
+  ASSERT_GT(ring.pixels, 60);
+  // One pixel: the UAV's drawn pixels centre on its projected centre of mass within a pixel (its
+  // mesh is symmetric about it), and the ring on the marker's pixel within half a pixel.
+  EXPECT_NEAR(ring.u, uav.u, 1.0);
+  EXPECT_NEAR(ring.v, uav.v, 1.0);
+}
+
+TEST(HudTest, TheClockAloneCaptionsACameraView) {
+  Hud hud;
+  const RgbImage before = Filled(640, 480, 128);
+  RgbImage image = before;
+  hud.DrawClock(image, 61.0, "UAV 3 \u00b7 97 m \u00b7 100 % \u00b7 survey");
+  // Top left only: the rest of the view is left as it was.
+  int changed_top_left = 0, changed_elsewhere = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const std::size_t k = (static_cast<std::size_t>(y) * image.width + x) * 3;
+      const bool changed = image.rgb[k] != before.rgb[k];
+      (x < image.width / 2 && y < image.height / 4 ? changed_top_left : changed_elsewhere) += changed;
+    }
+  }
+  EXPECT_GT(changed_top_left, 1000);
+  EXPECT_EQ(changed_elsewhere, 0);
 }
 
 // A sample for people to look at: the HUD over mid-grey at the video's size.

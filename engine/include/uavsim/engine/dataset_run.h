@@ -1,6 +1,7 @@
-// The image dataset of a run: its recorded captures rendered from the UAVs' simulated poses into
-// <out>/dataset/ (tower folders by class, manifest.jsonl, the held-out test set). It reads only
-// the run folder, so a dataset can be rendered again at another size without simulating again.
+// The image dataset of a run: its recorded captures rendered from the UAVs' simulated poses, with
+// the other UAVs where telemetry.csv has them, into <out>/dataset/ (tower folders by class,
+// manifest.jsonl, the held-out test set). It reads only the run folder, so a dataset can be
+// rendered again at another size without simulating again.
 #pragma once
 
 #include <filesystem>
@@ -23,7 +24,8 @@ struct DatasetOptions {
   std::filesystem::path out_dir;     ///< where dataset/ goes; empty: the run folder
 };
 
-/// Renders the dataset of the run in `run_dir` (scenario.toml, contents.csv, events.csv).
+/// Renders the dataset of the run in `run_dir` (scenario.toml, contents.csv, events.csv,
+/// telemetry.csv).
 render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, const DatasetOptions& options);
 
 }  // namespace uavsim::engine

@@ -1,6 +1,7 @@
 // The dataset writer (DESIGN 3.6): every content's frames rendered from the UAV's pose at capture
-// time, sorted into torchvision ImageFolder trees by the tower that received them, with a manifest
-// and a held-out test set from random poses over random region states.
+// time, with the other UAVs where they were then, sorted into torchvision ImageFolder trees by the
+// tower that received them, with a manifest and a held-out test set from random poses over random
+// region states.
 //
 // Layout under `out_dir/dataset/`:
 //   tower_<i>/<class>/c<content>_f<k>.png   frames delivered to tower i
@@ -42,6 +43,21 @@ struct Capture {
   int tower = -1;  ///< tower that received it, -1 if undelivered
 };
 
+/// Where every UAV was through a run, from telemetry.csv: its positions at the telemetry rate.
+struct FleetTrack {
+  struct Fix {
+    double t_s = 0.0;
+    Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< centre of mass [m]
+    bool dead = false;                              ///< on the ground after a fall, or removed
+  };
+  std::vector<std::vector<Fix>> uavs;  ///< by UAV id, each in time order
+};
+
+/// Every UAV of `track` but `except_uav` at `t_s`, for the scene: positions linear between the
+/// fixes around t_s (held before the first and after the last), level and heading east, as the
+/// flight controller holds yaw 0. A UAV whose last fix at or before t_s is dead is left out.
+std::vector<UavPose> FleetAt(const FleetTrack& track, double t_s, int except_uav);
+
 struct DatasetRequest {
   world::GridMap map;
   std::vector<TowerPlacement> towers;
@@ -49,6 +65,8 @@ struct DatasetRequest {
   std::vector<std::vector<world::RegionState>> region_history;
   double epoch_s = 1.0;
   std::vector<Capture> captures;
+  /// The other UAVs drawn in a content frame, where they were at its time; empty: none.
+  FleetTrack fleet;
   CameraSpec camera;
   std::uint64_t seed = 0;  ///< the town, the fires, the jitter and the test set
   double hour = 12.0;      ///< local solar time of the light
@@ -78,6 +96,11 @@ world::RegionState LabelOf(const SegmentationImage& segmentation);
 /// Reads a run folder's contents.csv (columns by header name). Throws std::runtime_error naming
 /// `file:line` on a malformed row or a missing column.
 std::vector<Capture> ReadCaptures(const std::filesystem::path& contents_csv);
+
+/// Reads a run folder's telemetry.csv (columns by header name: t_s, uav, x_m, y_m, z_m, mode).
+/// Throws std::runtime_error naming `file:line` on a malformed row, a missing column, a negative
+/// UAV id or a UAV's rows out of time order.
+FleetTrack ReadFleetTrack(const std::filesystem::path& telemetry_csv);
 
 /// Reads a run folder's events.csv (epoch 1-based, one row per region) into per-epoch states.
 /// Throws std::runtime_error naming `file:line` on a malformed row.

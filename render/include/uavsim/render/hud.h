@@ -1,5 +1,6 @@
 // The heads-up display painted over video frames on the CPU: text through FreeType (DejaVu fonts),
-// translucent panels, battery and data bars. FreeType types stay inside render/src/hud.cpp.
+// translucent panels, battery and data bars, and markers on the UAVs, which are too small to see
+// from an overview camera. FreeType types stay inside render/src/hud.cpp.
 //
 // Pixel coordinates are those of RgbImage: x right, y down, from the top-left corner; a rectangle
 // (x, y, w, h) covers [x, x + w) x [y, y + h). Everything drawn is clipped to the image.
@@ -20,8 +21,9 @@ struct Rgb {
   std::uint8_t r, g, b;
 };
 
-/// What the HUD shows at one instant of a run. The per-UAV vectors are indexed by UAV (UAV 1 is
-/// index 0) and have one length; the tower vector by tower.
+/// What the HUD shows at one instant of a run. The per-UAV vectors are indexed by UAV id and have
+/// one length; the tower vector by tower id. Labels show the ids as the run's records hold them
+/// (UAV 0 is the first), so the video, the markers and telemetry.csv name a UAV alike.
 struct HudState {
   double t_s = 0;                    ///< simulated time [s]
   std::string policy;                ///< the scheduling policy's name
@@ -56,8 +58,30 @@ inline constexpr Rgb kBatteryAmber{255, 179, 0};
 inline constexpr Rgb kBatteryRed{229, 57, 53};
 /// Dead UAVs' labels and bars.
 inline constexpr Rgb kDeadGrey{128, 128, 128};
-/// The charging mark (a lightning bolt).
+/// The charging mark (a lightning bolt), and the marker of a UAV on a panel.
 inline constexpr Rgb kChargingYellow{255, 221, 0};
+/// The marker of a flying UAV: a cyan that stands out from the ground's greens, greys and browns.
+inline constexpr Rgb kMarkerFlying{0, 229, 255};
+
+/// What a UAV's marker says by its colour.
+enum class MarkerState {
+  kFlying,   ///< surveying or in transit: kMarkerFlying
+  kOnPanel,  ///< landed on a charging panel, charging or full: kChargingYellow
+  kFalling,  ///< battery empty, motors stopped: kBatteryRed
+};
+
+/// A live UAV's marker: a ring centred on its pixel, its id beside it.
+struct UavMarker {
+  double u = 0;  ///< the UAV's pixel, as ProjectToPixel gives it [pixels]
+  double v = 0;  ///< [pixels]
+  int uav = 0;   ///< its id, drawn beside the ring
+  MarkerState state = MarkerState::kFlying;
+};
+
+/// The radius of a marker's ring on a 1280 x 720 image, scaled with the image like the HUD
+/// [pixels]: the ring is kMarkerRingPx thick, centred on this radius.
+inline constexpr double kMarkerRadiusPx = 9.0;
+inline constexpr double kMarkerRingPx = 2.5;
 
 /// The battery colour for a state of charge `soc` in [0, 1].
 Rgb BatteryColour(double soc);
@@ -104,8 +128,22 @@ class Hud {
   /// std::invalid_argument with the lengths.
   void DrawHud(RgbImage& image, const HudState& state);
 
+  /// The clock panel alone, at the top left as in DrawHud, with one line of `caption` under the
+  /// clock (a camera's video: which UAV, its height, battery and mode). Scaled with the image's
+  /// height alone, so a 4:3 camera frame gets the text size of a 16:9 one of the same height.
+  void DrawClock(RgbImage& image, double t_s, const std::string& caption);
+
+  /// A ring per marker, anti-aliased, in the colour of its state over a dark outline (legible on
+  /// bright and dark ground alike), and the UAV's id on a small panel at the ring's upper right.
+  /// Markers off the image are clipped like everything else. Draw them before DrawHud, so the
+  /// panels stay on top.
+  void DrawMarkers(RgbImage& image, const std::vector<UavMarker>& markers);
+
  private:
   struct Fonts;  // FreeType state and glyph cache
+  /// The clock over `caption` at the top left, sizes scaled by `scale`; returns the panel's height.
+  int DrawClockPanel(RgbImage& image, double t_s, const std::string& caption, double scale);
+
   std::unique_ptr<Fonts> fonts_;
 };
 
