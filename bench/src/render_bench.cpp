@@ -1,12 +1,20 @@
 #include "uavsim/bench/render_bench.h"
 
+#include <unistd.h>
+
+#include <cassert>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
+#include <string>
+#include <system_error>
 #include <vector>
 
 #include "statistics.h"
+#include "uavsim/engine/run_video.h"
 #include "uavsim/engine/scenario.h"
+#include "uavsim/engine/simulation.h"
 #include "uavsim/render/raw_gl_loop.h"
 #include "uavsim/render/render_backend.h"
 #include "uavsim/render/scene_builder.h"
@@ -18,6 +26,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// gym-pybullet-drones' published vision conditions (Panerati et al., IROS 2021): 64 x 48 RGB,
+// depth and segmentation per drone at 24 frames/s, every 10th tick of 240 Hz physics.
+constexpr double kVisionFps = 24.0;  // [frames/s] per UAV
+constexpr int kVisionWidth = 64;     // [pixels]
+constexpr int kVisionHeight = 48;    // [pixels]
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
 /// One camera frame's inputs: which UAV looks, from where.
 struct Shot {
   int uav = 0;
@@ -26,13 +44,72 @@ struct Shot {
   double t_s = 0.0;
 };
 
+/// Every UAV's gimbal camera at the vision resolution, drawn from the simulation as it stands.
+/// The snapshot and frame buffers are kept between calls, as a vision loop would keep them.
+class FleetCameras {
+ public:
+  explicit FleetCameras(render::RenderBackend& backend) : backend_(backend) {
+    view_.spec.width = kVisionWidth;
+    view_.spec.height = kVisionHeight;
+  }
+
+  void Render(const engine::Simulation& sim) {
+    snapshot_.t_s = sim.time_s();
+    snapshot_.uavs.clear();
+    for (const engine::UavState& u : sim.uavs()) snapshot_.uavs.push_back({u.body.p_W, u.body.q_WB});
+    for (int j = 0; j < static_cast<int>(snapshot_.uavs.size()); ++j) {
+      const render::UavPose& u = snapshot_.uavs[j];
+      view_.pose = render::GimbalCameraPose(u.p_W, u.q_WB, view_.spec.gimbal_pitch_rad);
+      view_.hidden_uav = j;
+      backend_.Render(snapshot_, view_, {true, true}, &frame_);
+    }
+  }
+
+ private:
+  render::RenderBackend& backend_;
+  render::CameraView view_;
+  render::SceneSnapshot snapshot_;
+  render::Frame frame_;
+};
+
+/// Wall time [s] of one flight from the start to camera tick `camera_ticks` (at kVisionFps),
+/// building the simulation included; with `cameras`, every UAV's camera renders at each tick.
+double TimeFlight(const engine::Scenario& s, long camera_ticks, FleetCameras* cameras) {
+  const auto start = Clock::now();
+  engine::Simulation sim(s);
+  if (cameras == nullptr) {
+    sim.RunUntil(camera_ticks / kVisionFps);
+  } else {
+    for (long k = 1; k <= camera_ticks; ++k) {
+      sim.RunUntil(k / kVisionFps);
+      cameras->Render(sim);
+    }
+  }
+  return SecondsSince(start);
+}
+
+/// Removes a file when it goes out of scope, an exception included.
+struct RemovedOnExit {
+  std::filesystem::path path;
+  ~RemovedOnExit() {
+    std::error_code ignored;  // a file never written is fine
+    std::filesystem::remove(path, ignored);
+  }
+};
+
 }  // namespace
 
-RenderBenchResult RunRenderBench(int frames, int repeats, std::uint64_t seed) {
-  const engine::Scenario s = engine::LoadPaperScenario();
+RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
+  // The rates are pinned here rather than taken from the paper scenario's defaults, so (b) stays
+  // under gym-pybullet-drones' conditions if those change; policy none, as in `bench physics`.
+  const engine::Scenario s = engine::LoadPaperScenario({{"simulation.physics_hz", "240", "bench render"},
+                                                        {"simulation.control_hz", "48", "bench render"},
+                                                        {"scheduler.policy", "none", "bench render"}});
   render::AssetLibrary assets(UAVSIM_ASSETS_DIR);
   render::SceneLayout layout;
   layout.map = s.map;
+  // The first epoch's states, which the simulation draws too; a vision run past the epoch keeps
+  // them (a new epoch changes only where fires and smoke are).
   layout.states = world::RegionEvents(s.events, s.map.region_count(), s.seed).states();
   for (const world::TowerSpec& t : s.towers) layout.towers.push_back({t.base_xy_m, t.height_m});
   layout.layout_seed = s.seed;
@@ -40,14 +117,15 @@ RenderBenchResult RunRenderBench(int frames, int repeats, std::uint64_t seed) {
   render::OsMesaBackend backend(assets);
   backend.SetScene(render::SceneBuilder(assets).Build(layout));
 
-  // The UAVs at their first waypoints; each frame moves one over a random spot of a random region.
+  // (a) The UAVs at their first waypoints; each frame moves one over a random spot of a random
+  // region.
   render::SceneSnapshot snapshot;
   for (int j = 0; j < s.uav_count(); ++j)
     snapshot.uavs.push_back({s.plan.Waypoint(0, j), Eigen::Quaterniond::Identity()});
-  world::Rng rng(seed, 0);
+  world::Rng rng(options.seed, 0);
   std::vector<Shot> shots;
   const double half_region = 0.5 * s.map.region_size_m();
-  for (int i = 0; i < frames; ++i) {
+  for (int i = 0; i < options.frames; ++i) {
     Shot shot;
     shot.uav = i % s.uav_count();
     const Eigen::Vector2d centre =
@@ -77,22 +155,57 @@ RenderBenchResult RunRenderBench(int frames, int repeats, std::uint64_t seed) {
   };
   run(true);  // untimed: llvmpipe compiles its shader variants on first use; counts the work
   RenderBenchResult r;
-  r.frames = frames;
-  r.repeats = repeats;
-  r.triangles_per_frame = triangles / frames;
-  r.draw_calls_per_frame = draw_calls / frames;
+  r.frames = options.frames;
+  r.repeats = options.repeats;
+  r.triangles_per_frame = triangles / options.frames;
+  r.draw_calls_per_frame = draw_calls / options.frames;
   r.renderer = backend.Describe();
-  std::vector<double> fps, raw_fps;
-  for (int k = 0; k < repeats; ++k) {
-    const auto start = Clock::now();
+
+  // (b) Whole camera ticks only, so both flights cover the same simulated time.
+  const long camera_ticks = std::lround(std::floor(options.vision_seconds * kVisionFps));
+  assert(camera_ticks > 0);
+  r.vision_seconds = camera_ticks / kVisionFps;
+  r.vision_frames = camera_ticks * s.uav_count();
+  FleetCameras cameras(backend);
+  cameras.Render(engine::Simulation(s));  // untimed: the shader variants of depth at 64 x 48
+
+  // (c) The samples `uavsim run --video` takes, 2 s of flight apart; simulated once, untimed.
+  engine::Simulation video_sim(s);
+  engine::RunVideo video(s);
+  video.Sample(video_sim);
+  for (int sampled = 1; sampled < options.video_frames;) {
+    video_sim.Step();
+    if (video.Due(video_sim)) {
+      video.Sample(video_sim);
+      ++sampled;
+    }
+  }
+  r.video_frames = options.video_frames;
+  // Each video replaces the last under one name, which goes when the benchmark ends.
+  const RemovedOnExit video_file{std::filesystem::temp_directory_path() /
+                                 ("uavsim-bench-render-" + std::to_string(getpid()) + ".mp4")};
+
+  // The figures' loops alternate, so a change in the machine's load falls on all of them.
+  std::vector<double> fps, raw_fps, vision_rtf, physics_rtf, video_fps;
+  for (int k = 0; k < options.repeats; ++k) {
+    auto start = Clock::now();
     run(false);
-    fps.push_back(frames / std::chrono::duration<double>(Clock::now() - start).count());
+    fps.push_back(options.frames / SecondsSince(start));
     raw_fps.push_back(render::RawOsMesaFps(std::lround(r.triangles_per_frame), view.spec.width,
-                                           view.spec.height, frames));
+                                           view.spec.height, options.frames));
+    physics_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, nullptr));
+    vision_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, &cameras));
+    start = Clock::now();
+    const int written = video.Write(video_file.path, video_sim);
+    video_fps.push_back(written / SecondsSince(start));
   }
   r.dataset_fps_224 = Median(fps);
   r.raw_osmesa_fps = Median(raw_fps);
   r.ratio = r.dataset_fps_224 / r.raw_osmesa_fps;
+  r.vision_rtf = Median(vision_rtf);
+  r.vision_physics_rtf = Median(physics_rtf);
+  r.vision_ratio = r.vision_rtf / r.vision_physics_rtf;
+  r.video_fps = Median(video_fps);
   return r;
 }
 
