@@ -26,6 +26,8 @@ find_package(PNG REQUIRED)
 # Video: H.264 in MP4 through FFmpeg's libraries (libx264 encoder); HUD text through FreeType.
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 find_package(Freetype REQUIRED)
+# Tower training: Debian's libtorch (CPU build).
+find_package(Torch REQUIRED)
 
 # Project-wide compile settings carried by an interface target instead of global flags.
 add_library(uavsim_options INTERFACE)
@@ -40,6 +42,7 @@ add_subdirectory(vehicles)
 add_subdirectory(world)
 add_subdirectory(scheduler)
 add_subdirectory(render)
+add_subdirectory(learning)
 add_subdirectory(engine)
 add_subdirectory(bench)
 

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "uavsim/engine/atomic_file.h"
 #include "uavsim/engine/run_video.h"
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state_json.h"
@@ -18,45 +19,6 @@ namespace uavsim::engine {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// A file that appears under its final name only once it is complete.
-class AtomicFile {
- public:
-  explicit AtomicFile(fs::path path) : path_(std::move(path)), tmp_(path_.string() + ".tmp") {
-    file_ = std::fopen(tmp_.c_str(), "wb");
-    if (!file_) throw std::runtime_error("cannot write " + tmp_.string());
-    std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
-  }
-  ~AtomicFile() {
-    if (file_) {
-      std::fclose(file_);
-      std::error_code ignored;
-      fs::remove(tmp_, ignored);  // never committed: leave no partial file behind
-    }
-  }
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-
-  std::FILE* get() { return file_; }
-  void Commit() {
-    const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
-    std::fclose(file_);
-    file_ = nullptr;
-    if (!ok) throw std::runtime_error("cannot write " + tmp_.string());
-    fs::rename(tmp_, path_);
-  }
-
- private:
-  fs::path path_;
-  fs::path tmp_;
-  std::FILE* file_ = nullptr;
-};
-
-void WriteText(const fs::path& path, const std::string& text) {
-  AtomicFile file(path);
-  std::fwrite(text.data(), 1, text.size(), file.get());
-  file.Commit();
-}
 
 // Rounds to the printed 3 decimals first so that a tiny negative prints as 0.000, not -0.000.
 double Mm(double x) { return std::round(x * 1e3) * 1e-3 + 0.0; }
@@ -120,7 +82,7 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   if (dump_states) {
     fs::create_directories(dir / "states");
     for (const DecisionRecord& d : sim.decisions()) {
-      WriteText(dir / "states" / ("epoch_" + std::to_string(d.epoch + 1) + ".json"),
+      WriteTextAtomically(dir / "states" / ("epoch_" + std::to_string(d.epoch + 1) + ".json"),
                 scheduler::StateToJson(d.state) + "\n");
     }
   }
@@ -216,7 +178,12 @@ nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
 
 }  // namespace
 
+void CheckRunOptions(const Scenario& scenario, const RunOptions& options) {
+  if (options.onboard_video_uav) RunVideo::CheckOnboardUav(scenario, *options.onboard_video_uav);
+}
+
 RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const ProgressFn& progress) {
+  CheckRunOptions(scenario, options);
   fs::create_directories(options.out_dir);
   const auto wall_start = std::chrono::steady_clock::now();
 
@@ -231,8 +198,9 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
   const SimulationSpec& spec = scenario.simulation;
   const std::int64_t end_tick = static_cast<std::int64_t>(std::floor(duration * spec.physics_hz + 1e-9));
   const std::int64_t towers_every = std::max<std::int64_t>(1, std::llround(scenario.tower_record_period_s * spec.physics_hz));
+  // One set of samples serves every video, so they all show the same instants.
   std::optional<RunVideo> video;
-  if (options.video) {
+  if (options.video || options.onboard_video_uav) {
     video.emplace(scenario);
     video->Sample(sim);
   }
@@ -246,13 +214,22 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
   telemetry.Commit();
   towers.Commit();
   WriteRecords(sim, options.out_dir, options.dump_states);
-  const int video_frames = video ? video->Write(options.out_dir / "video.mp4", sim) : 0;
+  const int video_frames = options.video ? video->Write(options.out_dir / "video.mp4", sim) : 0;
+  const int onboard_frames =
+      options.onboard_video_uav
+          ? video->WriteOnboard(options.out_dir / ("onboard_" + std::to_string(*options.onboard_video_uav) + ".mp4"),
+                                sim, *options.onboard_video_uav)
+          : 0;
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  WriteText(options.out_dir / "scenario.toml", scenario.resolved_toml);
+  WriteTextAtomically(options.out_dir / "scenario.toml", scenario.resolved_toml);
   nlohmann::ordered_json summary = Summary(sim, wall_s);
-  if (video) summary["video_frames"] = video_frames;
-  WriteText(options.out_dir / "summary.json", summary.dump(2) + "\n");
+  if (options.video) summary["video_frames"] = video_frames;
+  if (options.onboard_video_uav) {
+    summary["onboard_video_uav"] = *options.onboard_video_uav;
+    summary["onboard_video_frames"] = onboard_frames;
+  }
+  WriteTextAtomically(options.out_dir / "summary.json", summary.dump(2) + "\n");
   return {sim.time_s(), wall_s, sim.uavs_alive()};
 }
 

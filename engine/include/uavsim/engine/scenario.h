@@ -89,7 +89,7 @@ struct Scenario {
 struct ScenarioOverride {
   std::string key;
   std::string value;
-  std::string origin;  ///< how messages name it; empty: "--set key=value"
+  std::string origin = {};  ///< how messages name it; empty: "--set key=value"
 };
 
 /// Parses "key=value" as given on the command line. Throws ScenarioError when '=' is missing.
