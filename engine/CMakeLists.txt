@@ -1,6 +1,8 @@
 # The simulation: scenario loading, Bullet world ownership and stepping, run recording, and the
 # `uavsim` command-line program (app/).
 add_library(uavsim_engine
+  src/atomic_file.cpp
+  src/compare.cpp
   src/dataset_run.cpp
   src/physics_world.cpp
   src/run.cpp
@@ -9,8 +11,10 @@ add_library(uavsim_engine
   src/simulation.cpp)
 add_library(uavsim::engine ALIAS uavsim_engine)
 target_include_directories(uavsim_engine PUBLIC include)
+# scripts/report (Debian's python3-matplotlib) draws the reports' plots.
+target_compile_definitions(uavsim_engine PRIVATE UAVSIM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_link_libraries(uavsim_engine
-  PUBLIC uavsim::render uavsim::scheduler uavsim::vehicles uavsim::world
+  PUBLIC uavsim::learning uavsim::render uavsim::scheduler uavsim::vehicles uavsim::world
   PRIVATE uavsim::assets PkgConfig::BULLET tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
           uavsim_options)
 

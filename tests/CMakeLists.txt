@@ -56,3 +56,15 @@ uavsim_add_test(render_test
           render/scene_builder_test.cpp
           render/sun_test.cpp
   LIBS uavsim::render PNG::PNG)
+
+# Tower learning on synthetic images (libtorch, CPU, one thread).
+uavsim_add_test(learning_test
+  SOURCES learning/classifier_test.cpp learning/training_run_test.cpp
+  LIBS uavsim::learning uavsim::render nlohmann_json::nlohmann_json)
+
+# scripts/report (the HTML reports) on tiny synthetic run folders. Debian's python3, which has
+# python3-matplotlib; UAVSIM_REPORT names the script under test.
+add_test(NAME scripts.report
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_test.py)
+set_tests_properties(scripts.report PROPERTIES
+  ENVIRONMENT "UAVSIM_REPORT=${PROJECT_SOURCE_DIR}/scripts/report" TIMEOUT 600)

@@ -15,6 +15,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -22,9 +23,13 @@
 #include "uavsim/bench/physics_bench.h"
 #include "uavsim/bench/render_bench.h"
 #include "uavsim/bench/scheduler_bench.h"
+#include "uavsim/bench/train_bench.h"
 #include "uavsim/engine/dataset_run.h"
 #include "uavsim/engine/run.h"
+#include "uavsim/engine/atomic_file.h"
+#include "uavsim/engine/compare.h"
 #include "uavsim/engine/scenario.h"
+#include "uavsim/learning/training_run.h"
 #include "uavsim/render/video_writer.h"
 #include "uavsim/scheduler/policy.h"
 #include "uavsim/scheduler/state_json.h"
@@ -113,12 +118,14 @@ struct RunArgs {
   std::string reward;
   bool dump_states = false;
   bool video = false;
+  std::optional<int> onboard_video;  ///< UAV id
   std::string seed_text;
   std::string out;
   double duration_s = 0.0;
   std::vector<std::string> sets;
   bool quiet = false;
   bool no_render = false;
+  bool no_report = false;
   int test_frames = 300;
 };
 
@@ -145,7 +152,13 @@ int Run(const RunArgs& a) {
   options.duration_s = a.duration_s;
   options.dump_states = a.dump_states;
   options.video = a.video;
-  if (a.video) uavsim::render::VideoWriter::QuietLibraryLogs();
+  options.onboard_video_uav = a.onboard_video;
+  try {
+    engine::CheckRunOptions(scenario, options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("--onboard-video " + std::to_string(*a.onboard_video) + ": " + e.what());
+  }
+  if (a.video || a.onboard_video) uavsim::render::VideoWriter::QuietLibraryLogs();
   options.out_dir = a.out.empty() ? std::filesystem::path("runs") / (scenario.name + "-" + scenario.scheduling.policy +
                                                                      "-seed" + std::to_string(scenario.seed))
                                   : std::filesystem::path(a.out);
@@ -165,6 +178,17 @@ int Run(const RunArgs& a) {
     dataset.test_frames_per_class = a.test_frames;
     RenderDataset(options.out_dir, dataset, a.quiet);
   }
+  if (!a.no_report) engine::WriteRunReport(options.out_dir);
+  if (a.quiet) return 0;
+  // Where to look, last, so that it is what a terminal shows when the run ends.
+  const auto show = [&](const char* what, const std::filesystem::path& path) {
+    if (std::filesystem::exists(path)) std::printf("  %-8s %s\n", what, path.c_str());
+  };
+  std::printf("run folder %s\n", options.out_dir.c_str());
+  show("report", options.out_dir / "report.html");
+  show("dataset", options.out_dir / "dataset");
+  show("video", options.out_dir / "video.mp4");
+  if (a.onboard_video) show("onboard", options.out_dir / ("onboard_" + std::to_string(*a.onboard_video) + ".mp4"));
   return 0;
 }
 
@@ -208,6 +232,169 @@ int Schedule(const ScheduleArgs& a) {
     throw UsageError(a.state_file + ": " + e.what());
   }
   std::printf("%s\n", scheduler::DecisionToJson(policy->Decide(state)).c_str());
+  return 0;
+}
+
+struct TrainArgs {
+  std::string run_dir;
+  uavsim::learning::TrainingOptions options;
+  int input_size = 0;  // 0: the model's default
+  bool no_augment = false;
+  std::string curve;
+  std::vector<std::string> pools;
+  bool quiet = false;
+};
+
+/// A progress bar redrawn after every batch, on a terminal only.
+class TrainingBar {
+ public:
+  explicit TrainingBar(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
+  void Update(const std::string& what, int epoch, int epochs, std::int64_t done, std::int64_t total,
+              const uavsim::learning::EpochStats& running) {
+    if (!enabled_) return;
+    constexpr int kCells = 24;
+    const int filled = static_cast<int>(kCells * done / std::max<std::int64_t>(total, 1));
+    std::fprintf(stderr, "\r  %s  epoch %2d/%d [%s%s] %4lld/%lld  loss %.3f  accuracy %5.1f %% ", what.c_str(),
+                 epoch + 1, epochs, std::string(filled, '#').c_str(), std::string(kCells - filled, '.').c_str(),
+                 static_cast<long long>(done), static_cast<long long>(total), running.loss, 100.0 * running.accuracy);
+    drawn_ = true;
+  }
+  ~TrainingBar() {
+    if (drawn_) std::fprintf(stderr, "\r%100s\r", "");
+  }
+
+ private:
+  bool enabled_;
+  bool drawn_ = false;
+};
+
+/// Comma-separated positive integers, e.g. "50,100,200".
+std::vector<int> ParseSizes(const std::string& text) {
+  std::vector<int> sizes;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    int n = 0;
+    const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), n);
+    if (error != std::errc() || end != item.data() + item.size() || n < 1) {
+      throw UsageError("--curve " + text + ": expected frame counts > 0 separated by commas, e.g. 50,100,200");
+    }
+    sizes.push_back(n);
+  }
+  if (sizes.empty()) throw UsageError("--curve: expected at least one frame count");
+  return sizes;
+}
+
+/// `uavsim train`: every tower's classifier, training.json and the paper's table; or, with
+/// --curve, the learning curve into learning_curve.json.
+int Train(TrainArgs a) {
+  namespace learning = uavsim::learning;
+  const std::vector<std::string> models = learning::ModelNames();
+  if (std::find(models.begin(), models.end(), a.options.model) == models.end()) {
+    throw UsageError("--model " + a.options.model + ": allowed: cnn, resnet18, resnet50, vgg16");
+  }
+  a.options.input_size = a.input_size > 0 ? a.input_size : learning::DefaultInputSize(a.options.model);
+  a.options.augment = !a.no_augment;
+  if (a.options.threads == 0) a.options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::filesystem::path run_dir(a.run_dir);
+  TrainingBar bar(!a.quiet);
+  try {
+    if (!a.curve.empty()) {
+      const std::vector<int> sizes = ParseSizes(a.curve);
+      std::vector<std::filesystem::path> pools(a.pools.begin(), a.pools.end());
+      int test_frames = 0;
+      const auto points = learning::RunLearningCurve(
+          run_dir, pools, sizes, a.options, &test_frames,
+          [&](int epoch, std::int64_t done, std::int64_t total, const learning::EpochStats& running) {
+            bar.Update(std::to_string(total) + " frames", epoch, a.options.epochs, done, total, running);
+          });
+      engine::WriteTextAtomically(run_dir / "learning_curve.json", learning::LearningCurveJson(points, a.options, test_frames));
+      if (a.quiet) return 0;
+      std::printf("learning curve (%s, %d epochs, test set %d frames), written to %s\n", a.options.model.c_str(),
+                  a.options.epochs, test_frames, (run_dir / "learning_curve.json").c_str());
+      std::printf("  frames  test accuracy  test loss\n");
+      for (const auto& p : points) std::printf("  %6d  %11.1f %%  %9.3f\n", p.frames, 100.0 * p.test_accuracy, p.test_loss);
+      return 0;
+    }
+    const learning::TrainingReport report = learning::TrainRunFolder(
+        run_dir, a.options,
+        [&](int tower, int towers, int epoch, std::int64_t done, std::int64_t total, const learning::EpochStats& running) {
+          bar.Update("tower " + std::to_string(tower + 1) + "/" + std::to_string(towers), epoch, a.options.epochs, done,
+                     total, running);
+        });
+    engine::WriteTextAtomically(run_dir / "training.json", learning::TrainingJson(report));
+    if (a.quiet) return 0;
+    std::printf("%s", learning::TrainingTable(report).c_str());
+    std::printf("written to %s in %.1f s\n", (run_dir / "training.json").c_str(), report.wall_s);
+  } catch (const learning::RunFolderError& e) {
+    throw UsageError(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return 0;
+}
+
+struct CompareArgs {
+  std::string scenario;
+  std::string policies = "proposed,comp1,comp2,comp3";
+  int seeds = 1;
+  bool no_train = false;
+  std::string out;
+  double duration_s = 0.0;
+  std::vector<std::string> sets;
+  std::string model = "cnn";
+  int epochs = 20;
+  int threads = 0;
+  int test_frames = 300;
+  bool quiet = false;
+};
+
+/// `uavsim compare`: the policies over the same seeds, trained, into one report.
+int Compare(const CompareArgs& a) {
+  engine::CompareRequest request;
+  request.scenario_file = a.scenario;
+  for (const std::string& s : a.sets) request.overrides.push_back(engine::ParseOverride(s));
+  request.policies.clear();
+  std::stringstream list(a.policies);
+  for (std::string p; std::getline(list, p, ',');) {
+    if (p.empty()) throw UsageError("--policies " + a.policies + ": expected names separated by commas");
+    request.policies.push_back(p);
+  }
+  if (request.policies.empty()) throw UsageError("--policies: expected at least one policy");
+  request.seeds = a.seeds;
+  request.duration_s = a.duration_s;
+  request.train = !a.no_train;
+  request.training.model = a.model;
+  request.training.epochs = a.epochs;
+  request.training.input_size = uavsim::learning::DefaultInputSize(a.model);
+  request.training.threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  request.test_frames_per_class = a.test_frames;
+  const engine::Scenario first = LoadScenario(a.scenario, a.sets, std::nullopt);
+  request.out_dir = a.out.empty() ? std::filesystem::path("runs") / ("compare-" + first.name) : std::filesystem::path(a.out);
+  const double duration = a.duration_s > 0.0 ? a.duration_s : first.plan.duration_s();
+
+  std::optional<ProgressLine> line;
+  TrainingBar bar(!a.quiet);
+  engine::CompareProgress progress;
+  progress.stage = [&](const std::string& stage) {
+    line.reset();
+    if (!a.quiet) std::fprintf(stderr, "%s\n", stage.c_str());
+    line.emplace(!a.quiet, duration);
+  };
+  progress.run = [&](const engine::Simulation& sim) { line->Update(sim); };
+  progress.training = [&](int tower, int towers, int epoch, std::int64_t done, std::int64_t total,
+                          const uavsim::learning::EpochStats& running) {
+    bar.Update("tower " + std::to_string(tower + 1) + "/" + std::to_string(towers), epoch, a.epochs, done, total, running);
+  };
+  if (!a.no_train && a.model != "cnn" && !a.quiet) {
+    std::fprintf(stderr, "note: %s on a CPU takes long; cnn is the CPU default\n", a.model.c_str());
+  }
+  const engine::CompareResult result = engine::RunComparison(request, progress);
+  line.reset();
+  if (!a.quiet) {
+    std::printf("compared %zu policies over %d seed(s) (%d runs) in %.0f s; report: %s\n", request.policies.size(),
+                request.seeds, result.runs, result.wall_s, result.report.c_str());
+  }
   return 0;
 }
 
@@ -290,21 +477,54 @@ int BenchScheduler(bool json, int repeats) {
   return 0;
 }
 
-int BenchRender(bool json, int frames, int repeats) {
-  if (!json) std::fprintf(stderr, "bench render: %d x (renderer, raw OSMesa) over %d frames...\n", repeats, frames);
-  const uavsim::bench::RenderBenchResult r = uavsim::bench::RunRenderBench(frames, repeats);
+int BenchTrain(bool json, const uavsim::bench::TrainBenchOptions& options) {
+  if (!json) std::fprintf(stderr, "bench train: %d x (uavsim's loop, bare libtorch) over %d samples...\n", options.repeats, options.samples);
+  const uavsim::bench::TrainBenchResult r = uavsim::bench::RunTrainBench(options);
   if (json) {
-    std::printf("{\"dataset_fps_224\": %.1f, \"raw_osmesa_fps\": %.1f, \"ratio\": %.4f}\n", r.dataset_fps_224,
-                r.raw_osmesa_fps, r.ratio);
+    std::printf("{\"model\": \"%s\", \"input_size\": %d, \"threads\": %d, \"samples_per_s\": %.1f, "
+                "\"bare_samples_per_s\": %.1f, \"ratio\": %.4f}\n",
+                r.model.c_str(), r.input_size, r.threads, r.samples_per_s, r.bare_samples_per_s, r.ratio);
     return 0;
   }
-  std::printf("render benchmark: %d nadir 224 x 224 frames (RGB + segmentation) of the paper scene, median of %d\n",
-              r.frames, r.repeats);
+  std::printf("training benchmark: %s at %d x %d, Adam, batch 77, %d thread(s), %d samples a run, median of %d\n",
+              r.model.c_str(), r.input_size, r.input_size, r.threads, r.samples, r.repeats);
+  std::printf("  uavsim        %8.1f samples/s  (shuffled batches, flips and turns, loss and accuracy)\n", r.samples_per_s);
+  std::printf("  bare libtorch %8.1f samples/s  (the same network on one fixed batch)\n", r.bare_samples_per_s);
+  std::printf("  ratio         %8.3f\n", r.ratio);
+  return 0;
+}
+
+int BenchRender(bool json, const uavsim::bench::RenderBenchOptions& options) {
+  if (!json) {
+    std::fprintf(stderr, "bench render: %d x (renderer over %d frames, raw OSMesa, %.0f s flown with and without "
+                 "cameras, %d-frame video)...\n", options.repeats, options.frames, options.vision_seconds,
+                 options.video_frames);
+  }
+  uavsim::render::VideoWriter::QuietLibraryLogs();  // x264 would print its statistics per video
+  const uavsim::bench::RenderBenchResult r = uavsim::bench::RunRenderBench(options);
+  if (json) {
+    std::printf("{\"dataset_fps_224\": %.1f, \"raw_osmesa_fps\": %.1f, \"ratio\": %.4f, \"vision_rtf\": %.2f, "
+                "\"vision_physics_rtf\": %.2f, \"vision_ratio\": %.4f, \"video_fps\": %.2f}\n",
+                r.dataset_fps_224, r.raw_osmesa_fps, r.ratio, r.vision_rtf, r.vision_physics_rtf, r.vision_ratio,
+                r.video_fps);
+    return 0;
+  }
+  std::printf("render benchmark on the paper scene, median of %d\n", r.repeats);
+  std::printf("(a) %d nadir 224 x 224 frames (RGB + segmentation), as the dataset renders them\n", r.frames);
   std::printf("  renderer     %8.1f frames/s  (%.0f triangles, %.0f draw calls a frame)\n", r.dataset_fps_224,
               r.triangles_per_frame, r.draw_calls_per_frame);
   std::printf("  raw OSMesa   %8.1f frames/s  (the same triangles, one shader, one draw)\n", r.raw_osmesa_fps);
   std::printf("  ratio        %8.3f\n", r.ratio);
-  std::printf("  on           %s\n", r.renderer.c_str());
+  std::printf("(b) gym-pybullet-drones' vision conditions: 10 UAVs, 240 Hz physics, 48 Hz control, policy none, "
+              "%.0f s simulated;\n    every UAV's camera 64 x 48 RGB + depth + segmentation at 24 frames/s "
+              "(%ld frames)\n", r.vision_seconds, r.vision_frames);
+  std::printf("  with cameras %8.2fx real time  (gym-pybullet-drones publishes 0.2x for 5 drones)\n", r.vision_rtf);
+  std::printf("  physics only %8.2fx real time  (the same simulation, no cameras)\n", r.vision_physics_rtf);
+  std::printf("  ratio        %8.3f\n", r.vision_ratio);
+  std::printf("(c) uavsim run --video: %d frames of the overview camera at 1280 x 720 with the HUD, H.264, set-up "
+              "included\n", r.video_frames);
+  std::printf("  video        %8.2f frames/s  (rendered, painted and encoded)\n", r.video_fps);
+  std::printf("on %s\n", r.renderer.c_str());
   return 0;
 }
 
@@ -325,7 +545,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--epsilon", run.epsilon, "Weight on R_data in [0, 1] (default: the policy's own)");
   run_cmd->add_option("--reward", run.reward, "Reward the policy optimizes: normalized (default) or paper");
   run_cmd->add_flag("--video", run.video,
-                    "Write video.mp4: H.264 1280 x 720, 30 frames/s, 60x time, overview camera and HUD");
+                    "Write video.mp4: H.264 1280 x 720, 30 frames/s, 60x time, overview camera, UAV markers and HUD");
+  run_cmd->add_option("--onboard-video", run.onboard_video,
+                      "Write onboard_<UAV>.mp4 from UAV <UAV>'s own camera (the uav id of telemetry.csv): "
+                      "H.264 640 x 480, 30 frames/s, 60x time");
   run_cmd->add_flag("--dump-states", run.dump_states, "Write the scheduler's input of every epoch to states/epoch_<k>.json");
   run_cmd->add_option("--seed", run.seed_text, "Seed of every random draw, 0 to 2^63 - 1 (overrides scenario.seed)");
   run_cmd->add_option("--out", run.out, "Run folder (default: runs/<scenario>-<policy>-seed<seed>)");
@@ -333,6 +556,7 @@ int main(int argc, char** argv) {
       ->check(Positive("a number of seconds"));
   run_cmd->add_option("--set", run.sets, "Override a scenario key, e.g. --set fleet.altitude_m=120 (repeatable)");
   run_cmd->add_flag("--quiet", run.quiet, "Print nothing but errors");
+  run_cmd->add_flag("--no-report", run.no_report, "Skip report.html (the run's energy, data and box plots)");
   run_cmd->add_flag("--no-render", run.no_render, "Skip rendering the dataset (the captures are still recorded)");
   run_cmd->add_option("--test-frames", run.test_frames, "Held-out test frames per class in dataset/test")
       ->check(CLI::Range(0, 100000))->capture_default_str();
@@ -376,6 +600,51 @@ int main(int argc, char** argv) {
   bench_physics->add_option("--seconds", bench_seconds, "Simulated seconds per timed run")->check(Positive("a number of seconds"))->capture_default_str();
   bench_physics->add_option("--repeats", bench_repeats, "Timed runs of each loop (medians are reported)")->check(CLI::Range(1, 100))->capture_default_str();
 
+  TrainArgs train;
+  CLI::App* train_cmd = app.add_subcommand(
+      "train", "Train every tower's classifier on the frames it received; write training.json and print the table");
+  train_cmd->add_option("run_dir", train.run_dir, "Run folder with a rendered dataset")->required();
+  train_cmd->add_option("--model", train.options.model, "cnn (small, the CPU default), resnet18, resnet50, vgg16")
+      ->capture_default_str();
+  train_cmd->add_option("--width", train.options.width, "Channel multiplier of the network (1: as published)")
+      ->check(Positive("a width"))->capture_default_str();
+  train_cmd->add_option("--input-size", train.input_size, "Input pixels a side (default: 64 for cnn, 224 for the others)")
+      ->check(CLI::Range(8, 1024));
+  train_cmd->add_option("--epochs", train.options.epochs, "Epochs (the paper: 20)")->check(CLI::Range(1, 10000))->capture_default_str();
+  train_cmd->add_option("--batch", train.options.batch, "Batch size (the paper: 77)")->check(CLI::Range(1, 100000))->capture_default_str();
+  train_cmd->add_option("--lr", train.options.lr, "Adam's learning rate")->check(Positive("a learning rate"))->capture_default_str();
+  train_cmd->add_option("--threads", train.options.threads, "CPU threads (default: all cores); the same count gives the same numbers")
+      ->check(CLI::Range(1, 1024));
+  train_cmd->add_option("--seed", train.options.seed, "Seed of the weights, the batch order and the augmentation")->capture_default_str();
+  train_cmd->add_flag("--no-augment", train.no_augment, "Train on the frames as they are (no random flips and quarter turns)");
+  train_cmd->add_option("--curve", train.curve,
+                        "Learning curve instead: train on the first N of a seeded shuffle of the pool, for each N of "
+                        "a list like 50,100,200,500,1000,2000; writes learning_curve.json");
+  train_cmd->add_option("--pool", train.pools, "ImageFolder root(s) of the curve's training pool (default: the run's "
+                                               "delivered and undelivered frames)")->check(CLI::ExistingDirectory);
+  train_cmd->add_flag("--quiet", train.quiet, "Print nothing but errors");
+
+  CompareArgs compare;
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare", "Fly the policies over the same seeds, train the towers, and write report.html with the paper's figures");
+  compare_cmd->add_option("scenario", compare.scenario, "Scenario TOML laid over the paper's (default: the paper's)")
+      ->check(CLI::ExistingFile);
+  compare_cmd->add_option("--policies", compare.policies, "Policies, comma-separated")->capture_default_str();
+  compare_cmd->add_option("--seeds", compare.seeds, "Seeds per policy: the scenario's seed and the next ones")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  compare_cmd->add_flag("--no-train", compare.no_train, "Skip datasets and training (energy, data and fairness only)");
+  compare_cmd->add_option("--out", compare.out, "Output folder (default: runs/compare-<scenario>)");
+  compare_cmd->add_option("--duration", compare.duration_s, "Stop each run after S simulated seconds (default: every epoch)")
+      ->check(Positive("a number of seconds"));
+  compare_cmd->add_option("--set", compare.sets, "Override a scenario key in every run (repeatable)");
+  compare_cmd->add_option("--model", compare.model, "Tower model: cnn (CPU default), resnet18, resnet50, vgg16")
+      ->check(CLI::IsMember({"cnn", "resnet18", "resnet50", "vgg16"}))->capture_default_str();
+  compare_cmd->add_option("--epochs", compare.epochs, "Training epochs (the paper: 20)")->check(CLI::Range(1, 10000))->capture_default_str();
+  compare_cmd->add_option("--threads", compare.threads, "Training threads (default: all cores)")->check(CLI::Range(1, 1024));
+  compare_cmd->add_option("--test-frames", compare.test_frames, "Held-out test frames per class")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  compare_cmd->add_flag("--quiet", compare.quiet, "Print nothing but errors");
+
   bool scheduler_json = false;
   int scheduler_repeats = 5;
   CLI::App* bench_scheduler = bench_cmd->add_subcommand("scheduler", "Exact, brute-force, large-fleet and lookahead decision latency");
@@ -385,11 +654,31 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000))->capture_default_str();
 
   bool render_json = false;
-  int render_frames = 1000, render_repeats = 3;
-  CLI::App* bench_render = bench_cmd->add_subcommand("render", "Dataset frames per second against a raw OSMesa loop");
-  bench_render->add_flag("--json", render_json, "Print one JSON object: dataset_fps_224, raw_osmesa_fps, ratio");
-  bench_render->add_option("--frames", render_frames, "Frames per timed run")->check(CLI::Range(10, 100000))->capture_default_str();
-  bench_render->add_option("--repeats", render_repeats, "Timed runs of each loop (medians are reported)")
+  uavsim::bench::RenderBenchOptions render_bench;
+  CLI::App* bench_render = bench_cmd->add_subcommand(
+      "render", "Dataset frames per second against a raw OSMesa loop, vision real-time factor, video frames per second");
+  bench_render->add_flag("--json", render_json,
+                         "Print one JSON object: dataset_fps_224, raw_osmesa_fps, ratio, vision_rtf, "
+                         "vision_physics_rtf, vision_ratio, video_fps");
+  bench_render->add_option("--frames", render_bench.frames, "Dataset frames per timed run")
+      ->check(CLI::Range(10, 100000))->capture_default_str();
+  bench_render->add_option("--vision-seconds", render_bench.vision_seconds, "Simulated seconds per timed vision run")
+      ->check(CLI::Range(1.0, 6000.0))->capture_default_str();
+  bench_render->add_option("--video-frames", render_bench.video_frames, "Video frames per timed video")
+      ->check(CLI::Range(1, 10000))->capture_default_str();
+  bench_render->add_option("--repeats", render_bench.repeats, "Timed runs of each loop (medians are reported)")
+      ->check(CLI::Range(1, 100))->capture_default_str();
+
+  bool train_json = false;
+  uavsim::bench::TrainBenchOptions train_bench;
+  train_bench.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  CLI::App* bench_train = bench_cmd->add_subcommand("train", "Tower-classifier training samples per second against a bare libtorch loop");
+  bench_train->add_flag("--json", train_json, "Print one JSON object: model, input_size, threads, samples_per_s, bare_samples_per_s, ratio");
+  bench_train->add_option("--model", train_bench.model, "cnn, resnet18, resnet50, vgg16")
+      ->check(CLI::IsMember({"cnn", "resnet18", "resnet50", "vgg16"}))->capture_default_str();
+  bench_train->add_option("--samples", train_bench.samples, "Samples per timed run")->check(CLI::Range(77, 1000000))->capture_default_str();
+  bench_train->add_option("--threads", train_bench.threads, "CPU threads")->check(CLI::Range(1, 1024))->capture_default_str();
+  bench_train->add_option("--repeats", train_bench.repeats, "Timed runs of each loop (medians are reported)")
       ->check(CLI::Range(1, 100))->capture_default_str();
 
   try {
@@ -397,13 +686,16 @@ int main(int argc, char** argv) {
     if (*run_cmd) return Run(run);
     if (*power_cmd) return Power(preset, speeds, power_sets);
     if (*schedule_cmd) return Schedule(schedule);
+    if (*train_cmd) return Train(train);
+    if (*compare_cmd) return Compare(compare);
     if (*render_cmd) {
       RenderDataset(render_dir, render_options, render_quiet);
       return 0;
     }
     if (*bench_physics) return BenchPhysics(bench_json, bench_seconds, bench_repeats);
     if (*bench_scheduler) return BenchScheduler(scheduler_json, scheduler_repeats);
-    if (*bench_render) return BenchRender(render_json, render_frames, render_repeats);
+    if (*bench_render) return BenchRender(render_json, render_bench);
+    if (*bench_train) return BenchTrain(train_json, train_bench);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -199,10 +200,94 @@ INSTANTIATE_TEST_SUITE_P(
                  {"--seed", "18446744073709551615"},
                  {"--seed 18446744073709551615", "[0, 9223372036854775807]"}},
         BadInput{"negative_seed", nullptr, {"--seed", "-1"}, {"--seed -1", "expected an integer"}},
-        BadInput{"unknown_option", nullptr, {"--bogus-flag"}, {"--bogus-flag", "not expected"}}),
+        BadInput{"unknown_option", nullptr, {"--bogus-flag"}, {"--bogus-flag", "not expected"}},
+        BadInput{"onboard_video_beyond_the_fleet",
+                 nullptr,
+                 {"--onboard-video", "10"},
+                 {"--onboard-video 10", "no UAV 10", "allowed: 0 to 9"}},
+        BadInput{"onboard_video_negative",
+                 nullptr,
+                 {"--onboard-video", "-1", "--video"},
+                 {"--onboard-video -1", "allowed: 0 to 9"}}),
     [](const ::testing::TestParamInfo<BadInput>& param_info) {
       return std::string(param_info.param.name);
     });
+
+// ---------------------------------------------------------------------------------------------
+// Training and comparing.
+
+TEST_F(CliTest, TrainNamesFoldersThatAreNotRenderedRuns) {
+  const Result missing = Uavsim({"train", "nowhere"});
+  EXPECT_EQ(missing.status, kBadInput) << missing.output;
+  EXPECT_TRUE(Mentions(missing.output, "nowhere: no such run folder")) << missing.output;
+  ASSERT_EQ(Uavsim({"run", "--duration", "5", "--out", "bare", "--quiet", "--no-render", "--no-report"}).status, 0);
+  const Result bare = Uavsim({"train", "bare"});
+  EXPECT_EQ(bare.status, kBadInput) << bare.output;
+  EXPECT_TRUE(Mentions(bare.output, "--no-render")) << bare.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bare" / "training.json"));
+  const Result model = Uavsim({"train", "bare", "--model", "alexnet"});
+  EXPECT_EQ(model.status, kBadInput) << model.output;
+  EXPECT_TRUE(Mentions(model.output, "allowed: cnn, resnet18, resnet50, vgg16")) << model.output;
+}
+
+TEST_F(CliTest, TrainWritesEveryTowerOfARenderedRun) {
+  ASSERT_EQ(Uavsim({"run", "--duration", "700", "--out", "r", "--quiet", "--test-frames", "4", "--no-report"}).status, 0);
+  const Result r = Uavsim({"train", "r", "--epochs", "2", "--threads", "1"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Mentions(r.output, "Total Accuracy")) << r.output;
+  const nlohmann::json training = nlohmann::json::parse(ReadFile(dir_ / "r" / "training.json"));
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir_ / "r" / "summary.json"));
+  ASSERT_EQ(training.at("towers").size(), summary.at("tower_frames").size());
+  EXPECT_EQ(training.at("test_frames"), 12);
+  for (const nlohmann::json& t : training["towers"]) {
+    // Each tower trained on exactly the PNGs of its folder.
+    int files = 0;
+    const fs::path folder = dir_ / "r" / "dataset" / ("tower_" + std::to_string(t.at("tower").get<int>()));
+    if (fs::exists(folder)) {
+      for (const auto& e : fs::recursive_directory_iterator(folder)) files += e.path().extension() == ".png";
+    }
+    EXPECT_EQ(t.at("frames").get<int>(), files);
+    EXPECT_EQ(t.at("trained").get<bool>(), files > 0);
+    EXPECT_EQ(t.at("train_loss").size(), files > 0 ? 2u : 0u);
+  }
+}
+
+TEST_F(CliTest, CompareWritesAReportWhoseNumbersAreTheRuns) {
+  const Result r = Uavsim({"compare", "--no-train", "--duration", "700", "--policies", "proposed,comp1", "--out", "c",
+                           "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path c = dir_ / "c";
+  for (const char* file : {"report.html", "compare.json", "findings.json", "proposed/seed1/report.html",
+                           "comp1/seed1/summary.json"}) {
+    EXPECT_TRUE(fs::exists(c / file)) << file;
+  }
+  int pngs = 0, svgs = 0;
+  for (const auto& e : fs::directory_iterator(c / "plots")) {
+    pngs += e.path().extension() == ".png";
+    svgs += e.path().extension() == ".svg";
+  }
+  EXPECT_GT(pngs, 0);
+  EXPECT_EQ(pngs, svgs);  // every plot in both formats
+  const nlohmann::json compare = nlohmann::json::parse(ReadFile(c / "compare.json"));
+  EXPECT_EQ(compare.at("runs").size(), 2u);
+  // Finding (a) quotes each policy's final mean state of charge: the runs' own figures.
+  const nlohmann::json findings = nlohmann::json::parse(ReadFile(c / "findings.json"));
+  for (const nlohmann::json& f : findings.at("findings")) {
+    if (f.at("id") != "a") continue;
+    for (const char* policy : {"proposed", "comp1"}) {
+      const nlohmann::json summary =
+          nlohmann::json::parse(ReadFile(c / policy / "seed1" / "summary.json"));
+      EXPECT_EQ(f.at("values").at(policy).get<double>(), summary.at("mean_soc").get<double>()) << policy;
+    }
+  }
+}
+
+TEST_F(CliTest, CompareRejectsAnUnknownPolicyBeforeFlying) {
+  const Result r = Uavsim({"compare", "--no-train", "--policies", "proposed,greedy", "--out", "c"});
+  EXPECT_EQ(r.status, kBadInput) << r.output;
+  EXPECT_TRUE(Mentions(r.output, "greedy")) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "c"));
+}
 
 // ---------------------------------------------------------------------------------------------
 // A short run.
@@ -212,9 +297,9 @@ TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output, "");  // --quiet: nothing at all, on either stream
   const fs::path run = dir_ / "run1";
-  EXPECT_EQ(Entries(run), (std::set<std::string>{"contents.csv", "decisions.csv", "events.csv",
-                                                 "scenario.toml", "summary.json", "telemetry.csv",
-                                                 "towers.csv"}));
+  EXPECT_EQ(Entries(run), (std::set<std::string>{"contents.csv", "decisions.csv", "events.csv", "report",
+                                                 "report.html", "scenario.toml", "summary.json",
+                                                 "telemetry.csv", "towers.csv"}));
 
   // The resolved scenario repeats the run: it is the paper scenario's.
   EXPECT_EQ(ReadFile(run / "scenario.toml"), LoadPaperScenario().resolved_toml);
@@ -348,6 +433,48 @@ TEST_F(CliTest, RunWritesAVideoWhenAsked) {
   EXPECT_FALSE(fs::exists(dir_ / "v" / "video.mp4.tmp"));
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir_ / "v" / "summary.json"));
   EXPECT_EQ(summary.at("video_frames").get<int>(), 61);
+}
+
+/// The frame size an MP4 file's first track header (ISO/IEC 14496-12 `tkhd`) gives, or (0, 0).
+std::pair<int, int> Mp4TrackSize(const std::string& mp4) {
+  const std::size_t at = mp4.find("tkhd");
+  if (at == std::string::npos || at + 4 >= mp4.size()) return {0, 0};
+  // After the type: version and flags (4 bytes), times, track id and duration (20 bytes, 32 in
+  // version 1), reserved, layer, group, volume (16), the matrix (36), then width and height as
+  // big-endian 16.16 fixed point.
+  const std::size_t size_at = at + 4 + 4 + (mp4[at + 4] == 1 ? 32 : 20) + 16 + 36;
+  if (size_at + 8 > mp4.size()) return {0, 0};
+  auto u16 = [&](std::size_t i) {
+    return static_cast<unsigned char>(mp4[i]) << 8 | static_cast<unsigned char>(mp4[i + 1]);
+  };
+  return {u16(size_at), u16(size_at + 4)};
+}
+
+TEST_F(CliTest, RunWritesAUavsOnboardVideoBesideTheOverview) {
+  const Result r = Uavsim({"run", "--duration", "120", "--video", "--onboard-video", "3", "--no-render",
+                           "--out", "v", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, "");
+  const std::string overview = ReadFile(dir_ / "v" / "video.mp4");
+  const std::string onboard = ReadFile(dir_ / "v" / "onboard_3.mp4");
+  ASSERT_GT(onboard.size(), 1000u);
+  EXPECT_EQ(onboard.substr(4, 4), "ftyp");
+  EXPECT_FALSE(fs::exists(dir_ / "v" / "onboard_3.mp4.tmp"));
+  EXPECT_EQ(Mp4TrackSize(overview), std::make_pair(1280, 720));
+  EXPECT_EQ(Mp4TrackSize(onboard), std::make_pair(640, 480));
+  // Both sampled at the same ticks: a frame every 2 s, t = 0 included.
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir_ / "v" / "summary.json"));
+  EXPECT_EQ(summary.at("video_frames").get<int>(), 61);
+  EXPECT_EQ(summary.at("onboard_video_frames").get<int>(), 61);
+  EXPECT_EQ(summary.at("onboard_video_uav").get<int>(), 3);
+
+  // Without --video, the onboard video alone.
+  ASSERT_EQ(Uavsim({"run", "--duration", "10", "--onboard-video", "0", "--no-render", "--out", "o", "--quiet"}).status, 0);
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / "onboard_0.mp4"));
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "video.mp4"));
+  const nlohmann::json alone = nlohmann::json::parse(ReadFile(dir_ / "o" / "summary.json"));
+  EXPECT_EQ(alone.at("onboard_video_frames").get<int>(), 6);
+  EXPECT_FALSE(alone.contains("video_frames"));
 }
 
 TEST_F(CliTest, PowerPrintsTheZeng2019Curve) {

@@ -1,0 +1,54 @@
+// `uavsim compare`: the policies flown on one scenario over the same seeds, each run's dataset
+// rendered and its towers trained, and the comparison written as a report (scripts/report):
+//   <out>/<policy>/seed<k>/   a run folder each, with dataset/, training.json and report.html
+//   <out>/compare.json        what was compared: scenario, policies, seeds, run folders, wall time
+//   <out>/report.html         the paper's figures and tables, and its findings checked
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "uavsim/engine/run.h"
+#include "uavsim/engine/scenario.h"
+#include "uavsim/learning/training_run.h"
+
+namespace uavsim::engine {
+
+struct CompareRequest {
+  std::string scenario_file;                   ///< laid over the paper's; empty: the paper's
+  std::vector<ScenarioOverride> overrides;     ///< --set, applied to every run
+  std::vector<std::string> policies = {"proposed", "comp1", "comp2", "comp3"};
+  int seeds = 1;                               ///< seeds scenario.seed, scenario.seed + 1, ...
+  double duration_s = 0.0;                     ///< 0: every epoch
+  bool train = true;                           ///< render the datasets and train the towers
+  learning::TrainingOptions training;
+  int test_frames_per_class = 300;
+  std::filesystem::path out_dir;
+};
+
+/// What the comparison is doing, for a progress display: a line when a stage begins, and the
+/// running simulation and training.
+struct CompareProgress {
+  std::function<void(const std::string& stage)> stage;
+  ProgressFn run;
+  learning::TowerProgress training;
+};
+
+struct CompareResult {
+  int runs = 0;
+  double wall_s = 0.0;
+  std::filesystem::path report;
+};
+
+/// Runs the comparison. Throws ScenarioError on a bad scenario or policy (before anything runs),
+/// std::runtime_error if a file cannot be written or the report fails.
+CompareResult RunComparison(const CompareRequest& request, const CompareProgress& progress = {});
+
+/// Writes `run_dir/report.html` for one run folder with scripts/report. Throws std::runtime_error
+/// with the script's exit status if it fails.
+void WriteRunReport(const std::filesystem::path& run_dir);
+
+}  // namespace uavsim::engine

@@ -1,0 +1,111 @@
+#include "uavsim/engine/compare.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "uavsim/engine/atomic_file.h"
+#include "uavsim/engine/dataset_run.h"
+
+extern char** environ;
+
+namespace uavsim::engine {
+namespace {
+
+namespace fs = std::filesystem;
+
+Scenario LoadFor(const CompareRequest& request, const std::string& policy, std::int64_t seed) {
+  std::vector<ScenarioOverride> overrides = request.overrides;
+  overrides.push_back({"scheduler.policy", policy, "--policies " + policy});
+  if (seed >= 0) overrides.push_back({"scenario.seed", std::to_string(seed), "seed " + std::to_string(seed)});
+  return request.scenario_file.empty() ? LoadPaperScenario(overrides)
+                                       : LoadScenarioFile(request.scenario_file, overrides);
+}
+
+/// Runs scripts/report with `args`; its own messages go to stderr, its confirmation is dropped.
+void RunReportScript(const std::vector<std::string>& args) {
+  const std::string script = std::string(UAVSIM_SCRIPTS_DIR) + "/report";
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(script.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, script.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) throw std::runtime_error("cannot start " + script + " (" + std::strerror(spawned) + ")");
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error(script + " failed (status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                             "); the run folders are complete, rerun it by hand");
+  }
+}
+
+}  // namespace
+
+void WriteRunReport(const fs::path& run_dir) { RunReportScript({run_dir.string()}); }
+
+CompareResult RunComparison(const CompareRequest& request, const CompareProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  // Every scenario is loaded before anything runs, so a bad policy or key costs no simulation.
+  const std::int64_t first_seed = LoadFor(request, request.policies.front(), -1).seed;
+  std::vector<Scenario> scenarios;
+  for (const std::string& policy : request.policies) {
+    for (int k = 0; k < request.seeds; ++k) scenarios.push_back(LoadFor(request, policy, first_seed + k));
+  }
+
+  nlohmann::ordered_json manifest;
+  manifest["scenario"] = scenarios.front().name;
+  manifest["policies"] = request.policies;
+  nlohmann::ordered_json seeds = nlohmann::ordered_json::array();
+  for (int k = 0; k < request.seeds; ++k) seeds.push_back(first_seed + k);
+  manifest["seeds"] = seeds;
+  manifest["trained"] = request.train;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+
+  fs::create_directories(request.out_dir);
+  CompareResult result;
+  const int total = static_cast<int>(scenarios.size());
+  for (const Scenario& scenario : scenarios) {
+    const std::string policy = scenario.scheduling.policy;
+    const fs::path relative = fs::path(policy) / ("seed" + std::to_string(scenario.seed));
+    const fs::path dir = request.out_dir / relative;
+    const std::string name = "[" + std::to_string(result.runs + 1) + "/" + std::to_string(total) + "] " + policy +
+                             " seed " + std::to_string(scenario.seed);
+    if (progress.stage) progress.stage(name + ": flying");
+    RunOptions options;
+    options.out_dir = dir;
+    options.duration_s = request.duration_s;
+    RunToFolder(scenario, options, progress.run);
+    if (request.train) {
+      if (progress.stage) progress.stage(name + ": rendering the dataset");
+      DatasetOptions dataset;
+      dataset.test_frames_per_class = request.test_frames_per_class;
+      RenderRunDataset(dir, dataset);
+      if (progress.stage) progress.stage(name + ": training the towers");
+      const learning::TrainingReport report = learning::TrainRunFolder(dir, request.training, progress.training);
+      WriteTextAtomically(dir / "training.json", learning::TrainingJson(report));
+    }
+    WriteRunReport(dir);
+    runs.push_back({{"policy", policy}, {"seed", scenario.seed}, {"dir", relative.string()}});
+    ++result.runs;
+  }
+  manifest["runs"] = runs;
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  manifest["wall_s"] = result.wall_s;
+  WriteTextAtomically(request.out_dir / "compare.json", manifest.dump(2) + "\n");
+  if (progress.stage) progress.stage("writing the report");
+  RunReportScript({"--compare", request.out_dir.string()});
+  result.report = request.out_dir / "report.html";
+  return result;
+}
+
+}  // namespace uavsim::engine

@@ -1,0 +1,499 @@
+#!/usr/bin/python3
+"""Tests of scripts/report on tiny synthetic run folders built in a temporary directory.
+
+Run with Debian's python3, which has python3-matplotlib:
+    /usr/bin/python3 tests/scripts/report_test.py
+UAVSIM_REPORT names the script (ctest sets it); by default the one in this checkout.
+"""
+import base64
+import importlib.machinery
+import importlib.util
+import json
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import unittest
+import xml.etree.ElementTree as ElementTree
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPORT = os.environ.get("UAVSIM_REPORT") or os.path.join(HERE, "..", "..", "scripts", "report")
+PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+
+CAPACITY_J = 367696.8  # the paper's battery, 5,870 mAh at 17.4 V
+SINGLE_PLOTS = ("energy", "data_per_tower", "data_boxes")
+COMPARE_PLOTS = ("energy", "data_total", "data_per_tower", "data_box_final", "data_box_over_time")
+TRAINING_PLOTS = ("training_curves", "training_mean")
+
+
+def load_report_module():
+    loader = importlib.machinery.SourceFileLoader("uavsim_report", REPORT)
+    spec = importlib.util.spec_from_loader("uavsim_report", loader)
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
+def jain(frames):
+    total = sum(frames)
+    return total * total / (len(frames) * sum(f * f for f in frames)) if total else 0.0
+
+
+def make_run(folder, policy, seed, mean_soc, frames, accuracies=None, reward=0.5, uavs=2,
+             duration_s=1800):
+    """A run folder as `uavsim run` writes it, shrunk: `uavs` UAVs whose energy falls linearly to
+    mean_soc of a full battery, towers whose frames grow linearly to `frames`, and where
+    accuracies is given a training.json with those test accuracies (None: a tower not trained)."""
+    os.makedirs(folder)
+    times = list(range(0, duration_s + 1, 300))
+    with open(os.path.join(folder, "telemetry.csv"), "w") as f:
+        f.write("t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,"
+                "soc,mode\n")
+        for t in times:
+            for u in range(uavs):
+                soc = 1.0 - (1.0 - mean_soc) * t / duration_s
+                f.write(f"{t:.3f},{u},100,200,100,0,0,0,0,13.484,128.9,{soc * CAPACITY_J:.3f},"
+                        f"{soc:.6f},survey\n")
+    with open(os.path.join(folder, "towers.csv"), "w") as f:
+        f.write("t_s,tower,frames,contents\n")
+        for t in times:
+            for i, final in enumerate(frames):
+                f.write(f"{t:.3f},{i},{final * t // duration_s},{final * t // duration_s // 4}\n")
+    summary = {
+        "scenario": "tiny", "seed": seed, "policy": policy, "epsilon": None,
+        "sim_time_s": float(duration_s), "wall_time_s": 1.0, "uavs_alive": uavs,
+        "time_average_reward": reward, "time_average_objective": reward * 0.9,
+        "jain_index": jain(frames), "mean_soc": mean_soc, "tower_frames": list(frames),
+        "uavs": [{"id": u, "soc": mean_soc} for u in range(uavs)],
+    }
+    with open(os.path.join(folder, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    if accuracies is not None:
+        towers = []
+        for i, acc in enumerate(accuracies):
+            if acc is None:
+                towers.append({"tower": i, "frames": 0, "class_frames": {}, "trained": False,
+                               "train_loss": [], "train_accuracy": [], "test_accuracy": None,
+                               "test_loss": None})
+                continue
+            towers.append({
+                "tower": i, "frames": frames[i],
+                "class_frames": {"default": frames[i] - 2, "smoke": 1, "fire": 1},
+                "trained": True,
+                "train_loss": [1.0, 0.6, 0.4, 0.3], "train_accuracy": [0.5, 0.7, 0.8, acc],
+                "test_accuracy": acc, "test_loss": 1.0 - acc})
+        trained = [a for a in accuracies if a is not None]
+        training = {
+            "model": "cnn", "input_size": 64, "epochs": 4, "batch": 77, "lr": 0.001,
+            "threads": 2, "seed": 1, "test_frames": 30, "wall_s": 1.5, "towers": towers,
+            "total_accuracy": statistics.fmean(trained),
+            "accuracy_std": 100 * statistics.pstdev(trained),
+            "total_loss": statistics.fmean(1.0 - a for a in trained)}
+        with open(os.path.join(folder, "training.json"), "w") as f:
+            json.dump(training, f, indent=2)
+    return summary
+
+
+def make_comparison(out_dir, cases):
+    """cases: {policy: [(seed, kwargs of make_run), ...]} in the comparison's policy order."""
+    runs, summaries = [], {}
+    for policy, seeds in cases.items():
+        for seed, kwargs in seeds:
+            rel = os.path.join(policy, f"seed{seed}")
+            summaries[(policy, seed)] = make_run(os.path.join(out_dir, rel), policy, seed,
+                                                 **kwargs)
+            runs.append({"policy": policy, "seed": seed, "dir": rel})
+    seeds = sorted({seed for entries in cases.values() for seed, _ in entries})
+    with open(os.path.join(out_dir, "compare.json"), "w") as f:
+        json.dump({"scenario": "tiny", "policies": list(cases), "seeds": seeds, "runs": runs}, f)
+    return summaries
+
+
+# Each of the paper's findings holds: comp1 keeps the most energy; proposed is within 10 % of
+# comp1 on energy and of comp2 on data; comp3 has the least even data; proposed the lowest spread
+# of tower accuracy. Two seeds each.
+TRUE_CASE = {
+    "proposed": [(1, dict(mean_soc=0.78, frames=[190, 185, 195, 190, 188],
+                          accuracies=[0.95, 0.951, 0.949, 0.95, 0.952])),
+                 (2, dict(mean_soc=0.76, frames=[180, 192, 186, 190, 184],
+                          accuracies=[0.948, 0.95, 0.951, 0.949, 0.95]))],
+    "comp1": [(1, dict(mean_soc=0.80, frames=[150, 120, 160, 130, 140],
+                       accuracies=[0.93, 0.91, 0.94, 0.92, 0.925])),
+              (2, dict(mean_soc=0.82, frames=[140, 150, 120, 150, 130],
+                       accuracies=[0.92, 0.93, 0.91, 0.93, 0.92]))],
+    "comp2": [(1, dict(mean_soc=0.60, frames=[200, 205, 195, 200, 198],
+                       accuracies=[0.96, 0.95, 0.97, 0.955, 0.965])),
+              (2, dict(mean_soc=0.62, frames=[202, 198, 200, 204, 196],
+                       accuracies=[0.955, 0.965, 0.95, 0.97, 0.96]))],
+    "comp3": [(1, dict(mean_soc=0.50, frames=[300, 200, 60, 30, 10],
+                       accuracies=[0.96, 0.95, 0.90, 0.85, None])),
+              (2, dict(mean_soc=0.52, frames=[250, 20, 220, 40, 70],
+                       accuracies=[0.96, 0.86, 0.95, 0.87, 0.90]))],
+}
+
+# Each finding fails: comp2 keeps the most energy; proposed is far from comp1 on energy and from
+# comp2 on data; comp1 has the least even data; proposed has the widest spread of accuracy.
+FALSE_CASE = {
+    "proposed": [(1, dict(mean_soc=0.50, frames=[100, 20, 90, 10, 80],
+                          accuracies=[0.95, 0.80, 0.93, 0.75, 0.90]))],
+    "comp1": [(1, dict(mean_soc=0.80, frames=[300, 10, 10, 10, 10],
+                       accuracies=[0.95, 0.94, 0.95, 0.94, 0.95]))],
+    "comp2": [(1, dict(mean_soc=0.90, frames=[200, 200, 200, 200, 200],
+                       accuracies=[0.96, 0.95, 0.96, 0.95, 0.96]))],
+    "comp3": [(1, dict(mean_soc=0.60, frames=[150, 150, 150, 150, 150],
+                       accuracies=[0.90, 0.91, 0.90, 0.91, 0.90]))],
+}
+
+
+class ReportTestCase(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="report_test-")
+        self.addCleanup(shutil.rmtree, self.tmp, ignore_errors=True)
+
+    def path(self, *parts):
+        return os.path.join(self.tmp, *parts)
+
+    def report(self, *args):
+        return subprocess.run([PYTHON, REPORT, *args], capture_output=True, text=True,
+                              timeout=300)
+
+    def assert_ok(self, result):
+        self.assertEqual(result.returncode, 0, msg=result.stderr)
+
+    def snapshot(self, folder):
+        """Every file under folder with its bytes."""
+        files = {}
+        for root, _, names in os.walk(folder):
+            for name in names:
+                full = os.path.join(root, name)
+                with open(full, "rb") as f:
+                    files[os.path.relpath(full, folder)] = f.read()
+        return files
+
+    def assert_plots(self, folder, names):
+        for name in names:
+            png = os.path.join(folder, name + ".png")
+            svg = os.path.join(folder, name + ".svg")
+            self.assertTrue(os.path.isfile(png), png)
+            self.assertTrue(os.path.isfile(svg), svg)
+            with open(png, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", png)
+            self.assertTrue(ElementTree.parse(svg).getroot().tag.endswith("svg"), svg)
+
+    def assert_self_contained(self, html_path, plots_dir, plots_link):
+        with open(html_path, encoding="utf-8") as f:
+            text = f.read()
+        self.assertNotIn("http://", text)
+        self.assertNotIn("https://", text)
+        self.assertNotIn("<script", text)
+        self.assertNotRegex(text, r"<link\b")
+        self.assertNotRegex(text, r"url\(")
+        sources = re.findall(r'src="([^"]*)"', text)
+        self.assertTrue(sources)
+        for src in sources:
+            self.assertTrue(src.startswith("data:image/png;base64,"), src[:60])
+        # Every PNG next to the report is the one embedded in it, and every link points at a
+        # file that is there.
+        embedded = {base64.b64decode(src.split(",", 1)[1]) for src in sources}
+        for name in sorted(os.listdir(plots_dir)):
+            if name.endswith(".png"):
+                with open(os.path.join(plots_dir, name), "rb") as f:
+                    self.assertIn(f.read(), embedded, name)
+        links = re.findall(r'href="([^"#][^"]*)"', text)
+        self.assertTrue(any(link.endswith(".svg") for link in links))
+        for link in links:
+            self.assertTrue(link.startswith(plots_link + "/"), link)
+            self.assertTrue(os.path.isfile(os.path.join(os.path.dirname(html_path), link)), link)
+        return text
+
+
+class SingleRunTest(ReportTestCase):
+    def test_files_plots_and_numbers(self):
+        run = self.path("run")
+        summary = make_run(run, "proposed", 3, 0.7342, [12, 30, 25, 0, 18],
+                           accuracies=[0.91, 0.955, 0.94, None, 0.925], reward=0.6789)
+        result = self.report(run)
+        self.assert_ok(result)
+        self.assertEqual(result.stdout.strip(), os.path.join(run, "report.html"))
+        self.assert_plots(os.path.join(run, "report"), SINGLE_PLOTS + ("training",))
+        text = self.assert_self_contained(os.path.join(run, "report.html"),
+                                          os.path.join(run, "report"), "report")
+        # The summary's figures, as the report prints them.
+        for shown in ("0.679", "73.4 %", f"{summary['jain_index']:.3f}", "2 of 2", "85"):
+            self.assertIn(shown, text)
+        # The training table: per-tower accuracies, the untrained tower, the paper's totals.
+        for shown in ("95.5 %", "not trained (no frames)", "Total Accuracy", "Standard Deviation",
+                      "Total Loss", f"{100 * statistics.pstdev([0.91, 0.955, 0.94, 0.925]):.3f}"):
+            self.assertIn(shown, text)
+        self.assertIn("seed 3", text)
+        leftovers = [n for n in os.listdir(run) if n.startswith(".report")]
+        self.assertEqual(leftovers, [])
+
+    def test_without_training(self):
+        run = self.path("run")
+        make_run(run, "comp1", 1, 0.9, [5, 5, 5])
+        self.assert_ok(self.report(run))
+        self.assert_plots(os.path.join(run, "report"), SINGLE_PLOTS)
+        self.assertFalse(os.path.exists(os.path.join(run, "report", "training.png")))
+
+    def test_trained_tower_without_test_result(self):
+        # uavsim train writes null for a test accuracy or loss that is not a number.
+        run = self.path("run")
+        make_run(run, "proposed", 1, 0.7, [10, 20, 30], accuracies=[0.9, 0.92, 0.91])
+        training_path = os.path.join(run, "training.json")
+        with open(training_path) as f:
+            training = json.load(f)
+        training["towers"][1]["test_accuracy"] = training["towers"][1]["test_loss"] = None
+        with open(training_path, "w") as f:
+            json.dump(training, f)
+        self.assert_ok(self.report(run))
+        with open(os.path.join(run, "report.html"), encoding="utf-8") as f:
+            self.assertIn("no test result", f.read())
+
+    def test_deterministic(self):
+        run = self.path("a")
+        make_run(run, "proposed", 1, 0.7, [10, 20, 30], accuracies=[0.9, 0.92, 0.91])
+        self.assert_ok(self.report(run))
+        first = self.snapshot(run)
+        self.assert_ok(self.report(run))
+        self.assertEqual(self.snapshot(run), first)
+        # The same run elsewhere gives the same bytes (no paths or dates in the report).
+        copy = self.path("b")
+        shutil.copytree(run, copy)
+        shutil.rmtree(os.path.join(copy, "report"))
+        os.remove(os.path.join(copy, "report.html"))
+        self.assert_ok(self.report(copy))
+        self.assertEqual(self.snapshot(copy), first)
+
+    def test_replaces_a_stale_report_whole(self):
+        run = self.path("run")
+        make_run(run, "proposed", 1, 0.7, [10, 20, 30])
+        os.makedirs(os.path.join(run, "report"))
+        with open(os.path.join(run, "report", "old_plot.png"), "wb") as f:
+            f.write(b"stale")
+        self.assert_ok(self.report(run))
+        self.assertNotIn("old_plot.png", os.listdir(os.path.join(run, "report")))
+
+
+class BadInputTest(ReportTestCase):
+    def assert_refused(self, args, path, what):
+        before, folders = self.snapshot(self.tmp), self.folders(self.tmp)
+        result = self.report(*args)
+        self.assertEqual(result.returncode, 2, msg=result.stderr)
+        self.assertIn(f"report: {path}: ", result.stderr)
+        self.assertIn(what, result.stderr)
+        self.assertEqual(result.stdout, "")
+        self.assertEqual(self.snapshot(self.tmp), before, "nothing may be written")
+        self.assertEqual(self.folders(self.tmp), folders, "no folder may be made")
+
+    def folders(self, top):
+        return sorted(os.path.relpath(os.path.join(root, d), top)
+                      for root, dirs, _ in os.walk(top) for d in dirs)
+
+    def test_missing_run_folder(self):
+        missing = self.path("no-such-run")
+        self.assert_refused([missing], missing, "no such folder")
+        self.assertFalse(os.path.exists(missing))
+
+    def test_folder_without_summary(self):
+        run = self.path("run")
+        make_run(run, "proposed", 1, 0.7, [1, 2])
+        os.remove(os.path.join(run, "summary.json"))
+        self.assert_refused([run], os.path.join(run, "summary.json"), "no such file")
+
+    def test_incomplete_files(self):
+        run = self.path("run")
+        make_run(run, "proposed", 1, 0.7, [1, 2], accuracies=[0.9, 0.8])
+        summary_path = os.path.join(run, "summary.json")
+        with open(summary_path) as f:
+            summary = json.load(f)
+        del summary["jain_index"]
+        with open(summary_path, "w") as f:
+            json.dump(summary, f)
+        self.assert_refused([run], summary_path, "missing key 'jain_index'")
+
+        shutil.rmtree(run)
+        make_run(run, "proposed", 1, 0.7, [1, 2])
+        telemetry = os.path.join(run, "telemetry.csv")
+        with open(telemetry) as f:
+            lines = f.read().splitlines()
+        with open(telemetry, "w") as f:
+            f.write("\n".join([lines[0].replace("energy_j", "energy")] + lines[1:]) + "\n")
+        self.assert_refused([run], telemetry, "missing column 'energy_j'")
+
+        shutil.rmtree(run)
+        make_run(run, "proposed", 1, 0.7, [1, 2], accuracies=[0.9, 0.8])
+        training_path = os.path.join(run, "training.json")
+        with open(training_path) as f:
+            training = json.load(f)
+        del training["towers"][1]["test_accuracy"]
+        with open(training_path, "w") as f:
+            json.dump(training, f)
+        self.assert_refused([run], training_path, "'test_accuracy'")
+
+    def test_compare_with_a_missing_run(self):
+        out = self.path("cmp")
+        make_comparison(out, {"proposed": [(1, dict(mean_soc=0.7, frames=[1, 2]))],
+                              "comp1": [(1, dict(mean_soc=0.8, frames=[1, 2]))]})
+        shutil.rmtree(os.path.join(out, "comp1"))
+        self.assert_refused(["--compare", out], os.path.join(out, "comp1", "seed1"),
+                            "no such folder")
+        os.remove(os.path.join(out, "compare.json"))
+        self.assert_refused(["--compare", out], os.path.join(out, "compare.json"), "no such file")
+
+
+class ComparisonTest(ReportTestCase):
+    @classmethod
+    def setUpClass(cls):
+        # The comparison where every finding holds is made once and read by several tests.
+        cls.shared = tempfile.mkdtemp(prefix="report_test-")
+        cls.true_case = cls.run_comparison_in(cls.shared, TRUE_CASE)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.shared, ignore_errors=True)
+
+    @staticmethod
+    def run_comparison_in(top, cases):
+        out = os.path.join(top, "cmp")
+        summaries = make_comparison(out, cases)
+        result = subprocess.run([PYTHON, REPORT, "--compare", out], capture_output=True,
+                                text=True, timeout=300)
+        if result.returncode != 0:
+            raise AssertionError(result.stderr)
+        with open(os.path.join(out, "findings.json")) as f:
+            findings = json.load(f)
+        return out, summaries, findings, {f["id"]: f for f in findings["findings"]}
+
+    def run_comparison(self, cases):
+        return self.run_comparison_in(self.tmp, cases)
+
+    def test_files_and_numbers_match_the_summaries(self):
+        out, summaries, findings, by_id = self.true_case
+        self.assert_plots(os.path.join(out, "plots"), COMPARE_PLOTS + TRAINING_PLOTS)
+        text = self.assert_self_contained(os.path.join(out, "report.html"),
+                                          os.path.join(out, "plots"), "plots")
+
+        def mean(policy, key):
+            return statistics.fmean(s[key] for (p, _), s in summaries.items() if p == policy)
+        for policy in TRUE_CASE:
+            self.assertAlmostEqual(by_id["a"]["values"][policy], mean(policy, "mean_soc"))
+            self.assertAlmostEqual(by_id["c"]["values"][policy], mean(policy, "jain_index"))
+            soc = [100 * s["mean_soc"] for (p, _), s in summaries.items() if p == policy]
+            self.assertIn(f"{statistics.fmean(soc):.1f} ± {statistics.stdev(soc):.1f} %", text)
+        energy, data = by_id["b"]["parts"]
+        self.assertAlmostEqual(energy["proposed"], mean("proposed", "mean_soc"))
+        self.assertAlmostEqual(energy["reference_value"], mean("comp1", "mean_soc"))
+        frames = {p: statistics.fmean(sum(s["tower_frames"]) for (q, _), s in summaries.items()
+                                      if q == p) for p in ("proposed", "comp2")}
+        self.assertAlmostEqual(data["proposed"], frames["proposed"])
+        self.assertAlmostEqual(data["reference_value"], frames["comp2"])
+        self.assertAlmostEqual(data["relative_difference"],
+                               (frames["proposed"] - frames["comp2"]) / frames["comp2"])
+        spread = statistics.fmean(100 * statistics.pstdev(kw["accuracies"]) for _, kw in
+                                  TRUE_CASE["proposed"])
+        self.assertAlmostEqual(by_id["d"]["values"]["proposed"], spread)
+        # The training table has the paper's rows and a column per policy.
+        for row in ("Tower #1", "Tower #5", "Total Accuracy", "Standard Deviation", "Total Loss"):
+            self.assertIn(f"<td>{row}</td>", text)
+        self.assertIn("(1 of 2 seeds)", text)  # comp3's tower 5 was trained on one seed only
+        self.assertEqual(findings["policies"], ["proposed", "comp1", "comp2", "comp3"])
+
+    def test_findings_reproduced(self):
+        _, _, _, by_id = self.true_case
+        for key in "abcd":
+            self.assertEqual(by_id[key]["status"], "reproduced", by_id[key]["text"])
+        self.assertTrue(all(part["close"] for part in by_id["b"]["parts"]))
+
+    def test_findings_not_reproduced(self):
+        out, _, _, by_id = self.run_comparison(FALSE_CASE)
+        for key in "abcd":
+            self.assertEqual(by_id[key]["status"], "not reproduced", by_id[key]["text"])
+            self.assertTrue(by_id[key]["text"].startswith("Not reproduced"))
+        self.assertEqual([p["close"] for p in by_id["b"]["parts"]], [False, False])
+        with open(os.path.join(out, "report.html"), encoding="utf-8") as f:
+            text = f.read()
+        self.assertIn("0 of 4 reproduced", text)
+        self.assertIn("comp2 has the highest final mean state of charge, 90.0 %", text)
+
+    def test_findings_not_checked(self):
+        # Without comp1, comp2 and any training: only (c) can be decided.
+        cases = {"proposed": [(1, dict(mean_soc=0.7, frames=[10, 10, 10]))],
+                 "comp3": [(1, dict(mean_soc=0.5, frames=[30, 0, 0]))]}
+        out, _, _, by_id = self.run_comparison(cases)
+        self.assertEqual(by_id["a"]["status"], "not checked")
+        self.assertIn("comp1", by_id["a"]["reason"])
+        self.assertEqual(by_id["b"]["status"], "not checked")
+        self.assertEqual(by_id["c"]["status"], "reproduced")
+        self.assertEqual(by_id["d"]["status"], "not checked")
+        self.assertIn("no training", by_id["d"]["reason"])
+        self.assert_plots(os.path.join(out, "plots"), COMPARE_PLOTS)
+        self.assertFalse(os.path.exists(os.path.join(out, "plots", "training_curves.png")))
+
+    def test_deterministic(self):
+        out = os.path.join(self.tmp, "cmp")
+        shutil.copytree(self.true_case[0], out)  # elsewhere, and made again over the copy
+        first = self.snapshot(self.true_case[0])
+        self.assert_ok(self.report("--compare", out))
+        self.assertEqual(self.snapshot(out), first)
+
+
+class CheckFindingsTest(unittest.TestCase):
+    """The findings' logic on its own (scripts/report loaded as a module)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.report = load_report_module()
+
+    def figures(self, soc, frames, jain_index, spread=None):
+        return {p: {"mean_soc": [soc[p]], "frames_total": [frames[p]],
+                    "jain_index": [jain_index[p]],
+                    "accuracy_std": [] if spread is None else [spread[p]]} for p in soc}
+
+    def test_close_is_within_the_tolerance_either_way(self):
+        policies = ("proposed", "comp1", "comp2")
+        result = self.report.check_findings(self.figures(
+            dict(zip(policies, (0.72, 0.80, 0.5))), dict(zip(policies, (1100, 500, 1000))),
+            dict(zip(policies, (0.9, 0.9, 0.9)))))
+        b = {f["id"]: f for f in result["findings"]}["b"]
+        self.assertEqual([p["close"] for p in b["parts"]], [True, True])  # -10 % and +10 %
+        self.assertEqual(b["status"], "reproduced")
+        result = self.report.check_findings(self.figures(
+            dict(zip(policies, (0.71, 0.80, 0.5))), dict(zip(policies, (1000, 500, 1000))),
+            dict(zip(policies, (0.9, 0.9, 0.9)))))
+        b = {f["id"]: f for f in result["findings"]}["b"]
+        self.assertEqual([p["close"] for p in b["parts"]], [False, True])
+        self.assertEqual(b["status"], "not reproduced")
+
+    def test_only_the_papers_policies_count(self):
+        # A better policy outside the paper's four does not overturn finding (a).
+        soc = {"proposed": 0.7, "comp1": 0.8, "exact": 0.95}
+        result = self.report.check_findings(self.figures(
+            soc, {p: 100 for p in soc}, {p: 0.9 for p in soc}))
+        a = {f["id"]: f for f in result["findings"]}["a"]
+        self.assertEqual(a["status"], "reproduced")
+        self.assertNotIn("exact", a["values"])
+
+    def test_training_of_proposed_missing(self):
+        soc = {"proposed": 0.7, "comp1": 0.8}
+        figures = self.figures(soc, {p: 100 for p in soc}, {p: 0.9 for p in soc},
+                               spread={"proposed": 0.3, "comp1": 0.5})
+        figures["proposed"]["accuracy_std"] = []
+        d = {f["id"]: f for f in self.report.check_findings(figures)["findings"]}["d"]
+        self.assertEqual(d["status"], "not checked")
+        self.assertIn("proposed", d["reason"])
+
+    def test_only_one_policy(self):
+        figures = self.figures({"comp1": 0.8}, {"comp1": 100}, {"comp1": 0.9}, {"comp1": 0.4})
+        by_id = {f["id"]: f for f in self.report.check_findings(figures)["findings"]}
+        self.assertEqual(by_id["a"]["status"], "not checked")
+        self.assertEqual(by_id["b"]["status"], "not checked")
+        self.assertEqual(by_id["c"]["status"], "not checked")
+        self.assertEqual(by_id["d"]["status"], "not checked")
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
