@@ -38,10 +38,18 @@ struct Rng {
   int Below(int n) { return static_cast<int>(Next() % static_cast<std::uint64_t>(n)); }
 };
 
-constexpr double kJitterYawRad = 20.0 * std::numbers::pi / 180;  // frames k > 0: +- yaw
+// The frames of a content are taken kFrameSpacingS apart as the UAV flies on (20 m apart at the
+// cruise speed, a ninth of the footprint from 100 m), each from where the UAV then is; the gimbal
+// pans +- kJitterYawRad and the pose is jittered by a few metres, so that a content's frames are
+// views of one place, not copies of one view.
+constexpr double kFrameSpacingS = 1.0;
+constexpr double kJitterYawRad = 45.0 * std::numbers::pi / 180;  // frames k > 0: +- yaw
 constexpr double kJitterXyM = 3.0;                               // and +- position, per axis
 constexpr double kJitterZM = 1.0;
-constexpr double kFrameDtS = 0.1;  // frame k is rendered at t_s + k * kFrameDtS (flames move)
+// Test-set camera heights: the captures' band +- kTestAltitudeMarginM, or kTestAltitudeM without
+// captures [m].
+constexpr double kTestAltitudeMarginM = 5.0;
+constexpr double kTestAltitudeM[2] = {90.0, 110.0};
 
 std::string ClassName(RegionState s) { return std::string(world::RegionStateName(s)); }
 
@@ -139,21 +147,26 @@ SceneSpec BuildScene(const DatasetRequest& r, const SceneBuilder& builder,
 
 }  // namespace
 
+std::optional<Eigen::Vector3d> FleetTrack::PositionAt(int uav, double t_s) const {
+  if (uav < 0 || uav >= static_cast<int>(uavs.size()) || uavs[static_cast<size_t>(uav)].empty()) return std::nullopt;
+  const std::vector<Fix>& fixes = uavs[static_cast<size_t>(uav)];
+  const auto after =
+      std::upper_bound(fixes.begin(), fixes.end(), t_s, [](double t, const Fix& f) { return t < f.t_s; });
+  const Fix& before = after == fixes.begin() ? fixes.front() : *(after - 1);
+  if (before.dead) return std::nullopt;
+  Eigen::Vector3d p_W = before.p_W;
+  if (after != fixes.begin() && after != fixes.end() && after->t_s > before.t_s) {
+    const double w = (t_s - before.t_s) / (after->t_s - before.t_s);
+    p_W += w * (after->p_W - before.p_W);
+  }
+  return p_W;
+}
+
 std::vector<UavPose> FleetAt(const FleetTrack& track, double t_s, int except_uav) {
   std::vector<UavPose> poses;
-  for (std::size_t id = 0; id < track.uavs.size(); ++id) {
-    const std::vector<FleetTrack::Fix>& fixes = track.uavs[id];
-    if (static_cast<int>(id) == except_uav || fixes.empty()) continue;
-    const auto after = std::upper_bound(fixes.begin(), fixes.end(), t_s,
-                                        [](double t, const FleetTrack::Fix& f) { return t < f.t_s; });
-    const FleetTrack::Fix& before = after == fixes.begin() ? fixes.front() : *(after - 1);
-    if (before.dead) continue;
-    Eigen::Vector3d p_W = before.p_W;
-    if (after != fixes.begin() && after != fixes.end() && after->t_s > before.t_s) {
-      const double w = (t_s - before.t_s) / (after->t_s - before.t_s);
-      p_W += w * (after->p_W - before.p_W);
-    }
-    poses.push_back({p_W, Eigen::Quaterniond::Identity()});
+  for (int id = 0; id < static_cast<int>(track.uavs.size()); ++id) {
+    if (id == except_uav) continue;
+    if (const auto p_W = track.PositionAt(id, t_s)) poses.push_back({*p_W, Eigen::Quaterniond::Identity()});
   }
   return poses;
 }
@@ -207,10 +220,16 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
     }
     const std::string tower_dir =
         c.tower >= 0 ? "tower_" + std::to_string(c.tower) : std::string("undelivered");
+    const std::optional<Eigen::Vector3d> track_at_capture = r.fleet.PositionAt(c.uav, c.t_s);
     for (int k = 0; k < c.frames; ++k) {
+      const double t_s = c.t_s + k * kFrameSpacingS;
       Eigen::Vector3d p = c.p_W;
       Eigen::Quaterniond q = c.q_WB;
-      if (k > 0) {  // frame 0 is the recorded pose; later ones are jittered around it
+      // Where the UAV went since the capture, from its track (none without one); frame 0 is the
+      // recorded pose itself.
+      const std::optional<Eigen::Vector3d> track_now = r.fleet.PositionAt(c.uav, t_s);
+      if (k > 0 && track_at_capture && track_now) p += *track_now - *track_at_capture;
+      if (k > 0) {  // later frames are jittered around that
         Rng rng{Mix(Mix(r.seed, static_cast<std::uint64_t>(c.content)), static_cast<std::uint64_t>(k))};
         q = Yaw(rng.Uniform(-kJitterYawRad, kJitterYawRad)) * q;
         p += Eigen::Vector3d(rng.Uniform(-kJitterXyM, kJitterXyM), rng.Uniform(-kJitterXyM, kJitterXyM),
@@ -220,7 +239,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       view.spec = r.camera;
       view.pose = GimbalCameraPose(p, q, r.camera.gimbal_pitch_rad);
       SceneSnapshot snap;
-      snap.t_s = c.t_s + k * kFrameDtS;
+      snap.t_s = t_s;
       snap.uavs = FleetAt(r.fleet, snap.t_s, c.uav);
       snap.atmosphere.hour = r.hour;
       backend.Render(snap, view, outputs, &frame);
@@ -240,13 +259,13 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
 
   // Held-out set: random region states (a fresh draw every kRendersPerDraw renders), poses over a
   // random region of the state still wanted; a frame is kept under the class its pixels give, if
-  // that class still wants frames. Its own town and fires (other seeds) so it is not the training
-  // scene again.
+  // that class still wants frames. The run's own town, as the towers watch one town, but fires and
+  // smoke of their own (other seeds) in random regions: a model that learnt which places burnt in
+  // the run rather than what fire looks like fails here.
   const int want = r.test_frames_per_class;
   if (want > 0) {
     for (const char* cls : {"default", "smoke", "fire"}) fs::create_directories(dir / "test" / cls);
     Rng rng{Mix(r.seed, 3)};
-    const std::uint64_t test_layout_seed = Mix(r.seed, 4);
     constexpr int kRendersPerDraw = 24;
     const long max_renders = 200L * 3 * want + 1000;
     std::vector<RegionState> states(static_cast<size_t>(r.map.region_count()));
@@ -257,13 +276,26 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       return false;
     };
     const double region_m = r.map.region_size_m();
+    // The camera heights the fleet flew at (its survey layers), a few metres either way: the test
+    // set judges the towers' models on the views they will be given, from anywhere over any
+    // region at any heading.
+    double low_m = kTestAltitudeM[0], high_m = kTestAltitudeM[1];
+    if (!captures.empty()) {
+      low_m = high_m = captures.front().p_W.z();
+      for (const Capture& c : captures) {
+        low_m = std::min(low_m, c.p_W.z());
+        high_m = std::max(high_m, c.p_W.z());
+      }
+      low_m -= kTestAltitudeMarginM;
+      high_m += kTestAltitudeMarginM;
+    }
     while (Missing()) {
       if (summary.test_renders >= max_renders)
         throw std::runtime_error("WriteDataset: could not fill the test set after " +
                                  std::to_string(summary.test_renders) + " renders");
       if (since_draw >= kRendersPerDraw) {
         for (auto& s : states) s = static_cast<RegionState>(rng.Below(3));
-        backend.SetScene(BuildScene(r, builder, states, test_layout_seed, Mix(r.seed, 5 + draw)));
+        backend.SetScene(BuildScene(r, builder, states, layout_seed, Mix(r.seed, 5 + draw)));
         ++draw;
         since_draw = 0;
       }
@@ -281,7 +313,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       const int region = candidates[static_cast<size_t>(rng.Below(static_cast<int>(candidates.size())))];
       const Eigen::Vector2d centre = r.map.RegionCentre(region);
       const Eigen::Vector3d p(centre.x() + rng.Uniform(-0.4, 0.4) * region_m,
-                              centre.y() + rng.Uniform(-0.4, 0.4) * region_m, rng.Uniform(40.0, 100.0));
+                              centre.y() + rng.Uniform(-0.4, 0.4) * region_m, rng.Uniform(low_m, high_m));
       const Eigen::Quaterniond q = Yaw(rng.Uniform(-std::numbers::pi, std::numbers::pi));
       const double t_s = rng.Uniform(0.0, 600.0);
       CameraView view;

@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 #include "uavsim/render/camera.h"
 #include "uavsim/render/render_backend.h"
@@ -51,11 +52,14 @@ struct FleetTrack {
     bool dead = false;                              ///< on the ground after a fall, or removed
   };
   std::vector<std::vector<Fix>> uavs;  ///< by UAV id, each in time order
+
+  /// Where `uav` was at `t_s`: linear between the fixes around t_s, held before the first and
+  /// after the last; nothing for a UAV without fixes or dead by then.
+  std::optional<Eigen::Vector3d> PositionAt(int uav, double t_s) const;
 };
 
-/// Every UAV of `track` but `except_uav` at `t_s`, for the scene: positions linear between the
-/// fixes around t_s (held before the first and after the last), level and heading east, as the
-/// flight controller holds yaw 0. A UAV whose last fix at or before t_s is dead is left out.
+/// Every UAV of `track` but `except_uav` at `t_s` (FleetTrack::PositionAt), for the scene: level
+/// and heading east, as the flight controller holds yaw 0. A UAV dead by then is left out.
 std::vector<UavPose> FleetAt(const FleetTrack& track, double t_s, int except_uav);
 
 struct DatasetRequest {
