@@ -459,7 +459,7 @@ void SceneBuilder::AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene)
       p.fade_in = fade_in;
       p.source_m = source;
       p.base_radius_m = base_radius;
-      p.top_radius_m = 1.8 * base_radius + Between(rng, 4.0, 10.0);
+      p.top_radius_m = 2.0 * base_radius + Between(rng, 6.0, 14.0);
       p.height_m = height;
       p.drift_m = downwind * (drift_per_m * height);
       p.texture = texture;
@@ -468,8 +468,9 @@ void SceneBuilder::AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene)
                                static_cast<float>(Between(rng, 0.92, 1.08)),
                                static_cast<float>(Between(rng, 0.92, 1.08)));
       p.opacity = opacity;
-      // Enough puffs that they overlap into one plume; every puff costs its area in fill.
-      p.puffs = static_cast<int>(10 + std::min(10.0, base_radius));
+      // Enough puffs that they overlap into one dense plume (a lone puff of the white texture
+      // covers at most 55 %); every puff costs its area in fill.
+      p.puffs = static_cast<int>(14 + std::min(16.0, base_radius));
       p.rise_mps = Between(rng, 1.0, 3.0);
       p.phase = rng.Uniform();
       spec.smoke.push_back(p);
@@ -479,22 +480,23 @@ void SceneBuilder::AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene)
       const int clusters = u < 0.45 ? 1 : u < 0.75 ? 2 : u < 0.92 ? 3 : 4;
       for (int c = 0; c < clusters; ++c) {
         FireSpec fire;
-        // From spot fires to fronts: radius 3 m to 25 m, more often small.
-        fire.radius_m = 3.0 + 22.0 * std::pow(rng.Uniform(), 1.5);
+        // From spot fires to fronts: radius 5 m to 25 m, more often small. Under 5 m a fire is a
+        // couple of pixels of a 64 px frame from 100 m and can no longer be told from a red roof.
+        fire.radius_m = 5.0 + 20.0 * std::pow(rng.Uniform(), 1.3);
         const Eigen::Vector2d at = spot(fire.radius_m);
         fire.centre_m = Eigen::Vector3d(at.x(), at.y(), 0.0);
-        fire.glow = Between(rng, 0.7, 1.3);
-        // A flame per 4 m^2 of burning ground, within limits that keep a fire's cost bounded.
+        fire.glow = Between(rng, 1.0, 1.5);
+        // A flame per 3 m^2 of burning ground, within limits that keep a fire's cost bounded.
         const int flames =
-            std::clamp(static_cast<int>(kPi * fire.radius_m * fire.radius_m / 4.0), 4, 120);
+            std::clamp(static_cast<int>(kPi * fire.radius_m * fire.radius_m / 3.0), 8, 160);
         double mean_height = 0.0;
         for (int k = 0; k < flames; ++k) {
           Flame flame;
           const double a = Between(rng, 0.0, 2.0 * kPi),
                        d = 0.9 * fire.radius_m * std::sqrt(rng.Uniform());
           flame.base_m = fire.centre_m + Eigen::Vector3d(d * std::cos(a), d * std::sin(a), 0.0);
-          // Bigger fires burn taller: about 2 m for a 3 m fire, 5 m for a 25 m one.
-          flame.height_m = (1.0 + 0.45 * std::pow(fire.radius_m, 0.7)) * Between(rng, 0.6, 1.4);
+          // Bigger fires burn taller: about 3.5 m for a 5 m fire, 6.5 m for a 25 m one.
+          flame.height_m = (1.5 + 0.5 * std::pow(fire.radius_m, 0.7)) * Between(rng, 0.7, 1.4);
           flame.width_m = flame.height_m * Between(rng, 0.5, 0.8);
           flame.phase = rng.Uniform();
           mean_height += flame.height_m / flames;
@@ -512,11 +514,11 @@ void SceneBuilder::AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene)
       }
     } else {
       // Columns of smoke from smouldering spots, and low trails of it drifting over the ground.
-      const int columns = 1 + static_cast<int>(rng.Below(3));
+      const int columns = 2 + static_cast<int>(rng.Below(3));
       const int trails = static_cast<int>(rng.Below(3));
       for (int k = 0; k < columns + trails; ++k) {
         const bool trail = k >= columns;
-        const double base_radius = Between(rng, 4.0, 12.0);
+        const double base_radius = Between(rng, 6.0, 14.0);
         const Eigen::Vector2d at = spot(base_radius);
         // Smouldering ground under some columns: scorched, no flames, no glow.
         if (!trail && rng.Uniform() < 0.5) {
@@ -526,14 +528,15 @@ void SceneBuilder::AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene)
           embers.glow = 0.0;
           spec.fires.push_back(embers);
         }
-        const int texture = smoke_texture({"smoke_white", "smoke_grey", "smoke_brown"});
+        const int texture =
+            smoke_texture({"smoke_white", "smoke_grey", "smoke_brown", "smoke_dark"});
         if (trail) {
           // A trail rises 6 to 15 m while it drifts 4 to 8 times as far.
           plume(Eigen::Vector3d(at.x(), at.y(), 0.5), base_radius, Between(rng, 6.0, 15.0), texture,
-                Between(rng, 0.6, 1.0), Between(rng, 4.0, 8.0), 0.1);
+                Between(rng, 0.75, 1.0), Between(rng, 4.0, 8.0), 0.1);
         } else {
-          plume(Eigen::Vector3d(at.x(), at.y(), 0.5), base_radius, Between(rng, 15.0, 40.0),
-                texture, Between(rng, 0.7, 1.0), lean, 0.08);
+          plume(Eigen::Vector3d(at.x(), at.y(), 0.5), base_radius, Between(rng, 20.0, 50.0),
+                texture, Between(rng, 0.85, 1.0), lean, 0.08);
         }
       }
     }
