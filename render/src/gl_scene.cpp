@@ -46,6 +46,11 @@ constexpr double kFaintestPuff = 0.04;
 // already this coarse are drawn as they are.
 constexpr double kCoarseBelowPx = 8.0;
 constexpr int kCoarseCells = 3;
+// Below 4 pixels, the model clustered to 2 x 2 x 2 cells (cells of 4 pixels at most, finer than
+// the coarse level's at its bound): from the video's overview, a kilometre off, nearly every tree
+// and bush is this small, and their coarse models were three quarters of its 234k triangles.
+constexpr double kTinyBelowPx = 4.0;
+constexpr int kTinyCells = 2;
 constexpr long kCoarseFromTriangles = 48;
 
 /// Bilinear resampling, so the layers of a sprite array share one size.
@@ -395,6 +400,13 @@ void GlScene::SetScene(const SceneSpec& scene) {
         }
         const int coarse_mesh = AddMesh(coarse->second, -1, Layer::kProp, &geometry);
         meshes_[mesh].coarse = coarse_mesh;
+        auto tiny = tiny_models_.find(&model);
+        if (tiny == tiny_models_.end()) {
+          tiny = tiny_models_.emplace(&model, ClusterVertices(model, kTinyCells)).first;
+        }
+        if (tiny->second.triangles() < coarse->second.triangles()) {
+          meshes_[mesh].tiny = AddMesh(tiny->second, -1, Layer::kProp, &geometry);
+        }
       }
       it = prop_meshes.emplace(asset, mesh).first;
     }
@@ -505,6 +517,7 @@ void GlScene::SetScene(const SceneSpec& scene) {
   for (const Instance& i : instances_) {
     ++per_mesh[i.mesh];
     if (meshes_[i.mesh].coarse >= 0) ++per_mesh[meshes_[i.mesh].coarse];
+    if (meshes_[i.mesh].tiny >= 0) ++per_mesh[meshes_[i.mesh].tiny];
   }
   for (std::size_t m = 0; m < meshes_.size(); ++m) visible_[m].reserve(per_mesh[m]);
   mesh_offsets_.assign(meshes_.size(), 0);
@@ -558,10 +571,14 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, FrameS
     for (int i = c.first; i < c.first + c.count; ++i) {
       const Instance& inst = instances_[i];
       if (frustum.SphereVisible(inst.centre_W, inst.radius_m)) {
-        const int coarse = meshes_[inst.mesh].coarse;
+        const GpuMesh& mesh = meshes_[inst.mesh];
         const float depth_m = (inst.centre_W - eye_W).dot(forward_W);
-        const bool small = depth_m > 0.0f && inst.radius_m * focal_px < kCoarseBelowPx * depth_m;
-        visible_[coarse >= 0 && small ? coarse : inst.mesh].push_back(i);
+        const float radius_px_m = inst.radius_m * focal_px;  // its radius in pixels, times depth_m
+        int drawn = inst.mesh;
+        if (depth_m > 0.0f && mesh.coarse >= 0 && radius_px_m < kCoarseBelowPx * depth_m) {
+          drawn = mesh.tiny >= 0 && radius_px_m < kTinyBelowPx * depth_m ? mesh.tiny : mesh.coarse;
+        }
+        visible_[drawn].push_back(i);
       } else {
         ++stats->instances_culled;
       }

@@ -59,6 +59,7 @@ class GlScene {
     std::vector<GpuSubmesh> submeshes;
     Layer layer = Layer::kProp;
     int coarse = -1;  ///< the mesh drawn instead when an instance covers a few pixels, or -1
+    int tiny = -1;    ///< the mesh drawn instead when it covers fewer still, or -1
     Eigen::Vector3f sphere_centre = Eigen::Vector3f::Zero();  ///< model frame [m]
     float sphere_radius_m = 0.0f;
   };
@@ -115,6 +116,7 @@ class GlScene {
   GLuint white_texture_ = 0;
   std::map<const Texture*, GLuint> textures_;    ///< GL textures, kept across scenes
   std::map<const Model*, Model> coarse_models_;  ///< levels of detail, kept across scenes
+  std::map<const Model*, Model> tiny_models_;
   Model scorch_disc_;                            ///< generated, drawn with `ground_burnt`
   Model ground_grid_;                            ///< the ground tile, subdivided
 

@@ -3,6 +3,7 @@
 #include <GL/osmesa.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -10,6 +11,15 @@
 namespace uavsim::render {
 
 OsMesaContext::OsMesaContext() {
+  // llvmpipe rasterises on LP_NUM_THREADS threads of its own (by default one a core), read once
+  // per process, when the first context is made. 0 rasterises on the calling thread instead: a
+  // 64 x 48 or 224 x 224 frame is one to a few 64-pixel tiles, and handing each frame to the
+  // rasteriser threads and waiting for them cost more than the drawing, worst on a loaded
+  // machine; the video overlaps its encoding with the next frame on a thread of the writer's, so
+  // both cores stay busy. Measured on 2 cores at load 3-4 (`bench render`, same build): vision
+  // 3.5x -> 4.6x real time, video 9.7 -> 11.5 frames/s, dataset frames no slower. A value the
+  // user set is kept.
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   // RGBA with 24-bit depth and no stencil or accumulation buffer; a core profile so the context
   // offers exactly the modern API the renderer uses. llvmpipe answers 3.3 with 4.5 core.
   const int attributes[] = {OSMESA_FORMAT,

@@ -1,6 +1,10 @@
 // H.264 in MP4 through libavcodec (libx264) and libavformat; RGB to 4:2:0 YUV through libswscale.
 // The pipeline: RgbImage -> sws_scale (BT.709, limited range) -> AVFrame -> libx264 -> packets
 // rescaled from the encoder's 1/fps time base to the stream's -> mp4 muxer -> <file>.tmp.
+// AddFrame copies the frame into a short queue; one encoding thread of the writer's own takes the
+// frames in order and runs everything after the copy, so the caller renders the next frame while
+// this one is encoded. One thread, frames in order, x264 single-threaded: the same bytes as
+// encoding in the caller.
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -13,11 +17,18 @@ extern "C" {
 }
 
 #include <cerrno>
+#include <condition_variable>
 #include <cstdint>
+#include <cstring>
+#include <deque>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <utility>
+#include <vector>
 
 #include "uavsim/render/video_writer.h"
 
@@ -35,6 +46,9 @@ constexpr const char* kCrf = "23";
 // decoding).
 constexpr int kGopSeconds = 2;
 constexpr const char* kX264Params = "scenecut=0";
+// Frames copied but not yet encoded: two keep the encoder busy while the caller renders, and
+// bound the memory (2.8 MB a 1280 x 720 frame).
+constexpr std::size_t kQueuedFrames = 2;
 
 std::string AvError(int error) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {};
@@ -116,11 +130,102 @@ struct VideoWriter::Encoder {
   std::unique_ptr<AVPacket, PacketCloser> packet;
   std::unique_ptr<SwsContext, ScalerCloser> scaler;
 
+  // The encoding thread and what it shares with the caller, under `mutex`.
+  std::thread worker;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<std::vector<std::uint8_t>> queued;  // RGB frames in order, oldest first
+  std::vector<std::vector<std::uint8_t>> spare;  // encoded frames' buffers, for reuse
+  bool closing = false;                          // no more frames: the thread ends when drained
+  std::exception_ptr failure;                    // the thread's first error; it then stops
+  std::int64_t encoded = 0;                      // frames given to x264, by the thread
+
+  ~Encoder() {
+    try {
+      Drain();
+    } catch (...) {
+      // reported by Finish already, or the writer is being discarded
+    }
+  }
+
   void Open();
+  void Encode(const std::vector<std::uint8_t>& rgb);  // on the encoding thread
+  void Run() noexcept;                                // the encoding thread's loop
+  void Enqueue(const RgbImage& frame);
+  /// Waits for every queued frame to be encoded and ends the thread; rethrows its error.
+  void Drain();
   void Send(const AVFrame* frame);  // nullptr flushes
   void Close();
   void Discard() noexcept;
 };
+
+void VideoWriter::Encoder::Encode(const std::vector<std::uint8_t>& rgb) {
+  // The encoder may still hold the previous frame's buffer (lookahead); take a fresh one if so.
+  Check(av_frame_make_writable(yuv.get()), "av_frame_make_writable", file);
+  const std::uint8_t* const source[] = {rgb.data()};
+  const int source_stride[] = {3 * width};
+  sws_scale(scaler.get(), source, source_stride, 0, height, yuv->data, yuv->linesize);
+  yuv->pts = encoded++;  // in 1/fps ticks
+  Send(yuv.get());
+}
+
+void VideoWriter::Encoder::Run() noexcept {
+  std::unique_lock lock(mutex);
+  for (;;) {
+    changed.wait(lock, [&] { return !queued.empty() || closing; });
+    if (queued.empty()) return;  // closing and drained
+    std::vector<std::uint8_t> rgb = std::move(queued.front());
+    queued.pop_front();
+    lock.unlock();
+    std::exception_ptr error;
+    try {
+      Encode(rgb);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    lock.lock();
+    spare.push_back(std::move(rgb));
+    changed.notify_all();
+    if (error) {
+      failure = error;
+      queued.clear();
+      return;
+    }
+  }
+}
+
+void VideoWriter::Encoder::Enqueue(const RgbImage& frame) {
+  if (!worker.joinable()) worker = std::thread([this] { Run(); });
+  std::unique_lock lock(mutex);
+  changed.wait(lock, [&] { return queued.size() < kQueuedFrames || failure; });
+  if (failure) {
+    lock.unlock();
+    Drain();  // rethrows
+  }
+  std::vector<std::uint8_t> rgb;
+  if (!spare.empty()) {
+    rgb = std::move(spare.back());
+    spare.pop_back();
+  }
+  lock.unlock();
+  rgb.assign(frame.rgb.begin(), frame.rgb.end());  // the copy runs outside the lock
+  lock.lock();
+  queued.push_back(std::move(rgb));
+  changed.notify_all();
+}
+
+void VideoWriter::Encoder::Drain() {
+  if (worker.joinable()) {
+    {
+      std::lock_guard lock(mutex);
+      closing = true;
+    }
+    changed.notify_all();
+    worker.join();
+  }
+  // Kept: a writer whose thread failed stays failed, so Finish discards the file.
+  if (failure) std::rethrow_exception(failure);
+}
 
 void VideoWriter::Encoder::Open() {
   // The muxer is named, not guessed from the extension: the file being written ends in ".tmp".
@@ -225,6 +330,7 @@ void VideoWriter::Encoder::Send(const AVFrame* frame) {
 }
 
 void VideoWriter::Encoder::Close() {
+  Drain();
   Send(nullptr);  // drain x264's lookahead and B-frame delay
   Check(av_write_trailer(format.get()), "av_write_trailer", file);
   Check(avio_closep(&format->pb), "avio_closep", file);
@@ -238,6 +344,11 @@ void VideoWriter::Encoder::Close() {
 
 void VideoWriter::Encoder::Discard() noexcept {
   finished = true;
+  try {
+    Drain();  // the thread must stop using the encoder before it goes
+  } catch (...) {
+    // the file is removed anyway
+  }
   format.reset();  // closes the file before it is removed
   std::error_code ignored;
   std::filesystem::remove(tmp_file, ignored);
@@ -299,13 +410,7 @@ void VideoWriter::AddFrame(const RgbImage& frame) {
         e.file.string() + " takes " + std::to_string(e.width) + " x " + std::to_string(e.height) +
         " (" + std::to_string(expected_bytes) + " bytes)");
   }
-  // The encoder may still hold the previous frame's buffer (lookahead); take a fresh one if so.
-  Check(av_frame_make_writable(e.yuv.get()), "av_frame_make_writable", e.file);
-  const std::uint8_t* const source[] = {frame.rgb.data()};
-  const int source_stride[] = {3 * e.width};
-  sws_scale(e.scaler.get(), source, source_stride, 0, e.height, e.yuv->data, e.yuv->linesize);
-  e.yuv->pts = e.frames;  // in 1/fps ticks
-  e.Send(e.yuv.get());
+  e.Enqueue(frame);
   ++e.frames;
 }
 

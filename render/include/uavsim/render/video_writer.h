@@ -5,6 +5,10 @@
 // single-threaded (x264's frame threads and lookahead thread would otherwise make rate control
 // depend on scheduling), the GOP is fixed (no scene-cut keyframes), and encoder and muxer run
 // bit-exact (no library version strings, no creation time in the container).
+//
+// The encoding runs on one thread of the writer's own: AddFrame copies the frame into a queue of
+// two and returns, so the caller draws the next frame while x264 codes this one, on another core.
+// That thread takes the frames in order and is the only one that touches libav until Finish.
 #pragma once
 
 #include <filesystem>
@@ -37,9 +41,10 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  /// Encodes one frame; it is shown for 1 / fps seconds. The image must be width x height with
-  /// 3 bytes a pixel: std::invalid_argument otherwise, with both sizes. After Finish:
-  /// std::logic_error. A libav failure throws std::runtime_error with its reason and the path.
+  /// Queues one frame for encoding (waiting while two are queued); it is shown for 1 / fps
+  /// seconds. The image must be width x height with 3 bytes a pixel: std::invalid_argument
+  /// otherwise, with both sizes. After Finish: std::logic_error. A libav failure throws
+  /// std::runtime_error with its reason and the path, from the AddFrame or Finish after it.
   void AddFrame(const RgbImage& frame);
 
   /// Flushes the encoder, writes the MP4 trailer and renames `<file>.tmp` to `file`. Idempotent.
