@@ -327,8 +327,10 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       ++since_draw;
       const Counts counts = Count(frame.segmentation);
       const RegionState label = LabelOfCounts(counts, pixels);
+      const bool clear = label == RegionState::kFire ||
+                         (counts.fire == 0 && (label == RegionState::kSmoke || counts.smoke < kClearSmokeFraction * pixels));
       int& have = summary.test_per_class[static_cast<int>(label)];
-      if (have >= want) continue;
+      if (have >= want || !clear) continue;
       char name[32];
       std::snprintf(name, sizeof name, "t%06d.png", summary.test_frames);
       const std::string rel = "test/" + ClassName(label) + "/" + name;

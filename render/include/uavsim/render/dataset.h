@@ -10,7 +10,7 @@
 //   manifest.jsonl                          one JSON object a frame, in the order written
 // Classes are `default`, `fire` and `smoke`, labelled from the frame's segmentation: `fire` if fire
 // pixels are at least kFireFraction of the frame, else `smoke` if smoke pixels are at least
-// kSmokeFraction, else `default`. The same request gives byte-identical PNGs and manifest.
+// kSmokeFraction, else `default`; the held-out set keeps clear cases only (kClearSmokeFraction). The same request gives byte-identical PNGs and manifest.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -28,8 +28,14 @@
 
 namespace uavsim::render {
 
-inline constexpr double kFireFraction = 0.005;  ///< fire pixels for class `fire` (0.5 %)
+/// Fire pixels for class `fire` (0.2 %: 100 px of a 224 x 224 frame, a 4 m fire from 100 m; about
+/// 8 px once a classifier resamples the frame to 64 x 64).
+inline constexpr double kFireFraction = 0.002;
 inline constexpr double kSmokeFraction = 0.02;  ///< smoke pixels for class `smoke` (2 %)
+/// The held-out set keeps only frames whose label is clear: `default` with no fire pixel and
+/// smoke under kClearSmokeFraction, `smoke` with no fire pixel. A frame with a sliver of fire or
+/// a thin veil of smoke is a fair training frame but a coin toss to judge a model by.
+inline constexpr double kClearSmokeFraction = 0.005;
 
 /// One content of contents.csv: what a UAV captured of one region at one time.
 struct Capture {
