@@ -42,8 +42,9 @@ void CheckSet(const ImageSet& set, int size, const char* what) {
   }
 }
 
-/// Mean loss and accuracy of `model` on `set`, without gradients, in evaluation mode.
-EpochStats Evaluate(Classifier& model, const ImageSet& set) {
+/// Mean loss and accuracy of `model` on `set`, without gradients, in evaluation mode; the
+/// confusion counts are added to `confusion`.
+EpochStats Evaluate(Classifier& model, const ImageSet& set, Confusion* confusion) {
   if (set.count() == 0) {
     return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   }
@@ -60,7 +61,12 @@ EpochStats Evaluate(Classifier& model, const ImageSet& set) {
     loss_sum += torch::nn::functional::cross_entropy(
                     logits, y, torch::nn::functional::CrossEntropyFuncOptions().reduction(torch::kSum))
                     .item<double>();
-    correct += logits.argmax(1).eq(y).sum().item<std::int64_t>();
+    const torch::Tensor predicted = logits.argmax(1);
+    correct += predicted.eq(y).sum().item<std::int64_t>();
+    const auto p = predicted.accessor<std::int64_t, 1>();
+    for (std::int64_t i = 0; i < p.size(0); ++i) {
+      ++(*confusion)[static_cast<size_t>(set.labels[static_cast<size_t>(from + i)])][static_cast<size_t>(p[i])];
+    }
   }
   const double n = static_cast<double>(set.count());
   return {loss_sum / n, static_cast<double>(correct) / n};
@@ -197,7 +203,7 @@ TrainResult Train(const ImageSet& train, const ImageSet& test, const TrainingOpt
     result.samples_seen += done;
   }
   result.train_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const EpochStats judged = Evaluate(*model, test);
+  const EpochStats judged = Evaluate(*model, test, &result.test_confusion);
   result.test_loss = judged.loss;
   result.test_accuracy = judged.accuracy;
   return result;

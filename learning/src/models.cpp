@@ -18,27 +18,38 @@ nn::Conv2d Conv(int in, int out, int kernel, int stride = 1) {
   return nn::Conv2d(nn::Conv2dOptions(in, out, kernel).stride(stride).padding(kernel / 2).bias(false));
 }
 
-/// The small CPU network: four 3 x 3 convolution blocks (batch norm, ReLU, 2 x 2 max pool),
-/// global average pooling and one linear layer; about 100 k weights at width 1.
+/// The small CPU network. Two strided 3 x 3 convolutions take a frame to a quarter of its side with few
+/// channels (so little is spent at high resolution), then two 3 x 3 convolution blocks each with
+/// a 2 x 2 max pool, all with batch norm and ReLU; the head reads the global average and the
+/// global maximum of the last features, the maximum so that a small fire or plume in one corner
+/// is not averaged away. About 100 k weights at width 1; at 64 px it trains about 5 times as fast
+/// as four pooled blocks at full resolution, the pools' backward passes at 64 and 32 px being
+/// most of their cost on a CPU.
 struct SmallCnn : Classifier {
   nn::Sequential features;
   nn::Linear head{nullptr};
 
   SmallCnn(double width, int classes) {
+    struct Block {
+      int channels, stride;
+      bool pool;
+    };
     int in = 3;
-    for (int c : {16, 32, 64, 128}) {
-      const int out = Scaled(c, width);
-      features->push_back(Conv(in, out, 3));
+    for (const Block& b : {Block{16, 2, false}, Block{32, 2, false}, Block{64, 1, true}, Block{128, 1, true}}) {
+      const int out = Scaled(b.channels, width);
+      features->push_back(Conv(in, out, 3, b.stride));
       features->push_back(nn::BatchNorm2d(out));
       features->push_back(nn::ReLU(true));
-      features->push_back(nn::MaxPool2d(2));
+      if (b.pool) features->push_back(nn::MaxPool2d(2));
       in = out;
     }
-    features->push_back(nn::AdaptiveAvgPool2d(1));
     register_module("features", features);
-    head = register_module("head", nn::Linear(in, classes));
+    head = register_module("head", nn::Linear(2 * in, classes));
   }
-  torch::Tensor forward(torch::Tensor x) override { return head(features->forward(x).flatten(1)); }
+  torch::Tensor forward(torch::Tensor x) override {
+    const torch::Tensor f = features->forward(x).flatten(2);
+    return head(torch::cat({f.mean(2), std::get<0>(f.max(2))}, 1));
+  }
 };
 
 /// ResNet's residual blocks (He et al. 2016): the basic block of ResNet-18 and the bottleneck of
@@ -144,6 +155,8 @@ std::shared_ptr<Classifier> MakeClassifier(const std::string& name, double width
   throw std::invalid_argument("unknown model '" + name + "'; allowed: " + allowed);
 }
 
-int DefaultInputSize(const std::string& model) { return model == "cnn" ? 64 : 224; }
+// 96 px for the small CNN: on all delivered frames of a paper run it reached 82 % at 64 px, 86 % at
+// 96 and 89 % at 128, at 2.2 and 4 times 64 px's cost; 96 keeps `uavsim compare` within minutes.
+int DefaultInputSize(const std::string& model) { return model == "cnn" ? 96 : 224; }
 
 }  // namespace uavsim::learning

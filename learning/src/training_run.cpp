@@ -148,6 +148,7 @@ std::string TrainingJson(const TrainingReport& report) {
                       {"train_accuracy", accuracy},
                       {"test_accuracy", t.trained ? NumberOrNull(t.result.test_accuracy) : ordered_json(nullptr)},
                       {"test_loss", t.trained ? NumberOrNull(t.result.test_loss) : ordered_json(nullptr)},
+                      {"test_confusion", t.trained ? ordered_json(t.result.test_confusion) : ordered_json(nullptr)},
                       {"train_s", t.result.train_s}});
   }
   j["towers"] = towers;

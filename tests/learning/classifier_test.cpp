@@ -61,6 +61,17 @@ TEST(ClassifierTest, LearnsASyntheticSetWellAboveChance) {
   // Chance is 1/3; the classes differ by colour at a glance, so 0.8 leaves margin for the tiny model.
   EXPECT_GT(r.test_accuracy, 0.8);
   EXPECT_EQ(r.samples_seen, 12 * train.count());
+  // The confusion counts every test frame once, under its true class, and its diagonal is the
+  // accuracy.
+  int total = 0, right = 0;
+  for (int t = 0; t < 3; ++t) {
+    int row = 0;
+    for (int p = 0; p < 3; ++p) row += r.test_confusion[t][p];
+    EXPECT_EQ(row, 30) << "class " << t;
+    total += row;
+    right += r.test_confusion[t][t];
+  }
+  EXPECT_DOUBLE_EQ(static_cast<double>(right) / total, r.test_accuracy);
 }
 
 TEST(ClassifierTest, SameSeedAndThreadsGiveTheSameNumbers) {

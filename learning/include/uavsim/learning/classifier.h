@@ -44,7 +44,7 @@ std::vector<std::string> ModelNames();
 struct TrainingOptions {
   std::string model = "cnn";
   double width = 1.0;   ///< channel multiplier, > 0
-  int input_size = 64;  ///< images are resampled to input_size x input_size
+  int input_size = 96;  ///< images are resampled to input_size x input_size
   // The paper's hyper-parameters (Table "Specification of training hyper-parameters"): Adam,
   // cross-entropy over a softmax, batch 77, 20 epochs, 3 classes. The paper gives no learning
   // rate; 1e-3 is Adam's published default.
@@ -58,7 +58,7 @@ struct TrainingOptions {
   bool augment = true;
 };
 
-/// The default input size of a model: the small CNN reads 64 x 64, the published networks 224.
+/// The default input size of a model: the small CNN reads 96 x 96, the published networks 224.
 int DefaultInputSize(const std::string& model);
 
 struct EpochStats {
@@ -66,10 +66,14 @@ struct EpochStats {
   double accuracy = 0.0;  ///< fraction of the epoch's training samples classified right
 };
 
+/// Test frames by true class (rows) and predicted class (columns), in kClassNames order.
+using Confusion = std::array<std::array<int, 3>, 3>;
+
 struct TrainResult {
   std::vector<EpochStats> epochs;
   double test_accuracy = 0.0;
   double test_loss = 0.0;
+  Confusion test_confusion{};
   double train_s = 0.0;  ///< wall time of the epochs (not the evaluation)
   std::int64_t samples_seen = 0;
 };
