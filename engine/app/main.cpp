@@ -608,7 +608,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   train_cmd->add_option("--width", train.options.width, "Channel multiplier of the network (1: as published)")
       ->check(Positive("a width"))->capture_default_str();
-  train_cmd->add_option("--input-size", train.input_size, "Input pixels a side (default: 64 for cnn, 224 for the others)")
+  train_cmd->add_option("--input-size", train.input_size, "Input pixels a side (default: 96 for cnn, 224 for the others)")
       ->check(CLI::Range(8, 1024));
   train_cmd->add_option("--epochs", train.options.epochs, "Epochs (the paper: 20)")->check(CLI::Range(1, 10000))->capture_default_str();
   train_cmd->add_option("--batch", train.options.batch, "Batch size (the paper: 77)")->check(CLI::Range(1, 100000))->capture_default_str();
