@@ -309,6 +309,7 @@ int Train(TrainArgs a) {
             bar.Update(std::to_string(total) + " frames", epoch, a.options.epochs, done, total, running);
           });
       engine::WriteTextAtomically(run_dir / "learning_curve.json", learning::LearningCurveJson(points, a.options, test_frames));
+      engine::WriteRunReport(run_dir);
       if (a.quiet) return 0;
       std::printf("learning curve (%s, %d epochs, test set %d frames), written to %s\n", a.options.model.c_str(),
                   a.options.epochs, test_frames, (run_dir / "learning_curve.json").c_str());
@@ -323,9 +324,11 @@ int Train(TrainArgs a) {
                      total, running);
         });
     engine::WriteTextAtomically(run_dir / "training.json", learning::TrainingJson(report));
+    engine::WriteRunReport(run_dir);  // now with the training
     if (a.quiet) return 0;
     std::printf("%s", learning::TrainingTable(report).c_str());
-    std::printf("written to %s in %.1f s\n", (run_dir / "training.json").c_str(), report.wall_s);
+    std::printf("written to %s in %.1f s; report: %s\n", (run_dir / "training.json").c_str(), report.wall_s,
+                (run_dir / "report.html").c_str());
   } catch (const learning::RunFolderError& e) {
     throw UsageError(e.what());
   } catch (const std::invalid_argument& e) {

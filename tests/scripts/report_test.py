@@ -239,6 +239,18 @@ class SingleRunTest(ReportTestCase):
         self.assert_plots(os.path.join(run, "report"), SINGLE_PLOTS)
         self.assertFalse(os.path.exists(os.path.join(run, "report", "training.png")))
 
+    def test_learning_curve(self):
+        run = self.path("run")
+        make_run(run, "proposed", 1, 0.7, [5, 5])
+        points = [{"frames": 50, "test_accuracy": 0.41, "test_loss": 1.2},
+                  {"frames": 2000, "test_accuracy": 0.907, "test_loss": 0.3}]
+        with open(os.path.join(run, "learning_curve.json"), "w") as f:
+            json.dump({"model": "cnn", "test_frames": 900, "points": points}, f)
+        self.assert_ok(self.report(run))
+        self.assert_plots(os.path.join(run, "report"), SINGLE_PLOTS + ("learning_curve",))
+        with open(os.path.join(run, "report.html"), encoding="utf-8") as f:
+            self.assertIn("Learning curve", f.read())
+
     def test_trained_tower_without_test_result(self):
         # uavsim train writes null for a test accuracy or loss that is not a number.
         run = self.path("run")
@@ -333,6 +345,14 @@ class BadInputTest(ReportTestCase):
         with open(training_path, "w") as f:
             json.dump(training, f)
         self.assert_refused([run], training_path, "'test_accuracy'")
+
+    def test_malformed_learning_curve(self):
+        run = self.path("run")
+        make_run(run, "proposed", 1, 0.7, [1, 2])
+        curve = os.path.join(run, "learning_curve.json")
+        with open(curve, "w") as f:
+            json.dump({"points": [{"frames": 50}]}, f)
+        self.assert_refused([run], curve, "point 0")
 
     def test_compare_with_a_missing_run(self):
         out = self.path("cmp")
