@@ -259,9 +259,12 @@ class TrainingBar {
                  static_cast<long long>(done), static_cast<long long>(total), running.loss, 100.0 * running.accuracy);
     drawn_ = true;
   }
-  ~TrainingBar() {
+  /// Clears the bar, so that what is printed next starts on a clean line.
+  void Clear() {
     if (drawn_) std::fprintf(stderr, "\r%100s\r", "");
+    drawn_ = false;
   }
+  ~TrainingBar() { Clear(); }
 
  private:
   bool enabled_;
@@ -310,6 +313,7 @@ int Train(TrainArgs a) {
           });
       engine::WriteTextAtomically(run_dir / "learning_curve.json", learning::LearningCurveJson(points, a.options, test_frames));
       engine::WriteRunReport(run_dir);
+      bar.Clear();
       if (a.quiet) return 0;
       std::printf("learning curve (%s, %d epochs, test set %d frames), written to %s\n", a.options.model.c_str(),
                   a.options.epochs, test_frames, (run_dir / "learning_curve.json").c_str());
@@ -325,6 +329,7 @@ int Train(TrainArgs a) {
         });
     engine::WriteTextAtomically(run_dir / "training.json", learning::TrainingJson(report));
     engine::WriteRunReport(run_dir);  // now with the training
+    bar.Clear();
     if (a.quiet) return 0;
     std::printf("%s", learning::TrainingTable(report).c_str());
     std::printf("written to %s in %.1f s; report: %s\n", (run_dir / "training.json").c_str(), report.wall_s,
@@ -381,6 +386,7 @@ int Compare(const CompareArgs& a) {
   engine::CompareProgress progress;
   progress.stage = [&](const std::string& stage) {
     line.reset();
+    bar.Clear();
     if (!a.quiet) std::fprintf(stderr, "%s\n", stage.c_str());
     line.emplace(!a.quiet, duration);
   };
@@ -394,6 +400,7 @@ int Compare(const CompareArgs& a) {
   }
   const engine::CompareResult result = engine::RunComparison(request, progress);
   line.reset();
+  bar.Clear();
   if (!a.quiet) {
     std::printf("compared %zu policies over %d seed(s) (%d runs) in %.0f s; report: %s\n", request.policies.size(),
                 request.seeds, result.runs, result.wall_s, result.report.c_str());
