@@ -294,7 +294,9 @@ int Train(TrainArgs a) {
   namespace learning = uavsim::learning;
   const std::vector<std::string> models = learning::ModelNames();
   if (std::find(models.begin(), models.end(), a.options.model) == models.end()) {
-    throw UsageError("--model " + a.options.model + ": allowed: cnn, resnet18, resnet50, vgg16");
+    std::string allowed;
+    for (const std::string& m : models) allowed += (allowed.empty() ? "" : ", ") + m;
+    throw UsageError("--model " + a.options.model + ": allowed: " + allowed);
   }
   a.options.input_size = a.input_size > 0 ? a.input_size : learning::DefaultInputSize(a.options.model);
   a.options.augment = !a.no_augment;
@@ -648,7 +650,7 @@ int main(int argc, char** argv) {
       ->check(Positive("a number of seconds"));
   compare_cmd->add_option("--set", compare.sets, "Override a scenario key in every run (repeatable)");
   compare_cmd->add_option("--model", compare.model, "Tower model: cnn (CPU default), resnet18, resnet50, vgg16")
-      ->check(CLI::IsMember({"cnn", "resnet18", "resnet50", "vgg16"}))->capture_default_str();
+      ->check(CLI::IsMember(uavsim::learning::ModelNames()))->capture_default_str();
   compare_cmd->add_option("--epochs", compare.epochs, "Training epochs (the paper: 20)")->check(CLI::Range(1, 10000))->capture_default_str();
   compare_cmd->add_option("--threads", compare.threads, "Training threads (default: all cores)")->check(CLI::Range(1, 1024));
   compare_cmd->add_option("--test-frames", compare.test_frames, "Held-out test frames per class")
@@ -685,7 +687,7 @@ int main(int argc, char** argv) {
   CLI::App* bench_train = bench_cmd->add_subcommand("train", "Tower-classifier training samples per second against a bare libtorch loop");
   bench_train->add_flag("--json", train_json, "Print one JSON object: model, input_size, threads, samples_per_s, bare_samples_per_s, ratio");
   bench_train->add_option("--model", train_bench.model, "cnn, resnet18, resnet50, vgg16")
-      ->check(CLI::IsMember({"cnn", "resnet18", "resnet50", "vgg16"}))->capture_default_str();
+      ->check(CLI::IsMember(uavsim::learning::ModelNames()))->capture_default_str();
   bench_train->add_option("--samples", train_bench.samples, "Samples per timed run")->check(CLI::Range(77, 1000000))->capture_default_str();
   bench_train->add_option("--threads", train_bench.threads, "CPU threads")->check(CLI::Range(1, 1024))->capture_default_str();
   bench_train->add_option("--repeats", train_bench.repeats, "Timed runs of each loop (medians are reported)")
