@@ -23,6 +23,7 @@ uavsim_add_test(engine_test
   SOURCES engine/scenario_test.cpp
           engine/charging_test.cpp
           engine/cli_test.cpp
+          engine/run_video_test.cpp
   LIBS uavsim::engine nlohmann_json::nlohmann_json)
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
 

@@ -181,12 +181,13 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
     }
   }
   r.video_frames = options.video_frames;
+  r.video_threads = engine::RunVideo::DefaultRenderThreads();
   // Each video replaces the last under one name, which goes when the benchmark ends.
   const RemovedOnExit video_file{std::filesystem::temp_directory_path() /
                                  ("uavsim-bench-render-" + std::to_string(getpid()) + ".mp4")};
 
   // The figures' loops alternate, so a change in the machine's load falls on all of them.
-  std::vector<double> fps, raw_fps, vision_rtf, physics_rtf, video_fps;
+  std::vector<double> fps, raw_fps, vision_rtf, physics_rtf, video_fps, video_fps_one_thread;
   for (int k = 0; k < options.repeats; ++k) {
     auto start = Clock::now();
     run(false);
@@ -196,8 +197,11 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
     physics_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, nullptr));
     vision_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, &cameras));
     start = Clock::now();
-    const int written = video.Write(video_file.path, video_sim);
+    int written = video.Write(video_file.path, video_sim);
     video_fps.push_back(written / SecondsSince(start));
+    start = Clock::now();
+    written = video.Write(video_file.path, video_sim, 1);
+    video_fps_one_thread.push_back(written / SecondsSince(start));
   }
   r.dataset_fps_224 = Median(fps);
   r.raw_osmesa_fps = Median(raw_fps);
@@ -206,6 +210,8 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   r.vision_physics_rtf = Median(physics_rtf);
   r.vision_ratio = r.vision_rtf / r.vision_physics_rtf;
   r.video_fps = Median(video_fps);
+  r.video_fps_one_thread = Median(video_fps_one_thread);
+  r.video_ratio = r.video_fps / r.video_fps_one_thread;
   return r;
 }
 

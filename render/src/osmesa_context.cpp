@@ -6,9 +6,21 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 namespace uavsim::render {
+namespace {
+
+// Contexts may be made and drawn with on several threads at once (each current on its own), but
+// OSMesa sets up its process-wide state on the first creation without a lock of its own: creation
+// and destruction take turns.
+std::mutex& LifetimeMutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
 
 OsMesaContext::OsMesaContext() {
   // llvmpipe rasterises on LP_NUM_THREADS threads of its own (by default one a core), read once
@@ -37,7 +49,10 @@ OsMesaContext::OsMesaContext() {
                             OSMESA_CONTEXT_MINOR_VERSION,
                             3,
                             0};
-  context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+  {
+    const std::lock_guard lock(LifetimeMutex());
+    context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+  }
   if (context_ == nullptr) {
     throw std::runtime_error(
         "OSMesa could not create an OpenGL 3.3 core-profile context "
@@ -48,6 +63,7 @@ OsMesaContext::OsMesaContext() {
 }
 
 OsMesaContext::~OsMesaContext() {
+  const std::lock_guard lock(LifetimeMutex());
   OSMesaDestroyContext(context_);
 }
 

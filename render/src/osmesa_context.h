@@ -15,7 +15,8 @@ struct osmesa_context;  // OSMesaContext, from <GL/osmesa.h>
 namespace uavsim::render {
 
 /// An OpenGL 3.3 (or later) core-profile context on Mesa's software rasteriser, current on the
-/// calling thread after construction and after MakeCurrent().
+/// calling thread after construction and after MakeCurrent(). Contexts on different threads draw
+/// at the same time; one context is used by one thread at a time.
 class OsMesaContext {
  public:
   /// Throws std::runtime_error saying what is needed if Mesa cannot make the context.

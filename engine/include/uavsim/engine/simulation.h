@@ -137,6 +137,8 @@ class Simulation {
   const std::vector<DecisionRecord>& decisions() const { return decisions_; }
   /// Region states of every epoch that has begun: region_history()[k][r].
   const std::vector<std::vector<world::RegionState>>& region_history() const { return region_history_; }
+  /// Region states now: the current epoch's, or before the first step the first epoch's.
+  const std::vector<world::RegionState>& region_states() const { return events_.states(); }
   /// The normalized objective (epsilon 0.5) of the realized state at the end of each epoch.
   const std::vector<double>& epoch_objectives() const { return epoch_objectives_; }
   int uavs_alive() const;

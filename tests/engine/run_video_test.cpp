@@ -1,0 +1,84 @@
+// A run's videos drawn on several threads: the same bytes as on one, every frame in order.
+#include "uavsim/engine/run_video.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "support/files.h"
+#include "uavsim/engine/scenario.h"
+#include "uavsim/engine/simulation.h"
+#include "uavsim/render/video_writer.h"
+
+namespace uavsim::engine {
+namespace {
+
+using testing::ReadFile;
+using testing::ScratchDir;
+
+// 60 s of the paper scenario with 20 s epochs: 31 frames over three scenes, so each thread
+// builds scenes of its own as the epochs change.
+Scenario Short() {
+  return LoadPaperScenario({{"fleet.epoch_s", "20"}});
+}
+
+struct Video {
+  int frames = 0;
+  std::string bytes;
+};
+
+/// The overview (`onboard_uav` -1) or a UAV's video of `duration_s` of Short(), drawn on
+/// `threads`.
+Video Make(int threads, int onboard_uav, const std::filesystem::path& file,
+           double duration_s = 60.0) {
+  render::VideoWriter::QuietLibraryLogs();
+  const Scenario s = Short();
+  Simulation sim(s);
+  RunVideo video(s);
+  video.Sample(sim);
+  while (sim.time_s() < duration_s - 1e-9) {
+    sim.Step();
+    if (video.Due(sim)) video.Sample(sim);
+  }
+  Video v;
+  v.frames = onboard_uav < 0 ? video.Write(file, sim, threads)
+                             : video.WriteOnboard(file, sim, onboard_uav, threads);
+  v.bytes = ReadFile(file);
+  return v;
+}
+
+TEST(RunVideo, TheOverviewHasTheSameBytesOnOneThreadOrThree) {
+  const ScratchDir dir("run_video_overview");
+  const Video one = Make(1, -1, dir / "one.mp4"), three = Make(3, -1, dir / "three.mp4");
+  EXPECT_EQ(one.frames, 31);
+  EXPECT_EQ(three.frames, 31);
+  ASSERT_GT(one.bytes.size(), 1000u);
+  EXPECT_TRUE(one.bytes == three.bytes)
+      << "the video drawn on 3 threads differs from the one drawn on 1";
+}
+
+TEST(RunVideo, AnOnboardVideoHasTheSameBytesOnOneThreadOrTwo) {
+  const ScratchDir dir("run_video_onboard");
+  const Video one = Make(1, 2, dir / "one.mp4"), two = Make(2, 2, dir / "two.mp4");
+  EXPECT_EQ(one.frames, 31);
+  EXPECT_EQ(two.frames, 31);
+  ASSERT_GT(one.bytes.size(), 1000u);
+  EXPECT_TRUE(one.bytes == two.bytes)
+      << "the video drawn on 2 threads differs from the one drawn on 1";
+}
+
+TEST(RunVideo, AVideoOfARunNotYetStartedShowsItsFirstInstant) {
+  const ScratchDir dir("run_video_unstarted");
+  EXPECT_EQ(Make(2, -1, dir / "start.mp4", 0.0).frames, 1);
+}
+
+TEST(RunVideo, NeedsAThreadToDrawOn) {
+  const ScratchDir dir("run_video_no_thread");
+  EXPECT_THROW(Make(0, -1, dir / "none.mp4", 0.0), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.mp4"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.mp4.tmp"));
+}
+
+}  // namespace
+}  // namespace uavsim::engine
