@@ -40,6 +40,13 @@ constexpr double kGlowLiftM = 0.05;
 // A puff this faint changes no pixel by more than a few steps of 8-bit colour, yet fills as much
 // as any: it is left out.
 constexpr double kFaintestPuff = 0.04;
+// Smoke's level of detail: where a plume's neighbouring puffs are under a pixel apart on screen,
+// each run of kMergeBelowPx / spacing of them (kMostMerged at most) is drawn as its first puff with
+// the run's combined opacity. From 100 m a plume's puffs are 1-5 pixels apart and all drawn; from
+// the video's overview, a kilometre off, about one, and there the blended fill of the puffs it
+// saves is the dearest part of the frame (llvmpipe, ~17 ns a pixel).
+constexpr double kMergeBelowPx = 2.0;
+constexpr int kMostMerged = 4;
 // Level of detail: an instance whose bounding sphere projects to a radius under 8 pixels is drawn
 // from its model clustered to 3 x 3 x 3 cells (cells of 5 pixels at most, and the vertices move
 // less), which cuts trees, bushes and vehicles to a third of their triangles or less. Models
@@ -99,6 +106,30 @@ void InstanceAttributes(GLuint first_location, std::size_t first_instance, int v
         first_location + k, 4, GL_FLOAT, GL_FALSE, static_cast<GLsizei>(stride),
         reinterpret_cast<const void*>(first_instance * stride + k * 4 * sizeof(float)));
   }
+}
+
+/// Where puff `i` of plume `p` is at time `t_s`, how big, turned and opaque.
+struct PuffPlace {
+  Eigen::Vector3d centre;
+  double radius = 0.0;
+  double spin = 0.0;
+  double opacity = 0.0;
+};
+PuffPlace PlaceOf(const SmokePlume& plume, std::size_t p, int i, double t_s) {
+  const std::uint64_t key = (static_cast<std::uint64_t>(p) << 20) ^ static_cast<std::uint64_t>(i);
+  const double u =
+      static_cast<double>(i) / plume.puffs + plume.phase + t_s * plume.rise_mps / plume.height_m;
+  const double s = u - std::floor(u);  // height fraction along the plume, in [0, 1)
+  PuffPlace at;
+  at.radius = plume.base_radius_m + (plume.top_radius_m - plume.base_radius_m) * std::sqrt(s);
+  const Eigen::Vector3d jitter(Hash01(4 * key) - 0.5, Hash01(4 * key + 1) - 0.5, 0.0);
+  at.centre = plume.source_m +
+              Eigen::Vector3d(plume.drift_m.x() * s, plume.drift_m.y() * s, s * plume.height_m) +
+              jitter * (0.8 * at.radius) + Eigen::Vector3d(0, 0, 0.5 * at.radius);
+  // Fades in over the plume's first rise and out towards the top.
+  at.opacity = plume.opacity * std::min(1.0, s / plume.fade_in) * (1.0 - s) * (1.0 - s);
+  at.spin = kTwoPi * Hash01(4 * key + 2) + 0.1 * t_s * (Hash01(4 * key + 3) - 0.5);
+  return at;
 }
 
 }  // namespace
@@ -774,35 +805,39 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
   // Smoke: puffs climb from the source to the top, widening, drifting and fading; drawn back to
   // front.
   puffs_.clear();
+  const double focal_px = 0.5 * view.spec.height / std::tan(0.5 * view.spec.vertical_fov_rad);
   for (std::size_t p = 0; p < plumes_.size(); ++p) {
     const SmokePlume& plume = plumes_[p];
-    if (!frustum.SphereVisible(plume_bounds_[p].centre_W, plume_bounds_[p].radius_m)) continue;
-    for (int i = 0; i < plume.puffs; ++i) {
-      const std::uint64_t key =
-          (static_cast<std::uint64_t>(p) << 20) ^ static_cast<std::uint64_t>(i);
-      const double u =
-          static_cast<double>(i) / plume.puffs + plume.phase + t * plume.rise_mps / plume.height_m;
-      const double s = u - std::floor(u);  // height fraction along the plume, in [0, 1)
-      const double radius =
-          plume.base_radius_m + (plume.top_radius_m - plume.base_radius_m) * std::sqrt(s);
-      const Eigen::Vector3d jitter(Hash01(4 * key) - 0.5, Hash01(4 * key + 1) - 0.5, 0.0);
-      const Eigen::Vector3d centre =
-          plume.source_m +
-          Eigen::Vector3d(plume.drift_m.x() * s, plume.drift_m.y() * s, s * plume.height_m) +
-          jitter * (0.8 * radius) + Eigen::Vector3d(0, 0, 0.5 * radius);
-      // Fades in over the plume's first rise and out towards the top.
-      const double opacity =
-          plume.opacity * std::min(1.0, s / plume.fade_in) * (1.0 - s) * (1.0 - s);
+    if (plume.puffs <= 0 ||
+        !frustum.SphereVisible(plume_bounds_[p].centre_W, plume_bounds_[p].radius_m)) {
+      continue;
+    }
+    // Level of detail (kMergeBelowPx): runs of `merged` puffs drawn as one.
+    const double depth_m = (plume_bounds_[p].centre_W.cast<double>() - view.pose.p_WC).dot(forward);
+    const double spacing_px =
+        std::hypot(plume.height_m, plume.drift_m.norm()) / plume.puffs * focal_px / depth_m;
+    const int merged =
+        depth_m > 0.0 && spacing_px < kMergeBelowPx
+            ? std::clamp(static_cast<int>(kMergeBelowPx / spacing_px), 1, kMostMerged)
+            : 1;
+    for (int i = 0; i < plume.puffs; i += merged) {
+      const PuffPlace at = PlaceOf(plume, p, i, t);
+      double opacity = at.opacity;
+      if (merged > 1) {
+        double clear = 1.0;  // the fraction of light the run lets through
+        for (int j = i; j < std::min(i + merged, plume.puffs); ++j)
+          clear *= 1.0 - PlaceOf(plume, p, j, t).opacity;
+        opacity = 1.0 - clear;
+      }
       if (opacity < kFaintestPuff) continue;
-      const double spin = kTwoPi * Hash01(4 * key + 2) + 0.1 * t * (Hash01(4 * key + 3) - 0.5);
       Puff puff;
-      puff.depth_m = static_cast<float>((centre - view.pose.p_WC).dot(forward));
-      const float v[kSpriteFloats] = {static_cast<float>(centre.x()),
-                                      static_cast<float>(centre.y()),
-                                      static_cast<float>(centre.z()),
-                                      static_cast<float>(radius),
-                                      static_cast<float>(radius),
-                                      static_cast<float>(spin),
+      puff.depth_m = static_cast<float>((at.centre - view.pose.p_WC).dot(forward));
+      const float v[kSpriteFloats] = {static_cast<float>(at.centre.x()),
+                                      static_cast<float>(at.centre.y()),
+                                      static_cast<float>(at.centre.z()),
+                                      static_cast<float>(at.radius),
+                                      static_cast<float>(at.radius),
+                                      static_cast<float>(at.spin),
                                       static_cast<float>(first_smoke_layer_ + plume.texture),
                                       static_cast<float>(opacity),
                                       plume.tint.x(),
