@@ -122,6 +122,7 @@ struct VideoWriter::Encoder {
   int fps = 0;     // [frames/s]
   int frames = 0;
   bool finished = false;
+  int uncaught_at_open = 0;  // std::uncaught_exceptions() when the writer was made
 
   std::unique_ptr<AVFormatContext, FormatCloser> format;
   std::unique_ptr<AVCodecContext, CodecCloser> codec;
@@ -371,6 +372,7 @@ VideoWriter::VideoWriter(const std::filesystem::path& file, int width, int heigh
   encoder_->width = width;
   encoder_->height = height;
   encoder_->fps = fps;
+  encoder_->uncaught_at_open = std::uncaught_exceptions();
   try {
     encoder_->Open();
   } catch (...) {
@@ -381,6 +383,10 @@ VideoWriter::VideoWriter(const std::filesystem::path& file, int width, int heigh
 
 VideoWriter::~VideoWriter() {
   if (encoder_ == nullptr || encoder_->finished) return;
+  if (std::uncaught_exceptions() > encoder_->uncaught_at_open) {
+    encoder_->Discard();  // an error stopped the video half-way
+    return;
+  }
   try {
     Finish();
   } catch (...) {

@@ -192,6 +192,19 @@ TEST(VideoWriterTest, SolidColoursSurviveEncoding) {
   }
 }
 
+TEST(VideoWriterTest, AVideoAnErrorStopsHalfWayIsRemoved) {
+  ScratchDir dir("video_unwound");
+  const auto file = dir / "stopped.mp4";
+  try {
+    VideoWriter writer(file, kWidth, kHeight, kFps);
+    writer.AddFrame(QuadrantFrame());
+    throw std::runtime_error("the renderer failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_FALSE(std::filesystem::exists(file));
+  EXPECT_FALSE(std::filesystem::exists(dir / "stopped.mp4.tmp"));
+}
+
 TEST(VideoWriterTest, SameFramesGiveIdenticalBytes) {
   ScratchDir dir("video_determinism");
   WriteMovingVideo(dir / "a.mp4", 45);

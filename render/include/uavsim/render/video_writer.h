@@ -35,7 +35,9 @@ class VideoWriter {
   /// std::runtime_error with libav's reason and the path.
   explicit VideoWriter(const std::filesystem::path& file, int width = 1280, int height = 720,
                        int fps = 30);
-  /// Finishes the file if Finish has not run; never throws (an error then removes `<file>.tmp`).
+  /// Finishes the file if Finish has not run, unless an exception is unwinding the writer's
+  /// scope: the video it stopped half-way is then removed (`<file>.tmp`, never renamed). Never
+  /// throws (an error finishing removes `<file>.tmp` too).
   ~VideoWriter();
   VideoWriter(VideoWriter&&) noexcept;
   VideoWriter& operator=(VideoWriter&&) noexcept;
