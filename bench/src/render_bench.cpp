@@ -15,6 +15,7 @@
 #include "uavsim/engine/run_video.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
+#include "uavsim/render/dataset.h"
 #include "uavsim/render/raw_gl_loop.h"
 #include "uavsim/render/render_backend.h"
 #include "uavsim/render/scene_builder.h"
@@ -112,8 +113,8 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   // them (a new epoch changes only where fires and smoke are).
   layout.states = world::RegionEvents(s.events, s.map.region_count(), s.seed).states();
   for (const world::TowerSpec& t : s.towers) layout.towers.push_back({t.base_xy_m, t.height_m});
-  layout.layout_seed = s.seed;
-  layout.event_seed = s.seed;
+  layout.layout_seed = render::RunLayoutSeed(s.seed);  // a run's town and first fires
+  layout.event_seed = render::RunEventSeed(s.seed, 0);
   render::OsMesaBackend backend(assets);
   backend.SetScene(render::SceneBuilder(assets).Build(layout));
 

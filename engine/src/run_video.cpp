@@ -15,6 +15,7 @@
 
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/camera.h"
+#include "uavsim/render/dataset.h"
 #include "uavsim/render/render_backend.h"
 #include "uavsim/render/scene_builder.h"
 #include "uavsim/render/video_writer.h"
@@ -234,8 +235,7 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim, i
     render::SceneLayout layout;
     layout.map = scenario.map;
     for (const world::TowerSpec& t : scenario.towers) layout.towers.push_back({t.base_xy_m, t.height_m});
-    layout.layout_seed = scenario.seed;
-    layout.event_seed = scenario.seed + 1;
+    layout.layout_seed = render::RunLayoutSeed(scenario.seed);  // the dataset's town and fires
     int scene_epoch = -1;
     OverviewCamera overview(scenario.map);
     for (std::size_t k = 0; k < samples_.size(); ++k) {
@@ -245,6 +245,7 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim, i
         // it will find them.
         const auto& history = sim.region_history();
         layout.states = s.epoch < static_cast<int>(history.size()) ? history[s.epoch] : sim.region_states();
+        layout.event_seed = render::RunEventSeed(scenario.seed, s.epoch);
         scenes.push_back(builder.Build(layout));
         scene_epoch = s.epoch;
       }

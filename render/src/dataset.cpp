@@ -176,6 +176,12 @@ world::RegionState LabelOf(const SegmentationImage& segmentation) {
                        static_cast<long>(segmentation.width) * segmentation.height);
 }
 
+std::uint64_t RunLayoutSeed(std::uint64_t run_seed) { return Mix(run_seed, 1); }
+
+std::uint64_t RunEventSeed(std::uint64_t run_seed, int epoch) {
+  return Mix(Mix(run_seed, 2), static_cast<std::uint64_t>(epoch));
+}
+
 DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
                             const SceneBuilder& builder) {
   if (r.region_history.empty()) throw std::invalid_argument("WriteDataset: no region history");
@@ -184,8 +190,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
     if (static_cast<int>(states.size()) != r.map.region_count())
       throw std::invalid_argument("WriteDataset: region states do not match the map");
   }
-  const std::uint64_t layout_seed = Mix(r.seed, 1);
-  const std::uint64_t event_seed = Mix(r.seed, 2);
+  const std::uint64_t layout_seed = RunLayoutSeed(r.seed);
   const fs::path final_dir = r.out_dir / "dataset";
   const fs::path dir = r.out_dir / "dataset.partial";
   fs::remove_all(dir);
@@ -215,7 +220,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
                                   " has no region on the map");
     const int e = EpochOf(c);
     if (e != scene_epoch) {  // captures are sorted by epoch: one scene per epoch
-      backend.SetScene(BuildScene(r, builder, r.region_history[e], layout_seed, event_seed));
+      backend.SetScene(BuildScene(r, builder, r.region_history[e], layout_seed, RunEventSeed(r.seed, e)));
       scene_epoch = e;
     }
     const std::string tower_dir =

@@ -1,10 +1,13 @@
 // The dataset writer on the authored assets: ImageFolder layout, a manifest that agrees with the
-// files, byte-identical rewrites, fire frames labelled fire, other UAVs in the frames where the
-// fleet's track has them, and csv rows read back or refused.
+// files, byte-identical rewrites, fire frames labelled fire, a burning region's fires drawn anew
+// each epoch, other UAVs in the frames where the fleet's track has them, and csv rows read back
+// or refused.
 #include "uavsim/render/dataset.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -181,6 +184,51 @@ TEST_F(DatasetTest, AFireCaptureOverAFireRegionIsFire) {
   EXPECT_EQ(s.per_class[static_cast<int>(RegionState::kFire)], 2);
   EXPECT_TRUE(fs::exists(r.out_dir / "dataset" / "tower_0" / "fire" / "c5_f0.png"));
   EXPECT_TRUE(fs::exists(r.out_dir / "dataset" / "tower_0" / "fire" / "c5_f1.png"));
+}
+
+/// The fire box [x0, y0, x1, y1] of each manifest line, by file.
+std::map<std::string, std::array<double, 4>> FireBoxes(const fs::path& manifest) {
+  std::map<std::string, std::array<double, 4>> boxes;
+  std::ifstream in(manifest);
+  for (std::string line; std::getline(in, line);) {
+    std::array<double, 4> box{};
+    if (std::sscanf(Field(line, "fire_box").c_str(), "[%lf", &box[0]) != 1) continue;
+    const std::string text = line.substr(line.find("\"fire_box\":[") + 12);
+    if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf", &box[0], &box[1], &box[2], &box[3]) == 4) {
+      boxes[Field(line, "file")] = box;
+    }
+  }
+  return boxes;
+}
+
+double Iou(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  const double w = std::max(0.0, std::min(a[2], b[2]) - std::max(a[0], b[0]) + 1);
+  const double h = std::max(0.0, std::min(a[3], b[3]) - std::max(a[1], b[1]) + 1);
+  const auto area = [](const std::array<double, 4>& x) { return (x[2] - x[0] + 1) * (x[3] - x[1] + 1); };
+  return w * h / (area(a) + area(b) - w * h);
+}
+
+TEST_F(DatasetTest, ARegionThatKeepsBurningBurnsElsewhereInTheNextEpoch) {
+  DatasetRequest r = Request(root_ / "a");
+  r.region_history[1][1] = RegionState::kFire;  // region 1 burns in both epochs
+  // The same view of region 1 early and late in epoch 0, and early in epoch 1.
+  const Capture first = r.captures[0];
+  ASSERT_EQ(first.region, 1);
+  r.captures = {first, first, first};
+  r.captures[1].content = 6;
+  r.captures[1].t_s = 90.0;
+  r.captures[2].content = 7;
+  r.captures[2].t_s = 110.0;
+  for (Capture& c : r.captures) c.frames = 1;
+  r.test_frames_per_class = 0;
+  WriteDataset(r, backend_, builder_);
+  const auto boxes = FireBoxes(r.out_dir / "dataset" / "manifest.jsonl");
+  ASSERT_EQ(boxes.size(), 3u) << "each view should show fire";
+  const auto& early = boxes.at("tower_0/fire/c5_f0.png");
+  // Within an epoch the fires stay where they are (their flames flicker); the next epoch's are
+  // drawn anew.
+  EXPECT_GT(Iou(early, boxes.at("tower_0/fire/c6_f0.png")), 0.7);
+  EXPECT_LT(Iou(early, boxes.at("tower_0/fire/c7_f0.png")), 0.5);
 }
 
 FleetTrack::Fix Fix(double t_s, double x, double y, double z, bool dead = false) {

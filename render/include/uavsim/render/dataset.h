@@ -93,6 +93,14 @@ struct DatasetSummary {
   double render_s = 0.0;                 ///< wall time spent rendering and writing content frames
 };
 
+/// The seeds of a run's scenes, shared by its dataset and its videos so that both show the same
+/// town and the same fires. The town comes from the run's seed alone; each epoch's fires and smoke
+/// are drawn anew (where a region keeps burning from one epoch to the next, ten minutes later its
+/// fires burn elsewhere in it and its smoke drifts in that epoch's wind), so the frames a fixed
+/// route delivers epoch after epoch are not one view of one fire again and again.
+std::uint64_t RunLayoutSeed(std::uint64_t run_seed);
+std::uint64_t RunEventSeed(std::uint64_t run_seed, int epoch);
+
 /// Writes the dataset. The backend's scene is replaced. A previous `dataset/` is replaced as a
 /// whole once the new one is complete (it is written to `dataset.partial/` first). Throws
 /// std::invalid_argument on a request that does not fit the map, std::runtime_error if a file
