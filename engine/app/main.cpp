@@ -628,7 +628,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(8, 1024));
   train_cmd->add_option("--epochs", train.options.epochs, "Epochs (the paper: 20)")->check(CLI::Range(1, 10000))->capture_default_str();
   train_cmd->add_option("--batch", train.options.batch, "Batch size (the paper: 77)")->check(CLI::Range(1, 100000))->capture_default_str();
-  train_cmd->add_option("--lr", train.options.lr, "Adam's learning rate")->check(Positive("a learning rate"))->capture_default_str();
+  train_cmd->add_option("--lr", train.options.lr, "Adam's learning rate at the first batch")->check(Positive("a learning rate"))->capture_default_str();
+  train_cmd->add_option("--lr-schedule", train.options.lr_schedule, "cosine (from --lr down to 0 over the training) or constant")
+      ->check(CLI::IsMember({"cosine", "constant"}))->capture_default_str();
   train_cmd->add_option("--threads", train.options.threads, "CPU threads (default: all cores); the same count gives the same numbers")
       ->check(CLI::Range(1, 1024));
   train_cmd->add_option("--seed", train.options.seed, "Seed of the weights, the batch order and the augmentation")->capture_default_str();

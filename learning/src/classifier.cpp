@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
@@ -151,6 +152,18 @@ ImageSet ReadImageFolder(const fs::path& root, int size) {
   return set;
 }
 
+// Loshchilov and Hutter's cosine schedule, without restarts: large steps while the weights are far
+// from a minimum, small ones in the last epochs. On all delivered frames of two paper runs, 3e-3
+// with it scored 87.7 to 89.8 % (five trainings), 3e-3 held constant 83.6 to 88.3 %, Adam's 1e-3
+// held constant 84.8 and 87.7 % (docs/learning.md).
+double StepSize(const TrainingOptions& options, std::int64_t step, std::int64_t steps) {
+  if (options.lr_schedule == "constant") return options.lr;
+  if (options.lr_schedule == "cosine") {
+    return 0.5 * options.lr * (1.0 + std::cos(std::numbers::pi * static_cast<double>(step) / static_cast<double>(steps)));
+  }
+  throw std::invalid_argument("learning-rate schedule '" + options.lr_schedule + "'; allowed: cosine, constant");
+}
+
 namespace {
 
 TrainResult Train(const ImageSet& train, const ImageSet& test, const TrainingOptions& options,
@@ -173,6 +186,9 @@ TrainResult Train(const ImageSet& train, const ImageSet& test, const TrainingOpt
   std::vector<std::int64_t> order(static_cast<size_t>(train.count()));
   std::iota(order.begin(), order.end(), 0);
 
+  const std::int64_t batches_per_epoch = (train.count() + options.batch - 1) / options.batch;
+  std::int64_t step = 0;
+
   TrainResult result;
   const auto start = std::chrono::steady_clock::now();
   for (int epoch = 0; epoch < options.epochs; ++epoch) {
@@ -186,6 +202,9 @@ TrainResult Train(const ImageSet& train, const ImageSet& test, const TrainingOpt
       torch::Tensor x = Normalised(pixels.index_select(0, index));
       if (options.augment) x = Augmented(x, rng);
       const torch::Tensor y = labels.index_select(0, index);
+      // libtorch's Adam reads its step size from the parameter group's options at every step.
+      static_cast<torch::optim::AdamOptions&>(optimiser.param_groups()[0].options())
+          .lr(StepSize(options, step++, batches_per_epoch * options.epochs));
       const torch::Tensor logits = model->forward(x);
       const torch::Tensor loss = torch::nn::functional::cross_entropy(logits, y);
       optimiser.zero_grad();

@@ -42,8 +42,8 @@ ordered_json NumberOrNull(double x) { return std::isfinite(x) ? ordered_json(x) 
 
 ordered_json OptionsJson(const TrainingOptions& o) {
   return {{"model", o.model}, {"width", o.width}, {"input_size", o.input_size}, {"epochs", o.epochs},
-          {"batch", o.batch}, {"lr", o.lr},       {"threads", o.threads},        {"seed", o.seed},
-          {"augment", o.augment}, {"optimizer", "adam"}, {"loss", "cross_entropy"}};
+          {"batch", o.batch}, {"lr", o.lr},       {"lr_schedule", o.lr_schedule}, {"threads", o.threads},
+          {"seed", o.seed},   {"augment", o.augment}, {"optimizer", "adam"}, {"loss", "cross_entropy"}};
 }
 
 ImageSet Subset(const ImageSet& set, const std::vector<std::int64_t>& index) {

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <stdexcept>
 
 #include "support/files.h"
@@ -87,6 +89,22 @@ TEST(ClassifierTest, SameSeedAndThreadsGiveTheSameNumbers) {
   EXPECT_EQ(a.test_loss, b.test_loss);
   o.seed = 2;  // and the seed matters
   EXPECT_NE(TrainClassifier(train, test, o).epochs.front().loss, a.epochs.front().loss);
+  o.seed = 1;  // and so does the schedule: it changes the step size from the second batch on
+  o.lr_schedule = "constant";
+  EXPECT_NE(TrainClassifier(train, test, o).epochs.back().loss, a.epochs.back().loss);
+}
+
+TEST(ClassifierTest, TheCosineScheduleFallsFromTheRateToZero) {
+  TrainingOptions o;
+  o.lr = 0.004;
+  EXPECT_DOUBLE_EQ(StepSize(o, 0, 100), 0.004);
+  EXPECT_NEAR(StepSize(o, 50, 100), 0.002, 1e-15);  // cos(pi / 2) = 0, up to rounding of pi
+  EXPECT_NEAR(StepSize(o, 99, 100), 0.002 * (1.0 + std::cos(0.99 * std::numbers::pi)), 1e-15);
+  EXPECT_LT(StepSize(o, 99, 100), 0.001 * o.lr);  // the last batch steps at 0.025 % of the rate
+  o.lr_schedule = "constant";
+  EXPECT_EQ(StepSize(o, 99, 100), 0.004);
+  o.lr_schedule = "linear";
+  EXPECT_THROW(StepSize(o, 0, 100), std::invalid_argument);
 }
 
 TEST(ClassifierTest, RejectsBadInput) {

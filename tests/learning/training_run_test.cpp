@@ -73,6 +73,7 @@ TEST(TrainingRunTest, ReportsEveryTowerAndOneWithoutFrames) {
   EXPECT_TRUE(j["towers"][1]["test_accuracy"].is_null());
   EXPECT_EQ(j["towers"][1]["frames"], 0);
   EXPECT_EQ(j["batch"], 4);
+  EXPECT_EQ(j["lr_schedule"], "cosine");
 
   const std::string table = TrainingTable(report);
   EXPECT_NE(table.find("no frames, not trained"), std::string::npos) << table;

@@ -47,16 +47,24 @@ struct TrainingOptions {
   int input_size = 96;  ///< images are resampled to input_size x input_size
   // The paper's hyper-parameters (Table "Specification of training hyper-parameters"): Adam,
   // cross-entropy over a softmax, batch 77, 20 epochs, 3 classes. The paper gives no learning
-  // rate; 1e-3 is Adam's published default.
+  // rate; 3e-3 falling along a cosine beat Adam's published 1e-3, constant, by 0.4 to 5 points on
+  // all delivered frames of two paper runs (docs/learning.md).
   int epochs = 20;
   int batch = 77;
-  double lr = 1e-3;
+  double lr = 3e-3;  ///< Adam's step size at the first batch
+  /// "cosine": the step size falls along a half cosine from lr to 0 over the training;
+  /// "constant": lr throughout.
+  std::string lr_schedule = "cosine";
   int threads = 2;  ///< CPU threads of the tensor library; the same count gives the same numbers
   std::uint64_t seed = 1;  ///< weights, batch order and augmentation
   /// Random flips and quarter turns of the training images: a nadir view has no up, so these are
   /// views the camera could have taken.
   bool augment = true;
 };
+
+/// Adam's step size for batch `step` (0-based) of `steps` under options.lr and options.lr_schedule.
+/// Throws std::invalid_argument on a schedule other than cosine and constant.
+double StepSize(const TrainingOptions& options, std::int64_t step, std::int64_t steps);
 
 /// The default input size of a model: the small CNN reads 96 x 96, the published networks 224.
 int DefaultInputSize(const std::string& model);
