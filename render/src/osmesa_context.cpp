@@ -3,7 +3,6 @@
 #include <GL/osmesa.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <mutex>
@@ -23,15 +22,12 @@ std::mutex& LifetimeMutex() {
 }  // namespace
 
 OsMesaContext::OsMesaContext() {
-  // llvmpipe rasterises on LP_NUM_THREADS threads of its own (by default one a core), read once
-  // per process, when the first context is made. 0 rasterises on the calling thread instead: a
-  // 64 x 48 or 224 x 224 frame is one to a few 64-pixel tiles, and handing each frame to the
-  // rasteriser threads and waiting for them cost more than the drawing, worst on a loaded
-  // machine; the video overlaps its encoding with the next frame on a thread of the writer's, so
-  // both cores stay busy. Measured on 2 cores at load 3-4 (`bench render`, same build): vision
-  // 3.5x -> 4.6x real time, video 9.7 -> 11.5 frames/s, dataset frames no slower. A value the
-  // user set is kept.
-  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
+  // llvmpipe rasterises on LP_NUM_THREADS threads of its own, one a core unless the user sets
+  // it, read once per process: every context of the process queues its frames to one rasteriser.
+  // Left to Mesa: measured on 2 cores (`bench render`, same build, quiet machine), one a core
+  // against 0 (rasterising on the calling thread) gives dataset frames 371 against 283 frames/s
+  // and the video 22.9 against 18.0; only loops of tiny frames gain from 0 (the vision figure,
+  // 64 x 48: 6.0x against 3.9x real time), where handing each frame over costs more than drawing.
   // RGBA with 24-bit depth and no stencil or accumulation buffer; a core profile so the context
   // offers exactly the modern API the renderer uses. llvmpipe answers 3.3 with 4.5 core.
   const int attributes[] = {OSMESA_FORMAT,
