@@ -326,7 +326,12 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim, i
   };
   {
     std::vector<std::jthread> helpers;
-    for (int w = 1; w < threads; ++w) helpers.emplace_back(run, w);
+    try {
+      for (int w = 1; w < threads; ++w) helpers.emplace_back(run, w);
+    } catch (...) {
+      order.Fail();  // the threads started wait for frames no thread will draw
+      throw;
+    }
     run(0);
   }  // joined here
   for (const std::exception_ptr& e : errors) {

@@ -110,6 +110,7 @@ void InstanceAttributes(GLuint first_location, std::size_t first_instance, int v
 
 /// Where puff `i` of plume `p` is at time `t_s`, how big, turned and opaque.
 struct PuffPlace {
+  double rise = 0.0;  ///< height fraction along the plume, in [0, 1)
   Eigen::Vector3d centre;
   double radius = 0.0;
   double spin = 0.0;
@@ -121,6 +122,7 @@ PuffPlace PlaceOf(const SmokePlume& plume, std::size_t p, int i, double t_s) {
       static_cast<double>(i) / plume.puffs + plume.phase + t_s * plume.rise_mps / plume.height_m;
   const double s = u - std::floor(u);  // height fraction along the plume, in [0, 1)
   PuffPlace at;
+  at.rise = s;
   at.radius = plume.base_radius_m + (plume.top_radius_m - plume.base_radius_m) * std::sqrt(s);
   const Eigen::Vector3d jitter(Hash01(4 * key) - 0.5, Hash01(4 * key + 1) - 0.5, 0.0);
   at.centre = plume.source_m +
@@ -820,15 +822,19 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
         depth_m > 0.0 && spacing_px < kMergeBelowPx
             ? std::clamp(static_cast<int>(kMergeBelowPx / spacing_px), 1, kMostMerged)
             : 1;
-    for (int i = 0; i < plume.puffs; i += merged) {
+    for (int i = 0; i < plume.puffs;) {
       const PuffPlace at = PlaceOf(plume, p, i, t);
-      double opacity = at.opacity;
-      if (merged > 1) {
-        double clear = 1.0;  // the fraction of light the run lets through
-        for (int j = i; j < std::min(i + merged, plume.puffs); ++j)
-          clear *= 1.0 - PlaceOf(plume, p, j, t).opacity;
-        opacity = 1.0 - clear;
+      double clear = 1.0 - at.opacity;  // the fraction of light the run lets through
+      int next = i + 1;
+      // A run ends where the plume wraps round, from its top puff to its bottom one.
+      for (double rise = at.rise; next < std::min(i + merged, plume.puffs); ++next) {
+        const PuffPlace more = PlaceOf(plume, p, next, t);
+        if (more.rise < rise) break;
+        rise = more.rise;
+        clear *= 1.0 - more.opacity;
       }
+      const double opacity = next == i + 1 ? at.opacity : 1.0 - clear;
+      i = next;
       if (opacity < kFaintestPuff) continue;
       Puff puff;
       puff.depth_m = static_cast<float>((at.centre - view.pose.p_WC).dot(forward));

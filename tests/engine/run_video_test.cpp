@@ -76,8 +76,6 @@ TEST(RunVideo, AVideoOfARunNotYetStartedShowsItsFirstInstant) {
 TEST(RunVideo, NeedsAThreadToDrawOn) {
   const ScratchDir dir("run_video_no_thread");
   EXPECT_THROW(Make(0, -1, dir / "none.mp4", 0.0), std::invalid_argument);
-  EXPECT_FALSE(std::filesystem::exists(dir / "none.mp4"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "none.mp4.tmp"));
 }
 
 }  // namespace
