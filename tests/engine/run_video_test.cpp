@@ -48,24 +48,24 @@ Video Make(int threads, int onboard_uav, const std::filesystem::path& file,
   return v;
 }
 
-TEST(RunVideo, TheOverviewHasTheSameBytesOnOneThreadOrThree) {
-  const ScratchDir dir("run_video_overview");
-  const Video one = Make(1, -1, dir / "one.mp4"), three = Make(3, -1, dir / "three.mp4");
+/// The video drawn on one thread and on `threads`: the same 31 frames, the same bytes.
+void ExpectTheBytesOfOneThread(int onboard_uav, int threads, const std::string& name) {
+  const ScratchDir dir(name);
+  const Video one = Make(1, onboard_uav, dir / "one.mp4");
+  const Video more = Make(threads, onboard_uav, dir / "more.mp4");
   EXPECT_EQ(one.frames, 31);
-  EXPECT_EQ(three.frames, 31);
+  EXPECT_EQ(more.frames, 31);
   ASSERT_GT(one.bytes.size(), 1000u);
-  EXPECT_TRUE(one.bytes == three.bytes)
-      << "the video drawn on 3 threads differs from the one drawn on 1";
+  EXPECT_TRUE(one.bytes == more.bytes)
+      << "the video drawn on " << threads << " threads differs from the one drawn on 1";
+}
+
+TEST(RunVideo, TheOverviewHasTheSameBytesOnOneThreadOrThree) {
+  ExpectTheBytesOfOneThread(-1, 3, "run_video_overview");
 }
 
 TEST(RunVideo, AnOnboardVideoHasTheSameBytesOnOneThreadOrTwo) {
-  const ScratchDir dir("run_video_onboard");
-  const Video one = Make(1, 2, dir / "one.mp4"), two = Make(2, 2, dir / "two.mp4");
-  EXPECT_EQ(one.frames, 31);
-  EXPECT_EQ(two.frames, 31);
-  ASSERT_GT(one.bytes.size(), 1000u);
-  EXPECT_TRUE(one.bytes == two.bytes)
-      << "the video drawn on 2 threads differs from the one drawn on 1";
+  ExpectTheBytesOfOneThread(2, 2, "run_video_onboard");
 }
 
 TEST(RunVideo, AVideoOfARunNotYetStartedShowsItsFirstInstant) {
