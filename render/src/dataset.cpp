@@ -104,8 +104,7 @@ double Round(double x, double unit) { return std::round(x / unit) * unit + 0.0; 
 std::string ManifestLine(const std::string& file, RegionState label, int tower, int uav, int content,
                          int region, RegionState region_state, double t_s, const CameraSpec& spec,
                          const CameraPose& pose, const Counts& c) {
-  const double fy = spec.height / (2.0 * std::tan(spec.vertical_fov_rad / 2));
-  const double fx = fy;  // square pixels
+  const double fx = spec.focal_px(), fy = fx;
   char buf[1024];
   std::snprintf(
       buf, sizeof buf,

@@ -593,8 +593,7 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, FrameS
   for (std::vector<int>& v : visible_) v.clear();
   const Eigen::Vector3f eye_W = view.pose.p_WC.cast<float>();
   const Eigen::Vector3f forward_W = (view.pose.q_WC * Eigen::Vector3d::UnitZ()).cast<float>();
-  const float focal_px =
-      static_cast<float>(0.5 * view.spec.height / std::tan(0.5 * view.spec.vertical_fov_rad));
+  const float focal_px = static_cast<float>(view.spec.focal_px());
   for (const Cell& c : cells_) {
     if (c.count == 0) continue;
     if (!frustum.BoxVisible(c.lo, c.hi)) {
@@ -807,7 +806,7 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
   // Smoke: puffs climb from the source to the top, widening, drifting and fading; drawn back to
   // front.
   puffs_.clear();
-  const double focal_px = 0.5 * view.spec.height / std::tan(0.5 * view.spec.vertical_fov_rad);
+  const double focal_px = view.spec.focal_px();
   for (std::size_t p = 0; p < plumes_.size(); ++p) {
     const SmokePlume& plume = plumes_[p];
     if (plume.puffs <= 0 ||

@@ -5,6 +5,8 @@
 // [i, i + 1) x [j, j + 1) and its centre is (i + 0.5, j + 0.5).
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <numbers>
@@ -23,6 +25,8 @@ struct CameraSpec {
   double gimbal_pitch_rad = -std::numbers::pi / 2;
 
   double aspect() const { return static_cast<double>(width) / height; }
+  /// The focal length in pixels (square pixels: fx = fy).
+  double focal_px() const { return 0.5 * height / std::tan(0.5 * vertical_fov_rad); }
 };
 
 /// Where a camera is and how it is turned: p_WC, and q_WC taking C vectors to W.
