@@ -40,13 +40,13 @@ constexpr double kGlowLiftM = 0.05;
 // A puff this faint changes no pixel by more than a few steps of 8-bit colour, yet fills as much
 // as any: it is left out.
 constexpr double kFaintestPuff = 0.04;
-// Smoke's level of detail: where a plume's neighbouring puffs are under a pixel apart on screen,
-// each run of kMergeBelowPx / spacing of them (kMostMerged at most) is drawn as its first puff with
-// the run's combined opacity. From 100 m a plume's puffs are 1-5 pixels apart and all drawn; from
-// the video's overview, a kilometre off, about one, and there the blended fill of the puffs it
-// saves is the dearest part of the frame (llvmpipe, ~17 ns a pixel).
-constexpr double kMergeBelowPx = 2.0;
-constexpr int kMostMerged = 4;
+// Smoke's level of detail: where a plume's neighbouring puffs are closer on screen than the
+// camera's `smoke_merge_px`, each run of smoke_merge_px / spacing of them (kMostMerged at most) is
+// drawn as one puff at the run's mean place and size, with its combined opacity. From 100 m a
+// plume's puffs are 2-5 pixels apart, so the dataset's 2 pixels merge none; from the video's
+// overview, a kilometre off, they are 1-2.5 pixels apart and every pixel of a plume lies under
+// 10-20 puffs, whose blended fill is the dearest part of the frame (llvmpipe, ~17 ns a pixel).
+constexpr int kMostMerged = 8;
 // Level of detail: an instance whose bounding sphere projects to a radius under 8 pixels is drawn
 // from its model clustered to 3 x 3 x 3 cells (cells of 5 pixels at most, and the vertices move
 // less), which cuts trees, bushes and vehicles to a third of their triangles or less. Models
@@ -813,28 +813,33 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
         !frustum.SphereVisible(plume_bounds_[p].centre_W, plume_bounds_[p].radius_m)) {
       continue;
     }
-    // Level of detail (kMergeBelowPx): runs of `merged` puffs drawn as one.
+    // Level of detail (smoke_merge_px): runs of `merged` puffs drawn as one.
     const double depth_m = (plume_bounds_[p].centre_W.cast<double>() - view.pose.p_WC).dot(forward);
     const double spacing_px =
         std::hypot(plume.height_m, plume.drift_m.norm()) / plume.puffs * focal_px / depth_m;
-    const int merged =
-        depth_m > 0.0 && spacing_px < kMergeBelowPx
-            ? std::clamp(static_cast<int>(kMergeBelowPx / spacing_px), 1, kMostMerged)
-            : 1;
+    const double merge_px = view.spec.smoke_merge_px;
+    const int merged = depth_m > 0.0 && spacing_px < merge_px
+                           ? std::clamp(static_cast<int>(merge_px / spacing_px), 1, kMostMerged)
+                           : 1;
     for (int i = 0; i < plume.puffs;) {
-      const PuffPlace at = PlaceOf(plume, p, i, t);
-      double clear = 1.0 - at.opacity;  // the fraction of light the run lets through
+      PuffPlace at = PlaceOf(plume, p, i, t);
       int next = i + 1;
       // A run ends where the plume wraps round, from its top puff to its bottom one.
       for (double rise = at.rise; next < std::min(i + merged, plume.puffs); ++next) {
         const PuffPlace more = PlaceOf(plume, p, next, t);
         if (more.rise < rise) break;
         rise = more.rise;
-        clear *= 1.0 - more.opacity;
+        at.opacity += more.opacity;
+        at.centre += more.centre;
+        at.radius += more.radius;
       }
-      const double opacity = next == i + 1 ? at.opacity : 1.0 - clear;
+      // The run as one puff of its mean place, size and opacity, standing for `run` layers.
+      const int run = next - i;
+      at.opacity /= run;
+      at.centre /= run;
+      at.radius /= run;
       i = next;
-      if (opacity < kFaintestPuff) continue;
+      if (1.0 - std::pow(1.0 - at.opacity, run) < kFaintestPuff) continue;
       Puff puff;
       puff.depth_m = static_cast<float>((at.centre - view.pose.p_WC).dot(forward));
       const float v[kSpriteFloats] = {static_cast<float>(at.centre.x()),
@@ -844,11 +849,11 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
                                       static_cast<float>(at.radius),
                                       static_cast<float>(at.spin),
                                       static_cast<float>(first_smoke_layer_ + plume.texture),
-                                      static_cast<float>(opacity),
+                                      static_cast<float>(at.opacity),
                                       plume.tint.x(),
                                       plume.tint.y(),
                                       plume.tint.z(),
-                                      0.0f};
+                                      static_cast<float>(run)};
       std::copy(v, v + kSpriteFloats, puff.data.begin());
       puffs_.push_back(puff);
     }

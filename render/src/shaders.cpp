@@ -86,7 +86,7 @@ const char* const kSpriteVertex = R"(
 layout(location = 0) in vec2 a_corner;    // [-1, 1]^2
 layout(location = 1) in vec4 i_centre;    // xyz, half height
 layout(location = 2) in vec4 i_shape;     // half width, rotation [rad], layer, opacity
-layout(location = 3) in vec4 i_tint;      // rgb, w unused
+layout(location = 3) in vec4 i_tint;      // rgb, layers (merged smoke puffs; 0 or 1: one)
 
 uniform mat4 u_view_proj;
 // The sprite's plane: the camera's for billboards, the ground's for decals.
@@ -100,6 +100,7 @@ out vec2 v_uv;
 flat out float v_layer;
 flat out float v_opacity;
 flat out vec3 v_tint;
+flat out float v_layers;
 
 void main() {
   float c = cos(i_shape.y), s = sin(i_shape.y);
@@ -111,6 +112,7 @@ void main() {
   v_layer = i_shape.z;
   v_opacity = i_shape.w;
   v_tint = i_tint.rgb;
+  v_layers = i_tint.w;
   gl_Position = u_view_proj * vec4(world, 1.0);
 }
 )";
@@ -121,6 +123,7 @@ in vec2 v_uv;
 flat in float v_layer;
 flat in float v_opacity;
 flat in vec3 v_tint;
+flat in float v_layers;
 
 uniform sampler2DArray u_sprites;
 uniform int u_mode;  // 0 emissive (flames, embers), 1 added light (glow), 2 lit (smoke)
@@ -135,6 +138,8 @@ layout(location = 1) out vec4 o_class;
 void main() {
   vec4 t = texture(u_sprites, vec3(v_uv, v_layer));
   float a = t.a * v_opacity;
+  // A run of merged puffs lets through what its layers would, one behind the other.
+  if (v_layers > 1.0) a = 1.0 - pow(1.0 - a, v_layers);
   if (a < 0.002) discard;  // under half a step of 8-bit colour
   if (u_mode == 1) {
     o_colour = vec4(t.rgb * v_tint * (a * v_clear), 0.0);

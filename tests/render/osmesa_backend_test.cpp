@@ -207,6 +207,45 @@ TEST_F(OsMesaBackendTest, SegmentationFollowsTheMaterials) {
   EXPECT_EQ(class_at({66.0, 64.0, 110.0}), SegClass::kBackground);
 }
 
+TEST_F(OsMesaBackendTest, ADistantPlumeDrawnInMergedRunsKeepsItsLook) {
+  SceneSpec scene = OneRegion();
+  SmokePlume plume;
+  plume.source_m = {62.5, 62.5, 0.0};
+  plume.puffs = 24;  // 1.7 m apart: 1.6 pixels from 400 m away
+  scene.smoke = {plume};
+  // From 400 m south, nearly level, at the video overview's lens.
+  CameraView view = Gimbal({62.5, -340.0, 25.0}, kPi / 2, -2.0 * kPi / 180);
+  view.spec.width = 640;
+  view.spec.height = 360;
+  view.spec.vertical_fov_rad = 50.0 * kPi / 180;
+  view.spec.smoke_merge_px = 0.0;  // every puff drawn
+  const Frame each = Render(scene, ClearNoon(), view);
+  view.spec.smoke_merge_px = 6.0;
+  const Frame merged = Render(scene, ClearNoon(), view);
+
+  EXPECT_LT(merged.stats.sprites_drawn, each.stats.sprites_drawn / 2);
+  int smoke_each = 0, smoke_merged = 0;
+  double rgb_error = 0.0;
+  for (int i = 0; i < view.spec.width * view.spec.height; ++i) {
+    smoke_each += each.segmentation.class_id[i] == static_cast<int>(SegClass::kSmoke);
+    smoke_merged += merged.segmentation.class_id[i] == static_cast<int>(SegClass::kSmoke);
+    for (int c = 0; c < 3; ++c) rgb_error += std::abs(each.rgb.rgb[3 * i + c] - merged.rgb.rgb[3 * i + c]);
+  }
+  ASSERT_GT(smoke_each, 500);
+  // The plume covers about as much, and its colour over it stays within a few steps.
+  EXPECT_NEAR(smoke_merged, smoke_each, 0.15 * smoke_each);
+  EXPECT_LT(rgb_error / (3.0 * smoke_each), 8.0);
+
+  // From survey altitude over the plume the puffs are over 2 pixels apart: the default merges none.
+  const CameraView above = Gimbal({62.5, 62.5, 100.0});
+  Frame near = Render(scene, ClearNoon(), above);
+  const int sprites = near.stats.sprites_drawn;
+  CameraView unmerged = above;
+  unmerged.spec.smoke_merge_px = 0.0;
+  near = Render(scene, ClearNoon(), unmerged);
+  EXPECT_EQ(near.stats.sprites_drawn, sprites);
+}
+
 TEST_F(OsMesaBackendTest, DepthIsTheDistanceAlongTheOpticalAxis) {
   const SceneSpec scene = OneRegion();
   const Frame nadir = Render(scene, ClearNoon(), Gimbal({62.5, 62.5, 100.0}));

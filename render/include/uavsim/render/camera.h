@@ -23,6 +23,9 @@ struct CameraSpec {
   double far_m = 4000.0;  ///< far clip plane; a 1250 m map seen across its diagonal
   /// Gimbal pitch from the horizontal, negative down: -pi/2 is nadir.
   double gimbal_pitch_rad = -std::numbers::pi / 2;
+  /// Smoke's level of detail: a plume's puffs closer together than this on screen [pixels] are
+  /// drawn in runs, each as one puff. 2 merges none in a dataset frame from survey altitude.
+  double smoke_merge_px = 2.0;
 
   double aspect() const { return static_cast<double>(width) / height; }
   /// The focal length in pixels (square pixels: fx = fy).
