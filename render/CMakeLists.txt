@@ -9,6 +9,7 @@ add_library(uavsim_render
   src/gl_program.cpp
   src/gl_scene.cpp
   src/null_backend.cpp
+  src/render_backend.cpp
   src/osmesa_backend.cpp
   src/osmesa_context.cpp
   src/png_io.cpp

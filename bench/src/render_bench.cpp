@@ -45,32 +45,35 @@ struct Shot {
   double t_s = 0.0;
 };
 
-/// Every UAV's gimbal camera at the vision resolution, drawn from the simulation as it stands.
-/// The snapshot and frame buffers are kept between calls, as a vision loop would keep them.
+/// Every UAV's gimbal camera at the vision resolution, drawn from the simulation as it stands, all
+/// in one call. The snapshot and frame buffers are kept between calls, as a vision loop would keep
+/// them.
 class FleetCameras {
  public:
-  explicit FleetCameras(render::RenderBackend& backend) : backend_(backend) {
-    view_.spec.width = kVisionWidth;
-    view_.spec.height = kVisionHeight;
-  }
+  explicit FleetCameras(render::RenderBackend& backend) : backend_(backend) {}
 
   void Render(const engine::Simulation& sim) {
     snapshot_.t_s = sim.time_s();
     snapshot_.uavs.clear();
     for (const engine::UavState& u : sim.uavs()) snapshot_.uavs.push_back({u.body.p_W, u.body.q_WB});
+    views_.resize(snapshot_.uavs.size());
+    frames_.resize(snapshot_.uavs.size());
     for (int j = 0; j < static_cast<int>(snapshot_.uavs.size()); ++j) {
+      render::CameraView& view = views_[j];
+      view.spec.width = kVisionWidth;
+      view.spec.height = kVisionHeight;
       const render::UavPose& u = snapshot_.uavs[j];
-      view_.pose = render::GimbalCameraPose(u.p_W, u.q_WB, view_.spec.gimbal_pitch_rad);
-      view_.hidden_uav = j;
-      backend_.Render(snapshot_, view_, {true, true}, &frame_);
+      view.pose = render::GimbalCameraPose(u.p_W, u.q_WB, view.spec.gimbal_pitch_rad);
+      view.hidden_uav = j;
     }
+    backend_.RenderViews(snapshot_, views_, {true, true}, frames_);
   }
 
  private:
   render::RenderBackend& backend_;
-  render::CameraView view_;
   render::SceneSnapshot snapshot_;
-  render::Frame frame_;
+  std::vector<render::CameraView> views_;
+  std::vector<render::Frame> frames_;
 };
 
 /// Wall time [s] of one flight from the start to camera tick `camera_ticks` (at kVisionFps),

@@ -187,12 +187,11 @@ GlScene::GlScene(AssetLibrary& assets)
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 
-  // Meshes: vertex attributes 0-2 from the mesh buffer, per-instance 3-5 from the instance
-  // buffer (their offsets are set per draw).
+  // Meshes: vertex attributes 0-2 from the mesh buffer, per-instance 3-5 from a stream's instance
+  // buffer (bound, with their offsets, per draw).
   glGenVertexArrays(1, &mesh_vao_);
   glGenBuffers(1, &mesh_vbo_);
   glGenBuffers(1, &mesh_ibo_);
-  glGenBuffers(1, &instance_vbo_);
   glBindVertexArray(mesh_vao_);
   glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ibo_);
@@ -205,29 +204,25 @@ GlScene::GlScene(AssetLibrary& assets)
                         reinterpret_cast<const void*>(offsetof(Vertex, normal)));
   glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex),
                         reinterpret_cast<const void*>(offsetof(Vertex, uv)));
-  glBindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
   for (GLuint k = 3; k < 6; ++k) {
     glEnableVertexAttribArray(k);
     glVertexAttribDivisor(k, 1);
   }
-  InstanceAttributes(3, 0, 3);
 
-  // Sprites: a unit quad (triangle strip) and per-instance attributes 1-3.
+  // Sprites: a unit quad (triangle strip) and per-instance attributes 1-3 from a stream's sprite
+  // buffer (bound per draw).
   const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};
   glGenVertexArrays(1, &sprite_vao_);
   glGenBuffers(1, &quad_vbo_);
-  glGenBuffers(1, &sprite_vbo_);
   glBindVertexArray(sprite_vao_);
   glBindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
   glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
-  glBindBuffer(GL_ARRAY_BUFFER, sprite_vbo_);
   for (GLuint k = 1; k < 4; ++k) {
     glEnableVertexAttribArray(k);
     glVertexAttribDivisor(k, 1);
   }
-  InstanceAttributes(1, 0, 3);
   glBindVertexArray(0);
 }
 
@@ -235,8 +230,12 @@ GlScene::~GlScene() {
   for (const auto& [texture, id] : textures_) glDeleteTextures(1, &id);
   const GLuint textures[] = {white_texture_, effects_array_};
   glDeleteTextures(2, textures);
-  const GLuint buffers[] = {mesh_vbo_, mesh_ibo_, instance_vbo_, quad_vbo_, sprite_vbo_};
-  glDeleteBuffers(5, buffers);
+  for (const StreamBuffers& s : streams_) {
+    const GLuint buffers[] = {s.instances, s.sprites};
+    glDeleteBuffers(2, buffers);
+  }
+  const GLuint buffers[] = {mesh_vbo_, mesh_ibo_, quad_vbo_};
+  glDeleteBuffers(3, buffers);
   const GLuint arrays[] = {mesh_vao_, sprite_vao_};
   glDeleteVertexArrays(2, arrays);
 }
@@ -555,19 +554,35 @@ void GlScene::SetScene(const SceneSpec& scene) {
   for (std::size_t m = 0; m < meshes_.size(); ++m) visible_[m].reserve(per_mesh[m]);
   mesh_offsets_.assign(meshes_.size(), 0);
   uav_instances_.reserve(kUavHeadroom);
-  instance_capacity_ = instances_.size() + kUavHeadroom;
-  instance_staging_.reserve(instance_capacity_ * kInstanceFloats);
-  glBindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
-  glBufferData(GL_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(instance_capacity_ * kInstanceFloats * sizeof(float)),
-               nullptr, GL_STREAM_DRAW);
+  scene_instances_ = instances_.size() + kUavHeadroom;
+  instance_staging_.reserve(scene_instances_ * kInstanceFloats);
   puffs_.reserve(puffs);
-  sprite_capacity_ = std::max<std::size_t>(sprites, 1);
-  sprite_staging_.reserve(sprite_capacity_ * kSpriteFloats);
-  glBindBuffer(GL_ARRAY_BUFFER, sprite_vbo_);
-  glBufferData(GL_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(sprite_capacity_ * kSpriteFloats * sizeof(float)), nullptr,
-               GL_STREAM_DRAW);
+  scene_sprites_ = sprites;
+  sprite_staging_.reserve(scene_sprites_ * kSpriteFloats);
+}
+
+GlScene::StreamBuffers& GlScene::Stream(int index) {
+  if (index < 0) throw std::invalid_argument("stream " + std::to_string(index) + " (from 0)");
+  while (static_cast<int>(streams_.size()) <= index) {
+    StreamBuffers s;
+    glGenBuffers(1, &s.instances);
+    glGenBuffers(1, &s.sprites);
+    streams_.push_back(s);
+  }
+  return streams_[index];
+}
+
+void GlScene::Upload(GLuint buffer, const std::vector<float>& data, int floats,
+                     std::size_t count_hint, std::size_t* capacity) {
+  glBindBuffer(GL_ARRAY_BUFFER, buffer);
+  const std::size_t count = data.size() / floats;
+  if (count > *capacity) {
+    *capacity = std::max(count, count_hint);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(*capacity * floats * sizeof(float)),
+                 nullptr, GL_STREAM_DRAW);
+  }
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(data.size() * sizeof(float)),
+                  data.data());
 }
 
 std::array<float, 3> GlScene::Background(const SceneSnapshot& snapshot) const {
@@ -583,8 +598,10 @@ void GlScene::LabelSmoke(const std::vector<std::uint8_t>& coverage, Segmentation
   }
 }
 
-void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, FrameStats* stats) {
+void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int stream,
+                   FrameStats* stats) {
   *stats = FrameStats{};
+  StreamBuffers& buffers = Stream(stream);
   const Eigen::Matrix4d view_proj = ProjectionMatrix(view.spec) * ViewMatrix(view.pose);
   const Frustum frustum(view_proj);
 
@@ -650,15 +667,8 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, FrameS
       staged += uav_instances_.size();
     }
   }
-  glBindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
-  if (staged > instance_capacity_) {
-    instance_capacity_ = staged;
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(staged * kInstanceFloats * sizeof(float)),
-                 nullptr, GL_STREAM_DRAW);
-  }
-  glBufferSubData(GL_ARRAY_BUFFER, 0,
-                  static_cast<GLsizeiptr>(instance_staging_.size() * sizeof(float)),
-                  instance_staging_.data());
+  Upload(buffers.instances, instance_staging_, kInstanceFloats, scene_instances_,
+         &buffers.instance_capacity);
 
   const SunLight sun = SunAt(snapshot.atmosphere.hour);
   const Eigen::Vector3f haze = HazeColour(snapshot.atmosphere, sun);
@@ -687,7 +697,7 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, FrameS
   DrawMeshes(mesh_uniforms_, false, stats);
   DrawMeshes(cutout_uniforms_, true, stats);
   glDisable(GL_CULL_FACE);
-  DrawSprites(snapshot, view, view_proj, stats);
+  DrawSprites(snapshot, view, view_proj, buffers, stats);
   glBindVertexArray(0);
 }
 
@@ -733,7 +743,8 @@ void GlScene::DrawMeshes(const MeshUniforms& u, bool cutout, FrameStats* stats) 
 }
 
 void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
-                          const Eigen::Matrix4d& view_proj, FrameStats* stats) {
+                          const Eigen::Matrix4d& view_proj, StreamBuffers& stream,
+                          FrameStats* stats) {
   const double t = snapshot.t_s;
   const Frustum frustum(view_proj);
   const Eigen::Vector3d forward = view.pose.q_WC * Eigen::Vector3d::UnitZ();
@@ -865,16 +876,7 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
   const int sprites = embers + glows + flames + static_cast<int>(puffs_.size());
   if (sprites == 0) return;
 
-  glBindBuffer(GL_ARRAY_BUFFER, sprite_vbo_);
-  if (static_cast<std::size_t>(sprites) > sprite_capacity_) {
-    sprite_capacity_ = sprites;
-    glBufferData(GL_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(sprite_capacity_ * kSpriteFloats * sizeof(float)), nullptr,
-                 GL_STREAM_DRAW);
-  }
-  glBufferSubData(GL_ARRAY_BUFFER, 0,
-                  static_cast<GLsizeiptr>(sprite_staging_.size() * sizeof(float)),
-                  sprite_staging_.data());
+  Upload(stream.sprites, sprite_staging_, kSpriteFloats, scene_sprites_, &stream.sprite_capacity);
 
   const SunLight sun = SunAt(snapshot.atmosphere.hour);
   const SpriteUniforms& u = sprite_uniforms_;

@@ -27,9 +27,12 @@ class GlScene {
   void SetScene(const SceneSpec& scene);
   /// The clear colour for this snapshot's light and haze.
   std::array<float, 3> Background(const SceneSnapshot& snapshot) const;
-  /// Draws into the bound framebuffer, which is cleared and sized to `view.spec`. The colour
-  /// buffer's alpha is left holding the smoke's coverage of each pixel.
-  void Draw(const SceneSnapshot& snapshot, const CameraView& view, FrameStats* stats);
+  /// Draws into the bound framebuffer's viewport, which is cleared and sized to `view.spec`. The
+  /// colour buffer's alpha is left holding the smoke's coverage of each pixel. `stream` picks the
+  /// buffers the frame's instances and sprites are uploaded to: views drawn into one framebuffer
+  /// before it is read need one each (0, 1, ...), or llvmpipe draws the views queued so far
+  /// before it lets their data be overwritten.
+  void Draw(const SceneSnapshot& snapshot, const CameraView& view, int stream, FrameStats* stats);
 
   /// Relabels as smoke every pixel the smoke covers enough (`coverage` is the colour buffer's
   /// alpha, top row first): from 40% coverage the ground beneath is mostly washed out.
@@ -90,6 +93,13 @@ class GlScene {
     GLint view_proj, eye, sun_dir, sun_rgb, ambient_rgb, haze_rgb, haze_density;
     GLint diffuse, emissive, emissive_only, macro, class_value;
   };
+  /// One stream's upload buffers and how many instances and sprites they hold.
+  struct StreamBuffers {
+    GLuint instances = 0;
+    GLuint sprites = 0;
+    std::size_t instance_capacity = 0;
+    std::size_t sprite_capacity = 0;
+  };
   struct SpriteUniforms {
     GLint view_proj, axis_right, axis_up, eye, haze_density, light, haze_rgb;
     GLint mode, class_value, class_opacity;
@@ -104,7 +114,13 @@ class GlScene {
                    const Eigen::Vector3d& scale, std::vector<Instance>* out) const;
   void DrawMeshes(const MeshUniforms& u, bool cutout, FrameStats* stats);
   void DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
-                   const Eigen::Matrix4d& view_proj, FrameStats* stats);
+                   const Eigen::Matrix4d& view_proj, StreamBuffers& stream, FrameStats* stats);
+  /// Stream `index`, made on first use.
+  StreamBuffers& Stream(int index);
+  /// Binds `buffer` as the array buffer and uploads `data`, records of `floats` floats, into it;
+  /// its storage (`capacity` records) grows, to `count_hint` at the least, if it is too small.
+  static void Upload(GLuint buffer, const std::vector<float>& data, int floats,
+                     std::size_t count_hint, std::size_t* capacity);
 
   AssetLibrary& assets_;
   GlProgram mesh_program_;
@@ -120,10 +136,11 @@ class GlScene {
   Model scorch_disc_;                            ///< generated, drawn with `ground_burnt`
   Model ground_grid_;                            ///< the ground tile, subdivided
 
-  GLuint mesh_vao_ = 0, mesh_vbo_ = 0, mesh_ibo_ = 0, instance_vbo_ = 0;
-  GLuint sprite_vao_ = 0, quad_vbo_ = 0, sprite_vbo_ = 0;
-  std::size_t instance_capacity_ = 0;  ///< instances the instance buffer holds
-  std::size_t sprite_capacity_ = 0;
+  GLuint mesh_vao_ = 0, mesh_vbo_ = 0, mesh_ibo_ = 0;
+  GLuint sprite_vao_ = 0, quad_vbo_ = 0;
+  std::vector<StreamBuffers> streams_;
+  std::size_t scene_instances_ = 0;  ///< the most instances a frame of the scene draws, UAVs aside
+  std::size_t scene_sprites_ = 0;    ///< the most sprites
   // Effects: one texture array of flame frames, ember, glow and smoke puffs, in that order.
   GLuint effects_array_ = 0;
   std::vector<std::string> effect_files_;

@@ -92,19 +92,28 @@ Framebuffer::~Framebuffer() {
   glDeleteFramebuffers(1, &fbo_);
 }
 
-void Framebuffer::Resize(int width, int height) {
-  if (width == width_ && height == height_) return;
+int Framebuffer::MaxSize() {
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  return max_size;
+}
+
+void Framebuffer::CheckSize(int width, int height) {
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("frame size " + std::to_string(width) + " x " +
                                 std::to_string(height) + " (must be positive)");
   }
-  GLint max_size = 0;
-  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  const int max_size = MaxSize();
   if (width > max_size || height > max_size) {
     throw std::invalid_argument("frame size " + std::to_string(width) + " x " +
                                 std::to_string(height) + " exceeds the renderer's " +
                                 std::to_string(max_size));
   }
+}
+
+void Framebuffer::Resize(int width, int height) {
+  if (width == width_ && height == height_) return;
+  CheckSize(width, height);
   width_ = width;
   height_ = height;
   const auto storage = [&](GLuint rb, GLenum format) {
@@ -127,11 +136,17 @@ void Framebuffer::Resize(int width, int height) {
   staging_depth_.resize(static_cast<std::size_t>(width) * height);
 }
 
-void Framebuffer::BindAndClear(const std::array<float, 3>& background_rgb, bool segmentation) {
+void Framebuffer::Bind(bool segmentation) {
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   glDrawBuffers(segmentation ? 2 : 1, buffers);
-  glViewport(0, 0, width_, height_);
+}
+
+void Framebuffer::Clear(const PixelRect& area, const std::array<float, 3>& background_rgb,
+                        bool segmentation) {
+  glViewport(area.x, area.y, area.width, area.height);
+  glScissor(area.x, area.y, area.width, area.height);
+  glEnable(GL_SCISSOR_TEST);
   const float colour[] = {background_rgb[0], background_rgb[1], background_rgb[2], 0.0f};
   const float background_class[] = {0.0f, 0.0f, 0.0f, 0.0f};
   const float far_depth = 1.0f;
@@ -140,44 +155,47 @@ void Framebuffer::BindAndClear(const std::array<float, 3>& background_rgb, bool 
   glClearBufferfv(GL_DEPTH, 0, &far_depth);
 }
 
-void Framebuffer::ReadColour(RgbImage* image, std::vector<std::uint8_t>* alpha) {
+void Framebuffer::ReadColour(const PixelRect& area, RgbImage* image,
+                             std::vector<std::uint8_t>* alpha) {
+  const int w = area.width, h = area.height;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   // RGBA is the read-back Mesa copies straight from its tiles; RGB and alpha are split below.
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, staging_bytes_.data());
-  image->width = width_;
-  image->height = height_;
-  image->rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
-  if (alpha != nullptr) alpha->resize(static_cast<std::size_t>(width_) * height_);
-  for (int y = 0; y < height_; ++y) {
+  glReadPixels(area.x, area.y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, staging_bytes_.data());
+  image->width = w;
+  image->height = h;
+  image->rgb.resize(static_cast<std::size_t>(w) * h * 3);
+  if (alpha != nullptr) alpha->resize(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
     // GL rows run bottom up; images are stored top row first.
-    const std::uint8_t* src =
-        staging_bytes_.data() + static_cast<std::size_t>(height_ - 1 - y) * width_ * 4;
-    std::uint8_t* dst = image->rgb.data() + static_cast<std::size_t>(y) * width_ * 3;
-    for (int x = 0; x < width_; ++x) {
+    const std::uint8_t* src = staging_bytes_.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
+    std::uint8_t* dst = image->rgb.data() + static_cast<std::size_t>(y) * w * 3;
+    for (int x = 0; x < w; ++x) {
       dst[3 * x + 0] = src[4 * x + 0];
       dst[3 * x + 1] = src[4 * x + 1];
       dst[3 * x + 2] = src[4 * x + 2];
     }
     if (alpha == nullptr) continue;
-    std::uint8_t* a = alpha->data() + static_cast<std::size_t>(y) * width_;
-    for (int x = 0; x < width_; ++x) a[x] = src[4 * x + 3];
+    std::uint8_t* a = alpha->data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) a[x] = src[4 * x + 3];
   }
 }
 
-void Framebuffer::ReadDepth(double near_m, double far_m, DepthImage* image) {
+void Framebuffer::ReadDepth(const PixelRect& area, double near_m, double far_m,
+                            DepthImage* image) {
+  const int w = area.width, h = area.height;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, staging_depth_.data());
-  image->width = width_;
-  image->height = height_;
-  image->depth_m.resize(static_cast<std::size_t>(width_) * height_);
+  glReadPixels(area.x, area.y, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, staging_depth_.data());
+  image->width = w;
+  image->height = h;
+  image->depth_m.resize(static_cast<std::size_t>(w) * h);
   const double n = near_m, f = far_m;
-  for (int y = 0; y < height_; ++y) {
-    const float* src = staging_depth_.data() + static_cast<std::size_t>(height_ - 1 - y) * width_;
-    float* dst = image->depth_m.data() + static_cast<std::size_t>(y) * width_;
-    for (int x = 0; x < width_; ++x) {
+  for (int y = 0; y < h; ++y) {
+    const float* src = staging_depth_.data() + static_cast<std::size_t>(h - 1 - y) * w;
+    float* dst = image->depth_m.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
       if (src[x] >= 1.0f) {
         dst[x] = std::numeric_limits<float>::infinity();
         continue;
@@ -190,17 +208,18 @@ void Framebuffer::ReadDepth(double near_m, double far_m, DepthImage* image) {
   }
 }
 
-void Framebuffer::ReadSegmentation(SegmentationImage* image) {
+void Framebuffer::ReadSegmentation(const PixelRect& area, SegmentationImage* image) {
+  const int w = area.width, h = area.height;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   glReadBuffer(GL_COLOR_ATTACHMENT1);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width_, height_, GL_RED, GL_UNSIGNED_BYTE, staging_bytes_.data());
-  image->width = width_;
-  image->height = height_;
-  image->class_id.resize(static_cast<std::size_t>(width_) * height_);
-  for (int y = 0; y < height_; ++y) {
-    std::memcpy(image->class_id.data() + static_cast<std::size_t>(y) * width_,
-                staging_bytes_.data() + static_cast<std::size_t>(height_ - 1 - y) * width_, width_);
+  glReadPixels(area.x, area.y, w, h, GL_RED, GL_UNSIGNED_BYTE, staging_bytes_.data());
+  image->width = w;
+  image->height = h;
+  image->class_id.resize(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    std::memcpy(image->class_id.data() + static_cast<std::size_t>(y) * w,
+                staging_bytes_.data() + static_cast<std::size_t>(h - 1 - y) * w, w);
   }
 }
 

@@ -37,8 +37,18 @@ class OsMesaContext {
   std::array<std::uint8_t, 4> default_pixel_{};
 };
 
+/// A rectangle of a framebuffer [pixels], in GL's window coordinates: x right, y up from the
+/// bottom row.
+struct PixelRect {
+  int x = 0;
+  int y = 0;
+  int width = 0;
+  int height = 0;
+};
+
 /// An off-screen framebuffer object, single-sampled: RGBA8 colour (attachment 0), R8 segmentation
-/// class ids (attachment 1) and a 24-bit depth buffer, read back top row first.
+/// class ids (attachment 1) and a 24-bit depth buffer. Frames are drawn into areas of it, one or
+/// several, each read back as an image of its own, top row first.
 class Framebuffer {
  public:
   Framebuffer();
@@ -46,19 +56,27 @@ class Framebuffer {
   Framebuffer(const Framebuffer&) = delete;
   Framebuffer& operator=(const Framebuffer&) = delete;
 
-  /// Reallocates the attachments if the size changes.
+  /// Reallocates the attachments if the size changes; throws std::invalid_argument, naming the
+  /// size and the limit, if it is empty or larger than the renderer's MaxSize().
   void Resize(int width, int height);
-  /// Binds it for drawing, with the segmentation attachment written or not, and clears it.
-  void BindAndClear(const std::array<float, 3>& background_rgb, bool segmentation);
+  /// The largest width or height the renderer allows.
+  static int MaxSize();
+  /// Throws std::invalid_argument, naming the size, unless it is positive and within MaxSize().
+  static void CheckSize(int width, int height);
+  PixelRect whole() const { return {0, 0, width_, height_}; }
 
-  /// The colour attachment: RGB into `image`, and its alpha channel into `alpha` unless null.
-  void ReadColour(RgbImage* image, std::vector<std::uint8_t>* alpha);
+  /// Binds it for drawing, with the segmentation attachment written or not.
+  void Bind(bool segmentation);
+  /// Clears `area` (its colour to `background_rgb`, class 0, far depth) and confines drawing to
+  /// it, viewport and scissor, until the next Clear.
+  void Clear(const PixelRect& area, const std::array<float, 3>& background_rgb, bool segmentation);
+
+  /// The colour of `area`: RGB into `image`, and its alpha channel into `alpha` unless null.
+  void ReadColour(const PixelRect& area, RgbImage* image, std::vector<std::uint8_t>* alpha);
   /// Planar depth in metres for the projection's near and far planes; +infinity where cleared.
-  void ReadDepth(double near_m, double far_m, DepthImage* image);
-  void ReadSegmentation(SegmentationImage* image);
+  void ReadDepth(const PixelRect& area, double near_m, double far_m, DepthImage* image);
+  void ReadSegmentation(const PixelRect& area, SegmentationImage* image);
 
-  int width() const { return width_; }
-  int height() const { return height_; }
 
  private:
   GLuint fbo_ = 0;

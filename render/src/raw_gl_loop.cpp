@@ -53,9 +53,10 @@ double RawOsMesaFps(long triangles, int width, int height, int frames) {
 
     RgbImage image;
     const auto frame = [&] {
-      framebuffer.BindAndClear({0.5f, 0.6f, 0.7f}, false);
+      framebuffer.Bind(false);
+      framebuffer.Clear(framebuffer.whole(), {0.5f, 0.6f, 0.7f}, false);
       glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
-      framebuffer.ReadColour(&image, nullptr);
+      framebuffer.ReadColour(framebuffer.whole(), &image, nullptr);
     };
     for (int i = 0; i < 20; ++i) frame();  // warm-up: shader variants are compiled on first use
     const auto start = std::chrono::steady_clock::now();

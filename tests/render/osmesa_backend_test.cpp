@@ -333,6 +333,58 @@ TEST_F(OsMesaBackendTest, FramesFollowTheCamerasSize) {
   EXPECT_TRUE(f.segmentation.class_id.empty());
 }
 
+TEST_F(OsMesaBackendTest, ViewsRenderedTogetherAreTheFramesRenderedOneByOne) {
+  SceneLayout layout;
+  layout.map = {375.0, 3};
+  layout.states = {RegionState::kFire,    RegionState::kSmoke, RegionState::kDefault,
+                   RegionState::kDefault, RegionState::kFire,  RegionState::kSmoke,
+                   RegionState::kSmoke,   RegionState::kDefault, RegionState::kFire};
+  layout.layout_seed = 5;
+  backend_.SetScene(SceneBuilder(library_).Build(layout));
+  SceneSnapshot snapshot = ClearNoon(3.0);
+  std::vector<CameraView> views;
+  for (int j = 0; j < 7; ++j) {
+    const Eigen::Vector3d p(40.0 + 45.0 * j, 60.0 + 35.0 * j, 60.0 + 10.0 * j);
+    snapshot.uavs.push_back({p, Eigen::Quaterniond(Eigen::AngleAxisd(0.7 * j, Eigen::Vector3d::UnitZ()))});
+    CameraView view = Gimbal(p, 0.7 * j, j % 2 == 0 ? -kPi / 2 : -kPi / 4);
+    view.hidden_uav = j;
+    // Sizes off llvmpipe's 64-pixel tiles, and unequal, so the views' slots are not their size.
+    view.spec.width = j == 3 ? 100 : 64;
+    view.spec.height = j == 3 ? 30 : 48;
+    views.push_back(view);
+  }
+  std::vector<Frame> together(views.size());
+  backend_.RenderViews(snapshot, views, {true, true}, together);
+  for (std::size_t j = 0; j < views.size(); ++j) {
+    Frame alone;
+    backend_.Render(snapshot, views[j], {true, true}, &alone);
+    EXPECT_EQ(together[j].rgb.width, views[j].spec.width);
+    EXPECT_EQ(together[j].rgb.height, views[j].spec.height);
+    // Drawn elsewhere in the framebuffer, a vertex lands on another float: now and then an edge
+    // falls on the other side of a pixel centre, and depth differs in its last bits.
+    const std::size_t values = alone.rgb.rgb.size();
+    ASSERT_EQ(together[j].rgb.rgb.size(), values);
+    std::size_t rgb_off = 0, class_off = 0;
+    for (std::size_t i = 0; i < values; ++i) {
+      rgb_off += std::abs(together[j].rgb.rgb[i] - alone.rgb.rgb[i]) > 1;
+    }
+    for (std::size_t i = 0; i < alone.segmentation.class_id.size(); ++i) {
+      class_off += together[j].segmentation.class_id[i] != alone.segmentation.class_id[i];
+      const float a = alone.depth.depth_m[i], b = together[j].depth.depth_m[i];
+      if (std::isinf(a)) {
+        EXPECT_TRUE(std::isinf(b)) << "view " << j << " pixel " << i;
+      } else {
+        EXPECT_NEAR(b, a, 1e-3 * a) << "view " << j << " pixel " << i;
+      }
+    }
+    EXPECT_LE(rgb_off, values / 200) << "view " << j;
+    EXPECT_LE(class_off, alone.segmentation.class_id.size() / 200) << "view " << j;
+    EXPECT_EQ(together[j].stats.triangles, alone.stats.triangles) << "view " << j;
+  }
+  std::vector<Frame> too_few(views.size() - 1);
+  EXPECT_THROW(backend_.RenderViews(snapshot, views, {}, too_few), std::invalid_argument);
+}
+
 TEST_F(OsMesaBackendTest, BadScenesAreRefusedWithTheirReason) {
   SceneSpec scene = OneRegion();
   scene.regions[0].ground_material = "ground_lava";

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 
 #include "uavsim/render/asset_library.h"
@@ -51,8 +52,19 @@ class RenderBackend {
   /// Renders one frame into `frame`, reusing its buffers.
   virtual void Render(const SceneSnapshot& snapshot, const CameraView& view,
                       const FrameOutputs& outputs, Frame* frame) = 0;
+  /// Renders `frames[i]` from `views[i]`, all of one instant: a fleet's cameras at a camera tick.
+  /// The frames are those Render gives, but that a backend may draw them together, for less than
+  /// their cost one by one, and then round differently here and there: a pixel whose centre a
+  /// triangle's edge grazes, depth in its last bits. Throws std::invalid_argument unless there
+  /// are as many frames as views.
+  virtual void RenderViews(const SceneSnapshot& snapshot, std::span<const CameraView> views,
+                           const FrameOutputs& outputs, std::span<Frame> frames);
   /// What draws: the GL version and renderer, or "null".
   virtual std::string Describe() const = 0;
+
+ protected:
+  /// RenderViews' check: one frame for each view.
+  static void CheckOneFrameEach(std::size_t views, std::size_t frames);
 };
 
 /// Draws nothing: frames come back empty and free. For runs and tests that need no pixels.
@@ -76,6 +88,11 @@ class OsMesaBackend final : public RenderBackend {
   void SetScene(const SceneSpec& scene) override;
   void Render(const SceneSnapshot& snapshot, const CameraView& view, const FrameOutputs& outputs,
               Frame* frame) override;
+  /// Draws the views side by side in one framebuffer, as many as it holds at a time, and reads
+  /// them back once they are all drawn: llvmpipe hands a frame to its rasteriser threads and
+  /// waits for them once per read-back, which costs more than a 64 x 48 frame's drawing.
+  void RenderViews(const SceneSnapshot& snapshot, std::span<const CameraView> views,
+                   const FrameOutputs& outputs, std::span<Frame> frames) override;
   std::string Describe() const override;
 
  private:
