@@ -6,9 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <exception>
 #include <numbers>
+#include <semaphore>
+#include <span>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "statistics.h"
@@ -45,35 +49,77 @@ struct Shot {
   double t_s = 0.0;
 };
 
-/// Every UAV's gimbal camera at the vision resolution, drawn from the simulation as it stands, all
-/// in one call. The snapshot and frame buffers are kept between calls, as a vision loop would keep
-/// them.
+/// Every UAV's gimbal camera at the vision resolution, drawn from the simulation as it stands:
+/// the fleet's views split between `backend`, on the calling thread, and a helper thread with a
+/// backend of its own on `scene` (llvmpipe rasterises every context's frames in one queue, but each
+/// context works out its own geometry, which for 64 x 48 frames is most of a frame's cost).
+/// Snapshot and frame buffers are kept between calls, as a vision loop would keep them.
 class FleetCameras {
  public:
-  explicit FleetCameras(render::RenderBackend& backend) : backend_(backend) {}
+  FleetCameras(render::RenderBackend& backend, const render::SceneSpec& scene)
+      : backend_(backend), helper_([this, &scene](std::stop_token stop) { Help(scene, stop); }) {
+    ready_.acquire();  // the helper's backend is made and holds the scene
+    if (helper_error_) std::rethrow_exception(helper_error_);
+  }
+  ~FleetCameras() {
+    helper_.request_stop();
+    start_.release();
+  }
+  FleetCameras(const FleetCameras&) = delete;
+  FleetCameras& operator=(const FleetCameras&) = delete;
 
   void Render(const engine::Simulation& sim) {
     snapshot_.t_s = sim.time_s();
     snapshot_.uavs.clear();
     for (const engine::UavState& u : sim.uavs()) snapshot_.uavs.push_back({u.body.p_W, u.body.q_WB});
-    views_.resize(snapshot_.uavs.size());
-    frames_.resize(snapshot_.uavs.size());
-    for (int j = 0; j < static_cast<int>(snapshot_.uavs.size()); ++j) {
+    const std::size_t n = snapshot_.uavs.size();
+    views_.resize(n);
+    frames_.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
       render::CameraView& view = views_[j];
       view.spec.width = kVisionWidth;
       view.spec.height = kVisionHeight;
       const render::UavPose& u = snapshot_.uavs[j];
       view.pose = render::GimbalCameraPose(u.p_W, u.q_WB, view.spec.gimbal_pitch_rad);
-      view.hidden_uav = j;
+      view.hidden_uav = static_cast<int>(j);
     }
-    backend_.RenderViews(snapshot_, views_, {true, true}, frames_);
+    mine_ = n / 2;
+    start_.release();
+    backend_.RenderViews(snapshot_, std::span(views_).first(mine_), {true, true},
+                         std::span(frames_).first(mine_));
+    ready_.acquire();
+    if (helper_error_) std::rethrow_exception(helper_error_);
   }
 
  private:
+  void Help(const render::SceneSpec& scene, std::stop_token stop) {
+    try {
+      render::AssetLibrary assets(UAVSIM_ASSETS_DIR);
+      render::OsMesaBackend backend(assets);
+      backend.SetScene(scene);
+      ready_.release();
+      while (true) {
+        start_.acquire();
+        if (stop.stop_requested()) return;
+        backend.RenderViews(snapshot_, std::span(views_).subspan(mine_), {true, true},
+                            std::span(frames_).subspan(mine_));
+        ready_.release();
+      }
+    } catch (...) {
+      helper_error_ = std::current_exception();
+      ready_.release();
+    }
+  }
+
   render::RenderBackend& backend_;
   render::SceneSnapshot snapshot_;
   std::vector<render::CameraView> views_;
   std::vector<render::Frame> frames_;
+  std::size_t mine_ = 0;  ///< views drawn on the calling thread; the helper draws the rest
+  std::binary_semaphore start_{0};
+  std::binary_semaphore ready_{0};
+  std::exception_ptr helper_error_;
+  std::jthread helper_;  ///< last: it starts once the rest is made
 };
 
 /// Wall time [s] of one flight from the start to camera tick `camera_ticks` (at kVisionFps),
@@ -119,7 +165,8 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   layout.layout_seed = render::RunLayoutSeed(s.seed);  // a run's town and first fires
   layout.event_seed = render::RunEventSeed(s.seed, 0);
   render::OsMesaBackend backend(assets);
-  backend.SetScene(render::SceneBuilder(assets).Build(layout));
+  const render::SceneSpec scene = render::SceneBuilder(assets).Build(layout);
+  backend.SetScene(scene);
 
   // (a) The UAVs at their first waypoints; each frame moves one over a random spot of a random
   // region.
@@ -170,7 +217,7 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   assert(camera_ticks > 0);
   r.vision_seconds = camera_ticks / kVisionFps;
   r.vision_frames = camera_ticks * s.uav_count();
-  FleetCameras cameras(backend);
+  FleetCameras cameras(backend, scene);
   cameras.Render(engine::Simulation(s));  // untimed: the shader variants of depth at 64 x 48
 
   // (c) The samples `uavsim run --video` takes, 2 s of flight apart; simulated once, untimed.

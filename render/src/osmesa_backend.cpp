@@ -86,8 +86,8 @@ void OsMesaBackend::RenderViews(const SceneSnapshot& snapshot, std::span<const C
     slot_w = std::min(RoundUpToTile(slot_w), std::max(slot_w, max_size));
     slot_h = std::min(RoundUpToTile(slot_h), std::max(slot_h, max_size));
   }
-  const int across = std::clamp(static_cast<int>(std::ceil(std::sqrt(n))), 1,
-                                std::max(1, max_size / slot_w));
+  const int across =
+      std::clamp(static_cast<int>(std::ceil(std::sqrt(n))), 1, std::max(1, max_size / slot_w));
   const int down = std::clamp((n + across - 1) / across, 1, std::max(1, max_size / slot_h));
   Framebuffer& fb = impl_->framebuffer;
   const std::array<float, 3> background = impl_->scene.Background(snapshot);
@@ -104,7 +104,9 @@ void OsMesaBackend::RenderViews(const SceneSnapshot& snapshot, std::span<const C
       fb.Clear(area(k), background, outputs.segmentation);
       impl_->scene.Draw(snapshot, views[first + k], k, &frames[first + k].stats);
     }
-    for (int k = 0; k < count; ++k) impl_->Read(area(k), views[first + k], outputs, &frames[first + k]);
+    for (int k = 0; k < count; ++k) {
+      impl_->Read(area(k), views[first + k], outputs, &frames[first + k]);
+    }
   }
 }
 

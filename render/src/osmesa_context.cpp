@@ -182,8 +182,7 @@ void Framebuffer::ReadColour(const PixelRect& area, RgbImage* image,
   }
 }
 
-void Framebuffer::ReadDepth(const PixelRect& area, double near_m, double far_m,
-                            DepthImage* image) {
+void Framebuffer::ReadDepth(const PixelRect& area, double near_m, double far_m, DepthImage* image) {
   const int w = area.width, h = area.height;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);

@@ -77,7 +77,6 @@ class Framebuffer {
   void ReadDepth(const PixelRect& area, double near_m, double far_m, DepthImage* image);
   void ReadSegmentation(const PixelRect& area, SegmentationImage* image);
 
-
  private:
   GLuint fbo_ = 0;
   GLuint colour_ = 0;

@@ -229,7 +229,8 @@ TEST_F(OsMesaBackendTest, ADistantPlumeDrawnInMergedRunsKeepsItsLook) {
   for (int i = 0; i < view.spec.width * view.spec.height; ++i) {
     smoke_each += each.segmentation.class_id[i] == static_cast<int>(SegClass::kSmoke);
     smoke_merged += merged.segmentation.class_id[i] == static_cast<int>(SegClass::kSmoke);
-    for (int c = 0; c < 3; ++c) rgb_error += std::abs(each.rgb.rgb[3 * i + c] - merged.rgb.rgb[3 * i + c]);
+    for (int c = 0; c < 3; ++c)
+      rgb_error += std::abs(each.rgb.rgb[3 * i + c] - merged.rgb.rgb[3 * i + c]);
   }
   ASSERT_GT(smoke_each, 500);
   // The plume covers about as much, and its colour over it stays within a few steps.
@@ -336,8 +337,8 @@ TEST_F(OsMesaBackendTest, FramesFollowTheCamerasSize) {
 TEST_F(OsMesaBackendTest, ViewsRenderedTogetherAreTheFramesRenderedOneByOne) {
   SceneLayout layout;
   layout.map = {375.0, 3};
-  layout.states = {RegionState::kFire,    RegionState::kSmoke, RegionState::kDefault,
-                   RegionState::kDefault, RegionState::kFire,  RegionState::kSmoke,
+  layout.states = {RegionState::kFire,    RegionState::kSmoke,   RegionState::kDefault,
+                   RegionState::kDefault, RegionState::kFire,    RegionState::kSmoke,
                    RegionState::kSmoke,   RegionState::kDefault, RegionState::kFire};
   layout.layout_seed = 5;
   backend_.SetScene(SceneBuilder(library_).Build(layout));
@@ -345,7 +346,8 @@ TEST_F(OsMesaBackendTest, ViewsRenderedTogetherAreTheFramesRenderedOneByOne) {
   std::vector<CameraView> views;
   for (int j = 0; j < 7; ++j) {
     const Eigen::Vector3d p(40.0 + 45.0 * j, 60.0 + 35.0 * j, 60.0 + 10.0 * j);
-    snapshot.uavs.push_back({p, Eigen::Quaterniond(Eigen::AngleAxisd(0.7 * j, Eigen::Vector3d::UnitZ()))});
+    snapshot.uavs.push_back(
+        {p, Eigen::Quaterniond(Eigen::AngleAxisd(0.7 * j, Eigen::Vector3d::UnitZ()))});
     CameraView view = Gimbal(p, 0.7 * j, j % 2 == 0 ? -kPi / 2 : -kPi / 4);
     view.hidden_uav = j;
     // Sizes off llvmpipe's 64-pixel tiles, and unequal, so the views' slots are not their size.
