@@ -26,8 +26,9 @@ OsMesaContext::OsMesaContext() {
   // it, read once per process: every context of the process queues its frames to one rasteriser.
   // Left to Mesa: measured on 2 cores (`bench render`, same build, quiet machine), one a core
   // against 0 (rasterising on the calling thread) gives dataset frames 371 against 283 frames/s
-  // and the video 22.9 against 18.0; only loops of tiny frames gain from 0 (the vision figure,
-  // 64 x 48: 6.0x against 3.9x real time), where handing each frame over costs more than drawing.
+  // and the video 22.9 against 18.0. Loops of tiny frames drawn one by one gain from 0 (64 x 48:
+  // 6.0x against 3.9x real time), where handing each frame over costs more than drawing it; drawn
+  // together (RenderViews) they no longer need it.
   // RGBA with 24-bit depth and no stencil or accumulation buffer; a core profile so the context
   // offers exactly the modern API the renderer uses. llvmpipe answers 3.3 with 4.5 core.
   const int attributes[] = {OSMESA_FORMAT,
