@@ -42,10 +42,11 @@ constexpr double kGlowLiftM = 0.05;
 constexpr double kFaintestPuff = 0.04;
 // Smoke's level of detail: where a plume's neighbouring puffs are closer on screen than the
 // camera's `smoke_merge_px`, each run of smoke_merge_px / spacing of them (kMostMerged at most) is
-// drawn as one puff at the run's mean place and size, with its combined opacity. From 100 m a
-// plume's puffs are 2-5 pixels apart, so the dataset's 2 pixels merge none; from the video's
-// overview, a kilometre off, they are 1-2.5 pixels apart and every pixel of a plume lies under
-// 10-20 puffs, whose blended fill is the dearest part of the frame (llvmpipe, ~17 ns a pixel).
+// drawn as one puff at the run's mean place, size and opacity, which the sprite shader lets
+// through as that many layers would, one behind the other. From 100 m a plume's puffs are 2-5
+// pixels apart, so the dataset's 2 pixels merge none; from the video's overview, a kilometre off,
+// they are 1-2.5 pixels apart and every pixel of a plume lies under 10-20 puffs, whose blended
+// fill is the dearest part of the frame (llvmpipe, ~17 ns a pixel).
 constexpr int kMostMerged = 8;
 // Level of detail: an instance whose bounding sphere projects to a radius under 8 pixels is drawn
 // from its model clustered to 3 x 3 x 3 cells (cells of 5 pixels at most, and the vertices move

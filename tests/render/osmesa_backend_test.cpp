@@ -70,6 +70,16 @@ CameraView Gimbal(const Eigen::Vector3d& p, double yaw = 0.0, double pitch = -kP
   return view;
 }
 
+/// A town of 3 x 3 regions, three of each state.
+SceneLayout MixedTown() {
+  SceneLayout layout;
+  layout.map = {375.0, 3};
+  layout.states = {RegionState::kFire,    RegionState::kSmoke,   RegionState::kDefault,
+                   RegionState::kDefault, RegionState::kFire,    RegionState::kSmoke,
+                   RegionState::kSmoke,   RegionState::kDefault, RegionState::kFire};
+  return layout;
+}
+
 class OsMesaBackendTest : public ::testing::Test {
  protected:
   OsMesaBackendTest() : assets_("osmesa_backend"), library_(assets_.dir()), backend_(library_) {}
@@ -266,11 +276,7 @@ TEST_F(OsMesaBackendTest, DepthIsTheDistanceAlongTheOpticalAxis) {
 }
 
 TEST_F(OsMesaBackendTest, TheSameSceneAndSeedGiveByteIdenticalFrames) {
-  SceneLayout layout;
-  layout.map = {375.0, 3};
-  layout.states = {RegionState::kFire,    RegionState::kSmoke,   RegionState::kDefault,
-                   RegionState::kDefault, RegionState::kFire,    RegionState::kSmoke,
-                   RegionState::kSmoke,   RegionState::kDefault, RegionState::kFire};
+  SceneLayout layout = MixedTown();
   layout.layout_seed = 11;
   layout.event_seed = 12;
   const CameraView view = Gimbal({187.5, 187.5, 100.0}, 0.4);
@@ -335,11 +341,7 @@ TEST_F(OsMesaBackendTest, FramesFollowTheCamerasSize) {
 }
 
 TEST_F(OsMesaBackendTest, ViewsRenderedTogetherAreTheFramesRenderedOneByOne) {
-  SceneLayout layout;
-  layout.map = {375.0, 3};
-  layout.states = {RegionState::kFire,    RegionState::kSmoke,   RegionState::kDefault,
-                   RegionState::kDefault, RegionState::kFire,    RegionState::kSmoke,
-                   RegionState::kSmoke,   RegionState::kDefault, RegionState::kFire};
+  SceneLayout layout = MixedTown();
   layout.layout_seed = 5;
   backend_.SetScene(SceneBuilder(library_).Build(layout));
   SceneSnapshot snapshot = ClearNoon(3.0);
