@@ -45,7 +45,7 @@ constexpr double kGlide = 0.1;
 // through a clearer sky. A UAV's camera, 100 m up, sees the dataset's.
 constexpr double kOverviewHazePerM = 4e-4;
 // From the overview a plume's puffs are 1-2.5 pixels apart: merged in runs spanning 6 pixels, the
-// plumes keep their outline and density, and a frame draws in 41.7 ms against 55.9 with the
+// plumes keep their outline and density, and the video draws about 30 % faster than with the
 // dataset's 2 (docs/rendering.md).
 constexpr double kOverviewSmokeMergePx = 6.0;
 

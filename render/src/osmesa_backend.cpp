@@ -74,22 +74,20 @@ void OsMesaBackend::RenderViews(const SceneSnapshot& snapshot, std::span<const C
   impl_->context.MakeCurrent();
   // One view: a framebuffer of its size. Several: slots of the largest, on llvmpipe's tile grid,
   // about as many across as down, as many at a time as the largest framebuffer holds.
+  Framebuffer& fb = impl_->framebuffer;
   int slot_w = 0, slot_h = 0;
   for (const CameraView& v : views) {
-    Framebuffer::CheckSize(v.spec.width, v.spec.height);
+    fb.CheckSize(v.spec.width, v.spec.height);
     slot_w = std::max(slot_w, v.spec.width);
     slot_h = std::max(slot_h, v.spec.height);
   }
   const int n = static_cast<int>(views.size());
-  const int max_size = Framebuffer::MaxSize();
-  if (n > 1) {
-    slot_w = std::min(RoundUpToTile(slot_w), std::max(slot_w, max_size));
-    slot_h = std::min(RoundUpToTile(slot_h), std::max(slot_h, max_size));
-  }
-  const int across =
-      std::clamp(static_cast<int>(std::ceil(std::sqrt(n))), 1, std::max(1, max_size / slot_w));
-  const int down = std::clamp((n + across - 1) / across, 1, std::max(1, max_size / slot_h));
-  Framebuffer& fb = impl_->framebuffer;
+  const int max_size = fb.max_size();
+  if (n > 1 && RoundUpToTile(slot_w) <= max_size) slot_w = RoundUpToTile(slot_w);
+  if (n > 1 && RoundUpToTile(slot_h) <= max_size) slot_h = RoundUpToTile(slot_h);
+  // Every view is within max_size, so a framebuffer holds one slot at least.
+  const int across = std::min(static_cast<int>(std::ceil(std::sqrt(n))), max_size / slot_w);
+  const int down = std::min((n + across - 1) / across, max_size / slot_h);
   const std::array<float, 3> background = impl_->scene.Background(snapshot);
   for (int first = 0; first < n; first += across * down) {
     const int count = std::min(across * down, n - first);

@@ -84,6 +84,7 @@ Framebuffer::Framebuffer() {
   glGenRenderbuffers(1, &colour_);
   glGenRenderbuffers(1, &segmentation_);
   glGenRenderbuffers(1, &depth_);
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size_);
 }
 
 Framebuffer::~Framebuffer() {
@@ -93,22 +94,15 @@ Framebuffer::~Framebuffer() {
   glDeleteFramebuffers(1, &fbo_);
 }
 
-int Framebuffer::MaxSize() {
-  GLint max_size = 0;
-  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
-  return max_size;
-}
-
-void Framebuffer::CheckSize(int width, int height) {
+void Framebuffer::CheckSize(int width, int height) const {
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("frame size " + std::to_string(width) + " x " +
                                 std::to_string(height) + " (must be positive)");
   }
-  const int max_size = MaxSize();
-  if (width > max_size || height > max_size) {
+  if (width > max_size_ || height > max_size_) {
     throw std::invalid_argument("frame size " + std::to_string(width) + " x " +
                                 std::to_string(height) + " exceeds the renderer's " +
-                                std::to_string(max_size));
+                                std::to_string(max_size_));
   }
 }
 

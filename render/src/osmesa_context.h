@@ -57,12 +57,12 @@ class Framebuffer {
   Framebuffer& operator=(const Framebuffer&) = delete;
 
   /// Reallocates the attachments if the size changes; throws std::invalid_argument, naming the
-  /// size and the limit, if it is empty or larger than the renderer's MaxSize().
+  /// size and the limit, if it is empty or larger than the renderer's max_size().
   void Resize(int width, int height);
   /// The largest width or height the renderer allows.
-  static int MaxSize();
-  /// Throws std::invalid_argument, naming the size, unless it is positive and within MaxSize().
-  static void CheckSize(int width, int height);
+  int max_size() const { return max_size_; }
+  /// Throws std::invalid_argument, naming the size, unless it is positive and within max_size().
+  void CheckSize(int width, int height) const;
   PixelRect whole() const { return {0, 0, width_, height_}; }
 
   /// Binds it for drawing, with the segmentation attachment written or not.
@@ -84,6 +84,7 @@ class Framebuffer {
   GLuint depth_ = 0;
   int width_ = 0;
   int height_ = 0;
+  GLint max_size_ = 0;  ///< GL_MAX_RENDERBUFFER_SIZE
   std::vector<std::uint8_t> staging_bytes_;  // read-back before the flip, kept between frames
   std::vector<float> staging_depth_;
 };
