@@ -6,13 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <exception>
 #include <numbers>
-#include <semaphore>
-#include <span>
 #include <string>
 #include <system_error>
-#include <thread>
 #include <vector>
 
 #include "statistics.h"
@@ -49,24 +45,12 @@ struct Shot {
   double t_s = 0.0;
 };
 
-/// Every UAV's gimbal camera at the vision resolution, drawn from the simulation as it stands:
-/// the fleet's views split between `backend`, on the calling thread, and a helper thread with a
-/// backend of its own on `scene` (llvmpipe rasterises every context's frames in one queue, but each
-/// context works out its own geometry, which for 64 x 48 frames is most of a frame's cost).
-/// Snapshot and frame buffers are kept between calls, as a vision loop would keep them.
+/// Every UAV's gimbal camera at the vision resolution, drawn from the simulation as it stands in
+/// one RenderViews call. Snapshot and frame buffers are kept between calls, as a vision loop would
+/// keep them.
 class FleetCameras {
  public:
-  FleetCameras(render::RenderBackend& backend, const render::SceneSpec& scene)
-      : backend_(backend), helper_([this, &scene](std::stop_token stop) { Help(scene, stop); }) {
-    ready_.acquire();  // the helper's backend is made and holds the scene
-    if (helper_error_) std::rethrow_exception(helper_error_);
-  }
-  ~FleetCameras() {
-    helper_.request_stop();
-    start_.release();
-  }
-  FleetCameras(const FleetCameras&) = delete;
-  FleetCameras& operator=(const FleetCameras&) = delete;
+  explicit FleetCameras(render::RenderBackend& backend) : backend_(backend) {}
 
   void Render(const engine::Simulation& sim) {
     snapshot_.t_s = sim.time_s();
@@ -83,43 +67,14 @@ class FleetCameras {
       view.pose = render::GimbalCameraPose(u.p_W, u.q_WB, view.spec.gimbal_pitch_rad);
       view.hidden_uav = static_cast<int>(j);
     }
-    mine_ = n / 2;
-    start_.release();
-    backend_.RenderViews(snapshot_, std::span(views_).first(mine_), {true, true},
-                         std::span(frames_).first(mine_));
-    ready_.acquire();
-    if (helper_error_) std::rethrow_exception(helper_error_);
+    backend_.RenderViews(snapshot_, views_, {true, true}, frames_);
   }
 
  private:
-  void Help(const render::SceneSpec& scene, std::stop_token stop) {
-    try {
-      render::AssetLibrary assets(UAVSIM_ASSETS_DIR);
-      render::OsMesaBackend backend(assets);
-      backend.SetScene(scene);
-      ready_.release();
-      while (true) {
-        start_.acquire();
-        if (stop.stop_requested()) return;
-        backend.RenderViews(snapshot_, std::span(views_).subspan(mine_), {true, true},
-                            std::span(frames_).subspan(mine_));
-        ready_.release();
-      }
-    } catch (...) {
-      helper_error_ = std::current_exception();
-      ready_.release();
-    }
-  }
-
   render::RenderBackend& backend_;
   render::SceneSnapshot snapshot_;
   std::vector<render::CameraView> views_;
   std::vector<render::Frame> frames_;
-  std::size_t mine_ = 0;  ///< views drawn on the calling thread; the helper draws the rest
-  std::binary_semaphore start_{0};
-  std::binary_semaphore ready_{0};
-  std::exception_ptr helper_error_;
-  std::jthread helper_;  ///< last: it starts once the rest is made
 };
 
 /// Wall time [s] of one flight from the start to camera tick `camera_ticks` (at kVisionFps),
@@ -165,8 +120,7 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   layout.layout_seed = render::RunLayoutSeed(s.seed);  // a run's town and first fires
   layout.event_seed = render::RunEventSeed(s.seed, 0);
   render::OsMesaBackend backend(assets);
-  const render::SceneSpec scene = render::SceneBuilder(assets).Build(layout);
-  backend.SetScene(scene);
+  backend.SetScene(render::SceneBuilder(assets).Build(layout));
 
   // (a) The UAVs at their first waypoints; each frame moves one over a random spot of a random
   // region.
@@ -217,7 +171,7 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   assert(camera_ticks > 0);
   r.vision_seconds = camera_ticks / kVisionFps;
   r.vision_frames = camera_ticks * s.uav_count();
-  FleetCameras cameras(backend, scene);
+  FleetCameras cameras(backend);
   cameras.Render(engine::Simulation(s));  // untimed: the shader variants of depth at 64 x 48
 
   // (c) The samples `uavsim run --video` takes, 2 s of flight apart; simulated once, untimed.
@@ -232,13 +186,12 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
     }
   }
   r.video_frames = options.video_frames;
-  r.video_threads = engine::RunVideo::DefaultRenderThreads();
   // Each video replaces the last under one name, which goes when the benchmark ends.
   const RemovedOnExit video_file{std::filesystem::temp_directory_path() /
                                  ("uavsim-bench-render-" + std::to_string(getpid()) + ".mp4")};
 
   // The figures' loops alternate, so a change in the machine's load falls on all of them.
-  std::vector<double> fps, raw_fps, vision_rtf, physics_rtf, video_fps, video_fps_one_thread;
+  std::vector<double> fps, raw_fps, vision_rtf, physics_rtf, video_fps;
   for (int k = 0; k < options.repeats; ++k) {
     auto start = Clock::now();
     run(false);
@@ -248,11 +201,8 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
     physics_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, nullptr));
     vision_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, &cameras));
     start = Clock::now();
-    int written = video.Write(video_file.path, video_sim);
+    const int written = video.Write(video_file.path, video_sim);
     video_fps.push_back(written / SecondsSince(start));
-    start = Clock::now();
-    written = video.Write(video_file.path, video_sim, 1);
-    video_fps_one_thread.push_back(written / SecondsSince(start));
   }
   r.dataset_fps_224 = Median(fps);
   r.raw_osmesa_fps = Median(raw_fps);
@@ -261,8 +211,6 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   r.vision_physics_rtf = Median(physics_rtf);
   r.vision_ratio = r.vision_rtf / r.vision_physics_rtf;
   r.video_fps = Median(video_fps);
-  r.video_fps_one_thread = Median(video_fps_one_thread);
-  r.video_ratio = r.video_fps / r.video_fps_one_thread;
   return r;
 }
 

@@ -515,11 +515,12 @@ int BenchRender(bool json, const uavsim::bench::RenderBenchOptions& options) {
   uavsim::render::VideoWriter::QuietLibraryLogs();  // x264 would print its statistics per video
   const uavsim::bench::RenderBenchResult r = uavsim::bench::RunRenderBench(options);
   if (json) {
-    std::printf("{\"dataset_fps_224\": %.1f, \"raw_osmesa_fps\": %.1f, \"ratio\": %.4f, \"vision_rtf\": %.2f, "
-                "\"vision_physics_rtf\": %.2f, \"vision_ratio\": %.4f, \"video_fps\": %.2f, \"video_threads\": %d, "
-                "\"video_fps_one_thread\": %.2f, \"video_ratio\": %.3f}\n",
-                r.dataset_fps_224, r.raw_osmesa_fps, r.ratio, r.vision_rtf, r.vision_physics_rtf, r.vision_ratio,
-                r.video_fps, r.video_threads, r.video_fps_one_thread, r.video_ratio);
+    std::printf(
+        "{\"dataset_fps_224\": %.1f, \"raw_osmesa_fps\": %.1f, \"ratio\": %.4f, \"vision_rtf\": "
+        "%.2f, "
+        "\"vision_physics_rtf\": %.2f, \"vision_ratio\": %.4f, \"video_fps\": %.2f}\n",
+        r.dataset_fps_224, r.raw_osmesa_fps, r.ratio, r.vision_rtf, r.vision_physics_rtf,
+        r.vision_ratio, r.video_fps);
     return 0;
   }
   std::printf("render benchmark on the paper scene, median of %d\n", r.repeats);
@@ -536,10 +537,7 @@ int BenchRender(bool json, const uavsim::bench::RenderBenchOptions& options) {
   std::printf("  ratio        %8.3f\n", r.vision_ratio);
   std::printf("(c) uavsim run --video: %d frames of the overview camera at 1280 x 720 with the HUD, H.264, set-up "
               "included\n", r.video_frames);
-  std::printf("  video        %8.2f frames/s  (rendered, painted and encoded; drawn on %d threads)\n", r.video_fps,
-              r.video_threads);
-  std::printf("  one thread   %8.2f frames/s  (the same video drawn on one)\n", r.video_fps_one_thread);
-  std::printf("  ratio        %8.3f\n", r.video_ratio);
+  std::printf("  video        %8.2f frames/s  (rendered, painted and encoded)\n", r.video_fps);
   std::printf("on %s\n", r.renderer.c_str());
   return 0;
 }
@@ -675,9 +673,10 @@ int main(int argc, char** argv) {
   uavsim::bench::RenderBenchOptions render_bench;
   CLI::App* bench_render = bench_cmd->add_subcommand(
       "render", "Dataset frames per second against a raw OSMesa loop, vision real-time factor, video frames per second");
-  bench_render->add_flag("--json", render_json,
-                         "Print one JSON object: dataset_fps_224, raw_osmesa_fps, ratio, vision_rtf, "
-                         "vision_physics_rtf, vision_ratio, video_fps, video_threads, video_fps_one_thread, video_ratio");
+  bench_render->add_flag(
+      "--json", render_json,
+      "Print one JSON object: dataset_fps_224, raw_osmesa_fps, ratio, vision_rtf, "
+      "vision_physics_rtf, vision_ratio, video_fps");
   bench_render->add_option("--frames", render_bench.frames, "Dataset frames per timed run")
       ->check(CLI::Range(10, 100000))->capture_default_str();
   bench_render->add_option("--vision-seconds", render_bench.vision_seconds, "Simulated seconds per timed vision run")

@@ -1,17 +1,12 @@
 #include "uavsim/engine/run_video.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <exception>
-#include <mutex>
 #include <numbers>
 #include <stdexcept>
 #include <string>
-#include <thread>
-
-#include <Eigen/Geometry>
 
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/camera.h"
@@ -124,50 +119,7 @@ std::string OnboardCaption(int uav, const render::UavPose& pose, FlightMode mode
   return text;
 }
 
-/// One video frame with everything but its pixels: the scene it shows, from where, with which UAVs,
-/// and its sample (clock, batteries, data) for the HUD.
-struct PlannedFrame {
-  std::size_t sample = 0;  ///< into the samples
-  int scene = 0;           ///< into the scenes built for the video
-  render::CameraView view;
-  render::SceneSnapshot snapshot;           ///< the live UAVs
-  std::vector<render::UavMarker> markers;  ///< the overview's, one per live UAV in view
-};
-
-/// Lets frames drawn on several threads through to one consumer in their order.
-class InOrder {
- public:
-  /// Waits until frame `i` is next, runs `hand_over` (one at a time, in order) and lets frame
-  /// i + 1 through. Returns false, without running it, once Fail has been called.
-  template <class HandOver>
-  bool Take(std::size_t i, HandOver&& hand_over) {
-    std::unique_lock lock(mutex_);
-    turn_.wait(lock, [&] { return next_ == i || failed_; });
-    if (failed_) return false;
-    hand_over();
-    ++next_;
-    turn_.notify_all();
-    return true;
-  }
-  /// Releases every waiting and later Take with false: a thread has failed.
-  void Fail() {
-    const std::lock_guard lock(mutex_);
-    failed_ = true;
-    turn_.notify_all();
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable turn_;
-  std::size_t next_ = 0;
-  bool failed_ = false;
-};
-
 }  // namespace
-
-int RunVideo::DefaultRenderThreads() {
-  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, static_cast<unsigned>(kMaxRenderThreads)));
-}
 
 RunVideo::RunVideo(const Scenario& scenario)
     : every_(std::llround(kSpeedup / kFps * scenario.simulation.physics_hz)) {}
@@ -189,8 +141,8 @@ void RunVideo::Sample(const Simulation& sim) {
   samples_.push_back(std::move(s));
 }
 
-int RunVideo::Write(const std::filesystem::path& file, const Simulation& sim, int render_threads) const {
-  return Encode(file, sim, -1, render_threads);
+int RunVideo::Write(const std::filesystem::path& file, const Simulation& sim) const {
+  return Encode(file, sim, -1);
 }
 
 void RunVideo::CheckOnboardUav(const Scenario& scenario, int uav) {
@@ -201,17 +153,14 @@ void RunVideo::CheckOnboardUav(const Scenario& scenario, int uav) {
   }
 }
 
-int RunVideo::WriteOnboard(const std::filesystem::path& file, const Simulation& sim, int uav,
-                           int render_threads) const {
+int RunVideo::WriteOnboard(const std::filesystem::path& file, const Simulation& sim,
+                           int uav) const {
   CheckOnboardUav(sim.scenario(), uav);
-  return Encode(file, sim, uav, render_threads);
+  return Encode(file, sim, uav);
 }
 
-int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim, int onboard_uav,
-                     int render_threads) const {
-  if (render_threads < 1) {
-    throw std::invalid_argument("video render threads: " + std::to_string(render_threads) + " (at least 1)");
-  }
+int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
+                     int onboard_uav) const {
   const Scenario& scenario = sim.scenario();
   const bool onboard = onboard_uav >= 0;
   render::CameraView view;
@@ -230,117 +179,71 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim, i
   double max_frames = 1.0;
   for (const TowerState& t : sim.towers()) max_frames = std::max(max_frames, static_cast<double>(t.frames));
 
-  // Everything about a frame but its pixels is worked out first, in order (the overview camera
-  // glides from frame to frame); the frames are then drawn on several threads at once.
-  std::vector<render::SceneSpec> scenes;
-  std::vector<PlannedFrame> plan;
-  {
-    render::AssetLibrary assets(UAVSIM_ASSETS_DIR);
-    const render::SceneBuilder builder(assets);
-    render::SceneLayout layout;
-    layout.map = scenario.map;
-    for (const world::TowerSpec& t : scenario.towers) layout.towers.push_back({t.base_xy_m, t.height_m});
-    layout.layout_seed = render::RunLayoutSeed(scenario.seed);  // the dataset's town and fires
-    int scene_epoch = -1;
-    OverviewCamera overview(scenario.map);
-    for (std::size_t k = 0; k < samples_.size(); ++k) {
-      const VideoSample& s = samples_[k];
-      if (s.epoch != scene_epoch) {
-        // A sample taken before the first step is of an epoch not yet begun: the regions are as
-        // it will find them.
-        const auto& history = sim.region_history();
-        layout.states = s.epoch < static_cast<int>(history.size()) ? history[s.epoch] : sim.region_states();
-        layout.event_seed = render::RunEventSeed(scenario.seed, s.epoch);
-        scenes.push_back(builder.Build(layout));
-        scene_epoch = s.epoch;
-      }
-      PlannedFrame f;
-      f.sample = k;
-      f.scene = static_cast<int>(scenes.size()) - 1;
-      f.snapshot.t_s = s.t_s;
-      if (!onboard) f.snapshot.atmosphere.haze_density_per_m = kOverviewHazePerM;
-      std::vector<int> live;  // ids of the UAVs in f.snapshot.uavs
-      for (std::size_t id = 0; id < s.uavs.size(); ++id) {
-        if (s.modes[id] == FlightMode::kDead) continue;
-        f.snapshot.uavs.push_back(s.uavs[id]);
-        live.push_back(static_cast<int>(id));
-      }
-      if (onboard) {
-        // A dead UAV's camera stays where it last was alive: its body may have been removed.
-        const render::UavPose& self = s.uavs[onboard_uav];
-        const auto hidden = std::find(live.begin(), live.end(), onboard_uav);
-        if (hidden != live.end()) {
-          view.pose = render::GimbalCameraPose(self.p_W, self.q_WB, view.spec.gimbal_pitch_rad);
-          view.hidden_uav = static_cast<int>(hidden - live.begin());
-        } else {
-          view.hidden_uav = -1;
-        }
+  render::AssetLibrary assets(UAVSIM_ASSETS_DIR);
+  const render::SceneBuilder builder(assets);
+  render::OsMesaBackend backend(assets);
+  render::Hud hud;
+  render::SceneLayout layout;
+  layout.map = scenario.map;
+  for (const world::TowerSpec& t : scenario.towers)
+    layout.towers.push_back({t.base_xy_m, t.height_m});
+  layout.layout_seed = render::RunLayoutSeed(scenario.seed);  // the dataset's town and fires
+  int scene_epoch = -1;
+  OverviewCamera overview(scenario.map);
+  render::SceneSnapshot snapshot;
+  if (!onboard) snapshot.atmosphere.haze_density_per_m = kOverviewHazePerM;
+  std::vector<int> live;  // ids of the UAVs in snapshot.uavs
+  std::vector<render::UavMarker> markers;
+  render::Frame frame;
+  for (const VideoSample& s : samples_) {
+    if (s.epoch != scene_epoch) {
+      // A sample taken before the first step is of an epoch not yet begun: the regions are as it
+      // will find them.
+      const auto& history = sim.region_history();
+      layout.states =
+          s.epoch < static_cast<int>(history.size()) ? history[s.epoch] : sim.region_states();
+      layout.event_seed = render::RunEventSeed(scenario.seed, s.epoch);
+      backend.SetScene(builder.Build(layout));
+      scene_epoch = s.epoch;
+    }
+    snapshot.t_s = s.t_s;
+    snapshot.uavs.clear();
+    live.clear();
+    for (std::size_t id = 0; id < s.uavs.size(); ++id) {
+      if (s.modes[id] == FlightMode::kDead) continue;
+      snapshot.uavs.push_back(s.uavs[id]);
+      live.push_back(static_cast<int>(id));
+    }
+    if (onboard) {
+      // A dead UAV's camera stays where it last was alive: its body may have been removed.
+      const render::UavPose& self = s.uavs[onboard_uav];
+      const auto hidden = std::find(live.begin(), live.end(), onboard_uav);
+      if (hidden != live.end()) {
+        view.pose = render::GimbalCameraPose(self.p_W, self.q_WB, view.spec.gimbal_pitch_rad);
+        view.hidden_uav = static_cast<int>(hidden - live.begin());
       } else {
-        overview.Follow(f.snapshot.uavs, &view);
-        // From a kilometre away a UAV is under a pixel: a marker shows where each one is.
-        for (std::size_t j = 0; j < live.size(); ++j) {
-          const auto pixel = render::ProjectToPixel(view.spec, view.pose, f.snapshot.uavs[j].p_W);
-          if (pixel) f.markers.push_back({pixel->x(), pixel->y(), live[j], MarkerStateOf(s.modes[live[j]])});
-        }
+        view.hidden_uav = -1;
       }
-      f.view = view;
-      plan.push_back(std::move(f));
-    }
-  }
-
-  // Thread w draws frames w, w + n, w + 2n, ... in a context of its own and hands each to the
-  // encoder in turn. Each frame's pixels depend on its plan alone, so the video's bytes do not
-  // depend on the number of threads.
-  const int threads = std::max(1, std::min(render_threads, static_cast<int>(plan.size())));
-  InOrder order;
-  const auto draw = [&](int first) {
-    render::AssetLibrary assets(UAVSIM_ASSETS_DIR);
-    render::OsMesaBackend backend(assets);
-    render::Hud hud;
-    render::Frame frame;
-    int scene = -1;
-    for (std::size_t i = first; i < plan.size(); i += threads) {
-      const PlannedFrame& f = plan[i];
-      if (f.scene != scene) {
-        backend.SetScene(scenes[f.scene]);
-        scene = f.scene;
+      backend.Render(snapshot, view, {}, &frame);
+      hud.DrawClock(
+          frame.rgb, s.t_s,
+          OnboardCaption(onboard_uav, self, s.modes[onboard_uav], s.hud.uav_soc[onboard_uav]));
+    } else {
+      overview.Follow(snapshot.uavs, &view);
+      backend.Render(snapshot, view, {}, &frame);
+      // From a kilometre away a UAV is under a pixel: a marker shows where each one is.
+      markers.clear();
+      for (std::size_t j = 0; j < live.size(); ++j) {
+        const auto pixel = render::ProjectToPixel(view.spec, view.pose, snapshot.uavs[j].p_W);
+        if (pixel)
+          markers.push_back({pixel->x(), pixel->y(), live[j], MarkerStateOf(s.modes[live[j]])});
       }
-      backend.Render(f.snapshot, f.view, {}, &frame);
-      const VideoSample& s = samples_[f.sample];
-      if (onboard) {
-        hud.DrawClock(frame.rgb, s.t_s,
-                      OnboardCaption(onboard_uav, s.uavs[onboard_uav], s.modes[onboard_uav],
-                                     s.hud.uav_soc[onboard_uav]));
-      } else {
-        hud.DrawMarkers(frame.rgb, f.markers);
-        render::HudState state = s.hud;
-        state.max_tower_frames = max_frames;
-        hud.DrawHud(frame.rgb, state);
-      }
-      if (!order.Take(i, [&] { video.AddFrame(frame.rgb); })) return;
+      hud.DrawMarkers(frame.rgb, markers);
+      render::HudState state = s.hud;
+      state.max_tower_frames = max_frames;
+      hud.DrawHud(frame.rgb, state);
     }
-  };
-  std::vector<std::exception_ptr> errors(threads);
-  const auto run = [&](int first) {
-    try {
-      draw(first);
-    } catch (...) {
-      errors[first] = std::current_exception();
-      order.Fail();
-    }
-  };
-  {
-    std::vector<std::jthread> helpers;
-    try {
-      for (int w = 1; w < threads; ++w) helpers.emplace_back(run, w);
-    } catch (...) {
-      order.Fail();  // the threads started wait for frames no thread will draw
-      throw;
-    }
-    run(0);
-  }  // joined here
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
+    video.AddFrame(frame.rgb);
   }
   video.Finish();
   return video.frames_written();

@@ -1,5 +1,6 @@
 // The OSMesa backend: a context, a framebuffer and the drawing code, put together per frame.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -25,14 +26,14 @@ struct OsMesaBackend::Impl {
   // Members are made in order: the context must be current before any GL object exists, and is
   // destroyed last.
   OsMesaContext context;
-  Framebuffer framebuffer;
+  std::array<Framebuffer, 2> framebuffers;  ///< the second for views drawn together
   GlScene scene;
   bool has_scene = false;
   std::vector<std::uint8_t> smoke_coverage;  ///< the colour buffer's alpha, kept between frames
 
-  /// Reads the frame drawn from `view` in `area` back into `frame`.
-  void Read(const PixelRect& area, const CameraView& view, const FrameOutputs& outputs,
-            Frame* frame) {
+  /// Reads the frame drawn from `view` in `area` of `framebuffer` back into `frame`.
+  void Read(Framebuffer& framebuffer, const PixelRect& area, const CameraView& view,
+            const FrameOutputs& outputs, Frame* frame) {
     framebuffer.ReadColour(area, &frame->rgb, outputs.segmentation ? &smoke_coverage : nullptr);
     if (outputs.depth) {
       framebuffer.ReadDepth(area, view.spec.near_m, view.spec.far_m, &frame->depth);
@@ -48,14 +49,18 @@ struct OsMesaBackend::Impl {
   }
 };
 
-OsMesaBackend::OsMesaBackend(AssetLibrary& assets) : impl_(std::make_unique<Impl>(assets)) {}
+OsMesaBackend::OsMesaBackend(AssetLibrary& assets) {
+  const GlTurn turn;
+  impl_ = std::make_unique<Impl>(assets);
+}
 
 OsMesaBackend::~OsMesaBackend() {
-  if (impl_) impl_->context.MakeCurrent();  // GL objects are released in this context
+  const GlTurn turn(impl_->context);  // GL objects are released in this context
+  impl_.reset();
 }
 
 void OsMesaBackend::SetScene(const SceneSpec& scene) {
-  impl_->context.MakeCurrent();
+  const GlTurn turn(impl_->context);
   impl_->has_scene = false;
   impl_->scene.SetScene(scene);
   impl_->has_scene = true;
@@ -71,45 +76,55 @@ void OsMesaBackend::RenderViews(const SceneSnapshot& snapshot, std::span<const C
   CheckOneFrameEach(views.size(), frames.size());
   if (!impl_->has_scene) throw std::logic_error("OsMesaBackend::Render before SetScene");
   if (views.empty()) return;
-  impl_->context.MakeCurrent();
+  const GlTurn turn(impl_->context);
   // One view: a framebuffer of its size. Several: slots of the largest, on llvmpipe's tile grid,
-  // about as many across as down, as many at a time as the largest framebuffer holds.
-  Framebuffer& fb = impl_->framebuffer;
+  // in two framebuffers, half the views in each, about as many across as down. Binding the second
+  // hands the first's scene to llvmpipe's rasteriser threads, which draw it while this thread
+  // works out the second half's geometry. As many at a time as the largest framebuffers hold.
   int slot_w = 0, slot_h = 0;
   for (const CameraView& v : views) {
-    fb.CheckSize(v.spec.width, v.spec.height);
+    impl_->framebuffers[0].CheckSize(v.spec.width, v.spec.height);
     slot_w = std::max(slot_w, v.spec.width);
     slot_h = std::max(slot_h, v.spec.height);
   }
   const int n = static_cast<int>(views.size());
-  const int max_size = fb.max_size();
+  const int max_size = impl_->framebuffers[0].max_size();
   if (n > 1 && RoundUpToTile(slot_w) <= max_size) slot_w = RoundUpToTile(slot_w);
   if (n > 1 && RoundUpToTile(slot_h) <= max_size) slot_h = RoundUpToTile(slot_h);
   // Every view is within max_size, so a framebuffer holds one slot at least.
-  const int across = std::min(static_cast<int>(std::ceil(std::sqrt(n))), max_size / slot_w);
-  const int down = std::min((n + across - 1) / across, max_size / slot_h);
+  const int half = (n + 1) / 2;
+  const int across = std::min(static_cast<int>(std::ceil(std::sqrt(half))), max_size / slot_w);
+  const int per_framebuffer = across * std::min((half + across - 1) / across, max_size / slot_h);
   const std::array<float, 3> background = impl_->scene.Background(snapshot);
-  for (int first = 0; first < n; first += across * down) {
-    const int count = std::min(across * down, n - first);
-    const int columns = std::min(across, count);
-    fb.Resize(columns * slot_w, (count + columns - 1) / columns * slot_h);
-    fb.Bind(outputs.segmentation);
-    const auto area = [&](int k) {
+  for (int first = 0; first < n; first += 2 * per_framebuffer) {
+    const int count = std::min(2 * per_framebuffer, n - first);
+    const int parts[2] = {(count + 1) / 2, count / 2};              // views in each framebuffer
+    const auto part = [&](int k) { return k < parts[0] ? 0 : 1; };  // of view first + k
+    const auto area = [&](int k) {  // of view first + k, in its part's framebuffer
+      const int i = part(k) == 0 ? k : k - parts[0];
+      const int columns = std::min(across, parts[part(k)]);
       const CameraSpec& spec = views[first + k].spec;
-      return PixelRect{k % columns * slot_w, k / columns * slot_h, spec.width, spec.height};
+      return PixelRect{i % columns * slot_w, i / columns * slot_h, spec.width, spec.height};
     };
-    for (int k = 0; k < count; ++k) {
-      fb.Clear(area(k), background, outputs.segmentation);
-      impl_->scene.Draw(snapshot, views[first + k], k, &frames[first + k].stats);
+    for (int p = 0, k = 0; p < 2 && parts[p] > 0; ++p) {
+      Framebuffer& fb = impl_->framebuffers[p];
+      const int columns = std::min(across, parts[p]);
+      fb.Resize(columns * slot_w, (parts[p] + columns - 1) / columns * slot_h);
+      fb.Bind(outputs.segmentation);
+      for (const int end = k + parts[p]; k < end; ++k) {
+        fb.Clear(area(k), background, outputs.segmentation);
+        impl_->scene.Draw(snapshot, views[first + k], k, &frames[first + k].stats);
+      }
     }
     for (int k = 0; k < count; ++k) {
-      impl_->Read(area(k), views[first + k], outputs, &frames[first + k]);
+      impl_->Read(impl_->framebuffers[part(k)], area(k), views[first + k], outputs,
+                  &frames[first + k]);
     }
   }
 }
 
 std::string OsMesaBackend::Describe() const {
-  impl_->context.MakeCurrent();
+  const GlTurn turn(impl_->context);
   return impl_->context.Describe();
 }
 

@@ -11,10 +11,7 @@
 namespace uavsim::render {
 namespace {
 
-// Contexts may be made and drawn with on several threads at once (each current on its own), but
-// OSMesa sets up its process-wide state on the first creation without a lock of its own: creation
-// and destruction take turns.
-std::mutex& LifetimeMutex() {
+std::mutex& TurnMutex() {
   static std::mutex m;
   return m;
 }
@@ -46,10 +43,7 @@ OsMesaContext::OsMesaContext() {
                             OSMESA_CONTEXT_MINOR_VERSION,
                             3,
                             0};
-  {
-    const std::lock_guard lock(LifetimeMutex());
-    context_ = OSMesaCreateContextAttribs(attributes, nullptr);
-  }
+  context_ = OSMesaCreateContextAttribs(attributes, nullptr);
   if (context_ == nullptr) {
     throw std::runtime_error(
         "OSMesa could not create an OpenGL 3.3 core-profile context "
@@ -60,7 +54,6 @@ OsMesaContext::OsMesaContext() {
 }
 
 OsMesaContext::~OsMesaContext() {
-  const std::lock_guard lock(LifetimeMutex());
   OSMesaDestroyContext(context_);
 }
 
@@ -69,6 +62,12 @@ void OsMesaContext::MakeCurrent() {
   if (!OSMesaMakeCurrent(context_, default_pixel_.data(), GL_UNSIGNED_BYTE, 1, 1)) {
     throw std::runtime_error("OSMesaMakeCurrent failed for the renderer's context");
   }
+}
+
+GlTurn::GlTurn() : lock_(TurnMutex()) {}
+
+GlTurn::GlTurn(OsMesaContext& context) : GlTurn() {
+  context.MakeCurrent();
 }
 
 std::string OsMesaContext::Describe() const {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,8 @@ struct osmesa_context;  // OSMesaContext, from <GL/osmesa.h>
 namespace uavsim::render {
 
 /// An OpenGL 3.3 (or later) core-profile context on Mesa's software rasteriser, current on the
-/// calling thread after construction and after MakeCurrent(). Contexts on different threads draw
-/// at the same time; one context is used by one thread at a time.
+/// calling thread after construction and after MakeCurrent(). A context is made, used and
+/// destroyed by one thread at a time, under a GlTurn.
 class OsMesaContext {
  public:
   /// Throws std::runtime_error saying what is needed if Mesa cannot make the context.
@@ -35,6 +36,27 @@ class OsMesaContext {
   // The window-system framebuffer OSMesa requires; frames go to a Framebuffer instead, so one
   // pixel is enough.
   std::array<std::uint8_t, 4> default_pixel_{};
+};
+
+/// The right to call OpenGL, held by one thread of the process at a time: every context is made,
+/// drawn with and destroyed under a turn.
+///
+/// Several contexts drawing at once on several threads are allowed by GL, but Debian 12's Mesa
+/// (22.3.6) crashed on it: llvmpipe queues every context's scenes to one rasteriser, and with
+/// three contexts drawing on three threads, 3 test processes in 10 (10 overview videos each)
+/// died in llvmpipe's draw calls; with LP_NUM_THREADS=0 none of 10 did. Under turns llvmpipe
+/// sees one context at a time, as in a program with one thread. Its rasteriser threads were
+/// shared anyway; what threads still do side by side is everything but GL (a video's HUD,
+/// encoding, the simulation).
+class GlTurn {
+ public:
+  /// Waits for the turn; makes no context current (for making one).
+  GlTurn();
+  /// Waits for the turn and makes `context` current.
+  explicit GlTurn(OsMesaContext& context);
+
+ private:
+  std::unique_lock<std::mutex> lock_;
 };
 
 /// A rectangle of a framebuffer [pixels], in GL's window coordinates: x right, y up from the

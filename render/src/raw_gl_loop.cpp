@@ -11,6 +11,7 @@
 namespace uavsim::render {
 
 double RawOsMesaFps(long triangles, int width, int height, int frames) {
+  const GlTurn turn;
   OsMesaContext context;
   double fps = 0.0;
   {

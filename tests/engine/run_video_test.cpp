@@ -1,9 +1,8 @@
-// A run's videos drawn on several threads: the same bytes as on one, every frame in order.
+// A run's videos: the same samples give the same bytes, over scenes that change with the epochs.
 #include "uavsim/engine/run_video.h"
 
 #include <gtest/gtest.h>
 
-#include <stdexcept>
 #include <string>
 
 #include "support/files.h"
@@ -17,8 +16,7 @@ namespace {
 using testing::ReadFile;
 using testing::ScratchDir;
 
-// 60 s of the paper scenario with 20 s epochs: 31 frames over three scenes, so each thread
-// builds scenes of its own as the epochs change.
+// 60 s of the paper scenario with 20 s epochs: 31 frames over three scenes.
 Scenario Short() {
   return LoadPaperScenario({{"fleet.epoch_s", "20"}});
 }
@@ -28,10 +26,8 @@ struct Video {
   std::string bytes;
 };
 
-/// The overview (`onboard_uav` -1) or a UAV's video of `duration_s` of Short(), drawn on
-/// `threads`.
-Video Make(int threads, int onboard_uav, const std::filesystem::path& file,
-           double duration_s = 60.0) {
+/// The overview (`onboard_uav` -1) or a UAV's video of `duration_s` of Short().
+Video Make(int onboard_uav, const std::filesystem::path& file, double duration_s = 60.0) {
   render::VideoWriter::QuietLibraryLogs();
   const Scenario s = Short();
   Simulation sim(s);
@@ -42,40 +38,33 @@ Video Make(int threads, int onboard_uav, const std::filesystem::path& file,
     if (video.Due(sim)) video.Sample(sim);
   }
   Video v;
-  v.frames = onboard_uav < 0 ? video.Write(file, sim, threads)
-                             : video.WriteOnboard(file, sim, onboard_uav, threads);
+  v.frames = onboard_uav < 0 ? video.Write(file, sim) : video.WriteOnboard(file, sim, onboard_uav);
   v.bytes = ReadFile(file);
   return v;
 }
 
-/// The video drawn on one thread and on `threads`: the same 31 frames, the same bytes.
-void ExpectTheBytesOfOneThread(int onboard_uav, int threads, const std::string& name) {
+/// The video made twice, each time with a renderer of its own: the same 31 frames, the same bytes.
+void ExpectTheSameBytesTwice(int onboard_uav, const std::string& name) {
   const ScratchDir dir(name);
-  const Video one = Make(1, onboard_uav, dir / "one.mp4");
-  const Video more = Make(threads, onboard_uav, dir / "more.mp4");
-  EXPECT_EQ(one.frames, 31);
-  EXPECT_EQ(more.frames, 31);
-  ASSERT_GT(one.bytes.size(), 1000u);
-  EXPECT_TRUE(one.bytes == more.bytes)
-      << "the video drawn on " << threads << " threads differs from the one drawn on 1";
+  const Video first = Make(onboard_uav, dir / "first.mp4");
+  const Video second = Make(onboard_uav, dir / "second.mp4");
+  EXPECT_EQ(first.frames, 31);
+  EXPECT_EQ(second.frames, 31);
+  ASSERT_GT(first.bytes.size(), 1000u);
+  EXPECT_TRUE(first.bytes == second.bytes) << "the same samples gave two videos";
 }
 
-TEST(RunVideo, TheOverviewHasTheSameBytesOnOneThreadOrThree) {
-  ExpectTheBytesOfOneThread(-1, 3, "run_video_overview");
+TEST(RunVideo, TheOverviewOfTheSameSamplesHasTheSameBytes) {
+  ExpectTheSameBytesTwice(-1, "run_video_overview");
 }
 
-TEST(RunVideo, AnOnboardVideoHasTheSameBytesOnOneThreadOrTwo) {
-  ExpectTheBytesOfOneThread(2, 2, "run_video_onboard");
+TEST(RunVideo, AnOnboardVideoOfTheSameSamplesHasTheSameBytes) {
+  ExpectTheSameBytesTwice(2, "run_video_onboard");
 }
 
 TEST(RunVideo, AVideoOfARunNotYetStartedShowsItsFirstInstant) {
   const ScratchDir dir("run_video_unstarted");
-  EXPECT_EQ(Make(2, -1, dir / "start.mp4", 0.0).frames, 1);
-}
-
-TEST(RunVideo, NeedsAThreadToDrawOn) {
-  const ScratchDir dir("run_video_no_thread");
-  EXPECT_THROW(Make(0, -1, dir / "none.mp4", 0.0), std::invalid_argument);
+  EXPECT_EQ(Make(-1, dir / "start.mp4", 0.0).frames, 1);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <thread>
+#include <vector>
 
 #include "render/tiny_assets.h"
 #include "uavsim/render/render_backend.h"
@@ -441,6 +443,43 @@ TEST(OsMesaBackendAuthored, FireAndSmokeRegionsSeenFromAboveShowAndAreLabelled) 
         EXPECT_GT(smoke, 0) << seed;
       }
     }
+  }
+}
+
+// Backends on four threads at once, each with a context of its own, drawing frames of the same
+// scene in turns: the bytes one backend draws alone. Mesa 22.3's llvmpipe crashed on contexts
+// drawing at once on several threads; GlTurn makes them take turns.
+TEST(OsMesaBackendAuthored, BackendsOnSeveralThreadsDrawTheBytesOfOne) {
+  if (!testing::AuthoredAssetsPresent())
+    GTEST_SKIP() << "no authored assets in " << UAVSIM_ASSETS_DIR;
+  constexpr int kThreads = 4, kFrames = 24;
+  SceneLayout layout = MixedTown();
+  layout.layout_seed = 3;
+  std::vector<CameraView> views(kFrames);
+  for (int k = 0; k < kFrames; ++k) {
+    views[k].spec.width = 640;
+    views[k].spec.height = 360;
+    views[k].pose = LookAtCameraPose({187.5 + 20.0 * k, -250.0, 300.0}, {187.5, 187.5, 0.0});
+  }
+  const SceneSnapshot snapshot = ClearNoon(2.0);
+  // Frames first, first + step, ... drawn by a backend of its own.
+  const auto draw = [&](int first, int step, std::vector<Frame>* frames) {
+    AssetLibrary library(UAVSIM_ASSETS_DIR);
+    OsMesaBackend backend(library);
+    backend.SetScene(SceneBuilder(library).Build(layout));
+    for (int k = first; k < kFrames; k += step)
+      backend.Render(snapshot, views[k], {true, true}, &(*frames)[k]);
+  };
+  std::vector<Frame> alone(kFrames), together(kFrames);
+  draw(0, 1, &alone);
+  {
+    std::vector<std::jthread> threads;
+    for (int t = 0; t < kThreads; ++t) threads.emplace_back(draw, t, kThreads, &together);
+  }
+  for (int k = 0; k < kFrames; ++k) {
+    EXPECT_EQ(together[k].rgb.rgb, alone[k].rgb.rgb) << "frame " << k;
+    EXPECT_EQ(together[k].segmentation.class_id, alone[k].segmentation.class_id) << "frame " << k;
+    EXPECT_EQ(together[k].depth.depth_m, alone[k].depth.depth_m) << "frame " << k;
   }
 }
 

@@ -35,9 +35,6 @@ struct RenderBenchResult {
 
   int video_frames = 0;               ///< (c): frames of each timed video
   double video_fps = 0.0;             ///< (c): frames rendered, HUD painted and encoded per second
-  int video_threads = 0;              ///< (c): threads it was drawn on (one a core, as runs do)
-  double video_fps_one_thread = 0.0;  ///< (c): the same video drawn on one thread
-  double video_ratio = 0.0;           ///< video_fps / video_fps_one_thread
 };
 
 /// The paper scenario's map (1250 m, 100 regions in the states its event model draws for the
@@ -56,8 +53,8 @@ struct RenderBenchResult {
 ///
 /// (c) The video `uavsim run --video` writes: engine::RunVideo's overview camera and HUD at
 /// 1280 x 720, H.264, over the first `video_frames` frames of the same simulation (2 s apart), to
-/// a temporary file removed afterwards, drawn on RunVideo's default threads and on one. Each
-/// timed video includes the renderers', scenes' and encoder's set-up, as a run pays it.
+/// a temporary file removed afterwards. Each timed video includes the renderer's, scenes' and
+/// encoder's set-up, as a run pays it.
 RenderBenchResult RunRenderBench(const RenderBenchOptions& options = {});
 
 }  // namespace uavsim::bench

@@ -23,11 +23,6 @@ class RunVideo {
   static constexpr int kFps = 30;
   static constexpr double kSpeedup = 60.0;  ///< simulated seconds per video second
 
-  /// Videos are drawn on this many threads at most, each with an OSMesa context of its own.
-  static constexpr int kMaxRenderThreads = 4;
-  /// One thread a core, up to kMaxRenderThreads.
-  static int DefaultRenderThreads();
-
   explicit RunVideo(const Scenario& scenario);
 
   /// Whether `uav` is a UAV of `scenario`, as an onboard video's must be: std::invalid_argument
@@ -40,15 +35,12 @@ class RunVideo {
   void Sample(const Simulation& sim);
 
   /// Renders and encodes every sample to `file` from the overview camera; returns the number of
-  /// frames. The frames are drawn on `render_threads` at once (at least 1: std::invalid_argument
-  /// otherwise), which changes how fast the video is made, never its bytes.
-  int Write(const std::filesystem::path& file, const Simulation& sim,
-            int render_threads = DefaultRenderThreads()) const;
+  /// frames. Frames are drawn on the calling thread and encoded on the encoder's.
+  int Write(const std::filesystem::path& file, const Simulation& sim) const;
   /// Renders and encodes every sample to `file` from UAV `uav`'s own camera (held at its last
   /// live pose once it is dead); returns the number of frames. `uav` is checked by CheckOnboardUav
-  /// before anything is written; `render_threads` as for Write.
-  int WriteOnboard(const std::filesystem::path& file, const Simulation& sim, int uav,
-                   int render_threads = DefaultRenderThreads()) const;
+  /// before anything is written.
+  int WriteOnboard(const std::filesystem::path& file, const Simulation& sim, int uav) const;
 
  private:
   struct VideoSample {
@@ -60,7 +52,7 @@ class RunVideo {
   };
   /// The one path both videos take: scenes per epoch, camera, rendering, HUD, encoding.
   /// `onboard_uav` -1 films the overview.
-  int Encode(const std::filesystem::path& file, const Simulation& sim, int onboard_uav, int render_threads) const;
+  int Encode(const std::filesystem::path& file, const Simulation& sim, int onboard_uav) const;
 
   std::int64_t every_ = 1;
   std::vector<VideoSample> samples_;

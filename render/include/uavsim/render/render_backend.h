@@ -78,6 +78,9 @@ class NullBackend final : public RenderBackend {
 
 /// Draws with OpenGL 3.3 core on an OSMesa context of its own. Models and textures come from
 /// `assets`, which must outlive the backend. Throws std::runtime_error if no context can be made.
+/// Backends may be used on several threads, one thread each; their calls take turns, one
+/// backend of the process drawing at a time (Mesa 22.3's llvmpipe crashed on contexts drawing at
+/// once: docs/rendering.md).
 class OsMesaBackend final : public RenderBackend {
  public:
   explicit OsMesaBackend(AssetLibrary& assets);
@@ -88,9 +91,10 @@ class OsMesaBackend final : public RenderBackend {
   void SetScene(const SceneSpec& scene) override;
   void Render(const SceneSnapshot& snapshot, const CameraView& view, const FrameOutputs& outputs,
               Frame* frame) override;
-  /// Draws the views side by side in one framebuffer, as many as it holds at a time, and reads
-  /// them back once they are all drawn: llvmpipe hands a frame to its rasteriser threads and
-  /// waits for them once per read-back, which costs more than a 64 x 48 frame's drawing.
+  /// Draws the views side by side in two framebuffers, half in each, as many as they hold at a
+  /// time, and reads them back once they are all drawn: llvmpipe hands a frame to its rasteriser
+  /// threads and waits for them once per read-back, which costs more than a 64 x 48 frame's
+  /// drawing; its threads rasterise the first half while the second half is drawn.
   void RenderViews(const SceneSnapshot& snapshot, std::span<const CameraView> views,
                    const FrameOutputs& outputs, std::span<Frame> frames) override;
   std::string Describe() const override;
