@@ -21,7 +21,7 @@ struct RunOptions {
   bool dump_states = false;       ///< write states/epoch_<k>.json, the scheduler's input
   bool video = false;             ///< write video.mp4 (see run_video.h)
   /// Also write onboard_<uav>.mp4 from this UAV's own camera (see run_video.h).
-  std::optional<int> onboard_video_uav;
+  std::optional<int> onboard_video_uav = std::nullopt;
 };
 
 /// Called once per simulated second with the running simulation (progress display).
