@@ -1,12 +1,13 @@
 #include "uavsim/engine/run_video.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include <Eigen/Geometry>
 
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/camera.h"
