@@ -1,4 +1,4 @@
-// The OSMesa backend: a context, a framebuffer and the drawing code, put together per frame.
+// The OSMesa backend: a context, two framebuffers and the drawing code, put together per frame.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -98,18 +98,17 @@ void OsMesaBackend::RenderViews(const SceneSnapshot& snapshot, std::span<const C
   const std::array<float, 3> background = impl_->scene.Background(snapshot);
   for (int first = 0; first < n; first += 2 * per_framebuffer) {
     const int count = std::min(2 * per_framebuffer, n - first);
-    const int parts[2] = {(count + 1) / 2, count / 2};              // views in each framebuffer
+    const int parts[2] = {(count + 1) / 2, count / 2};  // views in each framebuffer
+    const int columns[2] = {std::min(across, parts[0]), std::min(across, parts[1])};
     const auto part = [&](int k) { return k < parts[0] ? 0 : 1; };  // of view first + k
     const auto area = [&](int k) {  // of view first + k, in its part's framebuffer
-      const int i = part(k) == 0 ? k : k - parts[0];
-      const int columns = std::min(across, parts[part(k)]);
+      const int p = part(k), i = p == 0 ? k : k - parts[0];
       const CameraSpec& spec = views[first + k].spec;
-      return PixelRect{i % columns * slot_w, i / columns * slot_h, spec.width, spec.height};
+      return PixelRect{i % columns[p] * slot_w, i / columns[p] * slot_h, spec.width, spec.height};
     };
     for (int p = 0, k = 0; p < 2 && parts[p] > 0; ++p) {
       Framebuffer& fb = impl_->framebuffers[p];
-      const int columns = std::min(across, parts[p]);
-      fb.Resize(columns * slot_w, (parts[p] + columns - 1) / columns * slot_h);
+      fb.Resize(columns[p] * slot_w, (parts[p] + columns[p] - 1) / columns[p] * slot_h);
       fb.Bind(outputs.segmentation);
       for (const int end = k + parts[p]; k < end; ++k) {
         fb.Clear(area(k), background, outputs.segmentation);
