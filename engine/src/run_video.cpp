@@ -1,13 +1,14 @@
 #include "uavsim/engine/run_video.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Geometry>
+#include <utility>
+#include <vector>
 
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/camera.h"
@@ -108,6 +109,15 @@ render::MarkerState MarkerStateOf(FlightMode mode) {
   return render::MarkerState::kFlying;
 }
 
+/// What is painted over a frame once it is drawn: the onboard camera's clock and caption, or the
+/// overview's UAV markers and HUD.
+struct Overlay {
+  double t_s = 0.0;
+  std::string caption;
+  std::vector<render::UavMarker> markers;
+  render::HudState hud;
+};
+
 /// "UAV 3 · 101 m · 87 % · survey", or "UAV 3 · dead".
 std::string OnboardCaption(int uav, const render::UavPose& pose, FlightMode mode, double soc) {
   char text[96];
@@ -194,8 +204,18 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
   render::SceneSnapshot snapshot;
   if (!onboard) snapshot.atmosphere.haze_density_per_m = kOverviewHazePerM;
   std::vector<int> live;  // ids of the UAVs in snapshot.uavs
-  std::vector<render::UavMarker> markers;
+  // One frame in flight: each frame is painted and encoded while the next one is rasterised.
   render::Frame frame;
+  Overlay in_flight;  // what to paint on the frame in flight
+  const auto paint_and_encode = [&](const Overlay& overlay) {
+    if (onboard) {
+      hud.DrawClock(frame.rgb, overlay.t_s, overlay.caption);
+    } else {
+      hud.DrawMarkers(frame.rgb, overlay.markers);
+      hud.DrawHud(frame.rgb, overlay.hud);
+    }
+    video.AddFrame(frame.rgb);
+  };
   for (const VideoSample& s : samples_) {
     if (s.epoch != scene_epoch) {
       // A sample taken before the first step is of an epoch not yet begun: the regions are as it
@@ -215,6 +235,8 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
       snapshot.uavs.push_back(s.uavs[id]);
       live.push_back(static_cast<int>(id));
     }
+    Overlay overlay;
+    overlay.t_s = s.t_s;
     if (onboard) {
       // A dead UAV's camera stays where it last was alive: its body may have been removed.
       const render::UavPose& self = s.uavs[onboard_uav];
@@ -225,27 +247,25 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
       } else {
         view.hidden_uav = -1;
       }
-      backend.Render(snapshot, view, {}, &frame);
-      hud.DrawClock(
-          frame.rgb, s.t_s,
-          OnboardCaption(onboard_uav, self, s.modes[onboard_uav], s.hud.uav_soc[onboard_uav]));
+      overlay.caption =
+          OnboardCaption(onboard_uav, self, s.modes[onboard_uav], s.hud.uav_soc[onboard_uav]);
     } else {
       overview.Follow(snapshot.uavs, &view);
-      backend.Render(snapshot, view, {}, &frame);
       // From a kilometre away a UAV is under a pixel: a marker shows where each one is.
-      markers.clear();
       for (std::size_t j = 0; j < live.size(); ++j) {
         const auto pixel = render::ProjectToPixel(view.spec, view.pose, snapshot.uavs[j].p_W);
-        if (pixel)
-          markers.push_back({pixel->x(), pixel->y(), live[j], MarkerStateOf(s.modes[live[j]])});
+        if (pixel) {
+          overlay.markers.push_back(
+              {pixel->x(), pixel->y(), live[j], MarkerStateOf(s.modes[live[j]])});
+        }
       }
-      hud.DrawMarkers(frame.rgb, markers);
-      render::HudState state = s.hud;
-      state.max_tower_frames = max_frames;
-      hud.DrawHud(frame.rgb, state);
+      overlay.hud = s.hud;
+      overlay.hud.max_tower_frames = max_frames;
     }
-    video.AddFrame(frame.rgb);
+    if (backend.RenderNext(snapshot, view, {}, &frame)) paint_and_encode(in_flight);
+    in_flight = std::move(overlay);
   }
+  if (backend.FinishFrames(&frame)) paint_and_encode(in_flight);
   video.Finish();
   return video.frames_written();
 }

@@ -1,7 +1,8 @@
-// The OSMesa backend: a context, two framebuffers and the drawing code, put together per frame.
+// The OSMesa backend: a context, framebuffers and the drawing code, put together per frame.
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -27,9 +28,23 @@ struct OsMesaBackend::Impl {
   // destroyed last.
   OsMesaContext context;
   std::array<Framebuffer, 2> framebuffers;  ///< the second for views drawn together
+  /// RenderNext's frames take turns in these: one is read back while the next is rasterised and
+  /// the third waits to be drawn into.
+  std::array<Framebuffer, 3> ring;
   GlScene scene;
   bool has_scene = false;
   std::vector<std::uint8_t> smoke_coverage;  ///< the colour buffer's alpha, kept between frames
+
+  /// The frame RenderNext began last, until the next call hands it back.
+  struct InFlight {
+    CameraView view;
+    FrameOutputs outputs;
+    FrameStats stats;
+    Fence drawn;
+    int slot = 0;  ///< in `ring`
+  };
+  std::optional<InFlight> in_flight;
+  int next_slot = 0;
 
   /// Reads the frame drawn from `view` in `area` of `framebuffer` back into `frame`.
   void Read(Framebuffer& framebuffer, const PixelRect& area, const CameraView& view,
@@ -46,6 +61,16 @@ struct OsMesaBackend::Impl {
     } else {
       frame->segmentation = SegmentationImage{};
     }
+  }
+
+  /// Waits for the frame in flight to be drawn and reads it back into `frame`.
+  void ReadInFlight(Frame* frame) {
+    InFlight& f = *in_flight;
+    f.drawn.Wait();
+    Read(ring[f.slot], PixelRect{0, 0, f.view.spec.width, f.view.spec.height}, f.view, f.outputs,
+         frame);
+    frame->stats = f.stats;
+    in_flight.reset();
   }
 };
 
@@ -120,6 +145,45 @@ void OsMesaBackend::RenderViews(const SceneSnapshot& snapshot, std::span<const C
                   &frames[first + k]);
     }
   }
+}
+
+bool OsMesaBackend::RenderNext(const SceneSnapshot& snapshot, const CameraView& view,
+                               const FrameOutputs& outputs, Frame* previous) {
+  if (!impl_->has_scene) throw std::logic_error("OsMesaBackend::RenderNext before SetScene");
+  const GlTurn turn(impl_->context);
+  Impl& m = *impl_;
+  const int slot = m.next_slot;
+  const PixelRect area{0, 0, view.spec.width, view.spec.height};
+  const std::array<float, 3> background = m.scene.Background(snapshot);
+  m.ring[slot].Resize(area.width, area.height);
+  m.ring[slot].Bind(outputs.segmentation);
+  m.ring[slot].Clear(area, background, outputs.segmentation);
+  FrameStats stats;
+  m.scene.Draw(snapshot, view, slot, &stats);
+  Fence drawn;  // the rasteriser threads start on this frame
+  m.next_slot = (slot + 1) % static_cast<int>(m.ring.size());
+  const bool handed_back = m.in_flight.has_value();
+  if (handed_back) {
+    // llvmpipe (22.3) lets go of a drawn frame's framebuffer only when it reuses the frame's
+    // scene for a new one, and reading a framebuffer it still holds waits for every frame
+    // queued, this one too. Clearing the next framebuffer now begins the next scene, in the drawn
+    // frame's place once it is done, so the read-back below waits for that frame alone.
+    m.in_flight->drawn.Wait();
+    Framebuffer& following = m.ring[m.next_slot];
+    following.Resize(area.width, area.height);
+    following.Bind(outputs.segmentation);
+    following.Clear(area, background, outputs.segmentation);
+    m.ReadInFlight(previous);
+  }
+  m.in_flight = Impl::InFlight{view, outputs, stats, std::move(drawn), slot};
+  return handed_back;
+}
+
+bool OsMesaBackend::FinishFrames(Frame* last) {
+  if (!impl_->in_flight) return false;
+  const GlTurn turn(impl_->context);
+  impl_->ReadInFlight(last);
+  return true;
 }
 
 std::string OsMesaBackend::Describe() const {

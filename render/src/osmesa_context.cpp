@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 namespace uavsim::render {
 namespace {
@@ -214,6 +215,28 @@ void Framebuffer::ReadSegmentation(const PixelRect& area, SegmentationImage* ima
     std::memcpy(image->class_id.data() + static_cast<std::size_t>(y) * w,
                 staging_bytes_.data() + static_cast<std::size_t>(h - 1 - y) * w, w);
   }
+}
+
+Fence::Fence() : sync_(glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0)) {
+  if (sync_ == nullptr) throw std::runtime_error("glFenceSync failed");
+}
+
+Fence::~Fence() {
+  if (sync_ != nullptr) glDeleteSync(sync_);
+}
+
+Fence::Fence(Fence&& other) noexcept : sync_(std::exchange(other.sync_, nullptr)) {}
+
+Fence& Fence::operator=(Fence&& other) noexcept {
+  std::swap(sync_, other.sync_);
+  return *this;
+}
+
+void Fence::Wait() {
+  constexpr GLuint64 kSecondNs = 1'000'000'000;
+  GLenum status = GL_TIMEOUT_EXPIRED;
+  while (status == GL_TIMEOUT_EXPIRED) status = glClientWaitSync(sync_, 0, kSecondNs);
+  if (status == GL_WAIT_FAILED) throw std::runtime_error("glClientWaitSync failed");
 }
 
 }  // namespace uavsim::render

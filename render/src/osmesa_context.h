@@ -1,5 +1,5 @@
-// The OSMesa context and the framebuffer frames are drawn into. The only place that talks to
-// OSMesa; drawing lives in gl_scene.cpp.
+// The OSMesa context, the framebuffer frames are drawn into and fences between frames. The only
+// place that talks to OSMesa; drawing lives in gl_scene.cpp.
 #pragma once
 
 #include <array>
@@ -109,6 +109,24 @@ class Framebuffer {
   GLint max_size_ = 0;  ///< GL_MAX_RENDERBUFFER_SIZE
   std::vector<std::uint8_t> staging_bytes_;  // read-back before the flip, kept between frames
   std::vector<float> staging_depth_;
+};
+
+/// A point in the command stream (glFenceSync). Making one hands every draw call before it to
+/// llvmpipe's rasteriser threads; Wait blocks until they have drawn them.
+class Fence {
+ public:
+  Fence();
+  ~Fence();
+  Fence(Fence&& other) noexcept;
+  Fence& operator=(Fence&& other) noexcept;
+  Fence(const Fence&) = delete;
+  Fence& operator=(const Fence&) = delete;
+
+  /// Throws std::runtime_error if GL reports the wait failed.
+  void Wait();
+
+ private:
+  GLsync sync_ = nullptr;
 };
 
 }  // namespace uavsim::render

@@ -391,6 +391,51 @@ TEST_F(OsMesaBackendTest, ViewsRenderedTogetherAreTheFramesRenderedOneByOne) {
   EXPECT_THROW(backend_.RenderViews(snapshot, views, {}, too_few), std::invalid_argument);
 }
 
+TEST_F(OsMesaBackendTest, FramesInFlightComeBackInOrderAsRenderDrawsThem) {
+  SceneLayout layout = MixedTown();
+  layout.layout_seed = 5;
+  backend_.SetScene(SceneBuilder(library_).Build(layout));
+  // Five frames of a flight across the town, of two sizes, with every output: more than the
+  // framebuffers the frames take turns in.
+  std::vector<CameraView> views;
+  std::vector<SceneSnapshot> snapshots;
+  for (int k = 0; k < 5; ++k) {
+    CameraView view = Gimbal({60.0 + 60.0 * k, 100.0 + 30.0 * k, 90.0}, 0.3 * k);
+    if (k >= 3) {
+      view.spec.width = 160;
+      view.spec.height = 120;
+    }
+    views.push_back(view);
+    snapshots.push_back(ClearNoon(1.0 + 0.5 * k));
+  }
+  std::vector<Frame> streamed;
+  Frame handed;
+  EXPECT_FALSE(backend_.FinishFrames(&handed));  // nothing in flight yet
+  for (std::size_t k = 0; k < views.size(); ++k) {
+    const bool back = backend_.RenderNext(snapshots[k], views[k], {true, true}, &handed);
+    EXPECT_EQ(back, k > 0) << "call " << k;
+    if (back) streamed.push_back(handed);
+  }
+  ASSERT_TRUE(backend_.FinishFrames(&handed));
+  streamed.push_back(handed);
+  EXPECT_FALSE(backend_.FinishFrames(&handed));
+  ASSERT_EQ(streamed.size(), views.size());
+  for (std::size_t k = 0; k < views.size(); ++k) {
+    Frame alone;
+    backend_.Render(snapshots[k], views[k], {true, true}, &alone);
+    EXPECT_EQ(streamed[k].rgb.width, views[k].spec.width) << "frame " << k;
+    EXPECT_EQ(streamed[k].rgb.rgb, alone.rgb.rgb) << "frame " << k;
+    EXPECT_EQ(streamed[k].depth.depth_m, alone.depth.depth_m) << "frame " << k;
+    EXPECT_EQ(streamed[k].segmentation.class_id, alone.segmentation.class_id) << "frame " << k;
+    EXPECT_EQ(streamed[k].stats.triangles, alone.stats.triangles) << "frame " << k;
+  }
+  // A new stream starts after FinishFrames.
+  EXPECT_FALSE(backend_.RenderNext(snapshots[0], views[0], {}, &handed));
+  ASSERT_TRUE(backend_.FinishFrames(&handed));
+  EXPECT_EQ(handed.rgb.rgb, streamed[0].rgb.rgb);
+  EXPECT_TRUE(handed.depth.depth_m.empty());
+}
+
 TEST_F(OsMesaBackendTest, BadScenesAreRefusedWithTheirReason) {
   SceneSpec scene = OneRegion();
   scene.regions[0].ground_material = "ground_lava";

@@ -97,6 +97,15 @@ class OsMesaBackend final : public RenderBackend {
   /// drawing; its threads rasterise the first half while the second half is drawn.
   void RenderViews(const SceneSnapshot& snapshot, std::span<const CameraView> views,
                    const FrameOutputs& outputs, std::span<Frame> frames) override;
+  /// A stream of frames with one in flight, such as a video's: draws `view` and returns while
+  /// llvmpipe's rasteriser threads are still at it, handing back in `previous` the frame the call
+  /// before began (true), or nothing on the first call since the last FinishFrames (false). The
+  /// caller paints and encodes each frame while the next one is rasterised. The frames are those
+  /// Render gives, in order.
+  bool RenderNext(const SceneSnapshot& snapshot, const CameraView& view,
+                  const FrameOutputs& outputs, Frame* previous);
+  /// Hands back the frame still in flight (true), or nothing if there is none (false).
+  bool FinishFrames(Frame* last);
   std::string Describe() const override;
 
  private:
