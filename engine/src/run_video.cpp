@@ -41,10 +41,11 @@ constexpr double kGlide = 0.1;
 // The dataset's haze (1.5e-3 per m) would wash out a view across a kilometre; the overview sees
 // through a clearer sky. A UAV's camera, 100 m up, sees the dataset's.
 constexpr double kOverviewHazePerM = 4e-4;
-// From the overview a plume's puffs are 1-2.5 pixels apart: merged in runs spanning 6 pixels, the
-// plumes keep their outline and density, and the video draws about 30 % faster than with the
-// dataset's 2 (docs/rendering.md).
-constexpr double kOverviewSmokeMergePx = 6.0;
+// From the overview a plume's puffs are 1-2.5 pixels apart: merged in runs spanning 8 pixels, the
+// plumes keep their outline and density, and the video draws faster than with the dataset's 2
+// (about 30 % at 6 pixels, 6 % more at 8: docs/rendering.md). Its ground is coarse: from a
+// kilometre off the macro texture's shades look the same sampled every 31 m.
+constexpr double kOverviewSmokeMergePx = 8.0;
 
 /// The overview camera's aim and distance, carried from frame to frame so that it glides.
 class OverviewCamera {
@@ -184,6 +185,7 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
     view.spec.vertical_fov_rad = 50.0 * std::numbers::pi / 180.0;
     view.spec.near_m = 2.0;
     view.spec.smoke_merge_px = kOverviewSmokeMergePx;
+    view.spec.coarse_ground = true;
   }
   render::VideoWriter video(file, view.spec.width, view.spec.height, kFps);
   // Every tower's data bar on one scale: the most any tower holds by the end.

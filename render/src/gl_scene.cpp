@@ -19,7 +19,12 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kFlameFps = 12.0;  // flame frames shown per second: a flicker, not a blur
 constexpr int kUavHeadroom = 64;    // UAV instances the buffers hold before they must grow
 constexpr int kScorchSides = 24;
-constexpr int kGroundGridCells = 8;  // per region side: 16 m squares for the macro modulation
+// Per region side: 16 m squares for the macro modulation, from its mipmap level 4 (texels of
+// 21 m at its coarser scale); CameraSpec::coarse_ground's 31 m from level 5.
+constexpr int kGroundGridCells = 8;
+constexpr int kCoarseGroundGridCells = 4;
+constexpr float kMacroLevel = 4.0f;
+constexpr float kCoarseMacroLevel = 5.0f;
 constexpr int kApronRegions = 2;     // rings of ground tiles around the map: 250 m at 125 m regions
 // A fragment of a flame or of embers is fire where it is at least half opaque: the faint rims
 // of the textures do not count.
@@ -162,7 +167,7 @@ GlScene::GlScene(AssetLibrary& assets)
     u.diffuse = p.Uniform("u_diffuse");
     u.emissive = p.Uniform("u_emissive");
     u.emissive_only = p.Uniform("u_emissive_only");
-    u.macro = p.Uniform("u_macro");
+    u.macro_level = p.Uniform("u_macro_level");
     u.class_value = p.Uniform("u_class");
     glUseProgram(p.id());
     glUniform1i(p.Uniform("u_diffuse_map"), 0);
@@ -381,14 +386,15 @@ void GlScene::SetScene(const SceneSpec& scene) {
   // a macro texture modulates it per vertex.
   const Model& ground = assets_.LoadModel(scene.ground_asset);
   ground_grid_ = GroundGrid(ground, kGroundGridCells);
-  const Model& ground_mesh = scene.ground_macro.empty() ? ground : ground_grid_;
+  coarse_ground_grid_ = GroundGrid(ground, kCoarseGroundGridCells);
+  const bool macro = !scene.ground_macro.empty();
+  const Model& ground_mesh = macro ? ground_grid_ : ground;
   const Eigen::Vector3f extent = ground.bounds_max - ground.bounds_min;
   const double cell_m = map.region_size_m();
   const Eigen::Vector3d tile_scale(cell_m / extent.x(), cell_m / extent.y(), 1.0);
   const Eigen::Vector3d tile_centre =
       tile_scale.cwiseProduct((0.5f * (ground.bounds_min + ground.bounds_max)).cast<double>());
-  macro_texture_ = scene.ground_macro.empty() ? white_texture_
-                                              : TextureOf(&assets_.LoadTexture(scene.ground_macro));
+  macro_texture_ = macro ? TextureOf(&assets_.LoadTexture(scene.ground_macro)) : white_texture_;
   std::map<std::string, int> ground_meshes;
   for (int r = 0; r < map.region_count(); ++r) {
     const std::string& name = scene.regions[r].ground_material;
@@ -399,8 +405,12 @@ void GlScene::SetScene(const SceneSpec& scene) {
         throw std::invalid_argument("region " + std::to_string(r) + ": ground material '" + name +
                                     "' is not in " + ground.file.string());
       }
-      it = ground_meshes.emplace(name, AddMesh(ground_mesh, material, Layer::kGround, &geometry))
-               .first;
+      const int mesh = AddMesh(ground_mesh, material, Layer::kGround, &geometry);
+      if (macro) {
+        meshes_[mesh].coarse_ground =
+            AddMesh(coarse_ground_grid_, material, Layer::kGround, &geometry);
+      }
+      it = ground_meshes.emplace(name, mesh).first;
     }
     const Eigen::Vector2d c = map.RegionCentre(r);
     AddInstance(it->second, Eigen::Vector3d(c.x() - tile_centre.x(), c.y() - tile_centre.y(), 0.0),
@@ -624,7 +634,8 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int st
         const GpuMesh& mesh = meshes_[inst.mesh];
         const float depth_m = (inst.centre_W - eye_W).dot(forward_W);
         const float radius_px_m = inst.radius_m * focal_px;  // its radius in pixels, times depth_m
-        int drawn = inst.mesh;
+        int drawn =
+            view.spec.coarse_ground && mesh.coarse_ground >= 0 ? mesh.coarse_ground : inst.mesh;
         if (depth_m > 0.0f && mesh.coarse >= 0 && radius_px_m < kCoarseBelowPx * depth_m) {
           drawn = mesh.tiny >= 0 && radius_px_m < kTinyBelowPx * depth_m ? mesh.tiny : mesh.coarse;
         }
@@ -695,18 +706,21 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int st
   glActiveTexture(GL_TEXTURE2);
   glBindTexture(GL_TEXTURE_2D, macro_texture_);
   glBindVertexArray(mesh_vao_);
-  DrawMeshes(mesh_uniforms_, false, stats);
-  DrawMeshes(cutout_uniforms_, true, stats);
+  const float macro_level = macro_texture_ == white_texture_ ? -1.0f
+                            : view.spec.coarse_ground        ? kCoarseMacroLevel
+                                                             : kMacroLevel;
+  DrawMeshes(mesh_uniforms_, false, macro_level, stats);
+  DrawMeshes(cutout_uniforms_, true, macro_level, stats);
   glDisable(GL_CULL_FACE);
   DrawSprites(snapshot, view, view_proj, buffers, stats);
   glBindVertexArray(0);
 }
 
-void GlScene::DrawMeshes(const MeshUniforms& u, bool cutout, FrameStats* stats) {
+void GlScene::DrawMeshes(const MeshUniforms& u, bool cutout, float macro_level, FrameStats* stats) {
   glUseProgram(cutout ? cutout_program_.id() : mesh_program_.id());
   int bound_material = -1;
   for (Layer layer : {Layer::kProp, Layer::kGround}) {
-    glUniform1i(u.macro, layer == Layer::kGround && macro_texture_ != white_texture_);
+    glUniform1f(u.macro_level, layer == Layer::kGround ? macro_level : -1.0f);
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       const GpuMesh& mesh = meshes_[m];
       if (mesh.layer != layer) continue;

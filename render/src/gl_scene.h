@@ -63,6 +63,7 @@ class GlScene {
     Layer layer = Layer::kProp;
     int coarse = -1;  ///< the mesh drawn instead when an instance covers a few pixels, or -1
     int tiny = -1;    ///< the mesh drawn instead when it covers fewer still, or -1
+    int coarse_ground = -1;  ///< ground: the mesh drawn instead for CameraSpec::coarse_ground
     Eigen::Vector3f sphere_centre = Eigen::Vector3f::Zero();  ///< model frame [m]
     float sphere_radius_m = 0.0f;
   };
@@ -91,7 +92,7 @@ class GlScene {
   };
   struct MeshUniforms {
     GLint view_proj, eye, sun_dir, sun_rgb, ambient_rgb, haze_rgb, haze_density;
-    GLint diffuse, emissive, emissive_only, macro, class_value;
+    GLint diffuse, emissive, emissive_only, macro_level, class_value;
   };
   /// One stream's upload buffers and how many instances and sprites they hold.
   struct StreamBuffers {
@@ -112,7 +113,8 @@ class GlScene {
   void BuildEffects(const EffectTextures& effects);
   void AddInstance(int mesh, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q,
                    const Eigen::Vector3d& scale, std::vector<Instance>* out) const;
-  void DrawMeshes(const MeshUniforms& u, bool cutout, FrameStats* stats);
+  /// `macro_level`: the ground's macro mipmap level (u_macro_level), or -1 for none.
+  void DrawMeshes(const MeshUniforms& u, bool cutout, float macro_level, FrameStats* stats);
   void DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
                    const Eigen::Matrix4d& view_proj, StreamBuffers& stream, FrameStats* stats);
   /// Stream `index`, made on first use.
@@ -135,6 +137,7 @@ class GlScene {
   std::map<const Model*, Model> tiny_models_;
   Model scorch_disc_;                            ///< generated, drawn with `ground_burnt`
   Model ground_grid_;                            ///< the ground tile, subdivided
+  Model coarse_ground_grid_;                     ///< the ground tile, subdivided half as finely
 
   GLuint mesh_vao_ = 0, mesh_vbo_ = 0, mesh_ibo_ = 0;
   GLuint sprite_vao_ = 0, quad_vbo_ = 0;

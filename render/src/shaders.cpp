@@ -12,7 +12,9 @@ layout(location = 5) in vec4 i_scale;     // xyz, w unused
 
 uniform mat4 u_view_proj;
 uniform sampler2D u_macro_map;
-uniform bool u_macro;  // ground: modulated by the macro texture
+// Ground: modulated by the macro texture, from this mipmap level (the next for the finer scale);
+// < 0: not modulated.
+uniform float u_macro_level;
 uniform vec3 u_eye;
 uniform vec3 u_sun_dir;
 uniform vec3 u_sun_rgb;
@@ -38,10 +40,10 @@ void main() {
   // The macro texture, seamless, at two scales that do not divide the 125 m regions, so it is
   // continuous over the map and no two regions look alike; each half of 2 x macro. It varies
   // over tens of metres, so it is sampled at the ground grid's vertices from the mipmap levels
-  // whose texels are about the grid's 16 m.
-  if (u_macro) {
-    v_light *= textureLod(u_macro_map, world.xy / 337.0, 4.0).rgb +
-               textureLod(u_macro_map, world.xy / 97.0 + vec2(0.37, 0.61), 5.0).rgb;
+  // whose texels are about the grid's spacing: 4 and 5 for 16 m, one level coarser for 31 m.
+  if (u_macro_level >= 0.0) {
+    v_light *= textureLod(u_macro_map, world.xy / 337.0, u_macro_level).rgb +
+               textureLod(u_macro_map, world.xy / 97.0 + vec2(0.37, 0.61), u_macro_level + 1.0).rgb;
   }
   v_clear = exp(-u_haze_density * distance(world, u_eye));
   v_uv = a_uv;

@@ -491,6 +491,40 @@ TEST(OsMesaBackendAuthored, FireAndSmokeRegionsSeenFromAboveShowAndAreLabelled) 
   }
 }
 
+// From a kilometre off, the coarse ground (its macro texture sampled every 31 m, not 16 m) draws
+// a quarter of the ground's triangles, the props' the same, for a frame that looks the same.
+TEST(OsMesaBackendAuthored, CoarseGroundFromAfarHasFewerTrianglesAndTheSameLook) {
+  if (!testing::AuthoredAssetsPresent())
+    GTEST_SKIP() << "no authored assets in " << UAVSIM_ASSETS_DIR;
+  AssetLibrary library(UAVSIM_ASSETS_DIR);
+  OsMesaBackend backend(library);
+  SceneLayout layout;
+  layout.map = {375.0, 3};
+  layout.states.assign(9, RegionState::kDefault);
+  layout.layout_seed = 8;
+  const SceneSpec scene = SceneBuilder(library).Build(layout);
+  ASSERT_FALSE(scene.ground_macro.empty());
+  backend.SetScene(scene);
+  CameraView view;
+  view.spec.width = 320;
+  view.spec.height = 180;
+  view.spec.vertical_fov_rad = 50.0 * kPi / 180.0;
+  view.pose = LookAtCameraPose({187.5, 187.5 - 750.0, 900.0}, {187.5, 187.5, 0.0});
+  Frame fine, coarse;
+  backend.Render(ClearNoon(), view, {}, &fine);
+  view.spec.coarse_ground = true;
+  backend.Render(ClearNoon(), view, {}, &coarse);
+  // Every tile of the map and its apron is in view: 49 of them, 128 triangles each, or 32.
+  EXPECT_EQ(coarse.stats.instances_drawn, fine.stats.instances_drawn);
+  EXPECT_EQ(fine.stats.triangles - coarse.stats.triangles, 49 * (128 - 32));
+  double difference = 0.0;
+  for (std::size_t i = 0; i < fine.rgb.rgb.size(); ++i)
+    difference += std::abs(fine.rgb.rgb[i] - coarse.rgb.rgb[i]);
+  // 8-bit levels on average: 0.34 with Mesa 22.3; the ground shades the same, only smoother.
+  EXPECT_LT(difference / fine.rgb.rgb.size(), 1.0);
+  EXPECT_NE(fine.rgb.rgb, coarse.rgb.rgb);
+}
+
 // Backends on four threads at once, each with a context of its own, drawing frames of the same
 // scene in turns: the bytes one backend draws alone. Mesa 22.3's llvmpipe crashed on contexts
 // drawing at once on several threads; GlTurn makes them take turns.

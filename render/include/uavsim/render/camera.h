@@ -26,6 +26,10 @@ struct CameraSpec {
   /// Smoke's level of detail: a plume's puffs closer together than this on screen [pixels] are
   /// drawn in runs, each as one puff. 2 merges none in a dataset frame from survey altitude.
   double smoke_merge_px = 2.0;
+  /// The ground's level of detail: its macro texture (shades varying over tens of metres) is
+  /// sampled every 16 m, or when true every 31 m from coarser mipmap levels, for a quarter of the
+  /// ground's triangles. For views from a kilometre off, such as the video's overview.
+  bool coarse_ground = false;
 
   double aspect() const { return static_cast<double>(width) / height; }
   /// The focal length in pixels (square pixels: fx = fy).
