@@ -19,6 +19,7 @@ add_library(uavsim_render
   src/shaders.cpp
   src/sun.cpp
   src/hud.cpp
+  src/mipmaps.cpp
   src/video_writer.cpp)
 add_library(uavsim::render ALIAS uavsim_render)
 target_include_directories(uavsim_render PUBLIC include PRIVATE src)

@@ -52,6 +52,7 @@ uavsim_add_test(render_test
   SOURCES render/asset_library_test.cpp
           render/camera_test.cpp
           render/dataset_test.cpp
+          render/mipmaps_test.cpp
           render/osmesa_backend_test.cpp
           render/png_io_test.cpp
           render/scene_builder_test.cpp

@@ -256,7 +256,11 @@ GLuint GlScene::TextureOf(const Texture* texture) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, texture->image.width, texture->image.height, 0, GL_RGBA,
                GL_UNSIGNED_BYTE, texture->image.rgba.data());
-  glGenerateMipmap(GL_TEXTURE_2D);
+  const std::vector<RgbaImage> levels = MipmapLevels(texture->image);
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(k + 1), GL_RGBA8, levels[k].width,
+                 levels[k].height, 0, GL_RGBA, GL_UNSIGNED_BYTE, levels[k].rgba.data());
+  }
   // Mipmapped, as a nadir frame sees ground textures far smaller than authored; the nearest
   // level rather than a blend of two, which halves llvmpipe's texture cost for no visible loss
   // in frames whose pixels are all about the same distance away.
@@ -291,14 +295,22 @@ void GlScene::BuildEffects(const EffectTextures& effects) {
   glGenTextures(1, &effects_array_);
   glBindTexture(GL_TEXTURE_2D_ARRAY, effects_array_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, w, h, static_cast<GLsizei>(files.size()), 0,
-               GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  const auto layers = static_cast<GLsizei>(files.size());
+  for (int level = 0, lw = w, lh = h;;
+       ++level, lw = std::max(lw / 2, 1), lh = std::max(lh / 2, 1)) {
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, level, GL_RGBA8, lw, lh, layers, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 nullptr);
+    if (lw == 1 && lh == 1) break;
+  }
   for (std::size_t k = 0; k < files.size(); ++k) {
     const RgbaImage layer = Resample(assets_.LoadTexture(files[k]).image, w, h);
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, static_cast<GLint>(k), w, h, 1, GL_RGBA,
-                    GL_UNSIGNED_BYTE, layer.rgba.data());
+    const std::vector<RgbaImage> levels = MipmapLevels(layer);
+    for (std::size_t level = 0; level <= levels.size(); ++level) {
+      const RgbaImage& image = level == 0 ? layer : levels[level - 1];
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, static_cast<GLint>(level), 0, 0, static_cast<GLint>(k),
+                      image.width, image.height, 1, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+    }
   }
-  glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);

@@ -46,6 +46,11 @@ void WriteDepthPng(const std::filesystem::path& file, const DepthImage& image);
 /// Writes 8-bit grey class ids.
 void WriteSegmentationPng(const std::filesystem::path& file, const SegmentationImage& image);
 
+/// The mipmap levels below `image`: each half the last's size (rounded down, at least 1), a
+/// texel the rounded mean of the 2 x 2 texels above it (repeating the last row or column of an
+/// odd size), down to 1 x 1. Empty for a 1 x 1 image.
+std::vector<RgbaImage> MipmapLevels(const RgbaImage& image);
+
 /// Reads any PNG (grey, palette, RGB, with or without alpha, 8 or 16 bits) as 8-bit RGBA.
 /// Throws std::runtime_error naming the file and libpng's reason.
 RgbaImage ReadPng(const std::filesystem::path& file);
