@@ -1,6 +1,5 @@
 #include "uavsim/engine/run_video.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +8,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/camera.h"
