@@ -63,10 +63,9 @@ struct OsMesaBackend::Impl {
     }
   }
 
-  /// Waits for the frame in flight to be drawn and reads it back into `frame`.
+  /// Reads the frame in flight, drawn by now (its fence waited for), back into `frame`.
   void ReadInFlight(Frame* frame) {
-    InFlight& f = *in_flight;
-    f.drawn.Wait();
+    const InFlight& f = *in_flight;
     Read(ring[f.slot], PixelRect{0, 0, f.view.spec.width, f.view.spec.height}, f.view, f.outputs,
          frame);
     frame->stats = f.stats;
@@ -182,6 +181,7 @@ bool OsMesaBackend::RenderNext(const SceneSnapshot& snapshot, const CameraView& 
 bool OsMesaBackend::FinishFrames(Frame* last) {
   if (!impl_->in_flight) return false;
   const GlTurn turn(impl_->context);
+  impl_->in_flight->drawn.Wait();
   impl_->ReadInFlight(last);
   return true;
 }
