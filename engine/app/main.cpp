@@ -516,9 +516,9 @@ int BenchRender(bool json, const uavsim::bench::RenderBenchOptions& options) {
   const uavsim::bench::RenderBenchResult r = uavsim::bench::RunRenderBench(options);
   if (json) {
     std::printf(
-        "{\"dataset_fps_224\": %.1f, \"raw_osmesa_fps\": %.1f, \"ratio\": %.4f, \"vision_rtf\": "
-        "%.2f, "
-        "\"vision_physics_rtf\": %.2f, \"vision_ratio\": %.4f, \"video_fps\": %.2f}\n",
+        "{\"dataset_fps_224\": %.1f, \"raw_osmesa_fps\": %.1f, \"ratio\": %.4f, "
+        "\"vision_rtf\": %.2f, \"vision_physics_rtf\": %.2f, \"vision_ratio\": %.4f, "
+        "\"video_fps\": %.2f}\n",
         r.dataset_fps_224, r.raw_osmesa_fps, r.ratio, r.vision_rtf, r.vision_physics_rtf,
         r.vision_ratio, r.video_fps);
     return 0;
