@@ -56,7 +56,64 @@ TEST(RotorSet, EqualRotorsGiveThrustAlongBodyZAndNoTorque) {
   EXPECT_LT(w.torque_W.norm(), 1e-12);  // the spin directions alternate, so yaw torques cancel
 }
 
-TEST(RotorMixer, InvertsTheRotorGeometry) {
+// The layout as docs/model.md ("Rotors") documents it, written out apart from the code: rotor i sits at
+// kRotorXy[i] * arm / sqrt(2) and spins counter-clockwise seen from above where kCcw[i]. A CCW
+// rotor's drag torque pushes the body clockwise: -k_m w^2 about z.
+constexpr double kRotorXy[4][2] = {{+1, +1}, {-1, +1}, {-1, -1}, {+1, -1}};
+constexpr bool kCcw[4] = {true, false, true, false};
+
+/// The body torque [N m] of rotor thrusts `thrust` [N]: sum of r_i x (0, 0, T_i) and the yaw
+/// torques, T_i k_m / k_f each.
+Eigen::Vector3d HandTorque(const QuadrotorSpec& spec, const std::array<double, 4>& thrust) {
+  const double a = spec.arm_length_m / std::sqrt(2.0);
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d r(a * kRotorXy[i][0], a * kRotorXy[i][1], 0.0);
+    torque += r.cross(Eigen::Vector3d(0.0, 0.0, thrust[i]));
+    torque.z() += (kCcw[i] ? -1.0 : 1.0) * spec.torque_coeff / spec.thrust_coeff * thrust[i];
+  }
+  return torque;
+}
+
+TEST(RotorSet, EachRotorPushesWhereTheLayoutPutsIt) {
+  const QuadrotorSpec spec = Airframe();
+  const double w = 700.0;
+  const double thrust = spec.thrust_coeff * w * w;  // 4.9 N
+  for (int i = 0; i < 4; ++i) {
+    RotorSet rotors(spec, kDt);
+    std::array<double, 4> speed{};
+    speed[i] = w;
+    rotors.SetSpeeds(speed);
+    const Wrench wrench = rotors.Step(BodyState{});
+    std::array<double, 4> alone{};
+    alone[i] = thrust;
+    // Rotor 0 at (+a, +a), CCW: (a T, -a T, -k_m w^2) = (0.606, -0.606, -0.0784) N m.
+    EXPECT_LT((wrench.torque_W - HandTorque(spec, alone)).norm(), 1e-12) << "rotor " << i;
+    EXPECT_NEAR(wrench.force_W.z(), thrust, 1e-12) << "rotor " << i;
+  }
+}
+
+TEST(RotorMixer, InvertsTheDocumentedRotorGeometry) {
+  const QuadrotorSpec spec = Airframe();
+  const RotorMixer mixer(spec);
+  for (const Eigen::Vector3d& torque_B :
+       {Eigen::Vector3d(0.02, -0.015, 0.004), Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.1, 0),
+        Eigen::Vector3d(0, 0, 0.01)}) {
+    const std::array<double, 4> thrust = mixer.Mix(14.0, torque_B);
+    EXPECT_NEAR(thrust[0] + thrust[1] + thrust[2] + thrust[3], 14.0, 1e-12);
+    EXPECT_LT((HandTorque(spec, thrust) - torque_B).norm(), 1e-12) << torque_B.transpose();
+  }
+  // A positive roll torque (about +x) lifts the +y side: rotors 0 and 1 push harder.
+  const std::array<double, 4> roll = mixer.Mix(14.0, {0.1, 0, 0});
+  EXPECT_GT(roll[0], roll[3]);
+  EXPECT_GT(roll[1], roll[2]);
+  // A positive yaw torque comes from the clockwise rotors, 1 and 3.
+  const std::array<double, 4> yaw = mixer.Mix(14.0, {0, 0, 0.01});
+  EXPECT_GT(yaw[1], yaw[0]);
+  EXPECT_GT(yaw[3], yaw[2]);
+}
+
+TEST(RotorMixer, RotorsSpunToTheMixedThrustsGiveTheCommandedWrench) {
   const QuadrotorSpec spec = Airframe();
   RotorSet rotors(spec, kDt);
   const Eigen::Vector3d torque_B(0.02, -0.015, 0.004);

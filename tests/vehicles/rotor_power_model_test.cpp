@@ -1,5 +1,5 @@
 // The rotary-wing power model against the formula written out by hand and against the numbers
-// DESIGN.md 3.3 states for each preset.
+// docs/model.md states for each preset.
 #include "uavsim/vehicles/rotor_power_model.h"
 
 #include <cmath>
@@ -7,40 +7,34 @@
 
 #include <gtest/gtest.h>
 
+#include "support/hand_power.h"
+
 namespace uavsim::vehicles {
 namespace {
 
-constexpr double kBodyWeightN = 1.375 * 9.80665;  // W = m g of the simulated 1.375 kg body
+using testing::HandInducedVelocity;
+using testing::HandPower;
 
-// Independent evaluation of the paper's equation with the printed table, for cross-checking.
-double HandPower(double v, double w, double v0) {
-  const double a = 0.503, r = 0.4, omega = 300.0, rho = 1.225, s = 0.05, delta = 0.012, k = 0.1,
-               d0 = 0.6, u_tip = 120.0;
-  const double p_o = delta / 8.0 * rho * s * a * std::pow(omega, 3) * std::pow(r, 3);
-  const double p_i = (1.0 + k) * std::pow(w, 1.5) / std::sqrt(2.0 * rho * a);
-  return p_o * (1.0 + 3.0 * v * v / (u_tip * u_tip)) +
-         p_i * std::sqrt(std::sqrt(1.0 + std::pow(v, 4) / (4.0 * std::pow(v0, 4))) - v * v / (2.0 * v0 * v0)) +
-         0.5 * d0 * rho * s * a * v * v * v;
-}
+constexpr double kBodyWeightN = 1.375 * 9.80665;  // W = m g of the simulated 1.375 kg body
 
 struct PresetCase {
   const char* preset;
   double weight_n;
   double v0;
-  double hover_w;   // DESIGN.md 3.3, two decimals
+  double hover_w;   // docs/model.md's presets table, two decimals
   double cruise_w;  // at 20 m/s, two decimals
 };
 
 class PresetTest : public ::testing::TestWithParam<PresetCase> {};
 
-TEST_P(PresetTest, MatchesTheFormulaAndTheDesignNumbers) {
+TEST_P(PresetTest, MatchesTheFormulaAndTheDocumentedNumbers) {
   const PresetCase& c = GetParam();
   const RotorPowerModel model(RotorPowerPreset(c.preset), kBodyWeightN);
-  const double v0 = c.v0 > 0 ? c.v0 : std::sqrt(c.weight_n / (2.0 * 1.225 * 0.503));
+  const double v0 = c.v0 > 0 ? c.v0 : HandInducedVelocity(c.weight_n);
   // 1e-6 relative: the two evaluations differ only by rounding order (~1e-15).
   EXPECT_NEAR(model.Power(0.0), HandPower(0.0, c.weight_n, v0), 1e-6 * c.hover_w);
   EXPECT_NEAR(model.Power(20.0), HandPower(20.0, c.weight_n, v0), 1e-6 * c.cruise_w);
-  // DESIGN.md prints two decimals: half a unit in the last place.
+  // docs/model.md prints two decimals: half a unit in the last place.
   EXPECT_NEAR(model.Power(0.0), c.hover_w, 0.005);
   EXPECT_NEAR(model.Power(20.0), c.cruise_w, 0.005);
   EXPECT_NEAR(model.weight_n(), c.weight_n, 1e-12);
@@ -58,15 +52,15 @@ INSTANTIATE_TEST_SUITE_P(AllPresets, PresetTest,
 
 TEST(RotorPowerModel, DefaultDerivesInducedVelocityFromMomentumTheory) {
   const RotorPowerModel model(RotorPowerPreset("default"), kBodyWeightN);
-  // v_0 = sqrt(W / (2 rho A)) = 3.31 m/s (DESIGN.md 3.3).
-  EXPECT_NEAR(model.induced_velocity_mps(), std::sqrt(kBodyWeightN / (2.0 * 1.225 * 0.503)), 1e-12);
-  EXPECT_NEAR(model.induced_velocity_mps(), 3.31, 0.005);
+  // v_0 = sqrt(W / (2 rho A)) = 3.308 m/s (docs/model.md).
+  EXPECT_NEAR(model.induced_velocity_mps(), HandInducedVelocity(kBodyWeightN), 1e-12);
+  EXPECT_NEAR(model.induced_velocity_mps(), 3.308, 0.0005);
 }
 
 TEST(RotorPowerModel, MinimumPowerSpeedOfDefaultIs833) {
   const RotorPowerModel model(RotorPowerPreset("default"), kBodyWeightN);
   const double v_star = model.MinimumPowerSpeed();
-  EXPECT_NEAR(v_star, 8.33, 0.005);  // DESIGN.md / the issue give two decimals
+  EXPECT_NEAR(v_star, 8.333, 0.0005);  // docs/model.md gives three decimals
   // It is a minimum: a step either side costs more.
   EXPECT_LT(model.Power(v_star), model.Power(v_star - 0.05));
   EXPECT_LT(model.Power(v_star), model.Power(v_star + 0.05));
@@ -77,8 +71,35 @@ TEST(RotorPowerModel, ThrustCoupledEqualsPlainModelAtWeight) {
   for (double v : {0.0, 5.0, 20.0}) {
     EXPECT_NEAR(model.PowerAtThrust(v, kBodyWeightN), model.Power(v), 1e-9);
   }
-  // Twice the thrust costs more induced power: P_i scales as T^(3/2).
-  EXPECT_GT(model.PowerAtThrust(0.0, 2.0 * kBodyWeightN), model.Power(0.0) + model.induced_power_w());
+}
+
+TEST(RotorPowerModel, ThrustCoupledInducedPowerGrowsAsThrustToTheThreeHalves) {
+  const RotorPowerModel model(RotorPowerPreset("default"), kBodyWeightN);
+  // docs/model.md: P_o = 79.856 W and P_i = 49.064 W at W = m g. In hover only the induced term
+  // sees the thrust, so P(0, T) = P_o + P_i (T/W)^(3/2): 79.856 + 49.064 x 2^1.5 = 218.63 W at 2 W.
+  // Half a unit in the last printed place of each term, scaled by 2^1.5.
+  EXPECT_NEAR(model.PowerAtThrust(0.0, 2.0 * kBodyWeightN), 79.856 + 49.064 * std::pow(2.0, 1.5),
+              0.0005 * (1.0 + std::pow(2.0, 1.5)));
+  // In forward flight v_0 follows sqrt(T) (the derived rule): the paper's equation written out by
+  // hand with W replaced by T, for thrusts a manoeuvre asks for and beyond.
+  for (double ratio : {0.5, 0.9, 1.15, 1.5, 2.0}) {
+    const double t = ratio * kBodyWeightN;
+    for (double v : {0.0, 5.0, 20.0}) {
+      const double hand = HandPower(v, t, HandInducedVelocity(t));
+      EXPECT_NEAR(model.PowerAtThrust(v, t), hand, 1e-9 * hand) << "T = " << ratio << " W, V = " << v;
+    }
+  }
+  // docs/model.md: at 20 m/s, T = 14.01 N costs 169.21 W instead of 168.56 W.
+  EXPECT_NEAR(model.PowerAtThrust(20.0, 14.01), 169.21, 0.005);
+}
+
+TEST(RotorPowerModel, ThrustCoupledKeepsAPrintedInducedVelocity) {
+  const RotorPowerModel model(RotorPowerPreset("paper-printed"), kBodyWeightN);
+  for (double ratio : {0.8, 1.3}) {
+    const double t = ratio * kBodyWeightN;
+    const double hand = HandPower(20.0, t, 4.03);  // v_0 stays at the printed 4.03 m/s
+    EXPECT_NEAR(model.PowerAtThrust(20.0, t), hand, 1e-9 * hand) << "T = " << ratio << " W";
+  }
 }
 
 TEST(RotorPowerModel, RejectsInconsistentDerivedParameters) {
