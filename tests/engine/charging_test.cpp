@@ -26,7 +26,7 @@ Scenario OneUavOneTower(double epoch_s, double initial_soc) {
 TEST(Charging, TheTripLandsChargesAtTheExpectedRateAndRejoins) {
   const Scenario s = OneUavOneTower(600.0, 0.5);
   Simulation sim(s);
-  const double rate_w = 150.0 * 0.9 * 0.9;  // P_tx eta_T eta_U (DESIGN 3.4): 121.5 W
+  const double rate_w = 150.0 * 0.9 * 0.9;  // P_tx eta_T eta_U (docs/model.md section 8, charging trips): 121.5 W
   const Eigen::Vector3d panel = s.towers[0].PanelTop(0);
   bool landed = false, charged = false;
   double e_first = 0, t_first = 0, e_last = 0, t_last = 0;
@@ -64,17 +64,26 @@ TEST(Charging, ChargingStopsAtCapacity) {
   // 0.9 of 367,697 J misses 36,770 J: full after about 300 s of a 1,000 s epoch.
   const Scenario s = OneUavOneTower(1000.0, 0.9);
   Simulation sim(s);
-  bool was_full_on_panel = false;
+  const double rate_w = 150.0 * 0.9 * 0.9;  // P_tx eta_T eta_U: 121.5 W
+  double charging_from_s = -1.0, charging_from_j = 0.0, full_at_s = -1.0;
   while (sim.time_s() < 1000.0) {
     sim.Step();
     const UavState& u = sim.uavs()[0];
     EXPECT_LE(u.battery.energy_j, u.battery.capacity_j);
+    if (u.mode == FlightMode::kCharging && charging_from_s < 0.0) {
+      charging_from_s = sim.time_s();
+      charging_from_j = u.battery.energy_j;
+    }
     if (u.mode == FlightMode::kLanded) {
-      was_full_on_panel = true;
+      if (full_at_s < 0.0) full_at_s = sim.time_s();
       EXPECT_EQ(u.battery.energy_j, u.battery.capacity_j);  // capped exactly
     }
   }
-  EXPECT_TRUE(was_full_on_panel);
+  ASSERT_GT(charging_from_s, 0.0);
+  ASSERT_GT(full_at_s, charging_from_s);
+  // Full when the missing energy has come in at 121.5 W: within a tick of (E - e) / rate.
+  EXPECT_NEAR(full_at_s - charging_from_s, (s.battery.capacity_j() - charging_from_j) / rate_w,
+              s.simulation.physics_dt_s());
 }
 
 TEST(Charging, LandingUploadsEveryContentOnBoard) {

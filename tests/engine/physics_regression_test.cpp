@@ -9,6 +9,7 @@
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
 #include "support/files.h"
+#include "support/hand_power.h"
 
 namespace uavsim::engine {
 namespace {
@@ -17,6 +18,11 @@ using testing::ReadFile;
 
 constexpr double kG = 9.80665;
 constexpr double kDt = 1.0 / 240.0;
+// The default preset's P(0) and P(20 m/s) as docs/model.md prints them, two decimals; half a unit
+// in the last place is their tolerance.
+constexpr double kHoverW = 128.92;
+constexpr double kCruiseW = 168.56;
+constexpr double kPrintedW = 0.005;
 
 /// The paper scenario with `overrides` and no charging: the flight core alone.
 Scenario FlightOnly(std::vector<ScenarioOverride> overrides = {}) {
@@ -66,7 +72,7 @@ TEST(ClosedForm, FreeFallWithMotorsStopped) {
   // Against the continuous one: semi-implicit Euler leads it by g dt t / 2 (0.041 m at 2 s).
   EXPECT_NEAR(end.p_W.z(), 100.0 - 0.5 * kG * t * t, 0.5 * kG * kDt * t + 1e-9);
   EXPECT_NEAR(end.v_W.z(), -kG * t, 1e-9);
-  EXPECT_LT(end.p_W.head<2>().norm() - Eigen::Vector2d(600, 600).norm(), 1e-12);
+  EXPECT_LT((end.p_W.head<2>() - Eigen::Vector2d(600, 600)).norm(), 1e-12);  // straight down
 }
 
 TEST(ClosedForm, TakeOffAtTwoGAcceleratesAtOneG) {
@@ -105,7 +111,7 @@ TEST(ClosedForm, HoverHoldsThrustAtWeightWithoutDrift) {
   EXPECT_EQ(sim.uavs()[0].mode, FlightMode::kSurvey);
   // Hover drains P(0) exactly: 120 s of 128.92 W.
   const double used = s.battery.capacity_j() - sim.uavs()[0].battery.energy_j;
-  EXPECT_NEAR(used, sim.power_model().HoverPower() * 120.0, 1e-6 * used);
+  EXPECT_NEAR(used, kHoverW * 120.0, kPrintedW * 120.0);
 }
 
 TEST(ClosedForm, EnergyOverAConstantSpeedLegIsPowerTimesTime) {
@@ -125,33 +131,52 @@ TEST(ClosedForm, EnergyOverAConstantSpeedLegIsPowerTimesTime) {
     max_speed = std::max(max_speed, sim.uavs()[0].body.horizontal_speed());
   }
   const double used = e0 - sim.uavs()[0].battery.energy_j;
-  const double expected = sim.power_model().Power(s.cruise_speed_mps) * (t1 - t0);
-  EXPECT_NEAR(used, expected, 0.005 * expected);  // the 0.5 %
-  EXPECT_GT(min_speed, 19.9);  // it really was a constant-speed leg (within 0.5 %)
-  EXPECT_LT(max_speed, 20.1);
+  const double expected = kCruiseW * (t1 - t0);
+  // The speed stays within 0.01 m/s of 20 m/s (below; 0.0007 m/s measured), where dP/dV is about
+  // 10 W per m/s: 0.1 W at most, 6e-4 of the power, and the printed P's two decimals (2.3e-5 of
+  // the energy measured all told).
+  EXPECT_NEAR(used, expected, 6e-4 * expected + kPrintedW * (t1 - t0));
+  EXPECT_GT(min_speed, 19.99);  // it really was a constant-speed leg
+  EXPECT_LT(max_speed, 20.01);
 }
 
 TEST(ClosedForm, ThrustCoupledPowerChargesForManoeuvres) {
-  // The same 500 m leg, with W fixed at m g and with W the actual rotor thrust. Returns the
-  // energy of the 60 s hover before the leg and of the 5 s acceleration at its start.
+  // The same 500 m leg, with W fixed at m g and with W the actual rotor thrust T of each tick.
+  struct Energies {
+    double hover = 0.0;       // drawn over the 60 s hover before the leg [J]
+    double accel = 0.0;       // drawn over the 5 s acceleration at its start [J]
+    double hand_accel = 0.0;  // the paper's equation by hand at each tick's speed and thrust [J]
+  };
   auto energies = [](const char* coupled) {
     const Scenario s = FlightOnly({{"fleet.epoch_s", "60"},
-                                          {"fleet.waypoints_m", "[[[100, 600]], [[600, 600]]]"},
-                                          {"power.thrust_coupled", coupled}});
+                                   {"fleet.waypoints_m", "[[[100, 600]], [[600, 600]]]"},
+                                   {"power.thrust_coupled", coupled}});
     Simulation sim(s);
     sim.RunUntil(60.0);
+    Energies e;
     const double after_hover = sim.uavs()[0].battery.energy_j;
-    sim.RunUntil(65.0);
-    return std::make_pair(s.battery.capacity_j() - after_hover,
-                          after_hover - sim.uavs()[0].battery.energy_j);
+    e.hover = s.battery.capacity_j() - after_hover;
+    for (int n = 0; n < 5 * 240; ++n) {
+      sim.Step();
+      const UavState& u = sim.uavs()[0];
+      e.hand_accel += testing::HandPower(u.body.horizontal_speed(), u.thrust_n,
+                                         testing::HandInducedVelocity(u.thrust_n)) * kDt;
+    }
+    e.accel = after_hover - sim.uavs()[0].battery.energy_j;
+    return e;
   };
-  const auto [plain_hover, plain_accel] = energies("false");
-  const auto [coupled_hover, coupled_accel] = energies("true");
+  const Energies plain = energies("false");
+  const Energies coupled = energies("true");
   // In a still hover the thrust is m g, so both modes agree (the residual thrust error is ~1e-12).
-  EXPECT_NEAR(coupled_hover, plain_hover, 1e-6 * plain_hover);
+  EXPECT_NEAR(coupled.hover, plain.hover, 1e-6 * plain.hover);
+  // Tick by tick the coupled drain is P(V) with W = T and v_0 = sqrt(T / (2 rho A)) (docs/model.md):
+  // only rounding separates the two sums.
+  EXPECT_NEAR(coupled.accel, coupled.hand_accel, 1e-9 * coupled.hand_accel);
   // Accelerating at 4 m/s^2 needs up to 15 % more thrust than m g; induced power grows as
-  // T^(3/2), so the coupled mode pays several per cent more over the acceleration (3.4 % measured).
-  EXPECT_GT(coupled_accel, 1.02 * plain_accel);
+  // T^(3/2), so the coupled mode pays 3.4 % more over the acceleration (measured). The band
+  // leaves room for a retuned acceleration limit (+-40 % of the extra), not for a wrong law.
+  EXPECT_GT(coupled.accel, 1.02 * plain.accel);
+  EXPECT_LT(coupled.accel, 1.05 * plain.accel);
 }
 
 TEST(Flight, EveryUavReachesEveryWaypointAndSettles) {
@@ -205,8 +230,9 @@ TEST(Flight, EmptyBatteryStopsTheMotorsAndTheFallEndsDead) {
     }
   }
   const UavState& u = sim.uavs()[0];
-  const double hover = sim.power_model().HoverPower();
-  EXPECT_NEAR(empty_at, s.battery.capacity_j() / hover, 2.0 * kDt);  // within a tick of E / P(0)
+  // Within two ticks of E / P(0) = 313.2 J / 128.92 W = 2.43 s (the printed P(0)'s rounding moves
+  // it by 1e-4 s).
+  EXPECT_NEAR(empty_at, s.battery.capacity_j() / kHoverW, 2.0 * kDt);
   ASSERT_EQ(u.mode, FlightMode::kDead);
   EXPECT_GT(u.death_time_s, empty_at + 3.0);  // a 100 m fall takes several seconds
   EXPECT_LT(u.body.p_W.z(), s.airframe.collision_box_m.z());  // it lies on the ground
