@@ -49,6 +49,13 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+std::vector<std::string> Fields(const std::string& csv_row) {
+  std::vector<std::string> fields;
+  std::istringstream in(csv_row);
+  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+  return fields;
+}
+
 bool Mentions(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
@@ -237,8 +244,10 @@ TEST_F(CliTest, TrainWritesEveryTowerOfARenderedRun) {
   EXPECT_TRUE(Mentions(r.output, "Total Accuracy")) << r.output;
   const nlohmann::json training = nlohmann::json::parse(ReadFile(dir_ / "r" / "training.json"));
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir_ / "r" / "summary.json"));
-  ASSERT_EQ(training.at("towers").size(), summary.at("tower_frames").size());
+  ASSERT_EQ(summary.at("tower_frames").size(), 5u);
+  ASSERT_EQ(training.at("towers").size(), 5u);
   EXPECT_EQ(training.at("test_frames"), 12);
+  int trained = 0;
   for (const nlohmann::json& t : training["towers"]) {
     // Each tower trained on exactly the PNGs of its folder.
     int files = 0;
@@ -249,7 +258,9 @@ TEST_F(CliTest, TrainWritesEveryTowerOfARenderedRun) {
     EXPECT_EQ(t.at("frames").get<int>(), files);
     EXPECT_EQ(t.at("trained").get<bool>(), files > 0);
     EXPECT_EQ(t.at("train_loss").size(), files > 0 ? 2u : 0u);
+    trained += files > 0;
   }
+  EXPECT_GT(trained, 0);  // 700 s: epoch 2's uploads have reached towers
 }
 
 TEST_F(CliTest, CompareWritesAReportWhoseNumbersAreTheRuns) {
@@ -272,14 +283,17 @@ TEST_F(CliTest, CompareWritesAReportWhoseNumbersAreTheRuns) {
   EXPECT_EQ(compare.at("runs").size(), 2u);
   // Finding (a) quotes each policy's final mean state of charge: the runs' own figures.
   const nlohmann::json findings = nlohmann::json::parse(ReadFile(c / "findings.json"));
+  int finding_a = 0;
   for (const nlohmann::json& f : findings.at("findings")) {
     if (f.at("id") != "a") continue;
+    ++finding_a;
     for (const char* policy : {"proposed", "comp1"}) {
       const nlohmann::json summary =
           nlohmann::json::parse(ReadFile(c / policy / "seed1" / "summary.json"));
       EXPECT_EQ(f.at("values").at(policy).get<double>(), summary.at("mean_soc").get<double>()) << policy;
     }
   }
+  EXPECT_EQ(finding_a, 1);
 }
 
 TEST_F(CliTest, CompareRejectsAnUnknownPolicyBeforeFlying) {
@@ -323,21 +337,37 @@ TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(run / "summary.json"));
   // 1e-9 s: 1200 ticks of 1/240 s, only rounding to absorb (one tick would be 4e-3 s).
   EXPECT_NEAR(summary.at("sim_time_s").get<double>(), 5.0, 1e-9);
-  ASSERT_TRUE(summary.at("wall_time_s").is_number());
-  EXPECT_GT(summary.at("wall_time_s").get<double>(), 0.0);
-  ASSERT_TRUE(summary.at("realtime_factor").is_number());
-  EXPECT_GT(summary.at("realtime_factor").get<double>(), 0.0);
+  // The real-time factor is simulated over wall time, whatever the wall time was.
+  const double wall_s = summary.at("wall_time_s").get<double>();
+  ASSERT_GT(wall_s, 0.0);
+  EXPECT_NEAR(summary.at("realtime_factor").get<double>() * wall_s, 5.0, 1e-9);
   EXPECT_EQ(summary.at("uavs_alive").get<int>(), 10);
   const nlohmann::json& uavs = summary.at("uavs");
   ASSERT_TRUE(uavs.is_array());
   ASSERT_EQ(uavs.size(), 10u);
-  const double capacity_j = LoadPaperScenario().battery.capacity_j();
+  // Epoch 1's decisions: a UAV matched to no tower hovers at its first waypoint, the others set
+  // off for their tower.
+  std::set<int> hovering;
+  for (const std::string& row : Lines(ReadFile(run / "decisions.csv"))) {
+    const std::vector<std::string> f = Fields(row);  // epoch,t_s,uav,tower,...
+    if (f.at(0) == "1" && f.at(3) == "-1") hovering.insert(std::stoi(f.at(2)));
+  }
+  ASSERT_FALSE(hovering.empty());
+  ASSERT_LT(hovering.size(), 10u);
+  const double capacity_j = 5870 * 3.6 * 17.4;  // 367,697 J (docs/model.md, battery)
   for (std::size_t j = 0; j < uavs.size(); ++j) {
     SCOPED_TRACE("uav " + std::to_string(j));
-    const double energy = uavs[j].at("energy_j").get<double>();
-    // Five seconds of flight drain some energy, but nowhere near a full battery.
-    EXPECT_LT(energy, capacity_j);
-    EXPECT_GT(energy, 0.9 * capacity_j);
+    const double drawn = capacity_j - uavs[j].at("energy_j").get<double>();
+    if (hovering.contains(static_cast<int>(j))) {
+      // Five seconds at P(0) = 128.92 W (two printed decimals: 0.025 J).
+      EXPECT_NEAR(drawn, 5.0 * 128.92, 5.0 * 0.005);
+    } else {
+      // Speeding up from rest at 4 m/s^2, they pass P(V)'s minimum (105.60 W at 8.33 m/s) and
+      // reach 20 m/s only at the end: more than 5 s at the minimum, less than hovering would
+      // draw (598-600 J measured).
+      EXPECT_GT(drawn, 5.0 * 105.60);
+      EXPECT_LT(drawn, 5.0 * 128.92);
+    }
   }
 }
 
@@ -358,11 +388,19 @@ TEST_F(CliTest, ScheduleDecidesADumpedStateAndRejectsBadOnes) {
   const Result r = Uavsim({"schedule", "--state", state.string(), "--policy", "comp1"});
   ASSERT_EQ(r.status, 0) << r.output;
   const nlohmann::json decision = nlohmann::json::parse(r.output);
-  ASSERT_TRUE(decision.at("matching").is_array());
+  // Every panel taken (five towers, one panel each): after an epoch of flight every UAV gains by
+  // charging, so comp1, which weighs energy alone, fills them all, each UAV once, each tower once.
+  ASSERT_EQ(decision.at("matching").size(), 5u) << decision.dump();
+  std::set<int> uavs, towers;
   for (const auto& a : decision["matching"]) {
-    EXPECT_GE(a.at("uav").get<int>(), 0);
-    EXPECT_LT(a.at("tower").get<int>(), 5);
+    const int uav = a.at("uav").get<int>(), tower = a.at("tower").get<int>();
+    EXPECT_TRUE(uav >= 0 && uav < 10) << uav;
+    EXPECT_TRUE(tower >= 0 && tower < 5) << tower;
+    uavs.insert(uav);
+    towers.insert(tower);
   }
+  EXPECT_EQ(uavs.size(), 5u);
+  EXPECT_EQ(towers.size(), 5u);
   // comp1 weighs energy only: its reward is its power term.
   EXPECT_DOUBLE_EQ(decision.at("reward").get<double>(), decision.at("r_power").get<double>());
 
@@ -405,7 +443,14 @@ TEST_F(CliTest, RunRendersItsDatasetAndRenderRepeatsItFromTheRecords) {
   EXPECT_GT(undelivered, 0);
   EXPECT_EQ(test, 6);
 
-  // Rendering again from the records, at another size, twice: the same bytes.
+  // Rendering again from the records at the run's size gives the run's dataset, byte for byte.
+  ASSERT_EQ(Uavsim({"render", "r", "--test-frames", "2", "--out", "again0", "--quiet"}).status, 0);
+  EXPECT_EQ(ReadFile(dir_ / "again0" / "dataset" / "manifest.jsonl"), ReadFile(dataset / "manifest.jsonl"));
+  for (const std::string& line : lines) {
+    const std::string file = nlohmann::json::parse(line).at("file").get<std::string>();
+    EXPECT_EQ(ReadFile(dir_ / "again0" / "dataset" / file), ReadFile(dataset / file)) << file;
+  }
+  // At another size, twice: the same bytes.
   for (const char* out : {"again1", "again2"}) {
     const Result r = Uavsim({"render", "r", "--width", "64", "--height", "48", "--test-frames", "1",
                              "--out", out, "--quiet"});
@@ -496,7 +541,7 @@ TEST_F(CliTest, PowerPrintsTheZeng2019Curve) {
   EXPECT_NEAR(powers[0], 168.484, 1e-3);
   EXPECT_NEAR(powers[2], 178.296, 1e-3);
   // Between the two, the curve dips below both (minimum-power speed near 10 m/s).
-  EXPECT_LT(powers[1], powers[0]);
+  EXPECT_NEAR(powers[1], 126.029, 1e-3);
 }
 
 TEST_F(CliTest, PowerRejectsAnUnknownPresetNamingTheAllowedOnes) {
