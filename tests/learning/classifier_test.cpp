@@ -138,11 +138,27 @@ TEST(ClassifierTest, EveryArchitectureTrainsAStep) {
     o.input_size = 32;
     o.model = model;
     o.width = 1.0 / 16;  // the published widths are too slow for a unit test
-    o.epochs = 1;
+    o.epochs = 2;
+    o.augment = false;  // both epochs see the same six images, in one batch
+    o.lr = 1e-4;        // a step small enough to go down the gradient
     const TrainResult r = TrainClassifier(set, set, o);
-    ASSERT_EQ(r.epochs.size(), 1u) << model;
-    EXPECT_TRUE(std::isfinite(r.epochs[0].loss)) << model;
-    EXPECT_GE(r.test_accuracy, 0.0) << model;
+    ASSERT_EQ(r.epochs.size(), 2u) << model;
+    // A fresh three-way head is nearly uninformed: its loss starts near ln 3 = 1.10 (measured
+    // 1.03 to 1.25); a head of two classes would start near ln 2 = 0.69, one of ten near 2.3.
+    EXPECT_GT(r.epochs[0].loss, 0.8) << model;
+    EXPECT_LT(r.epochs[0].loss, 1.4) << model;
+    // One small Adam step on a batch lowers that batch's loss (measured: by 0.006 to 0.28): a model
+    // whose weights the optimiser does not reach fails. VGG's dropout draws new masks for every
+    // batch, so its two losses are of different networks and not compared.
+    if (model != "vgg16") EXPECT_LT(r.epochs[1].loss, r.epochs[0].loss) << model;
+    // The test accuracy is the share of the six test images on the confusion's diagonal.
+    int total = 0, right = 0;
+    for (int t = 0; t < 3; ++t) {
+      for (int p = 0; p < 3; ++p) total += r.test_confusion[t][p];
+      right += r.test_confusion[t][t];
+    }
+    EXPECT_EQ(total, 6) << model;
+    EXPECT_DOUBLE_EQ(r.test_accuracy, right / 6.0) << model;
   }
 }
 

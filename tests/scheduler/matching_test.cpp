@@ -1,4 +1,5 @@
-// Feasible matchings: the action constraints of DESIGN.md 3.5 and the paper-size count.
+// Feasible matchings: the action constraints of docs/scheduler.md section 2 and the paper-size
+// count.
 #include "uavsim/scheduler/matching.h"
 
 #include <gtest/gtest.h>
@@ -90,6 +91,7 @@ TEST(CountFeasibleMatchings, TwoPanelsAndInfeasiblePairs) {
 
 TEST(ForEachFeasibleMatching, EveryMatchingPassesCheckMatchingOnce) {
   std::mt19937_64 rng(7);
+  std::size_t total = 0;
   for (int k = 0; k < 20; ++k) {
     const State s = testing::RandomSmallState(rng, 5, 3);
     std::set<std::vector<std::pair<int, int>>> seen;
@@ -100,7 +102,10 @@ TEST(ForEachFeasibleMatching, EveryMatchingPassesCheckMatchingOnce) {
       EXPECT_TRUE(seen.insert(key).second);
     });
     EXPECT_EQ(static_cast<double>(seen.size()), CountFeasibleMatchings(s));
+    total += seen.size();
   }
+  // The states must hold more than empty matchings: 660 in all, 3 to 217 a state.
+  EXPECT_GT(total, 500u);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "scheduler_fixtures.h"
@@ -163,28 +164,73 @@ TEST(Lookahead, WithoutLaterWaypointsIsTheOneStepOptimum) {
   EXPECT_EQ(d.reward, SolveExact(s, 0.5, RewardKind::kNormalized).reward);
 }
 
-// Time average of the one-step normalized reward (epsilon 0.5) over the paper's ten epochs when
-// `policy` decides every epoch and the prediction model is the world.
-double RolloutAverage(Policy& policy, State s) {
+// Time average of the one-step normalized reward (epsilon 0.5) over `epochs` epochs when `policy`
+// decides every epoch and the prediction model is the world.
+double RolloutAverage(Policy& policy, State s, int epochs) {
   double total = 0.0;
-  for (int epoch = 0; epoch < 10; ++epoch) {
+  for (int epoch = 0; epoch < epochs; ++epoch) {
     const Decision d = policy.Decide(s);
     total += Reward(s, Predict(s, d.matching), 0.5, RewardKind::kNormalized).reward;
     s = AdvanceEpoch(s, Predict(s, d.matching));
   }
-  return total / 10.0;
+  return total / epochs;
+}
+
+// One one-panel tower and two UAVs, all at one point in the first epoch, so its legs are 0 m:
+// u = 100 s, v = 10 m/s, P_0 = P_v = 3 W (300 J an epoch, flying or hovering), 4 W x 1 x 1 into
+// the battery (400 J an epoch), capacity 1000 J, no reserve and no frames (the normalized R_data
+// is 0, so R = 0.5 x the mean state of charge). UAV 0 (500 J) stays at the tower; UAV 1 (800 J)
+// leaves it: 1000 m east in the second epoch (the round trip leaves 0 s to charge: it gains
+// nothing) and still there in the third (the round trip does not fit).
+State LeavingUavCase() {
+  State s = PaperConstants();
+  s.epoch_s = 100.0;
+  s.cruise_speed_mps = 10.0;
+  s.reserve_fraction = 0.0;
+  s.power = {3.0, 3.0};
+  TowerSnapshot tower = PaperTower(0, {0, 0, 30}, 1, 0);
+  tower.tx_power_w = 4.0;
+  tower.eta_t = 1.0;
+  s.towers.push_back(tower);
+  for (const auto& [id, energy, away] : {std::tuple{0, 500.0, 0.0}, std::tuple{1, 800.0, 1000.0}}) {
+    UavSnapshot u = PaperUav(id, {0, 0, 30}, {0, 0, 30}, energy, 0);
+    u.capacity_j = 1000.0;
+    u.eta_u = 1.0;
+    u.later_waypoints_xyz = {{away, 0, 30}, {away, 0, 30}};
+    s.uavs.push_back(u);
+  }
+  return s;
+}
+
+TEST(Lookahead, ChargesTheLeavingUavAndBeatsProposedByHand) {
+  // Charging now gains UAV 0 900 - 200 = 700 J and UAV 1 1000 - 500 = 500 J (capped), so proposed
+  // charges UAV 0: socs (0.9, 0.5), then UAV 0 twice more, (1.0, 0.2) and (1.0, 0.0) with UAV 1
+  // dead: R = 0.35, 0.30, 0.25, mean 0.3. Lookahead sees that UAV 1 can only charge now: (0.2,
+  // 1.0), then UAV 0, (0.6, 0.7) and (1.0, 0.4): R = 0.30, 0.325, 0.35, mean 0.325. Its plan is
+  // worth 0.3 + 0.95 x 0.325 + 0.95^2 x 0.35 = 0.924625 against 0.860625 for the best plan that
+  // starts with proposed's choice, so a lookahead that fell back to the one-step solver fails here.
+  const State start = LeavingUavCase();
+  auto lookahead = MakePolicy("lookahead", kPolicyDefaultEpsilon, RewardKind::kNormalized, 1);
+  auto proposed = MakePolicy("proposed", kPolicyDefaultEpsilon, RewardKind::kNormalized, 1);
+  EXPECT_EQ(proposed->Decide(start).matching, (std::vector<Assignment>{{0, 0}}));
+  EXPECT_EQ(lookahead->Decide(start).matching, (std::vector<Assignment>{{1, 0}}));
+  // Hand arithmetic on short decimals: equal up to a few ulp.
+  EXPECT_NEAR(RolloutAverage(*proposed, start, 3), 0.3, 1e-14);
+  EXPECT_NEAR(RolloutAverage(*lookahead, start, 3), 0.325, 1e-14);
 }
 
 TEST(Lookahead, BeatsProposedOnTheModelRollout) {
+  // docs/scheduler.md section 8: lookahead is better on every seed. Strictly: a lookahead that
+  // decides as proposed does would tie.
   for (std::uint64_t seed : {1, 2, 3}) {
     const State start = testing::PaperEpochOneState(seed);
     auto lookahead = MakePolicy("lookahead", kPolicyDefaultEpsilon, RewardKind::kNormalized, 1);
     auto proposed = MakePolicy("proposed", kPolicyDefaultEpsilon, RewardKind::kNormalized, 1);
-    const double planned = RolloutAverage(*lookahead, start);
-    const double myopic = RolloutAverage(*proposed, start);
+    const double planned = RolloutAverage(*lookahead, start, 10);
+    const double myopic = RolloutAverage(*proposed, start, 10);
     RecordProperty("seed_" + std::to_string(seed),
                    "lookahead " + std::to_string(planned) + ", proposed " + std::to_string(myopic));
-    EXPECT_GE(planned, myopic);
+    EXPECT_GT(planned, myopic) << "seed " << seed;
   }
 }
 

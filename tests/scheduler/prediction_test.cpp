@@ -1,5 +1,5 @@
-// The one-epoch prediction of DESIGN.md 3.5 on cases worked out by hand, its feasibility edges,
-// and the epoch transition.
+// The one-epoch prediction of docs/scheduler.md section 3 on cases worked out by hand, its
+// feasibility edges, and the epoch transition.
 #include "uavsim/scheduler/prediction.h"
 
 #include <gtest/gtest.h>
@@ -133,6 +133,7 @@ TEST(AdvanceEpoch, MovesAlongTheWaypointsAndAddsTheExpectedFrames) {
   EXPECT_EQ(next.uavs[0].xyz, Eigen::Vector3d(240, 240, 100));
   EXPECT_EQ(next.uavs[0].next_waypoint_xyz, Eigen::Vector3d(500, 500, 100));
   ASSERT_EQ(next.uavs[0].later_waypoints_xyz.size(), 1u);
+  EXPECT_EQ(next.uavs[0].later_waypoints_xyz[0], Eigen::Vector3d(700, 700, 100));
   EXPECT_EQ(next.uavs[0].expected_frames_per_epoch, (std::vector<double>{31, 32}));
   EXPECT_EQ(next.uavs[0].buffer_frames, 30.0);  // uploaded, then 30 new frames
   EXPECT_EQ(next.uavs[0].energy_j, p.energy_j[0]);

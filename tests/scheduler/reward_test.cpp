@@ -1,4 +1,5 @@
-// Both rewards of DESIGN.md 3.5 on hand cases, including the no-data case and sigma_0.
+// Both rewards of docs/scheduler.md section 4 on hand cases, including the no-data case and
+// sigma_0.
 #include "uavsim/scheduler/reward.h"
 
 #include <gtest/gtest.h>
@@ -35,6 +36,14 @@ TEST(JainIndex, EqualIsOneConcentratedIsOneOverN) {
   EXPECT_DOUBLE_EQ(JainIndex(std::vector<double>{3, 3, 3, 3}), 1.0);
   EXPECT_DOUBLE_EQ(JainIndex(std::vector<double>{5, 0, 0, 0}), 0.25);
   EXPECT_DOUBLE_EQ(JainIndex(std::vector<double>{0, 0}), 1.0);  // no data: 1 by definition
+}
+
+TEST(JainIndex, IsOneOverOnePlusTheSquaredCoefficientOfVariationWithThePopulationVariance) {
+  // (1, 2, 3, 4): 10^2 / (4 x 30) = 5/6 = 1 / (1 + 1.25 / 6.25), the population variance 1.25
+  // about the mean 2.5. With the sample variance 5/3 it would be 6.25 / (6.25 + 5/3) = 15/19.
+  EXPECT_DOUBLE_EQ(JainIndex(std::vector<double>{1, 2, 3, 4}), 5.0 / 6.0);
+  // Two towers, (10, 30): 40^2 / (2 x 1000) = 0.8 (sample variance: 400 / 600 = 2/3).
+  EXPECT_DOUBLE_EQ(JainIndex(std::vector<double>{10, 30}), 0.8);
 }
 
 TEST(Reward, NormalizedHandCase) {

@@ -12,7 +12,7 @@
 namespace uavsim::scheduler::testing {
 namespace {
 
-constexpr double kCapacityJ = 367'697.0;  // 5,870 mAh x 17.4 V (DESIGN.md 3.3)
+constexpr double kCapacityJ = 367'697.0;  // 5,870 mAh x 3.6 x 17.4 V (docs/model.md section 6)
 constexpr double kPanelHeightM = 30.1;    // mast top 30 m + 0.1 m panel (docs/model.md)
 constexpr double kCruiseAltitudeM = 100.0;
 

@@ -9,7 +9,7 @@
 
 namespace uavsim::scheduler::testing {
 
-/// Epoch, speed, reserve and power of the paper scenario (DESIGN.md 3.3-3.5): u = 600 s,
+/// Epoch, speed, reserve and power of the paper scenario (docs/scheduler.md section 1): u = 600 s,
 /// v = 20 m/s, f_res = 0.05, P_0 = 128.92 W, P_v = 168.56 W; no towers or UAVs yet.
 State PaperConstants();
 
@@ -27,10 +27,10 @@ UavSnapshot PaperUav(int id, const Eigen::Vector3d& xyz, const Eigen::Vector3d& 
 /// dead, buffers of 0-60 frames (some 0, some fractional), towers holding 0-300 frames.
 State RandomSmallState(std::mt19937_64& rng, int max_uavs, int max_towers);
 
-/// The paper scenario at the start of epoch 1 (DESIGN.md 3.1): the 10 UAVs of the waypoint table
-/// of assets/scenarios/paper.toml at 100 m, each at its row-1 waypoint with row 1 as its next
-/// waypoint and rows 2-10 as later waypoints, fully charged, empty storage; the 5 towers of the
-/// quincunx with one panel at 30.1 m, empty. Expected frames per epoch are drawn from
+/// The paper scenario at the start of epoch 1 (docs/model.md section 2): the 10 UAVs of the
+/// waypoint table of assets/scenarios/paper.toml at 100 m, each at its row-1 waypoint with row 1 as
+/// its next waypoint and rows 2-10 as later waypoints, fully charged, empty storage; the 5 towers
+/// of the quincunx with one panel at 30.1 m, empty. Expected frames per epoch are drawn from
 /// [20, 40] with `frames_seed` (about 30 per UAV per epoch).
 State PaperEpochOneState(std::uint64_t frames_seed);
 

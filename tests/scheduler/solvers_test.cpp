@@ -7,6 +7,8 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "scheduler_fixtures.h"
@@ -98,6 +100,59 @@ TEST(SolveExact, RejectsBadInput) {
   EXPECT_THROW(SolveExact(s, 0.5, RewardKind::kNormalized), StateError);
 }
 
+// Two one-panel towers and three UAVs, all at one point, so every leg is 0 m: a scheduled UAV
+// charges the whole epoch, an idle one hovers it. u = 100 s, P_0 = P_v = 3 W (300 J an epoch),
+// 4 W x 1 x 1 into the battery (400 J an epoch), capacity 1000 J, reserve 25 % (250 J). The towers
+// hold 10 and 30 frames; UAV 0 carries 20 frames at 500 J, UAV 1 none at 800 J, UAV 2 none at
+// 200 J, below the reserve.
+State HandState() {
+  State s = testing::PaperConstants();
+  s.epoch_s = 100.0;
+  s.reserve_fraction = 0.25;
+  s.power = {3.0, 3.0};
+  for (const auto& [id, frames] : {std::pair{0, 10.0}, std::pair{1, 30.0}}) {
+    TowerSnapshot t = testing::PaperTower(id, {0, 0, 30}, 1, frames);
+    t.tx_power_w = 4.0;
+    t.eta_t = 1.0;
+    s.towers.push_back(t);
+  }
+  for (const auto& [id, energy, buffer] :
+       {std::tuple{0, 500.0, 20.0}, std::tuple{1, 800.0, 0.0}, std::tuple{2, 200.0, 0.0}}) {
+    UavSnapshot u = testing::PaperUav(id, {0, 0, 30}, {0, 0, 30}, energy, buffer);
+    u.capacity_j = 1000.0;
+    u.eta_u = 1.0;
+    s.uavs.push_back(u);
+  }
+  return s;
+}
+
+TEST(Solvers, FindTheHandOptimumOfBothRewards) {
+  // Charged, UAV 0 ends at 900 J (idle: 200), UAV 1 at 1000 J (idle: 500); UAV 2 would gain the
+  // most (0 -> 600 J) but arrives below the reserve, so it may not be matched: without the reserve
+  // check every solver would give it tower 1 instead of UAV 1 (R_power 2.0 instead of 1.9).
+  // Paper reward: UAV 0's frames at tower 0 balance the towers, d' = (30, 30), sigma 0, R_data =
+  // 60 / (0 + 1) = 60; with UAV 1 at tower 1, R_power = 0.9 + 1.0 + 0 = 1.9, R = 0.5 (60 + 1.9) =
+  // 30.95. The runner-up, UAV 0 alone, gives 0.5 (60 + 0.9 + 0.5) = 30.7; the empty matching 0.5
+  // (40 / 11 + 0.7) = 2.17. Normalized: J = 1 and all 60 frames at the towers, R_data = 1,
+  // R_power = 1.9 / 3, R = 0.5 + 0.95 / 3.
+  const State s = HandState();
+  const std::vector<Assignment> optimum = {{0, 0}, {1, 1}};
+  for (RewardKind kind : {RewardKind::kPaper, RewardKind::kNormalized}) {
+    const bool paper = kind == RewardKind::kPaper;
+    const double r_data = paper ? 60.0 : 1.0;
+    const double r_power = paper ? 1.9 : 1.9 / 3.0;
+    const double reward = 0.5 * r_data + 0.5 * r_power;
+    for (const Decision& d :
+         {SolveExact(s, 0.5, kind), SolveBruteForce(s, 0.5, kind), SolveLargeFleet(s, 0.5, kind)}) {
+      SCOPED_TRACE(paper ? "paper" : "normalized");
+      EXPECT_EQ(d.matching, optimum);
+      EXPECT_NEAR(d.r_data, r_data, Tolerance(r_data));
+      EXPECT_NEAR(d.r_power, r_power, Tolerance(r_power));
+      EXPECT_NEAR(d.reward, reward, Tolerance(reward));
+    }
+  }
+}
+
 TEST(SolveTopMatchings, AreTheBestRewardsOfTheEnumeration) {
   std::mt19937_64 rng(99);
   for (int k = 0; k < 40; ++k) {
@@ -119,12 +174,16 @@ TEST(SolveTopMatchings, AreTheBestRewardsOfTheEnumeration) {
 
 TEST(SolveLargeFleet, WithinOnePercentOfTheOptimumWithTheNormalizedReward) {
   // Random 14 UAVs x 7 towers x 1-2 panels states (exact takes milliseconds there); the
-  // benchmark measures the gap at 20 x 10. The paper reward is only checked not to beat the
-  // optimum: its sigma_0 = 1 frame rewards an exact balance of the towers so sharply that the
-  // local search misses such needles (worst gap 22 % on these states; docs/scheduler.md).
+  // benchmark measures the gap at 20 x 10. With the paper reward, sigma_0 = 1 frame rewards an
+  // exact balance of the towers so sharply that the local search can miss such needles
+  // (docs/scheduler.md section 7): on these 30 states it is within 1 % of the optimum on 27, and
+  // 21.6 % short on the worst. The band below holds that with some room; an empty matching is
+  // 35 % or more short on every state, so a heuristic that schedules nobody fails it.
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double worst = 0.0;
+  double worst_paper = 0.0;
+  int paper_within_one_percent = 0;
   for (int k = 0; k < 30; ++k) {
     State s = testing::PaperConstants();
     for (int i = 0; i < 7; ++i) {
@@ -143,13 +202,23 @@ TEST(SolveLargeFleet, WithinOnePercentOfTheOptimumWithTheNormalizedReward) {
       const Decision large = SolveLargeFleet(s, 0.5, kind);
       ExpectConsistent(s, large, 0.5, kind);
       EXPECT_LE(large.reward, exact.reward + Tolerance(exact.reward));
+      // Charging pays here (6 to 14 UAVs in every optimum), so the heuristic must charge too.
+      ASSERT_FALSE(exact.matching.empty()) << "state " << k;
+      EXPECT_FALSE(large.matching.empty()) << "state " << k;
+      const double gap = (exact.reward - large.reward) / exact.reward;
       if (kind == RewardKind::kNormalized) {
-        worst = std::max(worst, (exact.reward - large.reward) / exact.reward);
+        worst = std::max(worst, gap);
+      } else {
+        worst_paper = std::max(worst_paper, gap);
+        paper_within_one_percent += gap <= 0.01;
       }
     }
   }
   EXPECT_LE(worst, 0.01);
+  EXPECT_LE(worst_paper, 0.25);
+  EXPECT_GE(paper_within_one_percent, 25);
   RecordProperty("worst_gap", std::to_string(worst));
+  RecordProperty("worst_gap_paper", std::to_string(worst_paper));
 }
 
 TEST(SolveLargeFleet, ThousandUavsHundredTowersGiveAFeasibleMatching) {
@@ -169,8 +238,9 @@ TEST(SolveLargeFleet, ThousandUavsHundredTowersGiveAFeasibleMatching) {
   }
   const Decision d = SolveLargeFleet(s, 0.5, RewardKind::kNormalized);
   ExpectConsistent(s, d, 0.5, RewardKind::kNormalized);
-  // Charging is worth far more than hovering here, so nearly every panel is used.
-  EXPECT_GT(static_cast<int>(d.matching.size()), panels * 9 / 10);
+  // Charging is worth far more than hovering here and every tower is within reach of many UAVs, so
+  // a free panel would leave the local search an improving "add" move: every panel is used.
+  EXPECT_EQ(static_cast<int>(d.matching.size()), panels);
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
-// The state and decision JSON of DESIGN.md 4: strict reading with the field path in every error,
-// and exact round trips.
+// The state and decision JSON of docs/scheduler.md section 1.1: strict reading with the field path
+// in every error, and exact round trips.
 #include "uavsim/scheduler/state_json.h"
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 
 #include "scheduler_fixtures.h"
@@ -11,11 +12,11 @@
 namespace uavsim::scheduler {
 namespace {
 
-// DESIGN.md 4's example, verbatim.
+// The example of docs/scheduler.md section 1.1, without the two optional arrays.
 const char* const kDesignExample =
     R"({"epoch_s": 600, "cruise_speed_mps": 20, "reserve_fraction": 0.05,
    "power": {"hover_w": 128.92, "cruise_w": 168.56},
-   "towers": [{"id": 0, "panel_xyz": [312.5, 312.5, 30.0], "panels": 1, "data_frames": 120,
+   "towers": [{"id": 0, "panel_xyz": [312.5, 312.5, 30.1], "panels": 1, "data_frames": 120,
                "tx_power_w": 150, "eta_t": 0.9}],
    "uavs": [{"id": 0, "xyz": [125, 1075, 100], "next_waypoint_xyz": [625, 1075, 100],
              "energy_j": 300000, "capacity_j": 367697, "eta_u": 0.9, "buffer_frames": 40,
@@ -44,7 +45,7 @@ TEST(StateFromJson, ReadsTheDesignExample) {
   EXPECT_EQ(s.epoch_s, 600.0);
   EXPECT_EQ(s.power.cruise_w, 168.56);
   ASSERT_EQ(s.towers.size(), 1u);
-  EXPECT_EQ(s.towers[0].panel_xyz, Eigen::Vector3d(312.5, 312.5, 30.0));
+  EXPECT_EQ(s.towers[0].panel_xyz, Eigen::Vector3d(312.5, 312.5, 30.1));
   EXPECT_EQ(s.towers[0].data_frames, 120.0);
   ASSERT_EQ(s.uavs.size(), 1u);
   EXPECT_EQ(s.uavs[0].energy_j, 300'000.0);
@@ -134,15 +135,20 @@ TEST(StateToJson, RoundTripsExactly) {
 }
 
 TEST(StateToJson, WritesTheDesignFieldsInOrder) {
+  // Every key of the example, each found after the one before it (docs/scheduler.md section 1.1).
   const std::string text = StateToJson(StateFromJson(kDesignExample));
-  const std::size_t epoch = text.find("\"epoch_s\"");
-  const std::size_t power = text.find("\"power\"");
-  const std::size_t towers = text.find("\"towers\"");
-  const std::size_t uavs = text.find("\"uavs\"");
-  EXPECT_LT(epoch, power);
-  EXPECT_LT(power, towers);
-  EXPECT_LT(towers, uavs);
+  std::istringstream keys(
+      "epoch_s cruise_speed_mps reserve_fraction power hover_w cruise_w towers id panel_xyz panels "
+      "data_frames tx_power_w eta_t uavs id xyz next_waypoint_xyz energy_j capacity_j eta_u "
+      "buffer_frames alive");
+  std::size_t at = 0;
+  for (std::string key; keys >> key;) {
+    const std::size_t found = text.find("\"" + key + "\":", at);
+    ASSERT_NE(found, std::string::npos) << key << " after offset " << at << " in\n" << text;
+    at = found + 1;
+  }
   EXPECT_EQ(text.find("later_waypoints_xyz"), std::string::npos);  // empty: left out
+  EXPECT_EQ(text.find("expected_frames_per_epoch"), std::string::npos);
 }
 
 TEST(DecisionToJson, TheDesignAnswerFormat) {

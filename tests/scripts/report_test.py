@@ -18,6 +18,7 @@ import sys
 import tempfile
 import unittest
 import xml.etree.ElementTree as ElementTree
+from html.parser import HTMLParser
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPORT = os.environ.get("UAVSIM_REPORT") or os.path.join(HERE, "..", "..", "scripts", "report")
@@ -40,6 +41,47 @@ def load_report_module():
 def jain(frames):
     total = sum(frames)
     return total * total / (len(frames) * sum(f * f for f in frames)) if total else 0.0
+
+
+class TableParser(HTMLParser):
+    """Every <table> of a page as its rows, each a list of its cells' text (tags inside dropped)."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables, self.cell = [], None
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "table":
+            self.tables.append([])
+        elif tag == "tr":
+            self.tables[-1].append([])
+        elif tag in ("td", "th"):
+            self.cell = []
+
+    def handle_endtag(self, tag):
+        if tag in ("td", "th"):
+            self.tables[-1][-1].append("".join(self.cell).strip())
+            self.cell = None
+
+    def handle_data(self, data):
+        if self.cell is not None:
+            self.cell.append(data)
+
+
+def table_rows(text, header):
+    """The rows under `header` (the first row's cells) of the one table of the page that has it,
+    keyed by their first cell."""
+    parser = TableParser()
+    parser.feed(text)
+    found = [t for t in parser.tables if t and t[0] == list(header)]
+    if len(found) != 1:
+        raise AssertionError(f"{len(found)} tables with the header {header}")
+    return {row[0]: row[1:] for row in found[0][1:]}
+
+
+def visible_text(text):
+    """The page without its embedded PNGs: base64 holds every short number somewhere."""
+    return re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]*", "data:", text)
 
 
 def make_run(folder, policy, seed, mean_soc, frames, accuracies=None, reward=0.5, uavs=2,
@@ -213,22 +255,40 @@ class ReportTestCase(unittest.TestCase):
 class SingleRunTest(ReportTestCase):
     def test_files_plots_and_numbers(self):
         run = self.path("run")
-        summary = make_run(run, "proposed", 3, 0.7342, [12, 30, 25, 0, 18],
-                           accuracies=[0.91, 0.955, 0.94, None, 0.925], reward=0.6789)
+        make_run(run, "proposed", 3, 0.7342, [12, 30, 25, 0, 18],
+                 accuracies=[0.91, 0.955, 0.94, None, 0.935], reward=0.6789)
         result = self.report(run)
         self.assert_ok(result)
         self.assertEqual(result.stdout.strip(), os.path.join(run, "report.html"))
         self.assert_plots(os.path.join(run, "report"), SINGLE_PLOTS + ("training",))
         text = self.assert_self_contained(os.path.join(run, "report.html"),
                                           os.path.join(run, "report"), "report")
-        # The summary's figures, as the report prints them.
-        for shown in ("0.679", "73.4 %", f"{summary['jain_index']:.3f}", "2 of 2", "85"):
-            self.assertIn(shown, text)
-        # The training table: per-tower accuracies, the untrained tower, the paper's totals.
-        for shown in ("95.5 %", "not trained (no frames)", "Total Accuracy", "Standard Deviation",
-                      "Total Loss", f"{100 * statistics.pstdev([0.91, 0.955, 0.94, 0.925]):.3f}"):
-            self.assertIn(shown, text)
-        self.assertIn("seed 3", text)
+        # The summary's figures, each in its row. Jain: 85^2 / (5 (144 + 900 + 625 + 0 + 324)) =
+        # 7225 / 9965 = 0.72504; the objective is make_run's 0.9 x the reward, 0.61101.
+        self.assertEqual(table_rows(text, ("figure", "value")), {
+            "time-average reward (the policy's own)": ["0.679"],
+            "time-average objective (comparable across policies)": ["0.611"],
+            "final mean state of charge": ["73.4 %"],
+            "Jain index of the towers' frames": ["0.725"],
+            "UAVs alive": ["2 of 2"],
+            "frames held by all towers": ["85"],
+            "frames at Tower #1": ["12"], "frames at Tower #2": ["30"],
+            "frames at Tower #3": ["25"], "frames at Tower #4": ["0"],
+            "frames at Tower #5": ["18"]})
+        # The training table: per tower frames, classes (make_run: 1 fire, 1 smoke, the rest
+        # default), test accuracy and loss (1 - accuracy), the untrained tower, the paper's totals:
+        # the mean 3.74 / 4 = 93.5 %, the population deviation sqrt((25^2 + 20^2 + 5^2 + 0) / 4)
+        # = 16.20 thousandths = 1.620 points (the sample deviation would be 1.871), the mean loss.
+        self.assertEqual(table_rows(text, ("", "frames", "classes", "test accuracy", "test loss")), {
+            "Tower #1": ["12", "default 10, fire 1, smoke 1", "91.0 %", "0.090"],
+            "Tower #2": ["30", "default 28, fire 1, smoke 1", "95.5 %", "0.045"],
+            "Tower #3": ["25", "default 23, fire 1, smoke 1", "94.0 %", "0.060"],
+            "Tower #4": ["0", "", "not trained (no frames)", "—"],
+            "Tower #5": ["18", "default 16, fire 1, smoke 1", "93.5 %", "0.065"],
+            "Total Accuracy": ["", "", "93.5 %", ""],
+            "Standard Deviation": ["", "", "1.620", ""],
+            "Total Loss": ["", "", "", "0.065"]})
+        self.assertIn("<h1>uavsim run: proposed, scenario tiny, seed 3</h1>", text)
         leftovers = [n for n in os.listdir(run) if n.startswith(".report")]
         self.assertEqual(leftovers, [])
 
@@ -249,7 +309,10 @@ class SingleRunTest(ReportTestCase):
         self.assert_ok(self.report(run))
         self.assert_plots(os.path.join(run, "report"), SINGLE_PLOTS + ("learning_curve",))
         with open(os.path.join(run, "report.html"), encoding="utf-8") as f:
-            self.assertIn("Learning curve", f.read())
+            text = visible_text(f.read())
+        self.assertIn("<h2>Learning curve</h2>", text)
+        self.assertIn("Test accuracy of cnn trained on the first n frames of one seeded shuffle of "
+                      "the pool, judged on the run's 900 held-out frames", text)
 
     def test_trained_tower_without_test_result(self):
         # uavsim train writes null for a test accuracy or loss that is not a number.
@@ -263,7 +326,28 @@ class SingleRunTest(ReportTestCase):
             json.dump(training, f)
         self.assert_ok(self.report(run))
         with open(os.path.join(run, "report.html"), encoding="utf-8") as f:
-            self.assertIn("no test result", f.read())
+            rows = table_rows(f.read(), ("", "frames", "classes", "test accuracy", "test loss"))
+        self.assertEqual(rows["Tower #2"][2:], ["no test result", "—"])
+        self.assertEqual(rows["Tower #3"][2:], ["91.0 %", "0.090"])
+
+    def test_totals_computed_when_training_json_lacks_them(self):
+        # Accuracies 0.90, 0.92, 0.91: mean 91.0 %, population deviation sqrt(2 / 3) = 0.816
+        # points (the sample deviation would be 1.000), mean loss 0.090.
+        run = self.path("run")
+        make_run(run, "proposed", 1, 0.7, [10, 20, 30], accuracies=[0.9, 0.92, 0.91])
+        training_path = os.path.join(run, "training.json")
+        with open(training_path) as f:
+            training = json.load(f)
+        for key in ("total_accuracy", "accuracy_std", "total_loss"):
+            del training[key]
+        with open(training_path, "w") as f:
+            json.dump(training, f)
+        self.assert_ok(self.report(run))
+        with open(os.path.join(run, "report.html"), encoding="utf-8") as f:
+            rows = table_rows(f.read(), ("", "frames", "classes", "test accuracy", "test loss"))
+        self.assertEqual(rows["Total Accuracy"][2], "91.0 %")
+        self.assertEqual(rows["Standard Deviation"][2], "0.816")
+        self.assertEqual(rows["Total Loss"][3], "0.090")
 
     def test_deterministic(self):
         run = self.path("a")
@@ -399,11 +483,21 @@ class ComparisonTest(ReportTestCase):
 
         def mean(policy, key):
             return statistics.fmean(s[key] for (p, _), s in summaries.items() if p == policy)
+        summary_rows = table_rows(text, (
+            "policy", "seeds", "time-average reward", "time-average objective", "final mean SoC",
+            "Jain index", "UAVs alive", "frames at towers"))
+        self.assertEqual(list(summary_rows), list(TRUE_CASE))
+        # Two seeds a policy whose states of charge differ by 2 points: sample deviation sqrt(2).
+        self.assertEqual({p: row[3] for p, row in summary_rows.items()}, {
+            "proposed": "77.0 ± 1.4 %", "comp1": "81.0 ± 1.4 %", "comp2": "61.0 ± 1.4 %",
+            "comp3": "51.0 ± 1.4 %"})
         for policy in TRUE_CASE:
             self.assertAlmostEqual(by_id["a"]["values"][policy], mean(policy, "mean_soc"))
             self.assertAlmostEqual(by_id["c"]["values"][policy], mean(policy, "jain_index"))
-            soc = [100 * s["mean_soc"] for (p, _), s in summaries.items() if p == policy]
-            self.assertIn(f"{statistics.fmean(soc):.1f} ± {statistics.stdev(soc):.1f} %", text)
+            totals = [sum(kw["frames"]) for _, kw in TRUE_CASE[policy]]
+            self.assertEqual(summary_rows[policy][0], "2")
+            self.assertEqual(summary_rows[policy][6],
+                             f"{statistics.fmean(totals):,.0f} ± {statistics.stdev(totals):,.0f}")
         energy, data = by_id["b"]["parts"]
         self.assertAlmostEqual(energy["proposed"], mean("proposed", "mean_soc"))
         self.assertAlmostEqual(energy["reference_value"], mean("comp1", "mean_soc"))
@@ -417,9 +511,13 @@ class ComparisonTest(ReportTestCase):
                                   TRUE_CASE["proposed"])
         self.assertAlmostEqual(by_id["d"]["values"]["proposed"], spread)
         # The training table has the paper's rows and a column per policy.
-        for row in ("Tower #1", "Tower #5", "Total Accuracy", "Standard Deviation", "Total Loss"):
-            self.assertIn(f"<td>{row}</td>", text)
-        self.assertIn("(1 of 2 seeds)", text)  # comp3's tower 5 was trained on one seed only
+        training_rows = table_rows(text, ("Method", "proposed", "comp1", "comp2", "comp3"))
+        self.assertEqual(list(training_rows), [f"Tower #{i}" for i in range(1, 6)] + [
+            "Total Accuracy", "Standard Deviation", "Total Loss"])
+        # comp3's tower 5 was trained on seed 2 only, at 90 %; proposed's tower 1 scored 95.0 and
+        # 94.8 % on the two seeds: mean 94.9, sample deviation 0.14.
+        self.assertEqual(training_rows["Tower #5"][3], "90.0 % (1 of 2 seeds)")
+        self.assertEqual(training_rows["Tower #1"][0], "94.9 ± 0.1 %")
         self.assertEqual(findings["policies"], ["proposed", "comp1", "comp2", "comp3"])
 
     def test_findings_reproduced(self):

@@ -40,18 +40,23 @@ TEST(RegionEvents, OneEpochMovesEachRegionByItsRowOfTheChain) {
   RegionEvents events(Spec(), kRegions, 12);
   const std::vector<RegionState> before = events.states();
   events.Advance();
-  // Transition counts from the fire state, against its row.
-  std::array<int, 3> from_fire{};
-  int fires = 0;
+  // Transition counts from each state, against its own row: the rows differ by far more than
+  // 5 sigma, so a region moved by another state's row (or by a column) fails.
+  std::array<std::array<int, 3>, 3> moved{};
+  std::array<int, 3> from{};
   for (int r = 0; r < kRegions; ++r) {
-    if (before[r] != RegionState::kFire) continue;
-    ++fires;
-    ++from_fire[static_cast<int>(events.state(r))];
+    const int s = static_cast<int>(before[r]);
+    ++from[s];
+    ++moved[s][static_cast<int>(events.state(r))];
   }
-  ASSERT_GT(fires, 5000);
-  for (int s = 0; s < 3; ++s) {
-    const double p = Spec().transition[2][s];
-    EXPECT_NEAR(from_fire[s], fires * p, 5 * std::sqrt(fires * p * (1 - p)));  // as above
+  for (int f = 0; f < 3; ++f) {
+    // 24,000, 10,000 and 6,000 expected.
+    ASSERT_GT(from[f], 5000) << RegionStateName(static_cast<RegionState>(f));
+    for (int s = 0; s < 3; ++s) {
+      const double p = Spec().transition[f][s];
+      const double sigma = std::sqrt(from[f] * p * (1 - p));
+      EXPECT_NEAR(moved[f][s], from[f] * p, 5 * sigma) << "from " << f << " to " << s;  // as above
+    }
   }
 }
 
@@ -67,19 +72,33 @@ TEST(RegionEvents, SameSeedSameHistoryOtherSeedAnother) {
 }
 
 TEST(RegionEvents, ForecastIsThePowerOfTheChain) {
-  const RegionEvents events(Spec(), 1, 5);
-  const int now = static_cast<int>(events.state(0));
-  const StateDistribution one = events.Forecast(0, 1);
-  for (int s = 0; s < 3; ++s) EXPECT_NEAR(one[s], Spec().transition[now][s], 1e-15);
-  // Far ahead the forecast forgets the present: it converges to the stationary distribution pi,
-  // which satisfies pi = pi P.
-  const StateDistribution far = events.Forecast(0, 200);
-  for (int to = 0; to < 3; ++to) {
-    double next = 0;
-    for (int from = 0; from < 3; ++from) next += far[from] * Spec().transition[from][to];
-    EXPECT_NEAR(next, far[to], 1e-12);
+  const RegionEvents events(Spec(), 50, 5);
+  // One region in each state: a step ahead the forecast is that state's row of the chain.
+  for (int now = 0; now < 3; ++now) {
+    int region = 0;
+    while (region < 50 && static_cast<int>(events.state(region)) != now) ++region;
+    ASSERT_LT(region, 50) << "no region in state " << now;
+    const StateDistribution zero = events.Forecast(region, 0);
+    const StateDistribution one = events.Forecast(region, 1);
+    for (int s = 0; s < 3; ++s) {
+      EXPECT_EQ(zero[s], s == now ? 1.0 : 0.0);
+      EXPECT_EQ(one[s], Spec().transition[now][s]);  // 1 x p + 0 x q: exact
+    }
+    if (now != static_cast<int>(RegionState::kFire)) continue;
+    // Two steps from fire, (0.3, 0.2, 0.5) P by hand: 0.255 + 0.08 + 0.15 = 0.485, 0.03 + 0.09 +
+    // 0.1 = 0.22, 0.015 + 0.03 + 0.25 = 0.295.
+    const StateDistribution two = events.Forecast(region, 2);
+    EXPECT_NEAR(two[0], 0.485, 1e-15);
+    EXPECT_NEAR(two[1], 0.22, 1e-15);
+    EXPECT_NEAR(two[2], 0.295, 1e-15);
   }
-  EXPECT_NEAR(far[0] + far[1] + far[2], 1.0, 1e-12);
+  // Far ahead the forecast forgets the present: pi = pi P solved by hand is (98, 24, 17) / 139
+  // (smoke: 0.55 pi_1 = 0.1 pi_0 + 0.2 pi_2; fire: 0.5 pi_2 = 0.05 pi_0 + 0.15 pi_1). P's other
+  // eigenvalues, 0.51 and 0.29, leave no trace of the start after 200 steps.
+  const StateDistribution far = events.Forecast(0, 200);
+  EXPECT_NEAR(far[0], 98.0 / 139.0, 1e-12);
+  EXPECT_NEAR(far[1], 24.0 / 139.0, 1e-12);
+  EXPECT_NEAR(far[2], 17.0 / 139.0, 1e-12);
 }
 
 TEST(GridMap, RegionsAreRowMajorAndEdgesBelongToTheLastRow) {
