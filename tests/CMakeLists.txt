@@ -70,3 +70,11 @@ add_test(NAME scripts.report
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_test.py)
 set_tests_properties(scripts.report PROPERTIES
   ENVIRONMENT "UAVSIM_REPORT=${PROJECT_SOURCE_DIR}/scripts/report" TIMEOUT 600)
+
+# The paper scenario's golden digest (scripts/golden, tests/golden/paper.digest): one test a seed,
+# each flying the scenario with --no-render and with its dataset.
+foreach(seed 1 2)
+  add_test(NAME golden.paper_seed${seed}
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/golden --check --seed ${seed} --bin $<TARGET_FILE:uavsim>)
+  set_tests_properties(golden.paper_seed${seed} PROPERTIES TIMEOUT 900)
+endforeach()
