@@ -24,7 +24,7 @@ uavsim_add_test(engine_test
           engine/charging_test.cpp
           engine/cli_test.cpp
           engine/run_video_test.cpp
-  LIBS uavsim::engine nlohmann_json::nlohmann_json)
+  LIBS uavsim::engine nlohmann_json::nlohmann_json PkgConfig::LIBAV)  # support/video.h decodes
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
 
 uavsim_add_test(world_test

@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "render/tiny_assets.h"
 
@@ -61,9 +62,10 @@ TEST(AssetLibrary, TexturesAreSharedAndKnowTheirAlpha) {
 TEST(AssetLibrary, ListsItsModels) {
   const TinyAssets assets("assets_list");
   const AssetLibrary library(assets.dir());
-  const std::vector<std::string> names = library.ModelNames();
-  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
-  EXPECT_NE(std::find(names.begin(), names.end(), "quadrotor"), names.end());
+  // Every models/*.obj that WriteTinyAssets writes, sorted.
+  EXPECT_EQ(library.ModelNames(),
+            (std::vector<std::string>{"building_box", "fire", "ground_tile", "marker", "quadrotor",
+                                      "smoke", "tower", "tree_box", "vehicle_box"}));
   EXPECT_TRUE(library.HasModel("marker"));
   EXPECT_FALSE(library.HasModel("spaceship"));
 }
@@ -82,9 +84,14 @@ TEST(AssetLibrary, ABrokenModelNamesTheFileAndAssimpsReason) {
   WriteText(assets.dir() / "models" / "broken.obj", "this is not\na wavefront file\n");
   AssetLibrary library(assets.dir());
   const std::string message = LoadError(library, "broken");
-  EXPECT_NE(message.find("broken.obj"), std::string::npos) << message;
-  // Something after the file name: the reason.
-  EXPECT_GT(message.size(), message.find("broken.obj: ") + 12) << message;
+  const std::string file = (assets.dir() / "models" / "broken.obj").string() + ": ";
+  const std::size_t at = message.find(file);
+  ASSERT_NE(at, std::string::npos) << message;
+  // After the file, the reason: assimp's words (here its validation's, that the file holds no
+  // mesh), or that it gave no triangles.
+  const std::string reason = message.substr(at + file.size());
+  EXPECT_GE(reason.size(), 12u) << message;
+  EXPECT_NE(reason.find_first_not_of(' '), std::string::npos) << message;
 }
 
 TEST(AssetLibrary, AMissingTextureNamesTheModelAndTheTexture) {
@@ -103,7 +110,9 @@ TEST(AssetLibrary, AuthoredAssetsAllLoad) {
   if (!testing::AuthoredAssetsPresent())
     GTEST_SKIP() << "no authored assets in " << UAVSIM_ASSETS_DIR;
   AssetLibrary library(UAVSIM_ASSETS_DIR);
-  for (const std::string& name : library.ModelNames()) {
+  const std::vector<std::string> names = library.ModelNames();
+  ASSERT_GT(names.size(), 10u);  // the town's houses, trees and vehicles, the tower, the UAV
+  for (const std::string& name : names) {
     const Model& model = library.LoadModel(name);
     EXPECT_GT(model.triangles(), 0) << name;
     for (const Submesh& s : model.submeshes)

@@ -1,7 +1,9 @@
 // The dataset writer on the authored assets: ImageFolder layout, a manifest that agrees with the
 // files, byte-identical rewrites, fire frames labelled fire, a burning region's fires drawn anew
 // each epoch, other UAVs in the frames where the fleet's track has them, and csv rows read back
-// or refused.
+// or refused. Labels against docs/rendering.md's thresholds on frames whose fire and smoke pixels
+// are known from their construction: patches of known size in a rendered frame, and a scripted
+// backend's segmentations through the writer.
 #include "uavsim/render/dataset.h"
 
 #include <gtest/gtest.h>
@@ -16,6 +18,11 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "render/tiny_assets.h"
+#include "support/files.h"
 
 namespace uavsim::render {
 namespace {
@@ -80,17 +87,18 @@ std::string Field(const std::string& line, const std::string& key) {
 
 class DatasetTest : public ::testing::Test {
  protected:
-  DatasetTest() : library_(UAVSIM_ASSETS_DIR), builder_(library_), backend_(library_) {
-    root_ = fs::temp_directory_path() /
-            ("uavsim_dataset_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-  }
-  ~DatasetTest() override { fs::remove_all(root_); }
+  DatasetTest()
+      : scratch_(std::string("dataset_") +
+                 ::testing::UnitTest::GetInstance()->current_test_info()->name()),
+        root_(scratch_.path()),
+        library_(UAVSIM_ASSETS_DIR),
+        builder_(library_),
+        backend_(library_) {}
+  uavsim::testing::ScratchDir scratch_;
+  const fs::path root_;
   AssetLibrary library_;
   SceneBuilder builder_;
   OsMesaBackend backend_;
-  fs::path root_;
 };
 
 TEST_F(DatasetTest, LayoutAndManifestAgree) {
@@ -149,12 +157,22 @@ TEST_F(DatasetTest, LayoutAndManifestAgree) {
     }
     EXPECT_EQ(Field(line, "width"), "64");
     EXPECT_NE(Field(line, "fx"), "");
-    const long fire = std::stol(Field(line, "fire_pixels"));
+    const long fire = std::stol(Field(line, "fire_pixels")),
+               smoke = std::stol(Field(line, "smoke_pixels"));
     EXPECT_EQ(Field(line, "fire_box") == "null", fire == 0) << line;
-    if (cls == "fire") {
-      EXPECT_GE(fire, kFireFraction * 64 * 64);
+    EXPECT_EQ(Field(line, "smoke_box") == "null", smoke == 0) << line;
+    // docs/rendering.md's rule on 64 x 64 = 4096 pixels: fire from 0.2 % (8.2, so 9 pixels), else
+    // smoke from 2 % (81.9, so 82), else default; a test frame is clear: no fire pixel unless fire,
+    // and a default one under 0.5 % smoke (20.5, so at most 20).
+    EXPECT_EQ(cls, fire >= 9 ? "fire" : smoke >= 82 ? "smoke" : "default") << line;
+    if (top == "test" && cls != "fire") {
+      EXPECT_EQ(fire, 0) << line;
+      if (cls == "default") {
+        EXPECT_LE(smoke, 20) << line;
+      }
     }
   }
+  EXPECT_EQ(listed.size(), 12u + 9u);  // content frames and test frames
   EXPECT_EQ(listed.size(), files.size());
   EXPECT_EQ(per_class, s.per_class);
 }
@@ -167,6 +185,7 @@ TEST_F(DatasetTest, TheSameRequestGivesByteIdenticalFiles) {
   r.out_dir = root_ / "b";
   WriteDataset(r, backend_, builder_);
   const auto a = Files(root_ / "a" / "dataset"), b = Files(root_ / "b" / "dataset");
+  EXPECT_EQ(a.size(), 6u + 3u + 1u);  // 2 + 2 + 2 frames, 3 test, manifest
   EXPECT_EQ(a.size(), b.size());
   EXPECT_TRUE(a == b);
   // And again into the same folder: the old dataset is replaced, not added to.
@@ -184,6 +203,171 @@ TEST_F(DatasetTest, AFireCaptureOverAFireRegionIsFire) {
   EXPECT_EQ(s.per_class[static_cast<int>(RegionState::kFire)], 2);
   EXPECT_TRUE(fs::exists(r.out_dir / "dataset" / "tower_0" / "fire" / "c5_f0.png"));
   EXPECT_TRUE(fs::exists(r.out_dir / "dataset" / "tower_0" / "fire" / "c5_f1.png"));
+}
+
+// Labels against scenes whose pixels are known from their construction: flat patches of a `fire_`
+// and a `smoke_` material (docs/rendering.md: a material's class is its name's prefix), seen
+// straight down by a 250 x 200 camera whose ground pixel is 0.1 m square, cover exact rectangles
+// of pixels, their edges on pixel edges. On 50,000 pixels docs/rendering.md's thresholds are 100
+// fire pixels (0.2 %) and 1000 smoke pixels (2 %), each "at least".
+TEST(LabelOfTest, FireFromTwoTenthsOfAPercentThenSmokeFromTwoPercent) {
+  const testing::TinyAssets assets("dataset_label");
+  testing::WriteText(assets.dir() / "models" / "patch.mtl",
+                     testing::MtlMaterial("fire_patch", "paint.png", false) +
+                         testing::MtlMaterial("smoke_patch", "roof.png", false));
+  testing::WriteText(assets.dir() / "models" / "fire_patch.obj",
+                     "mtllib patch.mtl\n" + testing::ObjQuad(1.0, 0.0, 1.0, "fire_patch"));
+  testing::WriteText(assets.dir() / "models" / "smoke_patch.obj",
+                     "mtllib patch.mtl\n" + testing::ObjQuad(1.0, 0.0, 1.0, "smoke_patch"));
+  AssetLibrary library(assets.dir());
+  OsMesaBackend backend(library);
+  // Heading east, nadir: image right is south (-y), image down is west (-x); 500 px of focal
+  // length 50 m above the patches puts 0.1 m on a pixel.
+  const Eigen::Vector2d centre(62.5, 62.5);
+  CameraView view;
+  view.spec.width = 250;
+  view.spec.height = 200;
+  view.spec.vertical_fov_rad = 2.0 * std::atan(100.0 / 500.0);
+  view.pose = GimbalCameraPose({centre.x(), centre.y(), 50.05}, Eigen::Quaterniond::Identity(),
+                               view.spec.gimbal_pitch_rad);
+  // A patch over the pixels [u0, u0 + w) x [v0, v0 + h), 5 cm above the ground.
+  const auto patch = [&](const std::string& asset, int u0, int v0, int w, int h) {
+    const double x = centre.x() - 0.1 * (v0 + 0.5 * h - 100),
+                 y = centre.y() - 0.1 * (u0 + 0.5 * w - 125);
+    return PropPlacement{asset, Eigen::Vector3d(x, y, 0.05), 0.0,
+                         Eigen::Vector3d(0.1 * h, 0.1 * w, 1.0)};
+  };
+  struct Case {
+    std::vector<PropPlacement> patches;
+    long fire, smoke;
+    RegionState label;
+  };
+  const PropPlacement fire_100 = patch("fire_patch", 20, 20, 10, 10),
+                      fire_99 = patch("fire_patch", 20, 20, 9, 11);
+  const PropPlacement smoke_1000 = patch("smoke_patch", 100, 100, 40, 25),
+                      smoke_999 = patch("smoke_patch", 100, 100, 37, 27);
+  const std::vector<Case> cases = {
+      {{fire_100}, 100, 0, RegionState::kFire},
+      {{fire_99}, 99, 0, RegionState::kDefault},
+      {{smoke_1000}, 0, 1000, RegionState::kSmoke},
+      {{smoke_999}, 0, 999, RegionState::kDefault},
+      {{fire_99, smoke_1000}, 99, 1000, RegionState::kSmoke},
+      {{fire_100, smoke_1000}, 100, 1000, RegionState::kFire},  // fire first
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    SceneSpec scene;
+    scene.map = {125.0, 1};
+    scene.regions = {{"ground_grass", RegionState::kDefault}};
+    scene.props = cases[k].patches;
+    backend.SetScene(scene);
+    Frame frame;
+    backend.Render(SceneSnapshot{}, view, {false, true}, &frame);
+    ASSERT_EQ(frame.segmentation.class_id.size(), 50000u);
+    // The construction holds: exactly the patches' pixels are fire and smoke.
+    const auto count = [&](SegClass c) {
+      return std::count(frame.segmentation.class_id.begin(), frame.segmentation.class_id.end(),
+                        static_cast<std::uint8_t>(c));
+    };
+    ASSERT_EQ(count(SegClass::kFire), cases[k].fire) << "case " << k;
+    ASSERT_EQ(count(SegClass::kSmoke), cases[k].smoke) << "case " << k;
+    EXPECT_EQ(LabelOf(frame.segmentation), cases[k].label) << "case " << k;
+  }
+}
+
+/// A backend that draws no scene: each frame's segmentation holds the next fire and smoke pixel
+/// counts of its script (fire from the first pixel on, smoke after it, the script repeating), so
+/// that a frame's label is known from its construction.
+class ScriptedBackend final : public RenderBackend {
+ public:
+  struct Pixels {
+    int fire = 0, smoke = 0;
+  };
+  explicit ScriptedBackend(std::vector<Pixels> script) : script_(std::move(script)) {}
+  void SetScene(const SceneSpec&) override {}
+  void Render(const SceneSnapshot&, const CameraView& view, const FrameOutputs&,
+              Frame* frame) override {
+    const Pixels p = script_[calls_++ % script_.size()];
+    const int w = view.spec.width, h = view.spec.height;
+    frame->rgb =
+        RgbImage{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3, 100)};
+    frame->depth = DepthImage{};
+    frame->segmentation =
+        SegmentationImage{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h, 0)};
+    std::fill_n(frame->segmentation.class_id.begin(), p.fire,
+                static_cast<std::uint8_t>(SegClass::kFire));
+    std::fill_n(frame->segmentation.class_id.begin() + p.fire, p.smoke,
+                static_cast<std::uint8_t>(SegClass::kSmoke));
+    frame->stats = FrameStats{};
+  }
+  std::string Describe() const override { return "scripted"; }
+
+ private:
+  std::vector<Pixels> script_;
+  std::size_t calls_ = 0;
+};
+
+// The writer files each frame under the label its pixels give, by docs/rendering.md's rule on
+// 64 x 64 = 4096 pixels: fire from 0.2 % (8.2, so 9 pixels), else smoke from 2 % (81.9, so 82),
+// else default, whatever the region's state; the held-out set keeps clear frames only: no fire
+// pixel unless fire, and a default one under 0.5 % smoke (20.5, so at most 20).
+TEST(DatasetWriterTest, FilesEachFrameUnderItsPixelsLabel) {
+  const testing::TinyAssets assets("dataset_scripted");
+  AssetLibrary library(assets.dir());
+  const SceneBuilder builder(library);
+  // Contents 0 to 5 (one frame each, in content order), then the test set's renders: three
+  // frames it must drop, then one clear frame of each class.
+  ScriptedBackend backend({
+      {9, 0},     // content 0: fire
+      {8, 0},     // content 1: default
+      {0, 82},    // content 2: smoke
+      {0, 81},    // content 3: default
+      {8, 82},    // content 4: smoke
+      {9, 4000},  // content 5: fire, before smoke
+      {1, 0},     // default with a fire pixel: not clear
+      {0, 21},    // default with 0.5 % smoke: not clear
+      {3, 100},   // smoke with fire pixels: not clear
+      {0, 20},    // test frame 0: default
+      {0, 82},    // test frame 1: smoke
+      {9, 0},     // test frame 2: fire
+  });
+  DatasetRequest r = Request(assets.dir() / "out");
+  r.region_history = {std::vector<RegionState>(9, RegionState::kDefault)};
+  r.captures.clear();
+  // Each region's recorded state the opposite of what its pixels show: labels are the pixels'.
+  const RegionState recorded[] = {RegionState::kDefault, RegionState::kFire, RegionState::kFire,
+                                  RegionState::kSmoke,   RegionState::kFire, RegionState::kSmoke};
+  for (int id = 0; id < 6; ++id) {
+    const Eigen::Vector2d c = r.map.RegionCentre(id);
+    r.captures.push_back(Capture{id, 0, id, recorded[id], 10.0 + id, 1,
+                                 Eigen::Vector3d(c.x(), c.y(), 50.0),
+                                 Eigen::Quaterniond::Identity(), 0});
+  }
+  r.test_frames_per_class = 1;
+  const DatasetSummary s = WriteDataset(r, backend, builder);
+  EXPECT_EQ(s.frames, 6);
+  EXPECT_EQ(s.per_class, (std::array<int, 3>{2, 2, 2}));  // default, smoke, fire
+  EXPECT_EQ(s.test_frames, 3);
+  const auto files = Files(r.out_dir / "dataset");
+  std::set<std::string> names;
+  for (const auto& [name, bytes] : files) names.insert(name);
+  EXPECT_EQ(names, (std::set<std::string>{"manifest.jsonl", "tower_0/fire/c0_f0.png",
+                                          "tower_0/default/c1_f0.png", "tower_0/smoke/c2_f0.png",
+                                          "tower_0/default/c3_f0.png", "tower_0/smoke/c4_f0.png",
+                                          "tower_0/fire/c5_f0.png", "test/default/t000000.png",
+                                          "test/smoke/t000001.png", "test/fire/t000002.png"}));
+  // The test set kept the clear frames, the last three of the script, and dropped the others.
+  std::map<std::string, std::pair<long, long>> pixels;
+  std::istringstream manifest(files.at("manifest.jsonl"));
+  for (std::string line; std::getline(manifest, line);) {
+    pixels[Field(line, "file")] = {std::stol(Field(line, "fire_pixels")),
+                                   std::stol(Field(line, "smoke_pixels"))};
+  }
+  EXPECT_EQ(pixels.size(), 9u);
+  EXPECT_EQ(pixels["test/default/t000000.png"], (std::pair<long, long>{0, 20}));
+  EXPECT_EQ(pixels["test/smoke/t000001.png"], (std::pair<long, long>{0, 82}));
+  EXPECT_EQ(pixels["test/fire/t000002.png"], (std::pair<long, long>{9, 0}));
+  EXPECT_EQ(pixels["tower_0/smoke/c4_f0.png"], (std::pair<long, long>{8, 82}));
+  EXPECT_GE(s.test_renders, 6);
 }
 
 /// The fire box [x0, y0, x1, y1] of each manifest line, by file.

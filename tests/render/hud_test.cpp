@@ -1,10 +1,13 @@
-// The HUD: text stays in its measured box and takes the asked colour, battery bars grow with the
-// charge and change colour at the thresholds, the composed HUD draws on large and tiny frames, and
-// a UAV's marker rings the pixel where the renderer draws the UAV, in its state's colour.
+// The HUD: text stays in its measured box and takes the asked colour, clipped text and markers
+// paint inside the image what they paint there unclipped, battery bars grow with the charge and
+// change colour at the thresholds, the composed HUD puts every UAV's bar, label and charge, every
+// tower's data bar and count and the clock where its layout says, and a UAV's marker rings the
+// pixel where the renderer draws the UAV, in its state's colour.
 #include "uavsim/render/hud.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -12,6 +15,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "uavsim/render/camera.h"
 #include "uavsim/render/image.h"
@@ -21,8 +25,26 @@
 namespace uavsim::render {
 namespace {
 
+// What hud.h does not name, from render/src/hud.cpp: the text colours, the data bars' blue, and
+// the panels' dark blue-grey (14, 18, 26) at 60 % over the tests' mid-grey 128, (60, 62, 67) by
+// the blend's integer rounding.
+constexpr Rgb kTextWhite{240, 240, 240};
+constexpr Rgb kTextSoft{170, 196, 222};
+constexpr Rgb kDataBlue{66, 165, 245};
+constexpr Rgb kPanelOverGrey{60, 62, 67};
+
+RgbImage Filled(int width, int height, Rgb c) {
+  RgbImage image{width, height, {}};
+  image.rgb.reserve(static_cast<std::size_t>(width) * height * 3);
+  for (int i = 0; i < width * height; ++i) image.rgb.insert(image.rgb.end(), {c.r, c.g, c.b});
+  return image;
+}
 RgbImage Filled(int width, int height, std::uint8_t grey) {
-  return RgbImage{width, height, std::vector<std::uint8_t>(width * height * 3, grey)};
+  return Filled(width, height, Rgb{grey, grey, grey});
+}
+
+const std::uint8_t* At(const RgbImage& image, int x, int y) {
+  return image.rgb.data() + (static_cast<std::size_t>(y) * image.width + x) * 3;
 }
 
 bool Near(const std::uint8_t* p, Rgb c, int tolerance) {
@@ -30,10 +52,14 @@ bool Near(const std::uint8_t* p, Rgb c, int tolerance) {
          std::abs(p[2] - c.b) <= tolerance;
 }
 
+bool Same(Rgb a, Rgb b) {
+  return a.r == b.r && a.g == b.g && a.b == b.b;
+}
+
 /// Pixels of row y with exactly colour c.
 int CountInRow(const RgbImage& image, int y, Rgb c) {
   int count = 0;
-  for (int x = 0; x < image.width; ++x) count += Near(&image.rgb[(y * image.width + x) * 3], c, 0);
+  for (int x = 0; x < image.width; ++x) count += Near(At(image, x, y), c, 0);
   return count;
 }
 
@@ -44,6 +70,72 @@ int CountChanged(const RgbImage& before, const RgbImage& after) {
                before.rgb[i + 2] != after.rgb[i + 2];
   }
   return changed;
+}
+
+/// Pixels of exactly colour c in [x, x + w) x [y, y + h).
+int CountIn(const RgbImage& image, int x, int y, int w, int h, Rgb c) {
+  int count = 0;
+  for (int j = y; j < y + h; ++j) {
+    for (int i = x; i < x + w; ++i) count += Near(At(image, i, j), c, 0);
+  }
+  return count;
+}
+
+RgbImage Crop(const RgbImage& image, int x, int y, int w, int h) {
+  RgbImage out{w, h, {}};
+  for (int j = y; j < y + h; ++j)
+    out.rgb.insert(out.rgb.end(), At(image, x, j), At(image, x + w, j));
+  return out;
+}
+
+/// A rectangle of pixels [x, x + w) x [y, y + h).
+struct Rect {
+  int x = 0, y = 0, w = 0, h = 0;
+};
+
+/// The rectangles that the pixels of exactly colour `c` form: each run of it in a row, stacked
+/// with the same run in the rows below; top to bottom, then left to right.
+std::vector<Rect> RectsOf(const RgbImage& image, Rgb c) {
+  std::vector<Rect> done, open;
+  for (int y = 0; y <= image.height; ++y) {
+    std::vector<Rect> runs;
+    for (int x = 0; y < image.height && x < image.width; ++x) {
+      if (!Near(At(image, x, y), c, 0)) continue;
+      const int x0 = x;
+      while (x + 1 < image.width && Near(At(image, x + 1, y), c, 0)) ++x;
+      runs.push_back({x0, y, x + 1 - x0, 1});
+    }
+    std::vector<Rect> still_open;
+    for (Rect r : open) {
+      const auto run = std::find_if(runs.begin(), runs.end(),
+                                    [&](const Rect& s) { return s.x == r.x && s.w == r.w; });
+      if (run == runs.end()) {
+        done.push_back(r);
+        continue;
+      }
+      ++r.h;
+      still_open.push_back(r);
+      runs.erase(run);
+    }
+    still_open.insert(still_open.end(), runs.begin(), runs.end());
+    open = std::move(still_open);
+  }
+  std::sort(done.begin(), done.end(),
+            [](const Rect& a, const Rect& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  return done;
+}
+
+/// Expects `image` to show `text` with its box's top-left corner at (x, y) over the flat colour
+/// `ground`: the pixels DrawText paints on a canvas of that colour, nothing else, in its box.
+void ExpectText(Hud& hud, const RgbImage& image, int x, int y, const std::string& text, int size,
+                Rgb colour, HudFont font, Rgb ground) {
+  const TextExtent box = hud.MeasureText(text, size, font);
+  RgbImage expected = Filled(box.width, box.height, ground);
+  hud.DrawText(expected, 0, 0, text, size, colour, font);
+  ASSERT_LE(x + box.width, image.width) << text;
+  ASSERT_LE(y + box.height, image.height) << text;
+  EXPECT_EQ(Crop(image, x, y, box.width, box.height).rgb, expected.rgb)
+      << "\"" << text << "\" at (" << x << ", " << y << ")";
 }
 
 /// Ten UAVs over the whole range of states and five towers, as in the paper's scenario.
@@ -57,6 +149,58 @@ HudState SampleState() {
   state.tower_frames = {1840, 920, 2400, 310, 0};
   state.max_tower_frames = 2400;
   return state;
+}
+
+/// The fill colours of SampleState()'s live UAVs 0 to 8 by hud.h's thresholds (green above 50 %,
+/// amber from 20 % to 50 %, red below); UAV 9 is dead, its bar unfilled.
+const Rgb kSampleFill[] = {kBatteryGreen, kBatteryGreen, kBatteryGreen,
+                           kBatteryAmber, kBatteryAmber, kBatteryAmber,
+                           kBatteryRed,   kBatteryRed,   kBatteryGreen};
+constexpr int kSampleLive = 9;
+
+/// The battery bars DrawHud drew of SampleState() in `image`, each checked: one per live UAV and
+/// nothing else in their colours, top to bottom in id order one row pitch apart, all from one x,
+/// each filled to its charge's share of `bar_w` (to the pixel) in its threshold's colour.
+std::vector<Rect> ExpectBatteryBars(const RgbImage& image, int bar_w) {
+  const HudState state = SampleState();
+  std::vector<Rect> bars;
+  for (Rgb c : {kBatteryGreen, kBatteryAmber, kBatteryRed}) {
+    for (const Rect& r : RectsOf(image, c)) bars.push_back(r);
+  }
+  std::sort(bars.begin(), bars.end(), [](const Rect& a, const Rect& b) { return a.y < b.y; });
+  EXPECT_EQ(bars.size(), static_cast<std::size_t>(kSampleLive));
+  if (bars.size() != static_cast<std::size_t>(kSampleLive)) return {};
+  const int pitch = bars[1].y - bars[0].y;
+  EXPECT_GT(pitch, bars[0].h);
+  for (int i = 0; i < kSampleLive; ++i) {
+    const Rect& bar = bars[i];
+    EXPECT_EQ(bar.x, bars[0].x) << "UAV " << i;
+    EXPECT_EQ(bar.y, bars[0].y + i * pitch) << "UAV " << i;
+    EXPECT_EQ(bar.h, bars[0].h) << "UAV " << i;
+    EXPECT_NEAR(bar.w, bar_w * state.uav_soc[i], 0.5) << "UAV " << i;
+    EXPECT_TRUE(Near(At(image, bar.x, bar.y), kSampleFill[i], 0)) << "UAV " << i;
+  }
+  return bars;
+}
+
+/// The data bars DrawHud drew of SampleState() in `image`, each checked: one per tower with
+/// frames (tower 4 has none), top to bottom one row pitch apart, all from one x, each
+/// `bar_w` * tower_frames / max_tower_frames long (to the pixel).
+std::vector<Rect> ExpectDataBars(const RgbImage& image, int bar_w) {
+  const HudState state = SampleState();
+  const std::vector<Rect> bars = RectsOf(image, kDataBlue);
+  EXPECT_EQ(bars.size(), 4u);
+  if (bars.size() != 4u) return {};
+  const int pitch = bars[1].y - bars[0].y;
+  EXPECT_GT(pitch, bars[0].h);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(bars[i].x, bars[0].x) << "tower " << i;
+    EXPECT_EQ(bars[i].y, bars[0].y + i * pitch) << "tower " << i;
+    EXPECT_EQ(bars[i].h, bars[0].h) << "tower " << i;
+    EXPECT_NEAR(bars[i].w, bar_w * state.tower_frames[i] / state.max_tower_frames, 0.5)
+        << "tower " << i;
+  }
+  return bars;
 }
 
 TEST(HudTest, FormatsTheClock) {
@@ -93,45 +237,255 @@ TEST(HudTest, TextStaysInItsBoxAndTakesTheColour) {
   EXPECT_GT(near_white, 20);
 }
 
+// What a clipped draw paints inside the image is what the same draw paints there on a canvas large
+// enough to hold it all: nothing lost at the edge, nothing wrapped round into another row.
 TEST(HudTest, TextClipsAtTheImageEdge) {
   Hud hud;
+  const Rgb red{255, 0, 0};
   RgbImage image = Filled(40, 20, 0);
-  hud.DrawText(image, -10, -5, "clipped text", 30, Rgb{255, 0, 0});  // must not write outside
-  hud.DrawText(image, 30, 15, "clipped", 30, Rgb{255, 0, 0});
-  EXPECT_EQ(image.rgb.size(), 40u * 20u * 3u);
+  hud.DrawText(image, -10, -5, "clipped text", 30, red);
+  hud.DrawText(image, 30, 15, "clipped", 30, red);
+  constexpr int kBorder = 200;  // more than either text reaches past the image
+  RgbImage canvas = Filled(40 + 2 * kBorder, 20 + 2 * kBorder, 0);
+  hud.DrawText(canvas, kBorder - 10, kBorder - 5, "clipped text", 30, red);
+  hud.DrawText(canvas, kBorder + 30, kBorder + 15, "clipped", 30, red);
+  const RgbImage inside = Crop(canvas, kBorder, kBorder, 40, 20);
+  EXPECT_EQ(image.rgb, inside.rgb);
+  // Both texts reach into the image and out of it, so the edge was clipped on every side.
+  const int painted_inside = CountChanged(Filled(40, 20, 0), inside);
+  EXPECT_GT(painted_inside, 40);
+  EXPECT_GT(CountChanged(Filled(canvas.width, canvas.height, 0), canvas), painted_inside + 100);
   EXPECT_THROW(hud.MeasureText("x", 0), std::invalid_argument);
 }
 
 TEST(HudTest, BatteryBarLengthAndColourFollowTheCharge) {
-  RgbImage image = Filled(300, 40, 0);
+  RgbImage image = Filled(300, 100, 0);
   const int bar_w = 200;
   DrawBatteryBar(image, 10, 5, bar_w, 10, 0.25, false);
   DrawBatteryBar(image, 10, 25, bar_w, 10, 0.75, false);
-  const int amber = CountInRow(image, 10, kBatteryAmber);
-  const int green = CountInRow(image, 30, kBatteryGreen);
+  DrawBatteryBar(image, 10, 45, bar_w, 10, 1.7, false);           // clamped to full
+  DrawBatteryBar(image, 10, 65, bar_w, 10, std::nan(""), false);  // as empty
   EXPECT_EQ(CountInRow(image, 10, kBatteryGreen), 0);
-  EXPECT_GT(amber, 0);
-  EXPECT_LT(amber, green);
-  EXPECT_EQ(amber, bar_w / 4);
-  EXPECT_EQ(green, bar_w * 3 / 4);
-  EXPECT_EQ(BatteryColour(0.51).r, kBatteryGreen.r);
-  EXPECT_EQ(BatteryColour(0.5).r, kBatteryAmber.r);
-  EXPECT_EQ(BatteryColour(0.2).r, kBatteryAmber.r);
-  EXPECT_EQ(BatteryColour(0.19).r, kBatteryRed.r);
+  EXPECT_EQ(CountInRow(image, 10, kBatteryAmber), bar_w / 4);
+  EXPECT_EQ(CountInRow(image, 30, kBatteryGreen), bar_w * 3 / 4);
+  EXPECT_EQ(CountInRow(image, 50, kBatteryGreen), bar_w);
+  EXPECT_EQ(CountInRow(image, 70, kBatteryRed), 0);
+  // Filled from the left: the fill's first pixel is the bar's.
+  EXPECT_TRUE(Near(At(image, 10, 10), kBatteryAmber, 0));
+  EXPECT_FALSE(Near(At(image, 10 + bar_w / 4, 10), kBatteryAmber, 0));
+  // The empty part is the track, the same dark colour on every bar, over every bar's width alone.
+  const std::uint8_t* track = At(image, 10 + bar_w - 1, 10);
+  EXPECT_GT(track[0] + track[1] + track[2], 0);
+  EXPECT_TRUE(Near(At(image, 10, 70), Rgb{track[0], track[1], track[2]}, 0));
+  EXPECT_TRUE(Near(At(image, 10 + bar_w, 10), Rgb{0, 0, 0}, 0));
+  EXPECT_TRUE(Near(At(image, 9, 10), Rgb{0, 0, 0}, 0));
+  // A dead UAV's bar is grey, half over what is under it (128 over black), with no fill whatever
+  // its charge.
+  DrawBatteryBar(image, 10, 85, bar_w, 10, 0.9, true);
+  EXPECT_EQ(CountInRow(image, 90, Rgb{64, 64, 64}), bar_w);
+  // The thresholds of hud.h: green above 50 %, amber from 20 % to 50 %, red below.
+  EXPECT_TRUE(Same(BatteryColour(1.0), kBatteryGreen));
+  EXPECT_TRUE(Same(BatteryColour(0.51), kBatteryGreen));
+  EXPECT_TRUE(Same(BatteryColour(0.5), kBatteryAmber));
+  EXPECT_TRUE(Same(BatteryColour(0.2), kBatteryAmber));
+  EXPECT_TRUE(Same(BatteryColour(0.19), kBatteryRed));
+  EXPECT_TRUE(Same(BatteryColour(0.0), kBatteryRed));
 }
 
-TEST(HudTest, DrawsOnVideoAndTinyFrames) {
+// The HUD at the video's 1280 x 720, the size it is laid out for (render/src/hud.cpp, scale 1):
+// the clock panel 16 px in from the top left, its text 10 px inside, the 30 px clock over the
+// 18 px policy 4 px apart; 12 px below it the battery panel: its title and, 8 px under it, a row
+// of 28 px per UAV, its label, 8 px on its 150 x 14 bar, 8 px on its charge and 8 px on the
+// bolt's box (4/5 of a row tall, 3/5 of that wide); 16 px in from the bottom right the towers'
+// panel: its title, then a row of 28 px per tower, its label, a 200 x 14 bar and its count
+// right-aligned. The sizes of text come from MeasureText; everything else is those numbers.
+TEST(HudTest, DrawHudPutsEveryBarLabelAndCountWhereItsLayoutSays) {
   Hud hud;
-  for (const auto& [w, h] : {std::pair{1280, 720}, std::pair{224, 224}, std::pair{2, 2}}) {
-    const RgbImage before = Filled(w, h, 128);
-    RgbImage image = before;
-    hud.DrawHud(image, SampleState());
-    EXPECT_GT(CountChanged(before, image), 0) << w << " x " << h;
+  const HudState state = SampleState();
+  RgbImage image = Filled(1280, 720, 128);
+  hud.DrawHud(image, state);
+  const int margin = 16, pad = 10, gap = 8, row_h = 28, bar_h = 14;
+  const Rgb panel = kPanelOverGrey;
+
+  // The clock and the policy.
+  const TextExtent clock = hud.MeasureText("t = 01:23:45", 30, HudFont::kMono);
+  const std::string policy = "policy: lookahead (horizon 3)";
+  const TextExtent caption = hud.MeasureText(policy, 18);
+  ExpectText(hud, image, margin + pad, margin + pad, "t = 01:23:45", 30, kTextWhite, HudFont::kMono,
+             panel);
+  ExpectText(hud, image, margin + pad, margin + pad + clock.height + 4, policy, 18, kTextSoft,
+             HudFont::kSans, panel);
+  const Rect clock_panel{margin, margin, std::max(clock.width, caption.width) + 2 * pad,
+                         2 * pad + clock.height + 4 + caption.height};
+
+  // A row per UAV: its label and charge in white (grey once dead), its bar, the bolt if charging.
+  const int n = static_cast<int>(state.uav_soc.size());
+  const int top = clock_panel.y + clock_panel.h + 12;
+  const TextExtent title = hud.MeasureText("Battery", 15);
+  ExpectText(hud, image, margin + pad, top + pad, "Battery", 15, kTextSoft, HudFont::kSans, panel);
+  const int first_row = top + pad + title.height + gap;
+  const int x_bar = margin + pad + hud.MeasureText("UAV 9", 15).width + gap, bar_w = 150;
+  const int x_value = x_bar + bar_w + gap;
+  const int x_mark = x_value + gap +
+                     std::max(hud.MeasureText("100 %", 15, HudFont::kMono).width,
+                              hud.MeasureText("dead", 15, HudFont::kMono).width);
+  const int mark_h = row_h * 4 / 5, mark_w = mark_h * 3 / 5;
+  const Rect battery_panel{margin, top,
+                           std::max(x_mark + mark_w + pad - margin, title.width + 2 * pad),
+                           2 * pad + title.height + gap + n * row_h};
+  const std::vector<Rect> bars = ExpectBatteryBars(image, bar_w);
+  ASSERT_EQ(bars.size(), static_cast<std::size_t>(kSampleLive));
+  const char* charges[] = {" 92 %", " 74 %", " 55 %", " 48 %", " 31 %",
+                           " 22 %", " 15 %", "  6 %", " 64 %", "dead"};
+  int bolts = 0;
+  for (int i = 0; i < n; ++i) {
+    const int row_y = first_row + i * row_h, bar_y = row_y + (row_h - bar_h) / 2;
+    const bool dead = state.uav_dead[i];
+    const std::string label = "UAV " + std::to_string(i);
+    const int text_y = row_y + (row_h - hud.MeasureText(label, 15).height) / 2;
+    const Rgb text = dead ? kDeadGrey : kTextWhite;
+    ExpectText(hud, image, margin + pad, text_y, label, 15, text, HudFont::kSans, panel);
+    ExpectText(hud, image, x_value, text_y, charges[i], 15, text, HudFont::kMono, panel);
+    if (dead) {
+      // No fill: a grey track, kDeadGrey at half over the panel (to the blend's rounding).
+      EXPECT_EQ(CountIn(image, x_bar, bar_y, bar_w, bar_h, Rgb{94, 95, 97}) +
+                    CountIn(image, x_bar, bar_y, bar_w, bar_h, Rgb{94, 95, 98}),
+                bar_w * bar_h)
+          << label;
+    } else {
+      EXPECT_EQ(bars[i].x, x_bar) << label;
+      EXPECT_EQ(bars[i].y, bar_y) << label;
+      EXPECT_EQ(bars[i].h, bar_h) << label;
+      // Past the fill, the dark track to the bar's end.
+      const std::uint8_t* end = At(image, x_bar + bar_w - 1, bar_y);
+      EXPECT_LT(end[0] + end[1] + end[2], panel.r + panel.g + panel.b) << label;
+    }
+    EXPECT_TRUE(Near(At(image, x_bar + bar_w, bar_y), panel, 0)) << label;
+    const int bolt =
+        CountIn(image, x_mark, row_y + (row_h - mark_h) / 2, mark_w, mark_h, kChargingYellow);
+    bolts += bolt;
+    if (state.uav_charging[i] && !dead) {
+      EXPECT_GT(bolt, 20) << label;  // a bolt's full-coverage pixels, some 60 of 286
+    } else {
+      EXPECT_EQ(bolt, 0) << label;
+    }
   }
-  HudState empty;  // no UAVs, no towers: the clock alone
-  RgbImage image = Filled(320, 180, 128);
-  hud.DrawHud(image, empty);
-  EXPECT_GT(CountChanged(Filled(320, 180, 128), image), 0);
+  int yellow = 0;
+  for (std::size_t k = 0; k < image.rgb.size(); k += 3)
+    yellow += Near(&image.rgb[k], kChargingYellow, 0);
+  EXPECT_EQ(yellow, bolts);  // no bolt outside its box
+
+  // A row per tower: its label, its bar, its count right-aligned to the widest.
+  const int towers = static_cast<int>(state.tower_frames.size());
+  const TextExtent towers_title = hud.MeasureText("Frames at towers", 15);
+  const int tower_label_w = hud.MeasureText("Tower 4", 15).width;
+  const int count_w = hud.MeasureText("2400", 15, HudFont::kMono).width;
+  const int data_w = 200;
+  const int towers_w = std::max(pad + tower_label_w + gap + data_w + gap + count_w + pad,
+                                towers_title.width + 2 * pad);
+  const int towers_h = 2 * pad + towers_title.height + gap + towers * row_h;
+  const Rect towers_panel{1280 - margin - towers_w, 720 - margin - towers_h, towers_w, towers_h};
+  ExpectText(hud, image, towers_panel.x + pad, towers_panel.y + pad, "Frames at towers", 15,
+             kTextSoft, HudFont::kSans, panel);
+  const int x_data = towers_panel.x + pad + tower_label_w + gap;
+  const std::vector<Rect> data = ExpectDataBars(image, data_w);
+  ASSERT_EQ(data.size(), 4u);
+  const char* counts[] = {"1840", "920", "2400", "310", "0"};
+  for (int i = 0; i < towers; ++i) {
+    const int row_y = towers_panel.y + pad + towers_title.height + gap + i * row_h;
+    const int bar_y = row_y + (row_h - bar_h) / 2;
+    const std::string label = "Tower " + std::to_string(i);
+    const int text_y = row_y + (row_h - hud.MeasureText(label, 15).height) / 2;
+    ExpectText(hud, image, towers_panel.x + pad, text_y, label, 15, kTextWhite, HudFont::kSans,
+               panel);
+    ExpectText(
+        hud, image,
+        x_data + data_w + gap + count_w - hud.MeasureText(counts[i], 15, HudFont::kMono).width,
+        text_y, counts[i], 15, kTextWhite, HudFont::kMono, panel);
+    if (i < 4) {
+      EXPECT_EQ(data[i].x, x_data) << label;
+      EXPECT_EQ(data[i].y, bar_y) << label;
+      EXPECT_EQ(data[i].h, bar_h) << label;
+    } else {  // no frames: the empty track alone
+      const std::uint8_t* track = At(image, x_data, bar_y);
+      EXPECT_LT(track[0] + track[1] + track[2], panel.r + panel.g + panel.b) << label;
+    }
+    EXPECT_TRUE(Near(At(image, x_data + data_w, bar_y), panel, 0)) << label;
+  }
+
+  // The three panels span their rectangles, corner to corner, and nothing is drawn outside them.
+  const Rgb grey{128, 128, 128};
+  for (const Rect& r : {clock_panel, battery_panel, towers_panel}) {
+    for (const auto& [x, y] :
+         {std::pair{r.x, r.y}, std::pair{r.x + r.w - 1, r.y}, std::pair{r.x, r.y + r.h - 1},
+          std::pair{r.x + r.w - 1, r.y + r.h - 1}}) {
+      EXPECT_TRUE(Near(At(image, x, y), panel, 0)) << "(" << x << ", " << y << ")";
+    }
+  }
+  int outside = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      bool in_panel = false;
+      for (const Rect& r : {clock_panel, battery_panel, towers_panel})
+        in_panel = in_panel || (x >= r.x && x < r.x + r.w && y >= r.y && y < r.y + r.h);
+      outside += !in_panel && !Near(At(image, x, y), grey, 0);
+    }
+  }
+  EXPECT_EQ(outside, 0);
+}
+
+// Scaled to the image: a 224 x 224 frame is 0.175 of the design's width, so 150 px bars are 26 px
+// and 200 px data bars 35, each still filled in proportion, and a 2 x 2 frame takes the panels'
+// corner without failing.
+TEST(HudTest, DrawsTinyFramesInProportion) {
+  Hud hud;
+  RgbImage image = Filled(224, 224, 128);
+  hud.DrawHud(image, SampleState());
+  const std::vector<Rect> bars = ExpectBatteryBars(image, 26);
+  const std::vector<Rect> data = ExpectDataBars(image, 35);
+  ASSERT_FALSE(bars.empty());
+  ASSERT_FALSE(data.empty());
+  EXPECT_LT(bars[0].x + 26, image.width / 2);  // batteries on the left, towers on the right
+  EXPECT_GT(data[0].x, image.width / 2);
+  RgbImage two = Filled(2, 2, 128);
+  hud.DrawHud(two, SampleState());
+  EXPECT_GT(CountChanged(Filled(2, 2, 128), two), 0);
+}
+
+// No UAVs, no towers: the clock panel alone, at the top left.
+TEST(HudTest, AnEmptyRunGetsTheClockAlone) {
+  Hud hud;
+  const RgbImage before = Filled(320, 180, 128);
+  RgbImage image = before;
+  hud.DrawHud(image, HudState{});
+  int top_left = 0, elsewhere = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const bool changed = !Near(At(image, x, y), Rgb{128, 128, 128}, 0);
+      (x < image.width / 2 && y < image.height / 2 ? top_left : elsewhere) += changed;
+    }
+  }
+  EXPECT_GT(top_left, 100);
+  EXPECT_EQ(elsewhere, 0);
+}
+
+// A data bar is the tower's frames over the run's most, clamped to full; without a scale
+// (max_tower_frames at most 0) every bar is empty.
+TEST(HudTest, DataBarsFollowTheRunsScale) {
+  Hud hud;
+  HudState state;
+  state.tower_frames = {3000, 1200};
+  state.max_tower_frames = 2400;
+  RgbImage image = Filled(1280, 720, 128);
+  hud.DrawHud(image, state);
+  const std::vector<Rect> bars = RectsOf(image, kDataBlue);
+  ASSERT_EQ(bars.size(), 2u);
+  EXPECT_EQ(bars[0].w, 200);
+  EXPECT_EQ(bars[1].w, 100);
+  state.max_tower_frames = 0;
+  image = Filled(1280, 720, 128);
+  hud.DrawHud(image, state);
+  EXPECT_TRUE(RectsOf(image, kDataBlue).empty());
 }
 
 TEST(HudTest, ChargingUavsCarryTheBolt) {
@@ -248,11 +602,46 @@ TEST(HudTest, AMarkersColourIsItsState) {
       }
     }
   }
-  // Off the image, far or near, or not a number: clipped or skipped, never out of bounds.
-  hud.DrawMarkers(image, {{-5, 3, 3, MarkerState::kFlying},
-                          {1e12, -1e12, 4, MarkerState::kFlying},
-                          {std::nan(""), 10, 5, MarkerState::kFlying}});
-  EXPECT_EQ(image.rgb.size(), 1280u * 720u * 3u);
+}
+
+// A marker over an edge paints inside the image what it paints there on a canvas wide (or tall)
+// enough to hold it all. The canvases keep 1280 or 720 as the other side, so the markers' scale,
+// min(width / 1280, height / 720), stays 1.
+TEST(HudTest, MarkersClipAtTheImageEdgeAndFarOnesAreSkipped) {
+  Hud hud;
+  constexpr int kBorder = 200;  // more than a ring and its label reach
+  // Over the left and right edges.
+  RgbImage image = Filled(1280, 720, 128);
+  hud.DrawMarkers(image,
+                  {{-5, 300, 3, MarkerState::kFlying}, {1283, 500, 4, MarkerState::kOnPanel}});
+  RgbImage wide = Filled(1280 + 2 * kBorder, 720, 128);
+  hud.DrawMarkers(wide, {{kBorder - 5, 300, 3, MarkerState::kFlying},
+                         {kBorder + 1283, 500, 4, MarkerState::kOnPanel}});
+  EXPECT_EQ(image.rgb, Crop(wide, kBorder, 0, 1280, 720).rgb);
+  // The rings' arcs inside the image: some pixels of each, fewer than the whole ring.
+  const auto count = [](const RgbImage& im, Rgb c) {
+    return CountIn(im, 0, 0, im.width, im.height, c);
+  };
+  EXPECT_GT(count(image, kMarkerFlying), 3);
+  EXPECT_GT(count(image, kChargingYellow), 3);
+  EXPECT_GT(count(wide, kMarkerFlying), count(image, kMarkerFlying) + 20);
+  // Over the top and bottom edges; the lower one's label is inside.
+  image = Filled(1280, 720, 128);
+  hud.DrawMarkers(image,
+                  {{600, -4, 5, MarkerState::kFalling}, {900, 723, 6, MarkerState::kFlying}});
+  RgbImage tall = Filled(1280, 720 + 2 * kBorder, 128);
+  hud.DrawMarkers(tall, {{600, kBorder - 4, 5, MarkerState::kFalling},
+                         {900, kBorder + 723, 6, MarkerState::kFlying}});
+  EXPECT_EQ(image.rgb, Crop(tall, 0, kBorder, 1280, 720).rgb);
+  EXPECT_GT(CountIn(image, 590, 0, 20, 10, kBatteryRed), 0);
+  EXPECT_GT(CountIn(image, 890, 710, 20, 10, kMarkerFlying), 0);
+  // Far off the image, or not a number: nothing at all.
+  const RgbImage untouched = image;
+  hud.DrawMarkers(image, {{1e12, -1e12, 7, MarkerState::kFlying},
+                          {-2000, 300, 8, MarkerState::kFlying},
+                          {std::nan(""), 10, 9, MarkerState::kFlying},
+                          {10, std::nan(""), 9, MarkerState::kFlying}});
+  EXPECT_EQ(image.rgb, untouched.rgb);
 }
 
 // The chain the overview video takes: the renderer draws a UAV, ProjectToPixel gives the marker's
@@ -314,17 +703,6 @@ TEST(HudTest, TheClockAloneCaptionsACameraView) {
   }
   EXPECT_GT(changed_top_left, 1000);
   EXPECT_EQ(changed_elsewhere, 0);
-}
-
-// A sample for people to look at: the HUD over mid-grey at the video's size.
-TEST(HudTest, WritesASample) {
-  Hud hud;
-  RgbImage image = Filled(1280, 720, 128);
-  hud.DrawHud(image, SampleState());
-  WritePng("/tmp/hud_sample.png", image);
-  RgbImage tiny = Filled(224, 224, 128);
-  hud.DrawHud(tiny, SampleState());
-  WritePng("/tmp/hud_sample_224.png", tiny);
 }
 
 }  // namespace

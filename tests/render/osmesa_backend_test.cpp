@@ -4,7 +4,6 @@
 // same bytes; culling; and the null backend.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <thread>
@@ -263,6 +262,7 @@ TEST_F(OsMesaBackendTest, DepthIsTheDistanceAlongTheOpticalAxis) {
   const SceneSpec scene = OneRegion();
   const Frame nadir = Render(scene, ClearNoon(), Gimbal({62.5, 62.5, 100.0}));
   // 24-bit depth at 100 m with a 0.5 m near plane resolves about a millimetre.
+  ASSERT_EQ(nadir.depth.depth_m.size(), 224u * 224u);
   for (float d : nadir.depth.depth_m) ASSERT_NEAR(d, 100.0, 0.01);
 
   const CameraView oblique = Gimbal({62.5, -37.5, 100.0}, kPi / 2, -kPi / 4);
@@ -369,7 +369,13 @@ TEST_F(OsMesaBackendTest, ViewsRenderedTogetherAreTheFramesRenderedOneByOne) {
     // Drawn elsewhere in the framebuffer, a vertex lands on another float: now and then an edge
     // falls on the other side of a pixel centre, and depth differs in its last bits.
     const std::size_t values = alone.rgb.rgb.size();
+    const std::size_t pixels = static_cast<std::size_t>(views[j].spec.width) * views[j].spec.height;
+    ASSERT_EQ(values, 3 * pixels);
     ASSERT_EQ(together[j].rgb.rgb.size(), values);
+    ASSERT_EQ(alone.segmentation.class_id.size(), pixels);
+    ASSERT_EQ(together[j].segmentation.class_id.size(), pixels);
+    ASSERT_EQ(alone.depth.depth_m.size(), pixels);
+    ASSERT_EQ(together[j].depth.depth_m.size(), pixels);
     std::size_t rgb_off = 0, class_off = 0;
     for (std::size_t i = 0; i < values; ++i) {
       rgb_off += std::abs(together[j].rgb.rgb[i] - alone.rgb.rgb[i]) > 1;
@@ -562,24 +568,43 @@ TEST(OsMesaBackendAuthored, BackendsOnSeveralThreadsDrawTheBytesOfOne) {
   }
 }
 
+// Nothing drawn and nothing paid for: whatever the frame held and whatever was asked, it comes
+// back empty, with no instance, sprite, draw call or triangle counted, from Render and from
+// RenderViews alike.
 TEST(NullBackend, DrawsNothingAndCostsNothing) {
   NullBackend backend;
-  backend.SetScene(SceneSpec{});
-  Frame f;
-  f.rgb = RgbImage{2, 2, std::vector<std::uint8_t>(12, 7)};
-  CameraView view;
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < 100000; ++i) backend.Render(SceneSnapshot{}, view, {true, true}, &f);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_TRUE(f.rgb.rgb.empty());
-  EXPECT_EQ(f.rgb.width, 0);
-  EXPECT_TRUE(f.depth.depth_m.empty());
-  EXPECT_TRUE(f.segmentation.class_id.empty());
-  EXPECT_EQ(f.stats.triangles, 0);
-  // A hundred thousand empty frames take microseconds each at most; a second leaves room for a
-  // loaded machine and sanitiser builds.
-  EXPECT_LT(wall_s, 1.0);
+  backend.SetScene(OneRegion());
+  const auto used = [] {
+    Frame f;
+    f.rgb = RgbImage{2, 2, std::vector<std::uint8_t>(12, 7)};
+    f.depth = DepthImage{2, 2, std::vector<float>(4, 5.0f)};
+    f.segmentation = SegmentationImage{2, 2, std::vector<std::uint8_t>(4, 3)};
+    f.stats = FrameStats{4, 3, 2, 1, 9};
+    return f;
+  };
+  const auto expect_empty = [](const Frame& f) {
+    EXPECT_EQ(f.rgb.width, 0);
+    EXPECT_EQ(f.rgb.height, 0);
+    EXPECT_TRUE(f.rgb.rgb.empty());
+    EXPECT_EQ(f.depth.width, 0);
+    EXPECT_TRUE(f.depth.depth_m.empty());
+    EXPECT_EQ(f.segmentation.width, 0);
+    EXPECT_TRUE(f.segmentation.class_id.empty());
+    EXPECT_EQ(f.stats.instances_drawn, 0);
+    EXPECT_EQ(f.stats.instances_culled, 0);
+    EXPECT_EQ(f.stats.sprites_drawn, 0);
+    EXPECT_EQ(f.stats.draw_calls, 0);
+    EXPECT_EQ(f.stats.triangles, 0);
+  };
+  Frame f = used();
+  backend.Render(ClearNoon(), Gimbal({62.5, 62.5, 100.0}), {true, true}, &f);
+  expect_empty(f);
+  const std::vector<CameraView> views = {Gimbal({10, 10, 50}), Gimbal({100, 100, 80})};
+  std::vector<Frame> frames = {used(), used()};
+  backend.RenderViews(ClearNoon(), views, {true, true}, frames);
+  for (const Frame& frame : frames) expect_empty(frame);
+  std::vector<Frame> too_few(1);
+  EXPECT_THROW(backend.RenderViews(ClearNoon(), views, {}, too_few), std::invalid_argument);
   EXPECT_EQ(backend.Describe(), "null");
 }
 

@@ -81,6 +81,9 @@ TEST(PngIo, SegmentationIsOneByteAPixel) {
   const ScratchDir dir("png_seg");
   WriteSegmentationPng(dir / "s.png", SegmentationImage{3, 1, {0, 1, 9}});
   const RgbaImage back = ReadPng(dir / "s.png");
+  ASSERT_EQ(back.width, 3);
+  ASSERT_EQ(back.height, 1);
+  ASSERT_EQ(back.rgba.size(), 12u);
   EXPECT_EQ(back.rgba[0], 0);
   EXPECT_EQ(back.rgba[4], 1);
   EXPECT_EQ(back.rgba[8], 9);

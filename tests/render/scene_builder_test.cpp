@@ -70,9 +70,14 @@ TEST(SceneBuilder, SameInputsSameScene) {
   AssetLibrary library(assets.dir());
   const SceneBuilder builder(library);
   const SceneSpec a = builder.Build(ThreeByThree(5, 9)), b = builder.Build(ThreeByThree(5, 9));
+  // Props, fires (three fire regions) and smoke to compare, a ground for every region.
   EXPECT_FALSE(a.props.empty());
+  EXPECT_FALSE(a.fires.empty());
+  EXPECT_FALSE(a.smoke.empty());
   EXPECT_TRUE(SameProps(a, b));
   EXPECT_TRUE(SameEvents(a, b));
+  ASSERT_EQ(a.regions.size(), 9u);
+  ASSERT_EQ(b.regions.size(), 9u);
   for (int r = 0; r < 9; ++r) EXPECT_EQ(a.regions[r].ground_material, b.regions[r].ground_material);
 }
 
@@ -124,6 +129,7 @@ TEST(SceneBuilder, NothingIsBuiltOnATowersFoot) {
   AssetLibrary library(assets.dir());
   const SceneLayout layout = ThreeByThree(3, 4);
   const SceneSpec spec = SceneBuilder(library).Build(layout);
+  ASSERT_GT(spec.props.size(), 10u);  // a town around the tower, kept off its foot
   for (const PropPlacement& p : spec.props) {
     // A house's footprint reaches 6.4 m from its origin; the clearance is 20 m.
     EXPECT_GT((p.position_m.head<2>() - layout.towers[0].base_xy_m).norm(), 20.0) << p.asset;

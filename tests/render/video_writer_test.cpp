@@ -1,17 +1,15 @@
 // VideoWriter: what it writes decodes (frame count, size, codec, pixel format, duration, colours)
-// through libavformat/libavcodec, the same frames give the same bytes, and bad input fails loudly.
+// through libavformat/libavcodec, every frame's content in its place, the same frames give the same
+// bytes, and bad input fails loudly.
 #include "uavsim/render/video_writer.h"
 
 #include <gtest/gtest.h>
 
 extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libavutil/frame.h>
 #include <libavutil/log.h>
-#include <libswscale/swscale.h>
 }
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -19,10 +17,13 @@ extern "C" {
 #include <string>
 
 #include "support/files.h"
+#include "support/video.h"
 
 namespace uavsim::render {
 namespace {
 
+using uavsim::testing::DecodedVideo;
+using uavsim::testing::DecodeVideo;
 using uavsim::testing::ReadFile;
 using uavsim::testing::ScratchDir;
 
@@ -67,76 +68,6 @@ RgbImage QuadrantFrame() {
   return image;
 }
 
-/// What a decoder sees in a video file.
-struct Decoded {
-  AVCodecID codec = AV_CODEC_ID_NONE;
-  int pixel_format = AV_PIX_FMT_NONE;
-  int width = 0, height = 0;
-  double duration_s = 0;
-  int frames = 0;
-  RgbImage last_frame;  // converted back to RGB with BT.709, limited range
-};
-
-Decoded Decode(const std::filesystem::path& file) {
-  Decoded out;
-  AVFormatContext* format = nullptr;
-  if (avformat_open_input(&format, file.c_str(), nullptr, nullptr) < 0) {
-    ADD_FAILURE() << "cannot open " << file;
-    return out;
-  }
-  EXPECT_GE(avformat_find_stream_info(format, nullptr), 0);
-  const AVCodec* decoder = nullptr;
-  const int stream_index = av_find_best_stream(format, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
-  EXPECT_GE(stream_index, 0);
-  if (stream_index < 0 || decoder == nullptr) {
-    avformat_close_input(&format);
-    return out;
-  }
-  const AVStream* stream = format->streams[stream_index];
-  out.codec = stream->codecpar->codec_id;
-  out.pixel_format = stream->codecpar->format;
-  out.width = stream->codecpar->width;
-  out.height = stream->codecpar->height;
-  out.duration_s = stream->duration * av_q2d(stream->time_base);
-
-  AVCodecContext* codec = avcodec_alloc_context3(decoder);
-  avcodec_parameters_to_context(codec, stream->codecpar);
-  EXPECT_GE(avcodec_open2(codec, decoder, nullptr), 0);
-  AVPacket* packet = av_packet_alloc();
-  AVFrame* frame = av_frame_alloc();
-  auto receive = [&] {
-    while (avcodec_receive_frame(codec, frame) >= 0) {
-      ++out.frames;
-      out.last_frame = RgbImage{frame->width, frame->height,
-                                std::vector<std::uint8_t>(frame->width * frame->height * 3)};
-      SwsContext* scaler =
-          sws_getContext(frame->width, frame->height, static_cast<AVPixelFormat>(frame->format),
-                         frame->width, frame->height, AV_PIX_FMT_RGB24,
-                         SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr);
-      sws_setColorspaceDetails(scaler, sws_getCoefficients(SWS_CS_ITU709), 0,
-                               sws_getCoefficients(SWS_CS_ITU709), 1, 0, 1 << 16, 1 << 16);
-      std::uint8_t* const rgb[] = {out.last_frame.rgb.data()};
-      const int stride[] = {3 * frame->width};
-      sws_scale(scaler, frame->data, frame->linesize, 0, frame->height, rgb, stride);
-      sws_freeContext(scaler);
-    }
-  };
-  while (av_read_frame(format, packet) >= 0) {
-    if (packet->stream_index == stream_index) {
-      EXPECT_GE(avcodec_send_packet(codec, packet), 0);
-      receive();
-    }
-    av_packet_unref(packet);
-  }
-  avcodec_send_packet(codec, nullptr);  // drain
-  receive();
-  av_frame_free(&frame);
-  av_packet_free(&packet);
-  avcodec_free_context(&codec);
-  avformat_close_input(&format);
-  return out;
-}
-
 void WriteMovingVideo(const std::filesystem::path& file, int frames) {
   VideoWriter writer(file, kWidth, kHeight, kFps);
   for (int i = 0; i < frames; ++i) writer.AddFrame(MovingFrame(i));
@@ -144,12 +75,21 @@ void WriteMovingVideo(const std::filesystem::path& file, int frames) {
   writer.Finish();
 }
 
+/// The mean of channel k over [x0, x1) x [y0, y1) of `image`.
+double MeanOf(const RgbImage& image, int x0, int x1, int y0, int y1, int k) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x)
+      sum += image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3 + k];
+  }
+  return sum / (static_cast<double>(x1 - x0) * (y1 - y0));
+}
+
 TEST(VideoWriterTest, FramesDecodeWithSizeCodecAndDuration) {
   ScratchDir dir("video_decode");
   const auto file = dir / "run.mp4";
   WriteMovingVideo(file, 45);
-  const Decoded video = Decode(file);
-  EXPECT_EQ(video.frames, 45);
+  const DecodedVideo video = DecodeVideo(file);
   EXPECT_EQ(video.width, kWidth);
   EXPECT_EQ(video.height, kHeight);
   EXPECT_EQ(video.codec, AV_CODEC_ID_H264);
@@ -157,6 +97,32 @@ TEST(VideoWriterTest, FramesDecodeWithSizeCodecAndDuration) {
   // 45 frames at 30 frames/s; the container's duration may round to its time base, never by as
   // much as a frame.
   EXPECT_NEAR(video.duration_s, 1.5, 1.0 / kFps);
+  // Every frame where it was added, in order: frame i's white square spans x from 4 i to 4 i + 40
+  // (rows 70 to 110), the only pixels bright in all three channels (the background's blue is 96).
+  ASSERT_EQ(video.frames.size(), 45u);
+  for (int i = 0; i < 45; ++i) {
+    const RgbImage& frame = video.frames[i];
+    ASSERT_EQ(frame.width, kWidth);
+    ASSERT_EQ(frame.height, kHeight);
+    double sum_x = 0;
+    int bright = 0;
+    for (int y = 0; y < kHeight; ++y) {
+      for (int x = 0; x < kWidth; ++x) {
+        const std::uint8_t* p = &frame.rgb[(static_cast<std::size_t>(y) * kWidth + x) * 3];
+        if (p[0] > 200 && p[1] > 200 && p[2] > 200) {
+          sum_x += x + 0.5;
+          ++bright;
+        }
+      }
+    }
+    // 40 x 40 pixels give or take its blurred rim; its centre to a pixel (a frame's shift is 4).
+    EXPECT_NEAR(bright, 1600, 160) << "frame " << i;
+    EXPECT_NEAR(sum_x / std::max(bright, 1), 4 * i + 20, 1.0) << "frame " << i;
+    // Its inside, 4 pixels clear of its edges, is the white it was drawn in.
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(MeanOf(frame, 4 * i + 4, 4 * i + 36, 74, 106, k), 250, 6.0) << "frame " << i;
+    }
+  }
 }
 
 TEST(VideoWriterTest, SolidColoursSurviveEncoding) {
@@ -167,27 +133,25 @@ TEST(VideoWriterTest, SolidColoursSurviveEncoding) {
     const RgbImage frame = QuadrantFrame();
     for (int i = 0; i < 30; ++i) writer.AddFrame(frame);
   }  // the destructor finishes the file
-  const Decoded video = Decode(file);
-  ASSERT_EQ(video.frames, 30);
-  ASSERT_EQ(video.last_frame.width, kWidth);
+  const DecodedVideo video = DecodeVideo(file);
+  ASSERT_EQ(video.frames.size(), 30u);
   // Mean colour of each quadrant's interior, 16 pixels clear of the quadrant edges: 4:2:0 chroma
-  // and the 16 x 16 macroblocks blur colour across an edge, not inside a flat area.
+  // and the 16 x 16 macroblocks blur colour across an edge, not inside a flat area. Every frame:
+  // the first is coded on its own, the others from it.
   constexpr int kInset = 16;
-  for (int q = 0; q < 4; ++q) {
-    const int x0 = (q % 2) * kWidth / 2 + kInset, x1 = (q % 2 + 1) * kWidth / 2 - kInset;
-    const int y0 = (q / 2) * kHeight / 2 + kInset, y1 = (q / 2 + 1) * kHeight / 2 - kInset;
-    std::array<double, 3> sum{};
-    for (int y = y0; y < y1; ++y) {
-      for (int x = x0; x < x1; ++x) {
-        for (int k = 0; k < 3; ++k) sum[k] += video.last_frame.rgb[(y * kWidth + x) * 3 + k];
+  for (std::size_t i = 0; i < video.frames.size(); ++i) {
+    ASSERT_EQ(video.frames[i].width, kWidth);
+    ASSERT_EQ(video.frames[i].height, kHeight);
+    for (int q = 0; q < 4; ++q) {
+      const int x0 = (q % 2) * kWidth / 2 + kInset, x1 = (q % 2 + 1) * kWidth / 2 - kInset;
+      const int y0 = (q / 2) * kHeight / 2 + kInset, y1 = (q / 2 + 1) * kHeight / 2 - kInset;
+      for (int k = 0; k < 3; ++k) {
+        // 6 levels of 255: RGB -> limited-range YUV -> RGB rounds by about 1 level a channel, and
+        // H.264 at CRF 23 quantizes a flat block's DC coefficient by a few levels (measured: at
+        // most 3 low, all quadrants); a wrong colour matrix or range is off by 10 to 40 levels.
+        EXPECT_NEAR(MeanOf(video.frames[i], x0, x1, y0, y1, k), kQuadrants[q][k], 6.0)
+            << "frame " << i << " quadrant " << q << " channel " << k;
       }
-    }
-    const double count = static_cast<double>(x1 - x0) * (y1 - y0);
-    for (int k = 0; k < 3; ++k) {
-      // 6 levels of 255: RGB -> limited-range YUV -> RGB rounds by about 1 level a channel, and
-      // H.264 at CRF 23 quantizes a flat block's DC coefficient by a few levels (measured: at
-      // most 3 low, all quadrants); a wrong colour matrix or range is off by 10 to 40 levels.
-      EXPECT_NEAR(sum[k] / count, kQuadrants[q][k], 6.0) << "quadrant " << q << " channel " << k;
     }
   }
 }
