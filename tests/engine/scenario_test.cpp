@@ -117,7 +117,9 @@ TEST(PaperScenario, AltitudeLayersAreDistinctAndAverage100m) {
   EXPECT_EQ(layers.size(), 10u);
   // 1e-9 m: ten sums of exactly representable layer heights, only rounding to absorb.
   EXPECT_NEAR(Mean(s.plan.altitude_m), 100.0, 1e-9);
-  for (double h : s.plan.altitude_m) EXPECT_GT(h, 0.0);
+  // h_j = h + (j - (M - 1) / 2) s with s = 2 m: ids 0..9 at 91, 93, ..., 109 m (docs/model.md,
+  // waypoints and epochs), exact in binary.
+  for (int j = 0; j < 10; ++j) EXPECT_EQ(s.plan.altitude_m[j], 91.0 + 2.0 * j) << "UAV " << j;
 }
 
 // ---------------------------------------------------------------------------------------------
