@@ -1,4 +1,4 @@
-# The MDP scheduler (DESIGN.md 3.5): state snapshot and its JSON form, one-epoch prediction,
+# The MDP scheduler (docs/scheduler.md): state snapshot and its JSON form, one-epoch prediction,
 # rewards, feasible matchings, exact / brute-force / large-fleet solvers, policies. Pure code: it
 # sees a plain state snapshot, never Bullet or the engine.
 add_library(uavsim_scheduler

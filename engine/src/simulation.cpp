@@ -397,7 +397,8 @@ void Simulation::AfterStep(UavState& uav) {
     uav.power_w = 0.0;
   }
   if (uav.trip.phase == TripPhase::kOnPanel) {
-    // Wireless charging at P_tx eta_T eta_U, capped at capacity (DESIGN 3.4); the avionics may draw.
+    // Wireless charging at P_tx eta_T eta_U, capped at capacity; the avionics may draw
+    // (docs/model.md section 8, "Charging trips").
     const world::TowerSpec& tower = scenario_.towers[uav.trip.tower];
     const double charge_w = tower.tx_power_w * tower.eta_t * scenario_.eta_u;
     const double before = uav.battery.energy_j;
@@ -425,7 +426,7 @@ void Simulation::Land(UavState& uav) {
   uav.trip.phase = TripPhase::kOnPanel;
   uav.mode = FlightMode::kCharging;
   ++uav.charging_sessions;
-  // Upload every content on board (DESIGN 3.2).
+  // Upload every content on board (docs/model.md section 8, "Charging trips").
   TowerState& tower = towers_[uav.trip.tower];
   for (int id : uav.buffer) {
     world::Content& c = contents_[id];

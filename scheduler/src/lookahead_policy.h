@@ -1,4 +1,5 @@
-// The lookahead policy: a finite-horizon MDP over several epochs (DESIGN.md 3.5, paper §III-C-5).
+// The lookahead policy: a finite-horizon MDP over several epochs (paper §III-C-5; docs/scheduler.md
+// section 8, "Lookahead").
 #pragma once
 
 #include <memory>

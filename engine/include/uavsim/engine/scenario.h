@@ -42,7 +42,7 @@ struct SimulationSpec {
   double control_dt_s() const { return 1.0 / control_hz; }
 };
 
-/// How a matched UAV flies its charging trip (DESIGN 3.4).
+/// How a matched UAV flies its charging trip (docs/model.md section 8, "Charging trips").
 struct ChargingSpec {
   double reserve_fraction = 0.0;   ///< f_res: a trip must leave this share of the capacity
   double approach_height_m = 0.0;  ///< the vertical descent onto the panel starts this high above it

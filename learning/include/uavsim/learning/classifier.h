@@ -1,6 +1,7 @@
-// Tower classifiers (DESIGN 3.7): a 3-class image classifier trained on one tower's frames and
-// judged on the common held-out set. libtorch stays inside this module; the interface speaks
-// plain buffers, so only the module's own translation units pay for torch's headers.
+// Tower classifiers (docs/learning.md, "What is trained"): a 3-class image classifier trained on
+// one tower's frames and judged on the common held-out set. libtorch stays inside this module; the
+// interface speaks plain buffers, so only the module's own translation units pay for torch's
+// headers.
 #pragma once
 
 #include <array>

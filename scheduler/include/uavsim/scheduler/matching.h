@@ -1,6 +1,6 @@
-// Actions of the MDP (DESIGN.md 3.5, paper §III-C-2): matchings of UAVs to towers. x_ij = 1 for
-// each assignment; at most H_i UAVs per tower (its panels), at most one tower per UAV (the
-// constraint the paper forgets), and only feasible pairs (see Feasible in prediction.h).
+// Actions of the MDP (paper §III-C-2; docs/scheduler.md section 2): matchings of UAVs to towers.
+// x_ij = 1 for each assignment; at most H_i UAVs per tower (its panels), at most one tower per UAV
+// (the constraint the paper forgets), and only feasible pairs (see Feasible in prediction.h).
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
-// Scheduling policies (DESIGN.md 3.5, paper §IV-A): the paper's proposed / comp1 / comp2 / comp3,
-// an exact one-step optimum with any epsilon, a finite-horizon lookahead, and two baselines a
-// practitioner tries first. docs/scheduler.md describes each.
+// Scheduling policies (paper §IV-A): the paper's proposed / comp1 / comp2 / comp3, an exact
+// one-step optimum with any epsilon, a finite-horizon lookahead, and two baselines a practitioner
+// tries first. docs/scheduler.md section 5, "Policies", describes each.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
-// The one-epoch prediction every reward-based policy uses (DESIGN.md 3.5), with P_v = P(v),
-// P_0 = P(0), p_j the UAV's position, w_j its next waypoint, q_i the tower's panel, e_j and E_j the
-// UAV's energy and capacity, u the epoch:
+// The one-epoch prediction every reward-based policy uses (docs/scheduler.md section 3), with
+// P_v = P(v), P_0 = P(0), p_j the UAV's position, w_j its next waypoint, q_i the tower's panel, e_j
+// and E_j the UAV's energy and capacity, u the epoch:
 //
 //   scheduled j -> i:  t_go = |q_i - p_j| / v,  t_back = |w_j - q_i| / v,  t_c = u - t_go - t_back
 //                      feasible iff alive, t_c >= 0 and e_j - P_v t_go >= f_res E_j

@@ -1,5 +1,6 @@
-// The one-step reward R = eps R_data + (1 - eps) R_power of a predicted epoch (DESIGN.md 3.5,
-// paper §III-C-4; the paper's minus sign between the terms is a typo, its objective (eq. 4) adds).
+// The one-step reward R = eps R_data + (1 - eps) R_power of a predicted epoch (docs/scheduler.md
+// section 4; paper §III-C-4; the paper's minus sign between the terms is a typo, its objective
+// (eq. 4) adds).
 //
 //   kPaper:       R_data = sum_i d'_i / (sigma(d') + sigma_0), sigma the population standard
 //                 deviation of the tower frames, sigma_0 = 1 frame (the printed form divides by

@@ -1,6 +1,6 @@
 // Solvers of the one-step problem: the feasible matching of maximum reward R = eps R_data +
-// (1 - eps) R_power (DESIGN.md 3.5). docs/scheduler.md derives the bounds and gives the measured
-// speed and gap.
+// (1 - eps) R_power (docs/scheduler.md sections 2 and 4). Sections 6 and 7 there derive the bounds
+// and give the measured gap, section 10 the speed.
 //
 // All of them validate the state (ValidateState: StateError) and epsilon (in [0, 1], else
 // std::invalid_argument), and return a Decision whose reward terms are Reward(Predict(matching)).

@@ -1,6 +1,6 @@
-// The scheduler's view of the network at one decision epoch (DESIGN.md 3.5, paper §III-C-1): a
-// plain snapshot that the engine fills in and that can be copied freely for lookahead, replay and
-// tests. SI units: m, s, W, J; data is counted in frames.
+// The scheduler's view of the network at one decision epoch (paper §III-C-1; docs/scheduler.md
+// section 1): a plain snapshot that the engine fills in and that can be copied freely for
+// lookahead, replay and tests. SI units: m, s, W, J; data is counted in frames.
 //
 // Indices and ids: the towers are `State::towers[0..N-1]` and the UAVs `State::uavs[0..M-1]`.
 // Their `id` fields are what decisions and JSON files name; a valid state numbers the towers

@@ -1,5 +1,5 @@
-// The state and decision JSON formats of DESIGN.md 4 (`uavsim schedule --state FILE.json`, the
-// states a run dumps every epoch). docs/scheduler.md documents the format with an example.
+// The state and decision JSON formats (`uavsim schedule --state FILE.json`, the states a run dumps
+// every epoch). docs/scheduler.md section 1.1, "The JSON format", documents them with an example.
 #pragma once
 
 #include <string>
@@ -15,9 +15,9 @@ namespace uavsim::scheduler {
 /// "uavs[3].energy_j = -5: must be in [0, capacity_j = 367697]".
 State StateFromJson(const std::string& text);
 
-/// Writes the DESIGN.md 4 format, fields in its order, plus `later_waypoints_xyz` and
-/// `expected_frames_per_epoch` for UAVs where they are not empty. Numbers round-trip exactly
-/// through StateFromJson.
+/// Writes the format of docs/scheduler.md section 1.1, fields in its order, plus
+/// `later_waypoints_xyz` and `expected_frames_per_epoch` for UAVs where they are not empty.
+/// Numbers round-trip exactly through StateFromJson.
 std::string StateToJson(const State& state);
 
 /// `{"matching": [{"uav": 0, "tower": 0}], "reward": ..., "r_data": ..., "r_power": ...}`.

@@ -1,4 +1,5 @@
-// Flight battery: an energy store drained by propulsion power while airborne (DESIGN 3.3).
+// Flight battery: an energy store drained by propulsion power while airborne (docs/model.md
+// section 6, "Battery").
 #pragma once
 
 namespace uavsim::vehicles {

@@ -1,5 +1,6 @@
-// Content (DESIGN 3.2): what a UAV's camera captured of one region at one time. It records what
-// the renderer needs to make its frames later: the time, the region and its state, the pose.
+// Content (docs/model.md section 8, "Content"): what a UAV's camera captured of one region at one
+// time. It records what the renderer needs to make its frames later: the time, the region and its
+// state, the pose.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,5 @@
-// The waypoint table and its epochs (paper Table "Waypoints of UAVs", DESIGN 3.1).
+// The waypoint table and its epochs (paper Table "Waypoints of UAVs"; docs/model.md section 2,
+// "Waypoints and epochs").
 // Epoch k (k = 1..K) spans [(k-1) u, k u); at its start each UAV flies to row k's waypoint at the
 // cruise speed and then surveys (hovers) there.
 #pragma once

@@ -1,5 +1,6 @@
-// Region events (DESIGN 3.2): every region is default, smoke or fire. Initial states are drawn
-// i.i.d.; at each epoch boundary every region moves by a Markov chain.
+// Region events (docs/model.md section 8, "Region events"): every region is default, smoke or
+// fire. Initial states are drawn i.i.d.; at each epoch boundary every region moves by a Markov
+// chain.
 #pragma once
 
 #include <array>

@@ -1,4 +1,5 @@
-// Towers: ground-mounted infrastructure with charging panels on top (paper §II-A, DESIGN 3.1).
+// Towers: ground-mounted infrastructure with charging panels on top (paper §II-A; docs/model.md
+// section 2, "Towers").
 #pragma once
 
 #include <vector>
