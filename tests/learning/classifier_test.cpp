@@ -150,7 +150,9 @@ TEST(ClassifierTest, EveryArchitectureTrainsAStep) {
     // One small Adam step on a batch lowers that batch's loss (measured: by 0.006 to 0.28): a model
     // whose weights the optimiser does not reach fails. VGG's dropout draws new masks for every
     // batch, so its two losses are of different networks and not compared.
-    if (model != "vgg16") EXPECT_LT(r.epochs[1].loss, r.epochs[0].loss) << model;
+    if (model != "vgg16") {
+      EXPECT_LT(r.epochs[1].loss, r.epochs[0].loss) << model;
+    }
     // The test accuracy is the share of the six test images on the confusion's diagonal.
     int total = 0, right = 0;
     for (int t = 0; t < 3; ++t) {
