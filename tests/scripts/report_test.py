@@ -43,6 +43,15 @@ def jain(frames):
     return total * total / (len(frames) * sum(f * f for f in frames)) if total else 0.0
 
 
+def edit_json(path, change):
+    """Rewrites the JSON file at `path` after `change` has modified its parsed content in place."""
+    with open(path) as f:
+        content = json.load(f)
+    change(content)
+    with open(path, "w") as f:
+        json.dump(content, f)
+
+
 class TableParser(HTMLParser):
     """Every <table> of a page as its rows, each a list of its cells' text (tags inside dropped)."""
 
@@ -318,12 +327,9 @@ class SingleRunTest(ReportTestCase):
         # uavsim train writes null for a test accuracy or loss that is not a number.
         run = self.path("run")
         make_run(run, "proposed", 1, 0.7, [10, 20, 30], accuracies=[0.9, 0.92, 0.91])
-        training_path = os.path.join(run, "training.json")
-        with open(training_path) as f:
-            training = json.load(f)
-        training["towers"][1]["test_accuracy"] = training["towers"][1]["test_loss"] = None
-        with open(training_path, "w") as f:
-            json.dump(training, f)
+        def untested(training):
+            training["towers"][1]["test_accuracy"] = training["towers"][1]["test_loss"] = None
+        edit_json(os.path.join(run, "training.json"), untested)
         self.assert_ok(self.report(run))
         with open(os.path.join(run, "report.html"), encoding="utf-8") as f:
             rows = table_rows(f.read(), ("", "frames", "classes", "test accuracy", "test loss"))
@@ -335,13 +341,10 @@ class SingleRunTest(ReportTestCase):
         # points (the sample deviation would be 1.000), mean loss 0.090.
         run = self.path("run")
         make_run(run, "proposed", 1, 0.7, [10, 20, 30], accuracies=[0.9, 0.92, 0.91])
-        training_path = os.path.join(run, "training.json")
-        with open(training_path) as f:
-            training = json.load(f)
-        for key in ("total_accuracy", "accuracy_std", "total_loss"):
-            del training[key]
-        with open(training_path, "w") as f:
-            json.dump(training, f)
+        def without_totals(training):
+            for key in ("total_accuracy", "accuracy_std", "total_loss"):
+                del training[key]
+        edit_json(os.path.join(run, "training.json"), without_totals)
         self.assert_ok(self.report(run))
         with open(os.path.join(run, "report.html"), encoding="utf-8") as f:
             rows = table_rows(f.read(), ("", "frames", "classes", "test accuracy", "test loss"))
