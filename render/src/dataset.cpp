@@ -3,14 +3,20 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <exception>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <utility>
 
 #include "uavsim/render/image.h"
 #include "uavsim/render/segmentation.h"
@@ -130,6 +136,88 @@ void WritePngAtomic(const fs::path& file, const RgbImage& image) {
   fs::rename(tmp, file);
 }
 
+/// WritePngAtomic on threads of its own, so that the caller renders the next frames while the
+/// last ones are compressed: deflate costs about as much CPU as drawing a 224 x 224 frame, and the
+/// cores drawing it sat idle while the caller compressed (docs/rendering.md). Each file gets the
+/// bytes WritePngAtomic gives it on the calling thread; only the order in which files appear
+/// changes. At most kQueued images wait, so memory stays bounded when compressing falls behind.
+/// The first failure is rethrown by the next Write or Finish; the rest of the queue is dropped.
+class PngWriters {
+ public:
+  explicit PngWriters(unsigned threads) {
+    for (unsigned k = 0; k < std::max(threads, 1u); ++k) workers_.emplace_back([this] { Run(); });
+  }
+  ~PngWriters() {
+    {
+      const std::lock_guard lock(mutex_);
+      queued_.clear();  // only left on an exception's way out, when the files are not needed
+      closing_ = true;
+    }
+    changed_.notify_all();
+    for (std::thread& w : workers_) w.join();
+  }
+  PngWriters(const PngWriters&) = delete;
+  PngWriters& operator=(const PngWriters&) = delete;
+
+  /// Queues `image` for `file`, waiting while kQueued images wait already.
+  void Write(fs::path file, RgbImage image) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return queued_.size() < kQueued || failure_; });
+    if (failure_) std::rethrow_exception(failure_);
+    queued_.push_back({std::move(file), std::move(image)});
+    changed_.notify_all();
+  }
+
+  /// Waits until every file queued so far is written; rethrows the first failure.
+  void Finish() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return (queued_.empty() && writing_ == 0) || failure_; });
+    if (failure_) std::rethrow_exception(failure_);
+  }
+
+ private:
+  static constexpr std::size_t kQueued = 16;  // 2.4 MB of 224 x 224 frames
+
+  struct Job {
+    fs::path file;
+    RgbImage image;
+  };
+
+  void Run() noexcept {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      changed_.wait(lock, [&] { return !queued_.empty() || closing_; });
+      if (queued_.empty()) return;  // closing and drained
+      const Job job = std::move(queued_.front());
+      queued_.pop_front();
+      ++writing_;
+      changed_.notify_all();  // room in the queue
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        WritePngAtomic(job.file, job.image);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      --writing_;
+      if (error && !failure_) {
+        failure_ = error;
+        queued_.clear();
+      }
+      changed_.notify_all();  // a file written, or a failure to report
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Job> queued_;
+  int writing_ = 0;             // files taken from the queue and not yet written
+  bool closing_ = false;        // the threads end once the queue is empty
+  std::exception_ptr failure_;  // the first error
+  std::vector<std::thread> workers_;
+};
+
 Eigen::Quaterniond Yaw(double rad) { return Eigen::Quaterniond(Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitZ())); }
 
 SceneSpec BuildScene(const DatasetRequest& r, const SceneBuilder& builder,
@@ -212,6 +300,9 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
   const FrameOutputs outputs{false, true};
   Frame frame;
   const auto start = std::chrono::steady_clock::now();
+  // One compressing thread a core: they share the cores with llvmpipe's rasteriser threads and
+  // take up what drawing leaves idle.
+  PngWriters pngs(std::thread::hardware_concurrency());
   int scene_epoch = -1;
   for (const Capture& c : captures) {
     if (c.region < 0 || c.region >= r.map.region_count())
@@ -252,14 +343,14 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       const std::string rel = tower_dir + "/" + ClassName(label) + "/c" + std::to_string(c.content) +
                               "_f" + std::to_string(k) + ".png";
       fs::create_directories((dir / rel).parent_path());
-      WritePngAtomic(dir / rel, frame.rgb);
+      pngs.Write(dir / rel, std::move(frame.rgb));
       manifest += ManifestLine(rel, label, c.tower, c.uav, c.content, c.region, c.state, snap.t_s,
                                r.camera, view.pose, counts);
       ++summary.frames;
       ++summary.per_class[static_cast<int>(label)];
     }
   }
-  summary.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  pngs.Finish();
 
   // Held-out set: random region states (a fresh draw every kRendersPerDraw renders), poses over a
   // random region of the state still wanted; a frame is kept under the class its pixels give, if
@@ -338,7 +429,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       char name[32];
       std::snprintf(name, sizeof name, "t%06d.png", summary.test_frames);
       const std::string rel = "test/" + ClassName(label) + "/" + name;
-      WritePngAtomic(dir / rel, frame.rgb);
+      pngs.Write(dir / rel, std::move(frame.rgb));
       manifest += ManifestLine(rel, label, -1, -1, -1, region, states[static_cast<size_t>(region)],
                                t_s, r.camera, view.pose, counts);
       ++have;
@@ -346,6 +437,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
     }
   }
 
+  pngs.Finish();
   {
     const fs::path tmp = dir / "manifest.jsonl.tmp";
     std::ofstream out(tmp, std::ios::binary);
@@ -356,6 +448,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
   }
   fs::remove_all(final_dir);
   fs::rename(dir, final_dir);
+  summary.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
 

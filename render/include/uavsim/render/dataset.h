@@ -90,7 +90,7 @@ struct DatasetSummary {
   int test_frames = 0;                   ///< held-out frames written
   std::array<int, 3> test_per_class{};   ///< always test_frames_per_class each
   int test_renders = 0;                  ///< frames rendered to fill the test set (some dropped)
-  double render_s = 0.0;                 ///< wall time spent rendering and writing content frames
+  double render_s = 0.0;  ///< wall time from the first content frame to the manifest, test set included
 };
 
 /// The seeds of a run's scenes, shared by its dataset and its videos so that both show the same
