@@ -52,12 +52,17 @@ double RawOsMesaFps(long triangles, int width, int height, int frames) {
     glUseProgram(program.id());
     glEnable(GL_DEPTH_TEST);
 
+    // What the renderer reads back for a frame with segmentation: RGB with the alpha channel
+    // apart (its smoke coverage), then the class ids.
     RgbImage image;
+    std::vector<std::uint8_t> alpha;
+    SegmentationImage segmentation;
     const auto frame = [&] {
-      framebuffer.Bind(false);
-      framebuffer.Clear(framebuffer.whole(), {0.5f, 0.6f, 0.7f}, false);
+      framebuffer.Bind(true);
+      framebuffer.Clear(framebuffer.whole(), {0.5f, 0.6f, 0.7f}, true);
       glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
-      framebuffer.ReadColour(framebuffer.whole(), &image, nullptr);
+      framebuffer.ReadColour(framebuffer.whole(), &image, &alpha);
+      framebuffer.ReadSegmentation(framebuffer.whole(), &segmentation);
     };
     for (int i = 0; i < 20; ++i) frame();  // warm-up: shader variants are compiled on first use
     const auto start = std::chrono::steady_clock::now();

@@ -161,8 +161,12 @@ void main() { gl_Position = vec4(a_position, 1.0); }
 )";
 
 const char* const kTrivialFragment = R"(
-out vec4 o_colour;
-void main() { o_colour = vec4(0.8, 0.5, 0.2, 1.0); }
+layout(location = 0) out vec4 o_colour;
+layout(location = 1) out vec4 o_class;
+void main() {
+  o_colour = vec4(0.8, 0.5, 0.2, 1.0);
+  o_class = vec4(1.0 / 255.0, 0.0, 0.0, 1.0);
+}
 )";
 
 }  // namespace uavsim::render::shaders

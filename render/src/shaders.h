@@ -18,7 +18,8 @@ extern const char* const kSpriteVertex;
 /// Flames and embers (emissive), glows (added light) and smoke (lit), from one texture array.
 extern const char* const kSpriteFragment;
 
-/// The raw baseline loop's trivial program: position in, constant colour out.
+/// The raw baseline loop's trivial program: position in, a constant colour out and a class id into
+/// attachment 1, so that a draw fills both attachments as a dataset frame's does.
 extern const char* const kTrivialVertex;
 extern const char* const kTrivialFragment;
 

@@ -3,9 +3,10 @@
 
 namespace uavsim::render {
 
-/// Frames per second of a bare loop on a fresh OSMesa context: one trivial shader, one draw call
-/// of a `triangles`-triangle grid covering the screen, then the same RGBA read-back a frame ends
-/// with; `frames` frames timed after a warm-up.
+/// Frames per second of a bare loop on a fresh OSMesa context: one trivial shader writing colour
+/// and a class id, one draw call of a `triangles`-triangle grid covering the screen, then the
+/// read-back a frame with segmentation ends with (RGB, alpha and class ids, as the renderer reads
+/// them for the dataset); `frames` frames timed after a warm-up.
 double RawOsMesaFps(long triangles, int width, int height, int frames);
 
 }  // namespace uavsim::render
