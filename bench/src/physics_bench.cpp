@@ -1,15 +1,20 @@
 #include "uavsim/bench/physics_bench.h"
 
-#include <algorithm>
-#include <chrono>
-#include <memory>
-#include <vector>
-
 #include <btBulletDynamicsCommon.h>
 
-#include "uavsim/engine/scenario.h"
-#include "uavsim/engine/simulation.h"
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "statistics.h"
+#include "temp_folder.h"
+#include "uavsim/engine/run.h"
+#include "uavsim/engine/scenario.h"
 
 namespace uavsim::bench {
 namespace {
@@ -32,7 +37,8 @@ double TimeRawBullet(const engine::Scenario& s, long steps) {
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   for (int j = 0; j < s.uav_count(); ++j) {
     btRigidBody::btRigidBodyConstructionInfo info(
-        a.mass_kg, nullptr, &hull, btVector3(a.inertia_kgm2.x(), a.inertia_kgm2.y(), a.inertia_kgm2.z()));
+        a.mass_kg, nullptr, &hull,
+        btVector3(a.inertia_kgm2.x(), a.inertia_kgm2.y(), a.inertia_kgm2.z()));
     const Eigen::Vector3d p = s.plan.Waypoint(0, j);
     info.m_startWorldTransform.setOrigin(btVector3(p.x(), p.y(), p.z()));
     bodies.push_back(std::make_unique<btRigidBody>(info));
@@ -55,27 +61,63 @@ double TimeRawBullet(const engine::Scenario& s, long steps) {
   return wall;
 }
 
-double TimeSimulator(const engine::Scenario& s, double simulated_s) {
+/// What one run did, from its summary.json and decisions.csv (one row per UAV and decision).
+struct RunCounts {
+  int decisions = 0;
+  int charging_sessions = 0;
+  int contents_delivered = 0;
+};
+
+RunCounts ReadRunCounts(const std::filesystem::path& run_dir) {
+  std::ifstream summary_file(run_dir / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_file);
+  RunCounts c;
+  for (const nlohmann::json& u : summary.at("uavs"))
+    c.charging_sessions += u.at("charging_sessions").get<int>();
+  c.contents_delivered = summary.at("contents_delivered").get<int>();
+  std::ifstream decisions(run_dir / "decisions.csv");
+  long rows = -1;  // the header
+  for (std::string line; std::getline(decisions, line);) ++rows;
+  c.decisions = static_cast<int>(rows / static_cast<long>(summary.at("uavs").size()));
+  return c;
+}
+
+/// Wall time [s] of `uavsim run --no-render --no-report` for `simulated_s` into `out_dir`.
+double TimeRun(const engine::Scenario& s, double simulated_s,
+               const std::filesystem::path& out_dir) {
+  engine::RunOptions options;
+  options.out_dir = out_dir;
+  options.duration_s = simulated_s;
   const auto start = Clock::now();
-  engine::Simulation sim(s);
-  sim.RunUntil(simulated_s);
+  engine::RunToFolder(s, options);
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 }  // namespace
 
 PhysicsBenchResult RunPhysicsBench(double simulated_s, int repeats) {
-  const engine::Scenario s = engine::LoadPaperScenario(
-      {{"simulation.physics_hz", "240"}, {"simulation.control_hz", "48"}, {"scheduler.policy", "none"}});
+  // The rates and the policy are pinned rather than taken from the paper scenario's defaults, so
+  // the figure stays comparable if those change.
+  const engine::Scenario s =
+      engine::LoadPaperScenario({{"simulation.physics_hz", "240", "bench physics"},
+                                 {"simulation.control_hz", "48", "bench physics"},
+                                 {"scheduler.policy", "proposed", "bench physics"}});
   PhysicsBenchResult r;
   r.simulated_s = simulated_s;
-  r.steps = static_cast<long>(simulated_s * s.simulation.physics_hz);
+  r.steps = static_cast<long>(
+      std::floor(simulated_s * s.simulation.physics_hz + 1e-9));  // as RunToFolder
   r.repeats = repeats;
+  const TempFolder runs("physics");
   std::vector<double> sim_rtf, raw_rtf;
   for (int i = 0; i < repeats; ++i) {
     raw_rtf.push_back(simulated_s / TimeRawBullet(s, r.steps));
-    sim_rtf.push_back(simulated_s / TimeSimulator(s, simulated_s));
+    // Each run replaces the last one's files.
+    sim_rtf.push_back(simulated_s / TimeRun(s, simulated_s, runs.path()));
   }
+  const RunCounts counts = ReadRunCounts(runs.path());
+  r.decisions = counts.decisions;
+  r.charging_sessions = counts.charging_sessions;
+  r.contents_delivered = counts.contents_delivered;
   r.sim_rtf = Median(sim_rtf);
   r.raw_bullet_rtf = Median(raw_rtf);
   r.ratio = r.sim_rtf / r.raw_bullet_rtf;

@@ -1,17 +1,16 @@
 #include "uavsim/bench/render_bench.h"
 
-#include <unistd.h>
-
 #include <cassert>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
-#include <string>
-#include <system_error>
 #include <vector>
 
 #include "statistics.h"
+#include "temp_folder.h"
+#include "uavsim/engine/dataset_run.h"
+#include "uavsim/engine/run.h"
 #include "uavsim/engine/run_video.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
@@ -93,15 +92,6 @@ double TimeFlight(const engine::Scenario& s, long camera_ticks, FleetCameras* ca
   return SecondsSince(start);
 }
 
-/// Removes a file when it goes out of scope, an exception included.
-struct RemovedOnExit {
-  std::filesystem::path path;
-  ~RemovedOnExit() {
-    std::error_code ignored;  // a file never written is fine
-    std::filesystem::remove(path, ignored);
-  }
-};
-
 }  // namespace
 
 RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
@@ -122,8 +112,8 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   render::OsMesaBackend backend(assets);
   backend.SetScene(render::SceneBuilder(assets).Build(layout));
 
-  // (a) The UAVs at their first waypoints; each frame moves one over a random spot of a random
-  // region.
+  // (a) Drawn alone: the UAVs at their first waypoints; each frame moves one over a random spot of
+  // a random region.
   render::SceneSnapshot snapshot;
   for (int j = 0; j < s.uav_count(); ++j)
     snapshot.uavs.push_back({s.plan.Waypoint(0, j), Eigen::Quaterniond::Identity()});
@@ -166,6 +156,23 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   r.draw_calls_per_frame = draw_calls / options.frames;
   r.renderer = backend.Describe();
 
+  // (a) The dataset writer: a run folder as `uavsim run --no-render` writes it (policy proposed,
+  // as `uavsim run` flies by default), simulated once, untimed; each timed write renders its
+  // dataset as `uavsim render` does, into a folder that the next write replaces.
+  const TempFolder scratch("render");
+  const std::filesystem::path run_dir = scratch.path() / "run";
+  {
+    engine::RunOptions flight;
+    flight.out_dir = run_dir;
+    flight.duration_s = options.dataset_seconds;
+    engine::RunToFolder(
+        engine::LoadPaperScenario({{"scheduler.policy", "proposed", "bench render"}}), flight);
+  }
+  engine::DatasetOptions dataset;  // 224 x 224, as the run's
+  dataset.test_frames_per_class = options.dataset_test_frames;
+  dataset.out_dir = scratch.path() / "written";
+  r.dataset_seconds = options.dataset_seconds;
+
   // (b) Whole camera ticks only, so both flights cover the same simulated time.
   const long camera_ticks = std::lround(std::floor(options.vision_seconds * kVisionFps));
   assert(camera_ticks > 0);
@@ -186,27 +193,33 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
     }
   }
   r.video_frames = options.video_frames;
-  // Each video replaces the last under one name, which goes when the benchmark ends.
-  const RemovedOnExit video_file{std::filesystem::temp_directory_path() /
-                                 ("uavsim-bench-render-" + std::to_string(getpid()) + ".mp4")};
+  const std::filesystem::path video_file = scratch.path() / "video.mp4";  // each replaces the last
 
   // The figures' loops alternate, so a change in the machine's load falls on all of them.
-  std::vector<double> fps, raw_fps, vision_rtf, physics_rtf, video_fps;
+  std::vector<double> fps, raw_fps, dataset_fps, vision_rtf, physics_rtf, video_fps;
   for (int k = 0; k < options.repeats; ++k) {
     auto start = Clock::now();
     run(false);
     fps.push_back(options.frames / SecondsSince(start));
     raw_fps.push_back(render::RawOsMesaFps(std::lround(r.triangles_per_frame), view.spec.width,
                                            view.spec.height, options.frames));
+    start = Clock::now();
+    const render::DatasetSummary written = engine::RenderRunDataset(run_dir, dataset);
+    dataset_fps.push_back((written.frames + written.test_frames) / SecondsSince(start));
+    r.dataset_frames = written.frames;
+    r.dataset_test_frames = written.test_frames;
+    r.dataset_test_renders = written.test_renders;
     physics_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, nullptr));
     vision_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, &cameras));
     start = Clock::now();
-    const int written = video.Write(video_file.path, video_sim);
-    video_fps.push_back(written / SecondsSince(start));
+    const int encoded = video.Write(video_file, video_sim);
+    video_fps.push_back(encoded / SecondsSince(start));
   }
-  r.dataset_fps_224 = Median(fps);
+  r.render_fps_224 = Median(fps);
   r.raw_osmesa_fps = Median(raw_fps);
-  r.ratio = r.dataset_fps_224 / r.raw_osmesa_fps;
+  r.ratio = r.render_fps_224 / r.raw_osmesa_fps;
+  r.dataset_fps_224 = Median(dataset_fps);
+  r.dataset_ratio = r.dataset_fps_224 / r.render_fps_224;
   r.vision_rtf = Median(vision_rtf);
   r.vision_physics_rtf = Median(physics_rtf);
   r.vision_ratio = r.vision_rtf / r.vision_physics_rtf;

@@ -453,14 +453,18 @@ int Power(const std::string& preset, const std::string& speeds, const std::vecto
 }
 
 int BenchPhysics(bool json, double seconds, int repeats) {
-  if (!json) std::fprintf(stderr, "bench physics: %d x (simulator, raw Bullet) over %.0f s simulated...\n", repeats, seconds);
+  if (!json) std::fprintf(stderr, "bench physics: %d x (uavsim run --no-render --no-report, raw Bullet) over %.0f s simulated...\n", repeats, seconds);
   const uavsim::bench::PhysicsBenchResult r = uavsim::bench::RunPhysicsBench(seconds, repeats);
   if (json) {
-    std::printf("{\"sim_rtf\": %.2f, \"raw_bullet_rtf\": %.2f, \"ratio\": %.4f}\n", r.sim_rtf, r.raw_bullet_rtf, r.ratio);
+    std::printf("{\"sim_rtf\": %.2f, \"raw_bullet_rtf\": %.2f, \"ratio\": %.4f, \"simulated_s\": %.1f, \"decisions\": %d, "
+                "\"charging_sessions\": %d, \"contents_delivered\": %d}\n",
+                r.sim_rtf, r.raw_bullet_rtf, r.ratio, r.simulated_s, r.decisions, r.charging_sessions, r.contents_delivered);
   } else {
-    std::printf("physics benchmark: 10 UAVs, 240 Hz physics, 48 Hz control, %.0f s simulated (%ld steps), "
-                "median of %d\n", r.simulated_s, r.steps, r.repeats);
-    std::printf("  simulator   %8.1fx real time\n", r.sim_rtf);
+    std::printf("physics benchmark: the paper scenario as uavsim run --no-render --no-report runs it, policy proposed, "
+                "10 UAVs, 240 Hz physics, 48 Hz control, %.0f s simulated (%ld steps), median of %d\n",
+                r.simulated_s, r.steps, r.repeats);
+    std::printf("  simulator   %8.1fx real time (%d decisions, %d landings to charge, %d contents delivered, "
+                "records written)\n", r.sim_rtf, r.decisions, r.charging_sessions, r.contents_delivered);
     std::printf("  raw Bullet  %8.1fx real time (10 bare bodies, applied forces)\n", r.raw_bullet_rtf);
     std::printf("  ratio       %8.3f\n", r.ratio);
   }
@@ -472,15 +476,21 @@ int BenchScheduler(bool json, int repeats) {
   const uavsim::bench::SchedulerBenchResult r = uavsim::bench::RunSchedulerBench(repeats);
   if (json) {
     std::printf("{\"exact_10x5_ms\": %.4f, \"bruteforce_10x5_ms\": %.3f, \"exact_20x10_ms\": %.3f, "
-                "\"large_1000x100_ms\": %.3f, \"large_gap\": %.6f, \"lookahead_10x5_ms\": %.3f}\n",
+                "\"large_1000x100_ms\": %.3f, \"large_gap\": %.6f, \"lookahead_10x5_ms\": %.3f, "
+                "\"exact_10x5_paper_ms\": %.4f, \"bruteforce_precomputed_10x5_ms\": %.3f, \"large_gap_mean\": %.6f, "
+                "\"instances\": %d, \"warmup_calls\": %d, \"timed_samples\": %d}\n",
                 r.exact_10x5_ms, r.bruteforce_10x5_ms, r.exact_20x10_ms, r.large_1000x100_ms, r.large_gap,
-                r.lookahead_10x5_ms);
+                r.lookahead_10x5_ms, r.exact_10x5_paper_ms, r.bruteforce_precomputed_10x5_ms, r.large_gap_mean,
+                r.repeats, r.warmup_calls, r.timed_samples);
     return 0;
   }
-  std::printf("scheduler benchmark: median latency over %d seeded paper-like instances\n", r.repeats);
+  std::printf("scheduler benchmark: per instance %d warm-up calls, then the median of %d timed samples; the median "
+              "over %d seeded paper-like instances\n", r.warmup_calls, r.timed_samples, r.repeats);
   std::printf("  exact 10 x 5            %10.4f ms   (paper reward %.4f ms)\n", r.exact_10x5_ms, r.exact_10x5_paper_ms);
-  std::printf("  brute force 10 x 5      %10.3f ms   (%.0fx the exact solver)\n", r.bruteforce_10x5_ms,
-              r.bruteforce_10x5_ms / r.exact_10x5_ms);
+  std::printf("  brute force 10 x 5      %10.3f ms   (%.0fx the exact solver; 63,591 matchings, per-pair energies "
+              "precomputed)\n", r.bruteforce_precomputed_10x5_ms, r.bruteforce_precomputed_10x5_ms / r.exact_10x5_ms);
+  std::printf("  SolveBruteForce 10 x 5  %10.3f ms   (the tests' reference: Predict and Reward for every matching)\n",
+              r.bruteforce_10x5_ms);
   std::printf("  exact 20 x 10           %10.3f ms\n", r.exact_20x10_ms);
   std::printf("  large fleet 1000 x 100  %10.3f ms\n", r.large_1000x100_ms);
   std::printf("  large-fleet gap         %10.4f %% worst, %.4f %% mean (%s)\n", 100.0 * r.large_gap,
@@ -508,9 +518,9 @@ int BenchTrain(bool json, const uavsim::bench::TrainBenchOptions& options) {
 
 int BenchRender(bool json, const uavsim::bench::RenderBenchOptions& options) {
   if (!json) {
-    std::fprintf(stderr, "bench render: %d x (renderer over %d frames, raw OSMesa, %.0f s flown with and without "
-                 "cameras, %d-frame video)...\n", options.repeats, options.frames, options.vision_seconds,
-                 options.video_frames);
+    std::fprintf(stderr, "bench render: %d x (renderer over %d frames, raw OSMesa, the dataset of a %.0f s run, %.0f s "
+                 "flown with and without cameras, %d-frame video)...\n", options.repeats, options.frames,
+                 options.dataset_seconds, options.vision_seconds, options.video_frames);
   }
   uavsim::render::VideoWriter::QuietLibraryLogs();  // x264 would print its statistics per video
   const uavsim::bench::RenderBenchResult r = uavsim::bench::RunRenderBench(options);
@@ -518,17 +528,24 @@ int BenchRender(bool json, const uavsim::bench::RenderBenchOptions& options) {
     std::printf(
         "{\"dataset_fps_224\": %.1f, \"raw_osmesa_fps\": %.1f, \"ratio\": %.4f, "
         "\"vision_rtf\": %.2f, \"vision_physics_rtf\": %.2f, \"vision_ratio\": %.4f, "
-        "\"video_fps\": %.2f}\n",
+        "\"video_fps\": %.2f, \"render_fps_224\": %.1f, \"dataset_ratio\": %.4f, "
+        "\"dataset_frames\": %d, \"dataset_test_frames\": %d, \"dataset_test_renders\": %d}\n",
         r.dataset_fps_224, r.raw_osmesa_fps, r.ratio, r.vision_rtf, r.vision_physics_rtf,
-        r.vision_ratio, r.video_fps);
+        r.vision_ratio, r.video_fps, r.render_fps_224, r.dataset_ratio, r.dataset_frames,
+        r.dataset_test_frames, r.dataset_test_renders);
     return 0;
   }
   std::printf("render benchmark on the paper scene, median of %d\n", r.repeats);
-  std::printf("(a) %d nadir 224 x 224 frames (RGB + segmentation), as the dataset renders them\n", r.frames);
-  std::printf("  renderer     %8.1f frames/s  (%.0f triangles, %.0f draw calls a frame)\n", r.dataset_fps_224,
-              r.triangles_per_frame, r.draw_calls_per_frame);
-  std::printf("  raw OSMesa   %8.1f frames/s  (the same triangles, one shader, one draw)\n", r.raw_osmesa_fps);
+  std::printf("(a) nadir 224 x 224 frames (RGB + segmentation)\n");
+  std::printf("  renderer     %8.1f frames/s  (%d frames drawn alone, %.0f triangles, %.0f draw calls a frame)\n",
+              r.render_fps_224, r.frames, r.triangles_per_frame, r.draw_calls_per_frame);
+  std::printf("  raw OSMesa   %8.1f frames/s  (the same triangles, one shader, one draw, the same read-back)\n",
+              r.raw_osmesa_fps);
   std::printf("  ratio        %8.3f\n", r.ratio);
+  std::printf("  dataset      %8.1f frames/s  (the dataset of a %.0f s run: %d content and %d test frames, %d test "
+              "renders,\n               labelled, PNG, manifest, set-up included; %.3f of the renderer alone)\n",
+              r.dataset_fps_224, r.dataset_seconds, r.dataset_frames, r.dataset_test_frames, r.dataset_test_renders,
+              r.dataset_ratio);
   std::printf("(b) gym-pybullet-drones' vision conditions: 10 UAVs, 240 Hz physics, 48 Hz control, policy none, "
               "%.0f s simulated;\n    every UAV's camera 64 x 48 RGB + depth + segmentation at 24 frames/s "
               "(%ld frames)\n", r.vision_seconds, r.vision_frames);
@@ -605,12 +622,14 @@ int main(int argc, char** argv) {
   schedule_cmd->add_option("--seed", schedule.seed, "Seed of comp3's random matching")->capture_default_str();
 
   bool bench_json = false;
-  double bench_seconds = 600.0;
+  double bench_seconds = 1800.0;
   int bench_repeats = 5;
   CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print ratios against a baseline run in the same process");
   bench_cmd->require_subcommand(1);
-  CLI::App* bench_physics = bench_cmd->add_subcommand("physics", "Simulator against a raw Bullet loop on the same bodies");
-  bench_physics->add_flag("--json", bench_json, "Print one JSON object: sim_rtf, raw_bullet_rtf, ratio");
+  CLI::App* bench_physics = bench_cmd->add_subcommand("physics", "A run with policy proposed (uavsim run --no-render --no-report) against a raw Bullet loop on the same bodies");
+  bench_physics->add_flag("--json", bench_json,
+                          "Print one JSON object: sim_rtf, raw_bullet_rtf, ratio, simulated_s, decisions, charging_sessions, "
+                          "contents_delivered");
   bench_physics->add_option("--seconds", bench_seconds, "Simulated seconds per timed run")->check(Positive("a number of seconds"))->capture_default_str();
   bench_physics->add_option("--repeats", bench_repeats, "Timed runs of each loop (medians are reported)")->check(CLI::Range(1, 100))->capture_default_str();
 
@@ -665,20 +684,27 @@ int main(int argc, char** argv) {
   int scheduler_repeats = 5;
   CLI::App* bench_scheduler = bench_cmd->add_subcommand("scheduler", "Exact, brute-force, large-fleet and lookahead decision latency");
   bench_scheduler->add_flag("--json", scheduler_json,
-                            "Print one JSON object: exact_10x5_ms, bruteforce_10x5_ms, exact_20x10_ms, large_1000x100_ms, large_gap");
+                            "Print one JSON object: exact_10x5_ms, bruteforce_10x5_ms, exact_20x10_ms, large_1000x100_ms, large_gap, "
+                            "lookahead_10x5_ms, exact_10x5_paper_ms, bruteforce_precomputed_10x5_ms, large_gap_mean, "
+                            "instances, warmup_calls, timed_samples");
   bench_scheduler->add_option("--repeats", scheduler_repeats, "Seeded instances per figure (medians are reported)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
 
   bool render_json = false;
   uavsim::bench::RenderBenchOptions render_bench;
   CLI::App* bench_render = bench_cmd->add_subcommand(
-      "render", "Dataset frames per second against a raw OSMesa loop, vision real-time factor, video frames per second");
+      "render", "Frames per second drawn (against a raw OSMesa loop) and written as a dataset, vision real-time factor, video frames per second");
   bench_render->add_flag(
       "--json", render_json,
       "Print one JSON object: dataset_fps_224, raw_osmesa_fps, ratio, vision_rtf, "
-      "vision_physics_rtf, vision_ratio, video_fps");
-  bench_render->add_option("--frames", render_bench.frames, "Dataset frames per timed run")
+      "vision_physics_rtf, vision_ratio, video_fps, render_fps_224, dataset_ratio, dataset_frames, "
+      "dataset_test_frames, dataset_test_renders");
+  bench_render->add_option("--frames", render_bench.frames, "Frames drawn alone per timed run")
       ->check(CLI::Range(10, 100000))->capture_default_str();
+  bench_render->add_option("--dataset-seconds", render_bench.dataset_seconds, "Simulated seconds of the run whose dataset is written")
+      ->check(CLI::Range(60.0, 6000.0))->capture_default_str();
+  bench_render->add_option("--dataset-test-frames", render_bench.dataset_test_frames, "Held-out test frames per class of each written dataset")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
   bench_render->add_option("--vision-seconds", render_bench.vision_seconds, "Simulated seconds per timed vision run")
       ->check(CLI::Range(1.0, 6000.0))->capture_default_str();
   bench_render->add_option("--video-frames", render_bench.video_frames, "Video frames per timed video")
