@@ -350,7 +350,6 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       ++summary.per_class[static_cast<int>(label)];
     }
   }
-  pngs.Finish();
 
   // Held-out set: random region states (a fresh draw every kRendersPerDraw renders), poses over a
   // random region of the state still wanted; a frame is kept under the class its pixels give, if
