@@ -1,7 +1,7 @@
-// The dataset writer (DESIGN 3.6): every content's frames rendered from the UAV's pose at capture
-// time, with the other UAVs where they were then, sorted into torchvision ImageFolder trees by the
-// tower that received them, with a manifest and a held-out test set from random poses over random
-// region states.
+// The dataset writer (docs/rendering.md, "The dataset"): every content's frames rendered from the
+// UAV's pose at capture time, with the other UAVs where they were then, sorted into torchvision
+// ImageFolder trees by the tower that received them, with a manifest and a held-out test set from
+// random poses over random region states.
 //
 // Layout under `out_dir/dataset/`:
 //   tower_<i>/<class>/c<content>_f<k>.png   frames delivered to tower i
@@ -10,7 +10,8 @@
 //   manifest.jsonl                          one JSON object a frame, in the order written
 // Classes are `default`, `fire` and `smoke`, labelled from the frame's segmentation: `fire` if fire
 // pixels are at least kFireFraction of the frame, else `smoke` if smoke pixels are at least
-// kSmokeFraction, else `default`; the held-out set keeps clear cases only (kClearSmokeFraction). The same request gives byte-identical PNGs and manifest.
+// kSmokeFraction, else `default`; the held-out set keeps clear cases only (kClearSmokeFraction).
+// The same request gives byte-identical PNGs and manifest.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
