@@ -156,12 +156,12 @@ class PrecomputedBruteForce {
 
 // A random state like the paper's (docs/model.md sections 2, 5 and 6; docs/scheduler.md section
 // 1): the map grows with the towers so that their density stays the paper's (5 on 1250 m x
-// 1250 m); towers anywhere on it with panels at 30.1 m, UAVs at 100 m with the next waypoint up
-// to 500 m away, batteries 30-100 % of 367,697 J, buffers of 0-60 frames, towers holding 0-300
-// frames; the default power figures and efficiencies.
+// 1250 m); towers anywhere on it with min_panels-max_panels panels at 30.1 m, UAVs at 100 m with
+// the next waypoint up to 500 m away, batteries 30-100 % of 367,697 J, buffers of 0-60 frames,
+// towers holding 0-300 frames; the default power figures and efficiencies.
 // `later_epochs` later waypoints (each up to 500 m from the last) and 20-40 expected frames per
 // epoch are added for lookahead.
-State RandomPaperLikeState(int uavs, int towers, int max_panels, int later_epochs,
+State RandomPaperLikeState(int uavs, int towers, int min_panels, int max_panels, int later_epochs,
                            std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -185,7 +185,8 @@ State RandomPaperLikeState(int uavs, int towers, int max_panels, int later_epoch
     scheduler::TowerSnapshot t;
     t.id = i;
     t.panel_xyz = on_map(30.1);
-    t.panels = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(max_panels));
+    t.panels = min_panels +
+               static_cast<int>(rng() % static_cast<std::uint64_t>(max_panels - min_panels + 1));
     t.data_frames = std::floor(300.0 * unit(rng));
     t.tx_power_w = 150.0;
     t.eta_t = 0.9;
@@ -225,10 +226,10 @@ SchedulerBenchResult RunSchedulerBench(int repeats) {
   r.warmup_calls = kWarmupCalls;
   r.timed_samples = kTimedSamples;
   std::vector<double> exact_10x5, paper_10x5, brute_10x5, precomputed_10x5, exact_20x10, large,
-      gaps, lookahead;
+      gaps, lookahead, budgeted, budgeted_gaps;
   for (int k = 0; k < repeats; ++k) {
     const std::uint64_t seed = 1 + static_cast<std::uint64_t>(k);
-    const State paper_size = RandomPaperLikeState(10, 5, 1, 0, seed);
+    const State paper_size = RandomPaperLikeState(10, 5, 1, 1, 0, seed);
     exact_10x5.push_back(
         PerCallMs([&] { scheduler::SolveExact(paper_size, kEpsilon, RewardKind::kNormalized); }));
     paper_10x5.push_back(
@@ -246,7 +247,7 @@ SchedulerBenchResult RunSchedulerBench(int repeats) {
           std::to_string(seed));
     }
 
-    const State medium = RandomPaperLikeState(20, 10, 2, 0, seed);
+    const State medium = RandomPaperLikeState(20, 10, 1, 2, 0, seed);
     scheduler::Decision exact;
     exact_20x10.push_back(PerCallMs(
         [&] { exact = scheduler::SolveExact(medium, kEpsilon, RewardKind::kNormalized); }));
@@ -254,13 +255,20 @@ SchedulerBenchResult RunSchedulerBench(int repeats) {
         scheduler::SolveLargeFleet(medium, kEpsilon, RewardKind::kNormalized);
     gaps.push_back((exact.reward - heuristic.reward) / exact.reward);
 
-    const State fleet = RandomPaperLikeState(1000, 100, 2, 0, seed);
+    const State fleet = RandomPaperLikeState(1000, 100, 1, 2, 0, seed);
     large.push_back(
         PerCallMs([&] { scheduler::SolveLargeFleet(fleet, kEpsilon, RewardKind::kNormalized); }));
 
-    const State planned = RandomPaperLikeState(10, 5, 1, 3, seed);
+    const State planned = RandomPaperLikeState(10, 5, 1, 1, 3, seed);
     const auto policy = scheduler::MakePolicy("lookahead", kEpsilon, RewardKind::kNormalized, seed);
     lookahead.push_back(PerCallMs([&] { policy->Decide(planned); }));
+
+    const State city = RandomPaperLikeState(1000, 100, 5, 5, 0, seed);
+    const auto proposed = scheduler::MakePolicy("proposed", kEpsilon, RewardKind::kNormalized, seed,
+                                                scheduler::kPolicyDefaultTimeBudgetS);
+    scheduler::Decision anytime;
+    budgeted.push_back(PerCallMs([&] { anytime = proposed->Decide(city); }));
+    budgeted_gaps.push_back(anytime.gap);
   }
   r.exact_10x5_ms = Median(exact_10x5);
   r.exact_10x5_paper_ms = Median(paper_10x5);
@@ -274,6 +282,9 @@ SchedulerBenchResult RunSchedulerBench(int repeats) {
   r.large_gap_mean = gap_sum / static_cast<double>(gaps.size());
   r.large_gap_instances = "the exact_20x10 states (20 UAVs x 10 towers x 1-2 panels)";
   r.lookahead_10x5_ms = Median(lookahead);
+  r.proposed_1000x100_ms = Median(budgeted);
+  r.proposed_1000x100_gap = Median(budgeted_gaps);
+  r.proposed_1000x100_gap_worst = *std::max_element(budgeted_gaps.begin(), budgeted_gaps.end());
   return r;
 }
 

@@ -1,5 +1,6 @@
 // The reference solver: every feasible matching, each evaluated by the public model.
 #include "epsilon_check.h"
+#include "matching_problem.h"
 #include "uavsim/scheduler/solvers.h"
 
 namespace uavsim::scheduler {
@@ -9,7 +10,9 @@ Decision SolveBruteForce(const State& state, double epsilon, RewardKind kind) {
   CheckEpsilon(epsilon);
   Decision best;
   bool found = false;
+  std::int64_t matchings = 0;
   ForEachFeasibleMatching(state, [&](const std::vector<Assignment>& matching) {
+    ++matchings;
     const RewardTerms terms = Reward(state, Predict(state, matching), epsilon, kind);
     // Strictly better only: the first of equal matchings in enumeration order stays.
     if (found && !(terms.reward > best.reward)) return;
@@ -19,6 +22,7 @@ Decision SolveBruteForce(const State& state, double epsilon, RewardKind kind) {
     best.r_data = terms.r_data;
     best.r_power = terms.r_power;
   });
+  SetProof(best, "exact", best.reward, matchings);
   return best;
 }
 

@@ -12,16 +12,21 @@
 // 1 / (sigma + sigma_0)); R_data <= per_frame * S turns (2) into a bound that is a sum over the
 // candidates that charge, so it sees the competition for panels between frames and energy.
 // Children are searched best bound first and cut when their bound cannot beat the incumbent (the
-// count-th best so far) by more than kPruneSlack.
+// count-th best so far) by more than kPruneSlack. A node limit may stop the search early: it then
+// returns its best so far and the largest bound of what it left unexplored (docs/scheduler.md
+// section 11).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <queue>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "field_error.h"
 #include "matching_problem.h"
+#include "time_budget.h"
 #include "uavsim/scheduler/solvers.h"
 
 namespace uavsim::scheduler {
@@ -37,13 +42,21 @@ constexpr double kVarianceSafety = 1e-12;
 
 constexpr double kMinusInfinity = -std::numeric_limits<double>::infinity();
 
-// Sums of the k largest of `values[from..]` for k = 0..size - from, for every `from`.
+// Sums of the k largest of `values[from..]` for k = 0..size - from, for every `from`. The suffix
+// is kept sorted (largest first) by inserting one value per step, O(n^2) in all: at 1000
+// candidates a sort per suffix would cost more than the search's whole time budget
+// (docs/scheduler.md section 11).
 std::vector<std::vector<double>> SuffixTopSums(const std::vector<double>& values) {
   const std::size_t n = values.size();
   std::vector<std::vector<double>> table(n + 1);
-  for (std::size_t from = 0; from <= n; ++from) {
-    std::vector<double> rest(values.begin() + static_cast<std::ptrdiff_t>(from), values.end());
-    std::sort(rest.begin(), rest.end(), std::greater<>());
+  std::vector<double> rest;  // values[from..], largest first
+  rest.reserve(n);
+  for (std::size_t from = n + 1; from-- > 0;) {
+    if (from < n) {
+      rest.insert(std::upper_bound(rest.begin(), rest.end(), values[from], std::greater<>()),
+                  values[from]);
+    }
+    table[from].reserve(rest.size() + 1);
     table[from].assign(1, 0.0);
     for (double v : rest) table[from].push_back(table[from].back() + v);
   }
@@ -78,29 +91,7 @@ class PricedGains {
       return problem.soc_weight *
              (problem.pair_soc[static_cast<std::size_t>(r) * n + i] - problem.idle_soc[r]);
     };
-    const auto weight = [&](int r, int i) { return gain(r, i) + price_slope * problem.buffer[r]; };
-    std::vector<double> margins;
-    for (int sweep = 0; priced && sweep < kPriceSweeps; ++sweep) {
-      for (int i = 0; i < n; ++i) {
-        margins.clear();
-        for (int r = 0; r < problem.candidates(); ++r) {
-          if (!feasible(r, i)) continue;
-          double other = 0.0;
-          for (int k = 0; k < n; ++k) {
-            if (k != i && feasible(r, k)) other = std::max(other, weight(r, k) - price_[k]);
-          }
-          if (weight(r, i) - other > 0.0) margins.push_back(weight(r, i) - other);
-        }
-        const std::size_t panels = problem.panels[i];
-        if (margins.size() <= panels) {
-          price_[i] = 0.0;
-          continue;
-        }
-        std::nth_element(margins.begin(), margins.begin() + static_cast<std::ptrdiff_t>(panels),
-                         margins.end(), std::greater<>());
-        price_[i] = margins[panels];
-      }
-    }
+    if (priced) TunePrices(problem, price_slope);
     std::vector<double> surplus(order.size());
     for (std::size_t d = 0; d < order.size(); ++d) {
       const int r = order[d];
@@ -131,6 +122,91 @@ class PricedGains {
   }
 
  private:
+  // Candidate r's two best choices by weight - price over its feasible towers: the best (and its
+  // tower) and the best at any other tower (and that tower); -infinity when there is none.
+  struct TopTwo {
+    double best = kMinusInfinity;
+    int best_tower = -1;
+    double second = kMinusInfinity;
+    int second_tower = -1;
+
+    void Offer(double value, int tower) {
+      if (value > best) {
+        second = best;
+        second_tower = best_tower;
+        best = value;
+        best_tower = tower;
+      } else if (value > second) {
+        second = value;
+        second_tower = tower;
+      }
+    }
+  };
+
+  // Coordinate descent on the prices for the weights soc gain + price_slope b_r. Tower i's best
+  // price given the others needs, per candidate that may charge there, its best choice elsewhere
+  // (max(0, the best weight - price at another tower)); each candidate's two best choices are
+  // kept and rescanned only when a price among them changes, so a sweep costs about the number
+  // of feasible pairs instead of candidates x towers^2 (docs/scheduler.md section 11). The
+  // maxima are the same whatever the order they are taken in, so the prices are too.
+  void TunePrices(const MatchingProblem& problem, double price_slope) {
+    const int n = problem.towers();
+    const int c = problem.candidates();
+    std::vector<double> weight(static_cast<std::size_t>(c) * n, 0.0);
+    std::vector<std::vector<int>> at_tower(n);  // candidates that may charge at each tower
+    for (int r = 0; r < c; ++r) {
+      for (int k = problem.option_begin[r]; k < problem.option_begin[r + 1]; ++k) {
+        const int i = problem.options[k];
+        const std::size_t pair = static_cast<std::size_t>(r) * n + i;
+        weight[pair] = problem.soc_weight * (problem.pair_soc[pair] - problem.idle_soc[r]) +
+                       price_slope * problem.buffer[r];
+        at_tower[i].push_back(r);
+      }
+    }
+    std::vector<TopTwo> top(c);
+    const auto rescan = [&](int r) {
+      top[r] = TopTwo{};
+      for (int k = problem.option_begin[r]; k < problem.option_begin[r + 1]; ++k) {
+        const int i = problem.options[k];
+        top[r].Offer(weight[static_cast<std::size_t>(r) * n + i] - price_[i], i);
+      }
+    };
+    for (int r = 0; r < c; ++r) rescan(r);
+    std::vector<double> margins;
+    // A sweep that changes no price leaves the next ones nothing to do: stop there.
+    bool changed = true;
+    for (int sweep = 0; sweep < kPriceSweeps && changed; ++sweep) {
+      changed = false;
+      for (int i = 0; i < n; ++i) {
+        margins.clear();
+        for (int r : at_tower[i]) {
+          const double elsewhere = top[r].best_tower != i ? top[r].best : top[r].second;
+          const double other = std::max(0.0, elsewhere);
+          const double margin = weight[static_cast<std::size_t>(r) * n + i] - other;
+          if (margin > 0.0) margins.push_back(margin);
+        }
+        const std::size_t panels = problem.panels[i];
+        const double old_price = price_[i];
+        if (margins.size() <= panels) {
+          price_[i] = 0.0;
+        } else {
+          std::nth_element(margins.begin(), margins.begin() + static_cast<std::ptrdiff_t>(panels),
+                           margins.end(), std::greater<>());
+          price_[i] = margins[panels];
+        }
+        if (price_[i] == old_price) continue;
+        changed = true;
+        for (int r : at_tower[i]) {
+          if (top[r].best_tower == i || top[r].second_tower == i) {
+            rescan(r);
+          } else {
+            top[r].Offer(weight[static_cast<std::size_t>(r) * n + i] - price_[i], i);
+          }
+        }
+      }
+    }
+  }
+
   double PanelValue(const std::vector<int>& free_panels) const {
     double value = 0.0;
     for (std::size_t i = 0; i < price_.size(); ++i) value += price_[i] * free_panels[i];
@@ -163,6 +239,14 @@ std::vector<int> CandidatesByBuffer(const MatchingProblem& problem) {
 struct Incumbent {
   double value = kMinusInfinity;
   std::vector<int> tower_of;  // per candidate
+};
+
+// What BranchAndBound::Run found.
+struct SearchResult {
+  std::vector<Incumbent> best;  // best first
+  bool complete = false;        // the search finished: `best` is proven
+  double upper_bound = 0.0;     // when not complete: a proven bound on the best objective
+  std::int64_t nodes = 0;       // node evaluations spent
 };
 
 struct WorseFirst {
@@ -206,16 +290,29 @@ class BranchAndBound {
   // A known matching to start from (an incumbent for count 1).
   void Seed(const std::vector<int>& tower_of) { Offer(EvaluateMatching(p_, tower_of), tower_of); }
 
-  // The best matchings found, best first.
-  std::vector<Incumbent> Run() {
-    Branch(0);
-    std::vector<Incumbent> best;
+  // Searches with at most `max_nodes` node evaluations (the root's bound, every child's bound,
+  // every leaf's objective). Complete: the best matchings, proven. Stopped by the limit: the best
+  // found so far and a proven bound on the best objective: the largest of the best found and the
+  // bounds of everything not explored yet (the node the search stopped in and, at each depth
+  // above it, the first child not yet searched: children are searched in decreasing bound
+  // order), raised by the pruning slack, since a pruned subtree may hold that much more than the
+  // best found and the bounds round by as much.
+  SearchResult Run(std::int64_t max_nodes) {
+    max_nodes_ = max_nodes;
+    SearchResult result;
+    if (Spend()) result.complete = Branch(0, Bound(0, kMinusInfinity));
     while (!best_.empty()) {
-      best.push_back(best_.top());
+      result.best.push_back(best_.top());
       best_.pop();
     }
-    std::reverse(best.begin(), best.end());
-    return best;
+    std::reverse(result.best.begin(), result.best.end());
+    result.nodes = nodes_;
+    if (!result.complete) {
+      double bound = unexplored_;
+      if (!result.best.empty()) bound = std::max(bound, result.best.front().value);
+      result.upper_bound = bound + kPruneSlack * std::abs(bound);
+    }
+    return result;
   }
 
  private:
@@ -226,27 +323,29 @@ class BranchAndBound {
 
   // tower_caps_[(depth * N + i) * (max_panels_ + 1) + k]: the sum of the k largest buffers of the
   // candidates order_[depth..] that may charge at tower i, k = 0..H_i: the most frames tower i can
-  // still receive with k free panels.
+  // still receive with k free panels. Built from the last depth up, keeping each tower's H_i
+  // largest feasible buffers so far (largest first): O(candidates x towers x panels).
   void BuildTowerCaps() {
     const int c = p_.candidates();
     const int n = p_.towers();
     max_panels_ = *std::max_element(p_.panels.begin(), p_.panels.end());
     tower_caps_.assign(static_cast<std::size_t>(c + 1) * n * (max_panels_ + 1), 0.0);
-    std::vector<double> buffers;
-    for (int depth = 0; depth < c; ++depth) {
-      for (int i = 0; i < n; ++i) {
-        buffers.clear();
-        for (int d = depth; d < c; ++d) {
-          const int r = order_[d];
-          if (p_.pair_soc[static_cast<std::size_t>(r) * n + i] != MatchingProblem::kInfeasible) {
-            buffers.push_back(p_.buffer[r]);
-          }
+    std::vector<std::vector<double>> largest(n);  // per tower, at most H_i buffers, largest first
+    for (int depth = c - 1; depth >= 0; --depth) {
+      const int r = order_[depth];
+      for (int k = p_.option_begin[r]; k < p_.option_begin[r + 1]; ++k) {
+        std::vector<double>& top = largest[p_.options[k]];
+        const auto at = std::upper_bound(top.begin(), top.end(), p_.buffer[r], std::greater<>());
+        if (at - top.begin() < p_.panels[p_.options[k]]) {
+          top.insert(at, p_.buffer[r]);
+          if (static_cast<int>(top.size()) > p_.panels[p_.options[k]]) top.pop_back();
         }
-        const int keep = std::min<int>(p_.panels[i], static_cast<int>(buffers.size()));
-        std::partial_sort(buffers.begin(), buffers.begin() + keep, buffers.end(), std::greater<>());
+      }
+      for (int i = 0; i < n; ++i) {
+        const std::vector<double>& top = largest[i];
         double* caps = &tower_caps_[(static_cast<std::size_t>(depth) * n + i) * (max_panels_ + 1)];
         for (int k = 1; k <= p_.panels[i]; ++k) {
-          caps[k] = caps[k - 1] + (k <= keep ? buffers[k - 1] : 0.0);
+          caps[k] = caps[k - 1] + (k <= static_cast<int>(top.size()) ? top[k - 1] : 0.0);
         }
       }
     }
@@ -287,7 +386,17 @@ class BranchAndBound {
     --free_total_;
   }
 
-  void Branch(int depth) {
+  // One node evaluation of the work limit; false when it is spent.
+  bool Spend() {
+    if (nodes_ >= max_nodes_) return false;
+    ++nodes_;
+    return true;
+  }
+
+  // Searches the node of candidates order_[0..depth) decided, whose upper bound is `bound`.
+  // Returns false when the work limit stopped it, after adding the bounds of what it did not
+  // explore to unexplored_; the search's state is restored either way.
+  bool Branch(int depth, double bound) {
     const int r = order_[depth];
     const bool last = depth + 1 == p_.candidates();
     std::vector<Child>& children = children_[depth];
@@ -310,6 +419,11 @@ class BranchAndBound {
     for (int k = p_.option_begin[r] - 1; k < p_.option_begin[r + 1]; ++k) {
       const int tower = k < p_.option_begin[r] ? -1 : p_.options[k];
       if (tower >= 0 && free_[tower] == 0) continue;
+      if (!Spend()) {
+        // Stopped in this node: part of its children are evaluated, none searched.
+        unexplored_ = std::max(unexplored_, bound);
+        return false;
+      }
       const double saved_frames = tower >= 0 ? frames_[tower] : 0.0;
       Assign(r, tower);
       if (last) {
@@ -319,16 +433,25 @@ class BranchAndBound {
       }
       restore(tower, saved_frames);
     }
-    if (last) return;
+    if (last) return true;
     std::stable_sort(children.begin(), children.end(),
                      [](const Child& a, const Child& b) { return a.bound > b.bound; });
-    for (const Child& child : children) {
+    for (std::size_t next = 0; next < children.size(); ++next) {
+      const Child& child = children[next];
       if (child.bound <= Threshold()) break;  // sorted: the rest cannot do better
       const double saved_frames = child.tower >= 0 ? frames_[child.tower] : 0.0;
       Assign(r, child.tower);
-      Branch(depth + 1);
+      const bool complete = Branch(depth + 1, child.bound);
       restore(child.tower, saved_frames);
+      if (!complete) {
+        // Sorted: the next child bounds every one not searched yet.
+        if (next + 1 < children.size()) {
+          unexplored_ = std::max(unexplored_, children[next + 1].bound);
+        }
+        return false;
+      }
     }
+    return true;
   }
 
   // Upper bound of the objective over every completion of candidates order_[0..depth), the
@@ -506,30 +629,125 @@ class BranchAndBound {
   std::vector<int> lowest_;   // DataBound's scratch: free towers, lowest first
   std::vector<int> filling_;  // DataBound's scratch: towers rising with the level
   std::priority_queue<Incumbent, std::vector<Incumbent>, WorseFirst> best_;
+  std::int64_t max_nodes_ = 0;
+  std::int64_t nodes_ = 0;
+  double unexplored_ = kMinusInfinity;  // largest bound of what a stopped search left
 };
+
+void CheckNodeLimit(const char* solver, std::int64_t max_nodes) {
+  if (max_nodes < 1) {
+    throw std::invalid_argument(std::string(solver) + ": max_nodes = " + std::to_string(max_nodes) +
+                                ": must be >= 1");
+  }
+}
+
+// The cost model of NodeLimit (docs/scheduler.md section 11): the worst CPU time measured on the
+// development machine (2-core AMD EPYC, shared) over random paper-like states from 10 x 5 to
+// 1000 x 100 with 1-5 panels, both rewards and eps 0, 0.5 and 1, times a margin. A search's fixed
+// part (problem, large-fleet seed, the search's tables, the decision) grows as M^2 (the
+// suffix tables) and M N (the pairs); a node's cost as N (the data bound's water filling) and
+// M N (the joint bound and the per-tower tables it reads).
+constexpr double kSetupFixedS = 50e-6;
+constexpr double kSetupPerUavSquaredS = 3.5e-8;
+constexpr double kSetupPerPairS = 6.5e-7;
+constexpr double kSetupMargin = 2.0;
+constexpr double kNodeFixedS = 0.3e-6;
+constexpr double kNodePerTowerS = 0.061e-6;
+constexpr double kNodePerPairS = 1.29e-10;
+constexpr double kNodeMargin = 1.5;
+// Share of the budget the model may plan to spend: the rest is the margin for a slower or busier
+// machine than the one the model was measured on.
+constexpr double kBudgetShare = 0.3;
 
 }  // namespace
 
-Decision SolveExact(const State& state, double epsilon, RewardKind kind) {
+void CheckTimeBudget(double time_budget_s) {
+  if (!(time_budget_s > 0.0) || !std::isfinite(time_budget_s)) {
+    throw std::invalid_argument("time budget = " + NumberText(time_budget_s) +
+                                " s: must be a finite number of seconds > 0");
+  }
+}
+
+double SearchSetupSeconds(const State& state) {
+  const double uavs = static_cast<double>(state.uavs.size());
+  const double pairs = uavs * static_cast<double>(state.towers.size());
+  return kSetupMargin *
+         (kSetupFixedS + kSetupPerUavSquaredS * uavs * uavs + kSetupPerPairS * pairs);
+}
+
+std::int64_t NodeLimit(const State& state, double time_budget_s, int solves) {
+  CheckTimeBudget(time_budget_s);
+  if (solves < 1) {
+    throw std::invalid_argument("NodeLimit: solves = " + std::to_string(solves) + ": must be >= 1");
+  }
+  const double towers = static_cast<double>(state.towers.size());
+  const double pairs = static_cast<double>(state.uavs.size()) * towers;
+  const double node_s =
+      kNodeMargin * (kNodeFixedS + kNodePerTowerS * towers + kNodePerPairS * pairs);
+  const double search_s = kBudgetShare * time_budget_s / solves - SearchSetupSeconds(state);
+  const double nodes = std::floor(search_s / node_s);
+  if (!(nodes >= 1.0)) return 1;
+  // Beyond 2^62 nodes (a budget of centuries) the limit cannot bind anyway.
+  return nodes >= 0x1p62 ? kUnlimitedNodes : static_cast<std::int64_t>(nodes);
+}
+
+Decision SolveExact(const State& state, double epsilon, RewardKind kind, std::int64_t max_nodes) {
+  CheckNodeLimit("SolveExact", max_nodes);
   const MatchingProblem problem = BuildMatchingProblem(state, epsilon, kind);
-  if (problem.candidates() == 0) return MakeDecision(state, problem, {});
+  if (problem.candidates() == 0) {
+    Decision empty = MakeDecision(state, problem, {});
+    SetProof(empty, "exact", empty.reward, 0);
+    return empty;
+  }
   BranchAndBound search(problem, 1);
   search.Seed(LocalSearchMatching(problem));
-  return MakeDecision(state, problem, search.Run().front().tower_of);
+  const SearchResult result = search.Run(max_nodes);
+  Decision best = MakeDecision(state, problem, result.best.front().tower_of);
+  if (result.complete) {
+    SetProof(best, "exact", best.reward, result.nodes);
+  } else {
+    SetProof(best, "anytime", result.upper_bound, result.nodes);
+  }
+  return best;
 }
 
 std::vector<Decision> SolveTopMatchings(const State& state, double epsilon, RewardKind kind,
-                                        int count) {
+                                        int count, std::int64_t max_nodes) {
   if (count < 1) {
     throw std::invalid_argument("SolveTopMatchings: count = " + std::to_string(count) +
                                 ": must be >= 1");
   }
+  CheckNodeLimit("SolveTopMatchings", max_nodes);
   const MatchingProblem problem = BuildMatchingProblem(state, epsilon, kind);
-  if (problem.candidates() == 0) return {MakeDecision(state, problem, {})};
+  if (problem.candidates() == 0) {
+    Decision empty = MakeDecision(state, problem, {});
+    SetProof(empty, "exact", empty.reward, 0);
+    return {empty};
+  }
   BranchAndBound search(problem, count);
+  SearchResult result = search.Run(max_nodes);
+  if (!result.complete) {
+    // Stopped, perhaps before any leaf: the large-fleet matching joins what was found (it cannot
+    // be seeded as SolveExact's is: the search would find it again and list it twice).
+    std::vector<int> seed = LocalSearchMatching(problem);
+    const bool found = std::any_of(result.best.begin(), result.best.end(),
+                                   [&](const Incumbent& b) { return b.tower_of == seed; });
+    if (!found) {
+      const double value = EvaluateMatching(problem, seed);
+      const auto at = std::find_if(result.best.begin(), result.best.end(),
+                                   [&](const Incumbent& b) { return b.value < value; });
+      result.best.insert(at, {value, std::move(seed)});
+      if (static_cast<int>(result.best.size()) > count) result.best.pop_back();
+    }
+  }
   std::vector<Decision> decisions;
-  for (const Incumbent& found : search.Run()) {
+  for (const Incumbent& found : result.best) {
     decisions.push_back(MakeDecision(state, problem, found.tower_of));
+  }
+  double upper_bound = result.complete ? decisions.front().reward : result.upper_bound;
+  for (const Decision& d : decisions) upper_bound = std::max(upper_bound, d.reward);
+  for (Decision& d : decisions) {
+    SetProof(d, result.complete ? "exact" : "anytime", upper_bound, result.nodes);
   }
   return decisions;
 }

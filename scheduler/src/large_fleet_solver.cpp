@@ -4,6 +4,7 @@
 // from which MatchingProblem::DataFromSums gives R_data, so the value of any move (it changes at
 // most two towers and two candidates) is a handful of flops, whatever the fleet size.
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "matching_problem.h"
@@ -222,7 +223,9 @@ std::vector<int> LocalSearchMatching(const MatchingProblem& problem) {
 
 Decision SolveLargeFleet(const State& state, double epsilon, RewardKind kind) {
   const MatchingProblem problem = BuildMatchingProblem(state, epsilon, kind);
-  return MakeDecision(state, problem, LocalSearchMatching(problem));
+  Decision decision = MakeDecision(state, problem, LocalSearchMatching(problem));
+  SetProof(decision, "heuristic", std::numeric_limits<double>::quiet_NaN(), 0);
+  return decision;
 }
 
 }  // namespace uavsim::scheduler

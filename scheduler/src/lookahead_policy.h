@@ -2,11 +2,18 @@
 // section 8, "Lookahead").
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "uavsim/scheduler/policy.h"
 
 namespace uavsim::scheduler {
+
+/// Fewer nodes than this per search and the lookahead plans with a smaller K (then H): a search
+/// stopped that early is barely more than its large-fleet seed, and the decision's fixed costs
+/// (problem building, seeds, tables, per search) would take the budget (docs/scheduler.md
+/// section 11).
+inline constexpr std::int64_t kMinNodesPerSearch = 500;
 
 struct LookaheadOptions {
   int horizon_epochs = 3;        ///< H, epochs planned (fewer when the waypoints run out)
@@ -14,6 +21,7 @@ struct LookaheadOptions {
   int matchings_per_stage = 16;  ///< K, best one-step matchings tried at each non-final stage
   double epsilon = 0.5;          ///< weight of R_data in every stage's reward
   RewardKind reward = RewardKind::kNormalized;
+  double time_budget_s = kPolicyDefaultTimeBudgetS;  ///< per decision, shared by its searches
 };
 
 /// Plans H epochs ahead on the certainty-equivalent model: a stage is one epoch, its reward the
@@ -24,6 +32,10 @@ struct LookaheadOptions {
 /// stages 0..H-2, and over every feasible matching at the last stage (whose best is the exact
 /// one-step optimum), and returns the first matching of the best plan. H is cut to
 /// 1 + the fewest later waypoints of any alive UAV; at H = 1 it is the exact one-step optimum.
+/// The time budget becomes one node limit for all the searches of a decision; where it would
+/// leave a search fewer than kMinNodesPerSearch nodes, K and then H are lowered, deterministically
+/// (docs/scheduler.md section 11). Its decision's solver is "lookahead", its upper_bound the
+/// stage-0 search's bound on the best one-step reward, nodes the work of all its searches.
 std::unique_ptr<Policy> MakeLookaheadPolicy(const LookaheadOptions& options);
 
 }  // namespace uavsim::scheduler

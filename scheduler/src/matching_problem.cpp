@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "epsilon_check.h"
@@ -96,7 +97,12 @@ Decision DecisionFor(const State& state, std::vector<Assignment> matching, doubl
   std::sort(matching.begin(), matching.end(),
             [](const Assignment& a, const Assignment& b) { return a.uav < b.uav; });
   const RewardTerms terms = Reward(state, Predict(state, matching), epsilon, kind);
-  return {std::move(matching), terms.reward, terms.r_data, terms.r_power};
+  Decision decision;
+  decision.matching = std::move(matching);
+  decision.reward = terms.reward;
+  decision.r_data = terms.r_data;
+  decision.r_power = terms.r_power;
+  return decision;
 }
 
 Decision MakeDecision(const State& state, const MatchingProblem& problem,
@@ -108,6 +114,19 @@ Decision MakeDecision(const State& state, const MatchingProblem& problem,
         {state.uavs[problem.uav_index[r]].id, state.towers[tower_of_candidate[r]].id});
   }
   return DecisionFor(state, std::move(matching), problem.epsilon, problem.kind);
+}
+
+void SetProof(Decision& decision, std::string solver, double upper_bound, std::int64_t nodes) {
+  decision.solver = std::move(solver);
+  decision.nodes = nodes;
+  if (std::isnan(upper_bound)) {
+    decision.upper_bound = std::numeric_limits<double>::quiet_NaN();
+    decision.gap = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  decision.upper_bound = std::max(upper_bound, decision.reward);
+  decision.gap = (decision.upper_bound - decision.reward) /
+                 std::max(std::abs(decision.upper_bound), std::numeric_limits<double>::min());
 }
 
 double EvaluateMatching(const MatchingProblem& problem,

@@ -13,6 +13,8 @@
 // moves to its tower), so it is the constant total_frames.
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "uavsim/scheduler/matching.h"
@@ -81,6 +83,12 @@ Decision DecisionFor(const State& state, std::vector<Assignment> matching, doubl
 /// sorted by UAV id, reward terms from Reward(Predict(...)).
 Decision MakeDecision(const State& state, const MatchingProblem& problem,
                       const std::vector<int>& tower_of_candidate);
+
+/// Records on `decision` who decided (Decision::solver), the work spent, and the proven upper
+/// bound on the best reward with the relative gap; the bound is raised to the decision's reward
+/// where rounding left it below (the bounds are computed from the solver's arrays, the reward
+/// from Reward(Predict(...))). NaN: nothing proven.
+void SetProof(Decision& decision, std::string solver, double upper_bound, std::int64_t nodes);
 
 /// The objective of `tower_of_candidate`, from scratch.
 double EvaluateMatching(const MatchingProblem& problem, const std::vector<int>& tower_of_candidate);

@@ -11,6 +11,7 @@
 #include "lookahead_policy.h"
 #include "matching_problem.h"
 #include "random_matching.h"
+#include "time_budget.h"
 #include "uavsim/scheduler/prediction.h"
 #include "uavsim/scheduler/solvers.h"
 
@@ -25,18 +26,22 @@ constexpr double kReportEpsilon = 0.5;
 // The threshold policy's state of charge below which a UAV goes to charge.
 constexpr double kThresholdSoc = 0.5;
 
-// proposed, comp1, comp2, exact: the exact one-step optimum.
+// proposed, comp1, comp2, exact: the exact one-step optimum, anytime beyond the node limit the
+// time budget buys at the state's size.
 class ExactPolicy : public Policy {
  public:
-  ExactPolicy(std::string name, double epsilon, RewardKind kind)
-      : name_(std::move(name)), epsilon_(epsilon), kind_(kind) {}
-  Decision Decide(const State& state) override { return SolveExact(state, epsilon_, kind_); }
+  ExactPolicy(std::string name, double epsilon, RewardKind kind, double time_budget_s)
+      : name_(std::move(name)), epsilon_(epsilon), kind_(kind), time_budget_s_(time_budget_s) {}
+  Decision Decide(const State& state) override {
+    return SolveExact(state, epsilon_, kind_, NodeLimit(state, time_budget_s_));
+  }
   std::string name() const override { return name_; }
 
  private:
   std::string name_;
   double epsilon_;
   RewardKind kind_;
+  double time_budget_s_;
 };
 
 // comp3: a uniformly random feasible matching; the generator carries over between epochs.
@@ -46,7 +51,9 @@ class RandomPolicy : public Policy {
       : epsilon_(epsilon), kind_(kind), rng_(seed) {}
   Decision Decide(const State& state) override {
     ValidateState(state);
-    return DecisionFor(state, RandomFeasibleMatching(state, rng_), epsilon_, kind_);
+    Decision decision = DecisionFor(state, RandomFeasibleMatching(state, rng_), epsilon_, kind_);
+    SetProof(decision, "random", std::numeric_limits<double>::quiet_NaN(), 0);
+    return decision;
   }
   std::string name() const override { return "comp3"; }
 
@@ -89,7 +96,9 @@ class NearestTowerPolicy : public Policy {
       --free_panels[nearest];
       matching.push_back({state.uavs[j].id, state.towers[nearest].id});
     }
-    return DecisionFor(state, std::move(matching), epsilon_, kind_);
+    Decision decision = DecisionFor(state, std::move(matching), epsilon_, kind_);
+    SetProof(decision, "rule", std::numeric_limits<double>::quiet_NaN(), 0);
+    return decision;
   }
   std::string name() const override { return name_; }
 
@@ -117,27 +126,31 @@ std::vector<std::string> PolicyNames() {
 }
 
 std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, RewardKind reward,
-                                   std::uint64_t seed) {
+                                   std::uint64_t seed, double time_budget_s) {
   const auto names = PolicyNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
     throw std::invalid_argument("unknown policy '" + name + "'; allowed: " + AllowedNames());
   }
+  CheckTimeBudget(time_budget_s);
   if (std::isnan(epsilon) || epsilon > 1.0) {
     throw std::invalid_argument("epsilon = " + NumberText(epsilon) +
                                 ": must be in [0, 1], or negative for the policy's default");
   }
   const bool given = epsilon >= 0.0;
   const auto or_default = [&](double fallback) { return given ? epsilon : fallback; };
-  if (name == "proposed") return std::make_unique<ExactPolicy>(name, or_default(0.5), reward);
-  if (name == "comp1") return std::make_unique<ExactPolicy>(name, or_default(0.0), reward);
-  if (name == "comp2") return std::make_unique<ExactPolicy>(name, or_default(1.0), reward);
+  const auto exact = [&](double eps) {
+    return std::make_unique<ExactPolicy>(name, eps, reward, time_budget_s);
+  };
+  if (name == "proposed") return exact(or_default(0.5));
+  if (name == "comp1") return exact(or_default(0.0));
+  if (name == "comp2") return exact(or_default(1.0));
   if (name == "exact") {
     if (!given) {
       throw std::invalid_argument(
           "policy 'exact' needs an epsilon in [0, 1]; 'proposed', "
           "'comp1' and 'comp2' are exact with 0.5, 0 and 1");
     }
-    return std::make_unique<ExactPolicy>(name, epsilon, reward);
+    return exact(epsilon);
   }
   if (name == "comp3") {
     return std::make_unique<RandomPolicy>(or_default(kReportEpsilon), reward, seed);
@@ -146,6 +159,7 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, Rewa
     LookaheadOptions options;
     options.epsilon = or_default(options.epsilon);
     options.reward = reward;
+    options.time_budget_s = time_budget_s;
     return MakeLookaheadPolicy(options);
   }
   if (name == "nearest") {

@@ -1,5 +1,6 @@
 #include "uavsim/scheduler/state_json.h"
 
+#include <cmath>
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
@@ -254,7 +255,9 @@ std::string StateToJson(const State& state) {
   return root.dump(2) + "\n";
 }
 
-std::string DecisionToJson(const Decision& decision) {
+namespace {
+
+OrderedJson DecisionJson(const Decision& decision) {
   OrderedJson root;
   root["matching"] = OrderedJson::array();
   for (const Assignment& a : decision.matching) {
@@ -266,6 +269,26 @@ std::string DecisionToJson(const Decision& decision) {
   root["reward"] = decision.reward;
   root["r_data"] = decision.r_data;
   root["r_power"] = decision.r_power;
+  root["solver"] = decision.solver;
+  // JSON has no NaN: nothing proven is null.
+  const auto number_or_null = [](double value) {
+    return std::isnan(value) ? OrderedJson(nullptr) : OrderedJson(value);
+  };
+  root["upper_bound"] = number_or_null(decision.upper_bound);
+  root["gap"] = number_or_null(decision.gap);
+  root["nodes"] = decision.nodes;
+  return root;
+}
+
+}  // namespace
+
+std::string DecisionToJson(const Decision& decision) {
+  return DecisionJson(decision).dump();
+}
+
+std::string DecisionToJson(const Decision& decision, double wall_s) {
+  OrderedJson root = DecisionJson(decision);
+  root["wall_s"] = wall_s;
   return root.dump();
 }
 

@@ -96,6 +96,35 @@ State RandomSmallState(std::mt19937_64& rng, int max_uavs, int max_towers) {
   return s;
 }
 
+State RandomFleetState(std::uint64_t seed, int uavs, int towers, int panels, int later_epochs) {
+  std::mt19937_64 rng(seed);
+  const double side_m = 1250.0 * std::sqrt(towers / 5.0);
+  const auto step_from = [&](const Eigen::Vector3d& from) {
+    return Eigen::Vector3d(std::clamp(from.x() + Uniform(rng, -500, 500), 0.0, side_m),
+                           std::clamp(from.y() + Uniform(rng, -500, 500), 0.0, side_m), from.z());
+  };
+  State s = PaperConstants();
+  for (int i = 0; i < towers; ++i) {
+    s.towers.push_back(PaperTower(i,
+                                  {Uniform(rng, 0, side_m), Uniform(rng, 0, side_m), kPanelHeightM},
+                                  panels, std::floor(Uniform(rng, 0, 300))));
+  }
+  for (int j = 0; j < uavs; ++j) {
+    const Eigen::Vector3d xyz(Uniform(rng, 0, side_m), Uniform(rng, 0, side_m), kCruiseAltitudeM);
+    UavSnapshot u = PaperUav(j, xyz, step_from(xyz), kCapacityJ * Uniform(rng, 0.3, 1.0),
+                             std::floor(Uniform(rng, 0, 61)));
+    for (int k = 0; k < later_epochs; ++k) {
+      u.later_waypoints_xyz.push_back(
+          step_from(k == 0 ? u.next_waypoint_xyz : u.later_waypoints_xyz.back()));
+    }
+    for (int k = 0; later_epochs > 0 && k <= later_epochs; ++k) {
+      u.expected_frames_per_epoch.push_back(std::floor(Uniform(rng, 20, 41)));
+    }
+    s.uavs.push_back(u);
+  }
+  return s;
+}
+
 State PaperEpochOneState(std::uint64_t frames_seed) {
   const toml::table scenario = toml::parse(assets::PaperScenarioToml());
   State s = PaperConstants();

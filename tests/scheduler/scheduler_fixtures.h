@@ -27,6 +27,13 @@ UavSnapshot PaperUav(int id, const Eigen::Vector3d& xyz, const Eigen::Vector3d& 
 /// dead, buffers of 0-60 frames (some 0, some fractional), towers holding 0-300 frames.
 State RandomSmallState(std::mt19937_64& rng, int max_uavs, int max_towers);
 
+/// A random fleet like the paper's at any size (as `bench scheduler` draws them): `towers` towers
+/// of `panels` panels at 30.1 m on a square map grown to keep the paper's density (5 towers per
+/// 1250 m x 1250 m), holding 0-300 frames; `uavs` UAVs at 100 m anywhere on it, each heading for
+/// a waypoint up to 500 m away, batteries 30-100 %, buffers of 0-60 whole frames; `later_epochs`
+/// later waypoints (each up to 500 m from the last) and 20-40 expected frames per epoch.
+State RandomFleetState(std::uint64_t seed, int uavs, int towers, int panels, int later_epochs = 0);
+
 /// The paper scenario at the start of epoch 1 (docs/model.md section 2): the 10 UAVs of the
 /// waypoint table of assets/scenarios/paper.toml at 100 m, each at its row-1 waypoint with row 1 as
 /// its next waypoint and rows 2-10 as later waypoints, fully charged, empty storage; the 5 towers

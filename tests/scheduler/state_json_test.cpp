@@ -157,9 +157,22 @@ TEST(DecisionToJson, TheDesignAnswerFormat) {
   d.reward = 0.75;
   d.r_data = 0.5;
   d.r_power = 1.0;
+  d.solver = "anytime";
+  d.upper_bound = 1.0;
+  d.gap = 0.25;
+  d.nodes = 1234;
   EXPECT_EQ(DecisionToJson(d),
             R"({"matching":[{"uav":0,"tower":0},{"uav":3,"tower":2}],"reward":0.75,)"
-            R"("r_data":0.5,"r_power":1.0})");
+            R"("r_data":0.5,"r_power":1.0,"solver":"anytime","upper_bound":1.0,"gap":0.25,)"
+            R"("nodes":1234})");
+}
+
+TEST(DecisionToJson, NothingProvenIsNull) {
+  Decision d;
+  d.solver = "rule";
+  EXPECT_EQ(DecisionToJson(d),
+            R"({"matching":[],"reward":0.0,"r_data":0.0,"r_power":0.0,"solver":"rule",)"
+            R"("upper_bound":null,"gap":null,"nodes":0})");
 }
 
 }  // namespace

@@ -29,6 +29,12 @@ struct SchedulerBenchResult {
   double large_gap_mean = 0.0;
   std::string large_gap_instances;  ///< which states the gap was measured on
   double lookahead_10x5_ms = 0.0;   ///< lookahead policy, 10 x 5, 3 later waypoints known
+  /// The proposed policy with the default 1 s time budget at 1000 UAVs x 100 towers x 5 panels
+  /// (the city scenario's size; docs/scheduler.md section 11): its decision latency, and the
+  /// median and worst relative gap it proved.
+  double proposed_1000x100_ms = 0.0;
+  double proposed_1000x100_gap = 0.0;
+  double proposed_1000x100_gap_worst = 0.0;
 };
 
 /// Runs every figure on `repeats` seeded instances (all policies use epsilon 0.5 and, unless

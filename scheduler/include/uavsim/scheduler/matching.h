@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "uavsim/scheduler/state.h"
@@ -20,12 +22,25 @@ struct Assignment {
 };
 
 /// A policy's decision: the matching and the one-step reward R = eps R_data + (1 - eps) R_power
-/// of its prediction, with the policy's epsilon and reward kind.
+/// of its prediction, with the policy's epsilon and reward kind, and what was proven about it
+/// (docs/scheduler.md section 11, "Time budget").
 struct Decision {
   std::vector<Assignment> matching;  ///< sorted by UAV id
   double reward = 0;
   double r_data = 0;
   double r_power = 0;
+  /// Who decided: "exact" (proven optimal), "anytime" (the branch and bound's work limit stopped
+  /// it: its best matching so far), "heuristic" (SolveLargeFleet), "random" (comp3), "rule"
+  /// (nearest, threshold), "lookahead".
+  std::string solver;
+  /// A proven upper bound on the best one-step reward of any feasible matching: equal to `reward`
+  /// when exact, NaN when nothing is proven.
+  double upper_bound = std::numeric_limits<double>::quiet_NaN();
+  /// (upper_bound - reward) / max(|upper_bound|, tiny): 0 when exact, NaN when nothing is proven.
+  double gap = std::numeric_limits<double>::quiet_NaN();
+  /// Work spent: node evaluations of the branch and bound (matchings for the enumeration), 0 for
+  /// the policies that search nothing.
+  std::int64_t nodes = 0;
 };
 
 /// Throws std::invalid_argument, naming the offending assignment, when `matching` is not a

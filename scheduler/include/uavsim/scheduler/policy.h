@@ -17,6 +17,9 @@ namespace uavsim::scheduler {
 /// Pass as MakePolicy's epsilon to get the policy's own default.
 inline constexpr double kPolicyDefaultEpsilon = -1.0;
 
+/// MakePolicy's default time budget per decision [s] (docs/scheduler.md section 11).
+inline constexpr double kPolicyDefaultTimeBudgetS = 1.0;
+
 /// A policy maps a state to a matching. Decide validates the state (StateError) and may keep
 /// state between calls (comp3's random generator).
 class Policy {
@@ -32,6 +35,7 @@ class Policy {
 ///   proposed   exact one-step optimum, eps = 0.5          (paper)
 ///   comp1      exact one-step optimum, eps = 0            (paper: energy only)
 ///   comp2      exact one-step optimum, eps = 1            (paper: data only)
+///              (exact within the time budget, anytime beyond it; see below)
 ///   comp3      uniformly random feasible matching, from `seed`   (paper)
 ///   exact      exact one-step optimum with the given eps (required)
 ///   lookahead  finite-horizon MDP over 3 epochs, discount 0.95, eps = 0.5 by default
@@ -40,10 +44,17 @@ class Policy {
 /// `epsilon` < 0 (kPolicyDefaultEpsilon) means the policy's default above; epsilon in [0, 1]
 /// overrides it, also for proposed, comp1 and comp2. Policies that do not optimize a reward
 /// (comp3, nearest, threshold) use epsilon, default 0.5, only to report their decision's reward.
-/// `reward` is the reward the policy optimizes and reports. Throws std::invalid_argument naming
-/// the allowed names for an unknown name, and for epsilon above 1, NaN, or missing for "exact".
+/// `reward` is the reward the policy optimizes and reports. `time_budget_s` bounds the work of
+/// the reward-based policies (proposed, comp1, comp2, exact, lookahead): it becomes a node limit
+/// of the branch and bound (NodeLimit in solvers.h), a deterministic function of the budget and
+/// the state's size, never a clock, so the same state always gets the same decision; a search
+/// that does not finish within it returns its best matching and the bound it proved (solver
+/// "anytime"). Throws std::invalid_argument naming the allowed names for an unknown name, and for
+/// epsilon above 1, NaN, or missing for "exact", and a time budget that is not a finite number
+/// of seconds > 0.
 std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, RewardKind reward,
-                                   std::uint64_t seed);
+                                   std::uint64_t seed,
+                                   double time_budget_s = kPolicyDefaultTimeBudgetS);
 
 /// The names MakePolicy accepts, in the order above.
 std::vector<std::string> PolicyNames();

@@ -20,7 +20,13 @@ State StateFromJson(const std::string& text);
 /// Numbers round-trip exactly through StateFromJson.
 std::string StateToJson(const State& state);
 
-/// `{"matching": [{"uav": 0, "tower": 0}], "reward": ..., "r_data": ..., "r_power": ...}`.
+/// `{"matching": [{"uav": 0, "tower": 0}], "reward": ..., "r_data": ..., "r_power": ...,
+/// "solver": "exact", "upper_bound": ..., "gap": ..., "nodes": ...}`; upper_bound and gap are null
+/// when nothing is proven (NaN).
 std::string DecisionToJson(const Decision& decision);
+
+/// The same with `"wall_s": wall_s` last: the wall time the decision took, as `uavsim schedule`
+/// measures it around Policy::Decide.
+std::string DecisionToJson(const Decision& decision, double wall_s);
 
 }  // namespace uavsim::scheduler
