@@ -8,6 +8,7 @@ add_library(uavsim_engine
   src/run.cpp
   src/run_video.cpp
   src/scenario.cpp
+  src/separation.cpp
   src/simulation.cpp)
 add_library(uavsim::engine ALIAS uavsim_engine)
 target_include_directories(uavsim_engine PUBLIC include)

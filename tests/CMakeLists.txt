@@ -21,14 +21,17 @@ uavsim_add_test(physics_test
 
 uavsim_add_test(engine_test
   SOURCES engine/scenario_test.cpp
+          engine/airspace_test.cpp
           engine/charging_test.cpp
           engine/cli_test.cpp
           engine/run_video_test.cpp
+          engine/generated_scenario_test.cpp
+          engine/separation_test.cpp
   LIBS uavsim::engine nlohmann_json::nlohmann_json PkgConfig::LIBAV)  # support/video.h decodes
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
 
 uavsim_add_test(world_test
-  SOURCES world/region_events_test.cpp
+  SOURCES world/region_events_test.cpp world/generators_test.cpp
   LIBS uavsim::world)
 
 uavsim_add_test(scheduler_test
@@ -37,6 +40,7 @@ uavsim_add_test(scheduler_test
           scheduler/prediction_test.cpp
           scheduler/reward_test.cpp
           scheduler/scheduler_fixtures.cpp
+          scheduler/solvers_budget_test.cpp
           scheduler/solvers_test.cpp
           scheduler/state_json_test.cpp
           scheduler/state_test.cpp

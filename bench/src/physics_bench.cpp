@@ -2,6 +2,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -20,6 +21,31 @@ namespace uavsim::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// The scenario `bench physics --uavs M` flies (see RunPhysicsBench).
+engine::Scenario BenchScenario(int uavs) {
+  // The rates and the policy are pinned rather than taken from the paper scenario's defaults, so
+  // the figure stays comparable if those change.
+  std::vector<engine::ScenarioOverride> keys = {{"simulation.physics_hz", "240", "bench physics"},
+                                                {"simulation.control_hz", "48", "bench physics"},
+                                                {"scheduler.policy", "proposed", "bench physics"}};
+  if (uavs != kPaperBenchUavs) {
+    // The paper's density: 10 UAVs and one tower per 1,250 m x 1,250 m, regions of 125 m.
+    constexpr double kPaperMapM = 1250.0;
+    constexpr double kRegionM = 125.0;
+    const double side_m = kPaperMapM * std::sqrt(uavs / static_cast<double>(kPaperBenchUavs));
+    const long regions = std::max(1L, std::lround(side_m / kRegionM));
+    const auto add = [&](const char* key, const std::string& value) { keys.push_back({key, value, "bench physics"}); };
+    add("fleet.uavs", std::to_string(uavs));
+    add("fleet.trajectory", "\"random\"");
+    add("towers.layout", "\"grid\"");
+    add("towers.count", std::to_string(std::max(1, uavs / 10)));
+    add("towers.panels", "5");
+    add("map.size_m", std::to_string(side_m));
+    add("map.regions_per_side", std::to_string(regions));
+  }
+  return engine::LoadPaperScenario(keys);
+}
 
 /// The baseline: the same number of bodies with the UAVs' mass, inertia and hull, a force that
 /// holds each against gravity, stepped the same way (one explicit fixed step per call).
@@ -95,14 +121,17 @@ double TimeRun(const engine::Scenario& s, double simulated_s,
 
 }  // namespace
 
-PhysicsBenchResult RunPhysicsBench(double simulated_s, int repeats) {
-  // The rates and the policy are pinned rather than taken from the paper scenario's defaults, so
-  // the figure stays comparable if those change.
-  const engine::Scenario s =
-      engine::LoadPaperScenario({{"simulation.physics_hz", "240", "bench physics"},
-                                 {"simulation.control_hz", "48", "bench physics"},
-                                 {"scheduler.policy", "proposed", "bench physics"}});
+double DefaultPhysicsBenchSeconds(int uavs) { return uavs == kPaperBenchUavs ? 1800.0 : 620.0; }
+
+int DefaultPhysicsBenchRepeats(int uavs) { return uavs == kPaperBenchUavs ? 5 : 3; }
+
+PhysicsBenchResult RunPhysicsBench(int uavs, double simulated_s, int repeats) {
+  const engine::Scenario s = BenchScenario(uavs);
   PhysicsBenchResult r;
+  r.uavs = s.uav_count();
+  r.towers = static_cast<int>(s.towers.size());
+  for (const world::TowerSpec& t : s.towers) r.panels += t.panels;
+  r.map_size_m = s.map.size_m;
   r.simulated_s = simulated_s;
   r.steps = static_cast<long>(
       std::floor(simulated_s * s.simulation.physics_hz + 1e-9));  // as RunToFolder

@@ -55,7 +55,7 @@ engine::Scenario LoadScenario(const std::string& path, const std::vector<std::st
   for (const std::string& s : sets) overrides.push_back(engine::ParseOverride(s));
   overrides.insert(overrides.end(), flags.begin(), flags.end());
   if (seed) overrides.push_back({"scenario.seed", std::to_string(*seed), "--seed " + std::to_string(*seed)});
-  return path.empty() ? engine::LoadPaperScenario(overrides) : engine::LoadScenarioFile(path, overrides);
+  return engine::LoadScenarioArgument(path, overrides);
 }
 
 /// A one-line progress display, redrawn at most four times a second, on a terminal only.
@@ -68,13 +68,20 @@ class ProgressLine {
     if (now - last_ < std::chrono::milliseconds(250)) return;
     last_ = now;
     const double wall = std::chrono::duration<double>(now - start_).count();
-    std::fprintf(stderr, "\r  t = %5.0f / %.0f s  (%3.0f %%)  %4.0fx real time  %d/%zu UAVs alive ",
+    int charging = 0;
+    for (const engine::UavState& u : sim.uavs()) {
+      charging += u.trip.phase != engine::TripPhase::kNone;
+    }
+    const double decide_ms = sim.decisions().empty() ? 0.0 : 1e3 * sim.decisions().back().wall_s;
+    std::fprintf(stderr,
+                 "\r  t = %5.0f / %.0f s  (%3.0f %%)  %4.0fx real time  %d/%zu UAVs alive, %d on charging trips, "
+                 "last decision %.0f ms ",
                  sim.time_s(), duration_, 100.0 * sim.time_s() / duration_, sim.time_s() / wall,
-                 sim.uavs_alive(), sim.uavs().size());
+                 sim.uavs_alive(), sim.uavs().size(), charging, decide_ms);
     drawn_ = true;
   }
   ~ProgressLine() {
-    if (drawn_) std::fprintf(stderr, "\r%80s\r", "");
+    if (drawn_) std::fprintf(stderr, "\r%120s\r", "");
   }
 
  private:
@@ -84,6 +91,25 @@ class ProgressLine {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_{};
 };
+
+/// A scenario argument: a file, or a built-in scenario's name.
+CLI::Validator ScenarioFileOrName() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto names = engine::BuiltinScenarioNames();
+        if (std::filesystem::is_regular_file(text) || std::find(names.begin(), names.end(), text) != names.end()) {
+          return {};
+        }
+        std::string list;
+        for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+        return "'" + text + "' is neither a scenario file nor a built-in scenario (" + list + ")";
+      },
+      "FILE or " + [] {
+        std::string list;
+        for (const std::string& n : engine::BuiltinScenarioNames()) list += (list.empty() ? "" : "|") + n;
+        return list;
+      }());
+}
 
 /// A validator for a strictly positive number, with a message that says so.
 CLI::Validator Positive(const std::string& what) {
@@ -198,9 +224,11 @@ struct ScheduleArgs {
   std::string epsilon;
   std::string reward = "normalized";
   std::uint64_t seed = 1;
+  std::string time_budget = "1";
 };
 
-/// `uavsim schedule`: one decision for a state file, as JSON on stdout.
+/// `uavsim schedule`: one decision for a state file, as JSON on stdout, with the wall time the
+/// decision took (docs/scheduler.md section 11).
 int Schedule(const ScheduleArgs& a) {
   std::ifstream in(a.state_file, std::ios::binary);
   if (!in) throw UsageError(a.state_file + ": cannot open the state file");
@@ -219,9 +247,15 @@ int Schedule(const ScheduleArgs& a) {
   }
   const scheduler::RewardKind kind = a.reward == "paper" ? scheduler::RewardKind::kPaper
                                                          : scheduler::RewardKind::kNormalized;
+  char* budget_end = nullptr;
+  const double time_budget_s = std::strtod(a.time_budget.c_str(), &budget_end);
+  if (budget_end == a.time_budget.c_str() || *budget_end != '\0' || !(time_budget_s > 0.0) ||
+      !std::isfinite(time_budget_s)) {
+    throw UsageError("--time-budget " + a.time_budget + ": expected a number of seconds > 0");
+  }
   std::unique_ptr<scheduler::Policy> policy;
   try {
-    policy = scheduler::MakePolicy(a.policy, epsilon, kind, a.seed);
+    policy = scheduler::MakePolicy(a.policy, epsilon, kind, a.seed, time_budget_s);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--policy ") + a.policy + ": " + e.what());
   }
@@ -231,7 +265,10 @@ int Schedule(const ScheduleArgs& a) {
   } catch (const scheduler::StateError& e) {
     throw UsageError(a.state_file + ": " + e.what());
   }
-  std::printf("%s\n", scheduler::DecisionToJson(policy->Decide(state)).c_str());
+  const auto start = std::chrono::steady_clock::now();
+  const scheduler::Decision decision = policy->Decide(state);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%s\n", scheduler::DecisionToJson(decision, wall_s).c_str());
   return 0;
 }
 
@@ -452,20 +489,32 @@ int Power(const std::string& preset, const std::string& speeds, const std::vecto
   return 0;
 }
 
-int BenchPhysics(bool json, double seconds, int repeats) {
-  if (!json) std::fprintf(stderr, "bench physics: %d x (uavsim run --no-render --no-report, raw Bullet) over %.0f s simulated...\n", repeats, seconds);
-  const uavsim::bench::PhysicsBenchResult r = uavsim::bench::RunPhysicsBench(seconds, repeats);
+int BenchPhysics(bool json, int uavs, std::optional<double> seconds_given, std::optional<int> repeats_given) {
+  const double seconds = seconds_given.value_or(uavsim::bench::DefaultPhysicsBenchSeconds(uavs));
+  const int repeats = repeats_given.value_or(uavsim::bench::DefaultPhysicsBenchRepeats(uavs));
+  if (!json) {
+    std::fprintf(stderr, "bench physics: %d UAVs, %d x (uavsim run --no-render --no-report, raw Bullet) over %.0f s simulated...\n",
+                 uavs, repeats, seconds);
+  }
+  const uavsim::bench::PhysicsBenchResult r = uavsim::bench::RunPhysicsBench(uavs, seconds, repeats);
   if (json) {
-    std::printf("{\"sim_rtf\": %.2f, \"raw_bullet_rtf\": %.2f, \"ratio\": %.4f, \"simulated_s\": %.1f, \"decisions\": %d, "
+    std::printf("{\"sim_rtf\": %.2f, \"raw_bullet_rtf\": %.2f, \"ratio\": %.4f, \"uavs\": %d, \"simulated_s\": %.1f, \"decisions\": %d, "
                 "\"charging_sessions\": %d, \"contents_delivered\": %d}\n",
-                r.sim_rtf, r.raw_bullet_rtf, r.ratio, r.simulated_s, r.decisions, r.charging_sessions, r.contents_delivered);
+                r.sim_rtf, r.raw_bullet_rtf, r.ratio, r.uavs, r.simulated_s, r.decisions, r.charging_sessions, r.contents_delivered);
   } else {
-    std::printf("physics benchmark: the paper scenario as uavsim run --no-render --no-report runs it, policy proposed, "
-                "10 UAVs, 240 Hz physics, 48 Hz control, %.0f s simulated (%ld steps), median of %d\n",
-                r.simulated_s, r.steps, r.repeats);
+    if (r.uavs == uavsim::bench::kPaperBenchUavs) {
+      std::printf("physics benchmark: the paper scenario as uavsim run --no-render --no-report runs it, policy proposed, "
+                  "10 UAVs, 240 Hz physics, 48 Hz control, %.0f s simulated (%ld steps), median of %d\n",
+                  r.simulated_s, r.steps, r.repeats);
+    } else {
+      std::printf("physics benchmark: a generated city-like scenario (random trajectories, %d towers on a grid with %d panels, "
+                  "%.2f km map) as uavsim run --no-render --no-report runs it, policy proposed, %d UAVs, 240 Hz physics, "
+                  "48 Hz control, %.0f s simulated (%ld steps), median of %d\n",
+                  r.towers, r.panels, r.map_size_m / 1000.0, r.uavs, r.simulated_s, r.steps, r.repeats);
+    }
     std::printf("  simulator   %8.1fx real time (%d decisions, %d landings to charge, %d contents delivered, "
                 "records written)\n", r.sim_rtf, r.decisions, r.charging_sessions, r.contents_delivered);
-    std::printf("  raw Bullet  %8.1fx real time (10 bare bodies, applied forces)\n", r.raw_bullet_rtf);
+    std::printf("  raw Bullet  %8.1fx real time (%d bare bodies, applied forces)\n", r.raw_bullet_rtf, r.uavs);
     std::printf("  ratio       %8.3f\n", r.ratio);
   }
   return 0;
@@ -478,9 +527,11 @@ int BenchScheduler(bool json, int repeats) {
     std::printf("{\"exact_10x5_ms\": %.4f, \"bruteforce_10x5_ms\": %.3f, \"exact_20x10_ms\": %.3f, "
                 "\"large_1000x100_ms\": %.3f, \"large_gap\": %.6f, \"lookahead_10x5_ms\": %.3f, "
                 "\"exact_10x5_paper_ms\": %.4f, \"bruteforce_precomputed_10x5_ms\": %.3f, \"large_gap_mean\": %.6f, "
+                "\"proposed_1000x100_ms\": %.3f, \"proposed_1000x100_gap\": %.6f, \"proposed_1000x100_gap_worst\": %.6f, "
                 "\"instances\": %d, \"warmup_calls\": %d, \"timed_samples\": %d}\n",
                 r.exact_10x5_ms, r.bruteforce_10x5_ms, r.exact_20x10_ms, r.large_1000x100_ms, r.large_gap,
                 r.lookahead_10x5_ms, r.exact_10x5_paper_ms, r.bruteforce_precomputed_10x5_ms, r.large_gap_mean,
+                r.proposed_1000x100_ms, r.proposed_1000x100_gap, r.proposed_1000x100_gap_worst,
                 r.repeats, r.warmup_calls, r.timed_samples);
     return 0;
   }
@@ -496,6 +547,8 @@ int BenchScheduler(bool json, int repeats) {
   std::printf("  large-fleet gap         %10.4f %% worst, %.4f %% mean (%s)\n", 100.0 * r.large_gap,
               100.0 * r.large_gap_mean, r.large_gap_instances.c_str());
   std::printf("  lookahead 10 x 5        %10.3f ms\n", r.lookahead_10x5_ms);
+  std::printf("  proposed 1000 x 100     %10.3f ms   (1 s budget; proven gap %.2f %% median, %.2f %% worst)\n",
+              r.proposed_1000x100_ms, 100.0 * r.proposed_1000x100_gap, 100.0 * r.proposed_1000x100_gap_worst);
   return 0;
 }
 
@@ -568,8 +621,10 @@ int main(int argc, char** argv) {
 
   RunArgs run;
   CLI::App* run_cmd = app.add_subcommand("run", "Simulate one run of a scenario (default: the paper's) into a run folder");
-  run_cmd->add_option("scenario", run.scenario, "Scenario TOML laid over the paper's (default: the paper's scenario)")
-      ->check(CLI::ExistingFile);
+  run_cmd->add_option("scenario", run.scenario,
+                      "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city "
+                      "(1,000 UAVs, 100 towers)")
+      ->check(ScenarioFileOrName());
   run_cmd->add_option("--policy", run.policy,
                       "Scheduling policy: none (no charging), proposed (default), comp1, comp2, comp3, exact, "
                       "lookahead, nearest, threshold");
@@ -620,18 +675,30 @@ int main(int argc, char** argv) {
   schedule_cmd->add_option("--epsilon", schedule.epsilon, "Weight on R_data in [0, 1] (default: the policy's own)");
   schedule_cmd->add_option("--reward", schedule.reward, "normalized or paper")->capture_default_str();
   schedule_cmd->add_option("--seed", schedule.seed, "Seed of comp3's random matching")->capture_default_str();
+  schedule_cmd->add_option("--time-budget", schedule.time_budget,
+                           "Seconds per decision, as a deterministic node limit of the search (docs/scheduler.md section 11)")
+      ->capture_default_str();
 
   bool bench_json = false;
-  double bench_seconds = 1800.0;
-  int bench_repeats = 5;
+  int bench_uavs = uavsim::bench::kPaperBenchUavs;
+  std::optional<double> bench_seconds;
+  std::optional<int> bench_repeats;
   CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print ratios against a baseline run in the same process");
   bench_cmd->require_subcommand(1);
   CLI::App* bench_physics = bench_cmd->add_subcommand("physics", "A run with policy proposed (uavsim run --no-render --no-report) against a raw Bullet loop on the same bodies");
   bench_physics->add_flag("--json", bench_json,
-                          "Print one JSON object: sim_rtf, raw_bullet_rtf, ratio, simulated_s, decisions, charging_sessions, "
+                          "Print one JSON object: sim_rtf, raw_bullet_rtf, ratio, uavs, simulated_s, decisions, charging_sessions, "
                           "contents_delivered");
-  bench_physics->add_option("--seconds", bench_seconds, "Simulated seconds per timed run")->check(Positive("a number of seconds"))->capture_default_str();
-  bench_physics->add_option("--repeats", bench_repeats, "Timed runs of each loop (medians are reported)")->check(CLI::Range(1, 100))->capture_default_str();
+  bench_physics->add_option("--uavs", bench_uavs,
+                            "Fleet size M: 10 flies the paper scenario; any other M a generated city-like one (random "
+                            "trajectories, max(1, M / 10) towers on a grid with 5 panels, a 1250 sqrt(M / 10) m map)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  bench_physics->add_option("--seconds", bench_seconds,
+                            "Simulated seconds per timed run (default: 1800 for 10 UAVs, three epochs; otherwise 620, the "
+                            "decisions at 0 s and 600 s and 20 s of the flights the second starts)")
+      ->check(Positive("a number of seconds"));
+  bench_physics->add_option("--repeats", bench_repeats, "Timed runs of each loop, medians reported (default: 5 for 10 UAVs, otherwise 3)")
+      ->check(CLI::Range(1, 100));
 
   TrainArgs train;
   CLI::App* train_cmd = app.add_subcommand(
@@ -662,8 +729,9 @@ int main(int argc, char** argv) {
   CompareArgs compare;
   CLI::App* compare_cmd = app.add_subcommand(
       "compare", "Fly the policies over the same seeds, train the towers, and write report.html with the paper's figures");
-  compare_cmd->add_option("scenario", compare.scenario, "Scenario TOML laid over the paper's (default: the paper's)")
-      ->check(CLI::ExistingFile);
+  compare_cmd->add_option("scenario", compare.scenario,
+                          "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city")
+      ->check(ScenarioFileOrName());
   compare_cmd->add_option("--policies", compare.policies, "Policies, comma-separated")->capture_default_str();
   compare_cmd->add_option("--seeds", compare.seeds, "Seeds per policy: the scenario's seed and the next ones")
       ->check(CLI::Range(1, 1000))->capture_default_str();
@@ -735,7 +803,7 @@ int main(int argc, char** argv) {
       RenderDataset(render_dir, render_options, render_quiet);
       return 0;
     }
-    if (*bench_physics) return BenchPhysics(bench_json, bench_seconds, bench_repeats);
+    if (*bench_physics) return BenchPhysics(bench_json, bench_uavs, bench_seconds, bench_repeats);
     if (*bench_scheduler) return BenchScheduler(scheduler_json, scheduler_repeats);
     if (*bench_render) return BenchRender(render_json, render_bench);
     if (*bench_train) return BenchTrain(train_json, train_bench);

@@ -24,8 +24,7 @@ Scenario LoadFor(const CompareRequest& request, const std::string& policy, std::
   std::vector<ScenarioOverride> overrides = request.overrides;
   overrides.push_back({"scheduler.policy", policy, "--policies " + policy});
   if (seed >= 0) overrides.push_back({"scenario.seed", std::to_string(seed), "seed " + std::to_string(seed)});
-  return request.scenario_file.empty() ? LoadPaperScenario(overrides)
-                                       : LoadScenarioFile(request.scenario_file, overrides);
+  return LoadScenarioArgument(request.scenario_file, overrides);
 }
 
 /// Runs scripts/report with `args`; its own messages go to stderr, its confirmation is dropped.

@@ -45,14 +45,19 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   AtomicFile decisions(dir / "decisions.csv");
   std::fprintf(decisions.get(), "%s\n", kDecisionsHeader);
   for (const DecisionRecord& d : sim.decisions()) {
+    // An empty gap: the policy proves no bound (comp3, nearest, threshold, none).
+    char gap_text[32] = "";
+    if (std::isfinite(d.decision.gap)) std::snprintf(gap_text, sizeof(gap_text), "%.9f", d.decision.gap);
+    const std::string gap = gap_text;
     // One row per UAV: the tower it was matched to, or -1.
     for (const UavState& u : sim.uavs()) {
       int tower = -1;
       for (const scheduler::Assignment& a : d.decision.matching) {
         if (a.uav == u.id) tower = a.tower;
       }
-      std::fprintf(decisions.get(), "%d,%.3f,%d,%d,%.9f,%.9f,%.9f\n", d.epoch + 1, d.t_s, u.id, tower,
-                   d.decision.reward, d.decision.r_data, d.decision.r_power);
+      std::fprintf(decisions.get(), "%d,%.3f,%d,%d,%.9f,%.9f,%.9f,%s,%lld,%s,%.6f\n", d.epoch + 1, d.t_s, u.id,
+                   tower, d.decision.reward, d.decision.r_data, d.decision.r_power, d.decision.solver.c_str(),
+                   static_cast<long long>(d.decision.nodes), gap.c_str(), d.wall_s);
     }
   }
   decisions.Commit();
@@ -147,6 +152,7 @@ nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
     collisions.push_back({{"t_s", c.t_s}, {"uavs", {c.uav_a, c.uav_b}}});
   }
   j["uav_collision_events"] = collisions;
+  j["separation_conflicts"] = sim.separation_conflicts();
   ordered_json faults = ordered_json::array();
   for (const NumericalFault& f : sim.numerical_faults()) {
     faults.push_back({{"t_s", f.t_s}, {"uav", f.uav}, {"what", f.what}});

@@ -28,17 +28,6 @@ constexpr int kOverviewHeight = 720;
 // frame cheap to render and encode.
 constexpr int kOnboardWidth = 640;
 constexpr int kOnboardHeight = 480;
-// The overview camera hangs south of the middle of the fleet and above it, looking down at 50 deg,
-// at least this far off; it backs away along its line of sight, up to kMaxZoom times as far, when
-// the fleet does not fit the frame with kFitMargin of the frame's height to spare all round. At
-// the farthest it sees the whole 1.25 km map within its 4 km far plane.
-constexpr double kCameraBackM = 750.0;
-constexpr double kCameraUpM = 900.0;
-constexpr double kMaxZoom = 2.5;
-constexpr double kFitMargin = 0.05;
-// Each frame the camera moves this fraction of the way to where it should be, so it glides
-// rather than jumps (about 10 frames, a third of a video second, to settle).
-constexpr double kGlide = 0.1;
 // The dataset's haze (1.5e-3 per m) would wash out a view across a kilometre; the overview sees
 // through a clearer sky. A UAV's camera, 100 m up, sees the dataset's.
 constexpr double kOverviewHazePerM = 4e-4;
@@ -48,53 +37,17 @@ constexpr double kOverviewHazePerM = 4e-4;
 // kilometre off the macro texture's shades look the same sampled every 31 m.
 constexpr double kOverviewSmokeMergePx = 8.0;
 
-/// The overview camera's aim and distance, carried from frame to frame so that it glides.
-class OverviewCamera {
- public:
-  explicit OverviewCamera(const world::GridMap& map) : centre_(0.5 * map.size_m, 0.5 * map.size_m, 0.0) {}
+std::vector<Eigen::Vector3d> PositionsOf(const std::vector<render::UavPose>& uavs) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(uavs.size());
+  for (const render::UavPose& u : uavs) out.push_back(u.p_W);
+  return out;
+}
 
-  /// Turns `view` towards the middle of the UAVs' extent and backs it off until they all fit.
-  void Follow(const std::vector<render::UavPose>& uavs, render::CameraView* view) {
-    if (!uavs.empty()) {
-      Eigen::AlignedBox3d extent;
-      for (const render::UavPose& u : uavs) extent.extend(u.p_W);
-      Eigen::Vector3d middle = extent.center();
-      middle.z() = 0.0;
-      centre_ += kGlide * (middle - centre_);
-      // Backing off shrinks the fleet towards the frame's centre, so the least zoom that fits is
-      // found by bisection (to a thousandth of the distance).
-      double needed = 1.0;
-      if (!Fits(uavs, needed, view)) {
-        double lo = 1.0, hi = kMaxZoom;
-        for (int k = 0; k < 11; ++k) (Fits(uavs, 0.5 * (lo + hi), view) ? hi : lo) = 0.5 * (lo + hi);
-        needed = hi;
-      }
-      zoom_ += kGlide * (needed - zoom_);
-    }
-    Aim(zoom_, view);
-  }
-
- private:
-  void Aim(double zoom, render::CameraView* view) const {
-    view->pose = render::LookAtCameraPose(centre_ + zoom * Eigen::Vector3d(0.0, -kCameraBackM, kCameraUpM), centre_);
-  }
-  /// Whether every UAV is in the frame, kFitMargin clear of its edges, with the camera at `zoom`.
-  bool Fits(const std::vector<render::UavPose>& uavs, double zoom, render::CameraView* view) const {
-    Aim(zoom, view);
-    const double margin = kFitMargin * view->spec.height;
-    for (const render::UavPose& u : uavs) {
-      const auto pixel = render::ProjectToPixel(view->spec, view->pose, u.p_W);
-      if (!pixel || pixel->x() < margin || pixel->x() > view->spec.width - margin || pixel->y() < margin ||
-          pixel->y() > view->spec.height - margin) {
-        return false;
-      }
-    }
-    return true;
-  }
-
-  Eigen::Vector3d centre_;  ///< where it looks, on the ground [m]
-  double zoom_ = 1.0;       ///< its distance, in multiples of the nearest
-};
+int CountOver(const District& d, const std::vector<render::UavPose>& uavs) {
+  return static_cast<int>(std::count_if(
+      uavs.begin(), uavs.end(), [&](const render::UavPose& u) { return d.Contains(u.p_W); }));
+}
 
 render::MarkerState MarkerStateOf(FlightMode mode) {
   switch (mode) {
@@ -112,10 +65,11 @@ render::MarkerState MarkerStateOf(FlightMode mode) {
 }
 
 /// What is painted over a frame once it is drawn: the onboard camera's clock and caption, or the
-/// overview's UAV markers and HUD.
+/// overview's outline of the district it follows (if any), UAV markers and HUD.
 struct Overlay {
   double t_s = 0.0;
   std::string caption;
+  std::vector<render::ImagePoint> outline;
   std::vector<render::UavMarker> markers;
   render::HudState hud;
 };
@@ -134,6 +88,117 @@ std::string OnboardCaption(int uav, const render::UavPose& pose, FlightMode mode
 
 }  // namespace
 
+bool District::Contains(const Eigen::Vector3d& p_W) const {
+  return p_W.x() >= x0_m && p_W.x() <= x0_m + side_m && p_W.y() >= y0_m && p_W.y() <= y0_m + side_m;
+}
+
+std::string District::Caption(int live) const {
+  char text[128];
+  std::snprintf(text, sizeof text, "district x %.1f-%.1f km, y %.1f-%.1f km: %d of %d UAVs",
+                x0_m / 1000.0, (x0_m + side_m) / 1000.0, y0_m / 1000.0, (y0_m + side_m) / 1000.0,
+                uavs, live);
+  return text;
+}
+
+District BusiestDistrict(const world::GridMap& map, const std::vector<render::UavPose>& uavs,
+                         const District* current) {
+  const double side = std::min(kDistrictM, map.size_m);
+  std::vector<double> corners;
+  for (int k = 0; k * kDistrictStepM + side < map.size_m; ++k)
+    corners.push_back(k * kDistrictStepM);
+  corners.push_back(map.size_m - side);
+  District best;
+  best.uavs = -1;
+  for (double y0 : corners) {
+    for (double x0 : corners) {
+      District d{x0, y0, side, 0};
+      d.uavs = CountOver(d, uavs);
+      if (d.uavs > best.uavs) best = d;
+    }
+  }
+  if (current != nullptr) {
+    District kept = *current;
+    kept.uavs = CountOver(kept, uavs);
+    if (best.uavs <= kept.uavs + std::max<double>(kSwitchUavs, kSwitchShare * kept.uavs))
+      return kept;
+  }
+  return best;
+}
+
+render::CameraSpec OverviewCamera::Spec() {
+  render::CameraSpec spec;
+  spec.width = kOverviewWidth;
+  spec.height = kOverviewHeight;
+  spec.vertical_fov_rad = 50.0 * std::numbers::pi / 180.0;
+  spec.near_m = 2.0;
+  spec.smoke_merge_px = kOverviewSmokeMergePx;
+  spec.coarse_ground = true;
+  return spec;
+}
+
+OverviewCamera::OverviewCamera(const world::GridMap& map)
+    : map_(map), centre_(0.5 * map.size_m, 0.5 * map.size_m, 0.0) {}
+
+void OverviewCamera::Follow(const std::vector<render::UavPose>& uavs, render::CameraView* view) {
+  if (!uavs.empty()) {
+    const std::vector<Eigen::Vector3d> points = PositionsOf(uavs);
+    Eigen::AlignedBox3d extent;
+    for (const Eigen::Vector3d& p : points) extent.extend(p);
+    Eigen::Vector3d middle = extent.center();
+    middle.z() = 0.0;
+    if (Fits(points, middle, district_ ? kReturnZoom : kMaxZoom, view)) {
+      district_.reset();
+      centre_ += kGlide * (middle - centre_);
+      zoom_ += kGlide * (ZoomToFit(points, view) - zoom_);
+    } else {
+      district_ = BusiestDistrict(map_, uavs, district());
+      const District& d = *district_;
+      centre_ += kGlide *
+                 (Eigen::Vector3d(d.x0_m + 0.5 * d.side_m, d.y0_m + 0.5 * d.side_m, 0.0) - centre_);
+      // All of the district, from the ground to the highest UAV, so that the frame stays still
+      // while UAVs cross it.
+      std::vector<Eigen::Vector3d> corners;
+      for (double z : {0.0, std::max(extent.max().z(), 0.0)}) {
+        for (double x : {d.x0_m, d.x0_m + d.side_m}) {
+          for (double y : {d.y0_m, d.y0_m + d.side_m}) corners.emplace_back(x, y, z);
+        }
+      }
+      zoom_ += kGlide * (ZoomToFit(corners, view) - zoom_);
+    }
+  }
+  view->pose = PoseAt(centre_, zoom_);
+}
+
+render::CameraPose OverviewCamera::PoseAt(const Eigen::Vector3d& centre, double zoom) {
+  return render::LookAtCameraPose(centre + zoom * Eigen::Vector3d(0.0, -kCameraBackM, kCameraUpM),
+                                  centre);
+}
+
+bool OverviewCamera::Fits(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& centre,
+                          double zoom, render::CameraView* view) const {
+  view->pose = PoseAt(centre, zoom);
+  const double margin = kFitMargin * view->spec.height;
+  for (const Eigen::Vector3d& p : points) {
+    const auto pixel = render::ProjectToPixel(view->spec, view->pose, p);
+    if (!pixel || pixel->x() < margin || pixel->x() > view->spec.width - margin ||
+        pixel->y() < margin || pixel->y() > view->spec.height - margin) {
+      return false;
+    }
+  }
+  return true;
+}
+
+double OverviewCamera::ZoomToFit(const std::vector<Eigen::Vector3d>& points,
+                                 render::CameraView* view) const {
+  // Backing off shrinks what is filmed towards the frame's centre, so the least zoom that fits is
+  // found by bisection (to a thousandth of the distance).
+  if (Fits(points, centre_, 1.0, view)) return 1.0;
+  double lo = 1.0, hi = kMaxZoom;
+  for (int k = 0; k < 11; ++k)
+    (Fits(points, centre_, 0.5 * (lo + hi), view) ? hi : lo) = 0.5 * (lo + hi);
+  return hi;
+}
+
 RunVideo::RunVideo(const Scenario& scenario)
     : every_(std::llround(kSpeedup / kFps * scenario.simulation.physics_hz)) {}
 
@@ -148,6 +213,7 @@ void RunVideo::Sample(const Simulation& sim) {
     s.modes.push_back(u.mode);
     s.hud.uav_soc.push_back(u.battery.state_of_charge());
     s.hud.uav_charging.push_back(u.mode == FlightMode::kCharging);
+    s.hud.uav_falling.push_back(u.mode == FlightMode::kFalling);
     s.hud.uav_dead.push_back(u.mode == FlightMode::kDead);
   }
   for (const TowerState& t : sim.towers()) s.hud.tower_frames.push_back(t.frames);
@@ -181,12 +247,7 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
     view.spec.width = kOnboardWidth;
     view.spec.height = kOnboardHeight;
   } else {
-    view.spec.width = kOverviewWidth;
-    view.spec.height = kOverviewHeight;
-    view.spec.vertical_fov_rad = 50.0 * std::numbers::pi / 180.0;
-    view.spec.near_m = 2.0;
-    view.spec.smoke_merge_px = kOverviewSmokeMergePx;
-    view.spec.coarse_ground = true;
+    view.spec = OverviewCamera::Spec();
   }
   render::VideoWriter video(file, view.spec.width, view.spec.height, kFps);
   // Every tower's data bar on one scale: the most any tower holds by the end.
@@ -214,6 +275,7 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
     if (onboard) {
       hud.DrawClock(frame.rgb, overlay.t_s, overlay.caption);
     } else {
+      render::DrawOutline(frame.rgb, overlay.outline);
       hud.DrawMarkers(frame.rgb, overlay.markers);
       hud.DrawHud(frame.rgb, overlay.hud);
     }
@@ -254,8 +316,11 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
           OnboardCaption(onboard_uav, self, s.modes[onboard_uav], s.hud.uav_soc[onboard_uav]);
     } else {
       overview.Follow(snapshot.uavs, &view);
-      // From a kilometre away a UAV is under a pixel: a marker shows where each one is.
+      const District* district = overview.district();
+      // From a kilometre away a UAV is under a pixel: a marker shows where each one is (each one
+      // over the district, when the camera follows one).
       for (std::size_t j = 0; j < live.size(); ++j) {
+        if (district != nullptr && !district->Contains(snapshot.uavs[j].p_W)) continue;
         const auto pixel = render::ProjectToPixel(view.spec, view.pose, snapshot.uavs[j].p_W);
         if (pixel) {
           overlay.markers.push_back(
@@ -264,6 +329,22 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
       }
       overlay.hud = s.hud;
       overlay.hud.max_tower_frames = max_frames;
+      if (district != nullptr) {
+        overlay.hud.view = district->Caption(static_cast<int>(live.size()));
+        // Its outline on the ground, while every corner is in front of the camera.
+        for (const auto& [x, y] :
+             {std::pair{0.0, 0.0}, std::pair{1.0, 0.0}, std::pair{1.0, 1.0}, std::pair{0.0, 1.0}}) {
+          const auto pixel =
+              render::ProjectToPixel(view.spec, view.pose,
+                                     Eigen::Vector3d(district->x0_m + x * district->side_m,
+                                                     district->y0_m + y * district->side_m, 0.0));
+          if (!pixel) {
+            overlay.outline.clear();
+            break;
+          }
+          overlay.outline.push_back({pixel->x(), pixel->y()});
+        }
+      }
     }
     if (backend.RenderNext(snapshot, view, {}, &frame)) paint_and_encode(in_flight);
     in_flight = std::move(overlay);

@@ -13,6 +13,7 @@
 
 #include "uavsim/assets/embedded_scenarios.h"
 #include "uavsim/scheduler/policy.h"
+#include "uavsim/world/generators.h"
 
 namespace uavsim::engine {
 namespace {
@@ -20,6 +21,12 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::string_view kBaseName = "paper.toml (built-in)";
 constexpr std::string_view kSetPrefix = "--set ";
+// Sizes a scenario may ask for: far beyond city scale, and small enough that a typo such as
+// fleet.uavs = 1e9 fails at once instead of exhausting memory.
+constexpr std::int64_t kMaxUavs = 100000;
+constexpr std::int64_t kMaxEpochs = 100000;
+constexpr std::int64_t kMaxTowers = 10000;
+constexpr std::int64_t kMaxWaypoints = 10000000;  // 160 MB of table
 
 /// The shortest text that reads back as `x`, so a value just outside a range never prints as
 /// its bound ("100.0000001", not "100").
@@ -206,6 +213,11 @@ class Reader {
                      " is out of range; allowed: [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     }
     return v;
+  }
+
+  std::optional<std::int64_t> OptionalInteger(std::string_view key, std::int64_t lo, std::int64_t hi) {
+    if (!Find(key)) return std::nullopt;
+    return Integer(key, lo, hi);
   }
 
   bool Boolean(std::string_view key) {
@@ -396,7 +408,117 @@ void WriteTable(std::ostream& out, const toml::table& table, const std::string& 
   }
 }
 
-Scenario Build(toml::table&& root) {
+bool FromBase(const toml::node& node) {
+  return node.source().path && *node.source().path == kBaseName;
+}
+
+/// fleet.waypoints_m as the paper gives it, or a generated table (docs/model.md section 2,
+/// "Generated scenarios"). A generated fleet drops the base's table from `root`, so the resolved
+/// scenario names the generator and its sizes, not the paper's table.
+std::vector<std::vector<Eigen::Vector2d>> ReadTrajectories(Reader& r, toml::table& root,
+                                                           const world::GridMap& map, std::uint64_t seed) {
+  const world::Trajectory kind = world::TrajectoryFromName(r.String("fleet.trajectory", world::TrajectoryNames()));
+  const std::optional<std::int64_t> uavs = r.OptionalInteger("fleet.uavs", 1, kMaxUavs);
+  const std::optional<std::int64_t> epochs = r.OptionalInteger("fleet.epochs", 1, kMaxEpochs);
+  const toml::node& table_node = r.Require("fleet.waypoints_m");
+  if (kind != world::Trajectory::kTable) {
+    if (!FromBase(table_node)) {
+      Fail(table_node, "key 'fleet.waypoints_m' is only read with fleet.trajectory = 'table', not '" +
+                           r.String("fleet.trajectory") + "'");
+    }
+    const toml::array* base_rows = table_node.as_array();
+    const int m = static_cast<int>(uavs.value_or(static_cast<std::int64_t>(base_rows->front().as_array()->size())));
+    const int k = static_cast<int>(epochs.value_or(static_cast<std::int64_t>(base_rows->size())));
+    if (static_cast<std::int64_t>(m) * k > kMaxWaypoints) {
+      Fail(*r.Find("fleet.trajectory"), "fleet.uavs x fleet.epochs = " + std::to_string(m) + " x " + std::to_string(k) +
+                                            " waypoints; allowed: at most " + std::to_string(kMaxWaypoints));
+    }
+    toml::table& fleet = *root.get("fleet")->as_table();
+    fleet.erase("waypoints_m");
+    fleet.insert_or_assign("uavs", m);
+    fleet.insert_or_assign("epochs", k);
+    return world::GenerateWaypoints(kind, m, k, map, seed);
+  }
+  const toml::array* rows = table_node.as_array();
+  if (!rows || rows->empty()) {
+    Fail(table_node, "key 'fleet.waypoints_m' must be a non-empty array of rows of [x, y] points");
+  }
+  std::vector<std::vector<Eigen::Vector2d>> table;
+  for (const toml::node& row : *rows) {
+    table.push_back(r.Points(row, "fleet.waypoints_m", map.size_m));
+    if (table.back().size() != table.front().size() || table.back().empty()) {
+      Fail(row, "key 'fleet.waypoints_m': every row must list the same number (>= 1) of UAVs");
+    }
+  }
+  // With a table the sizes are the table's; naming them is allowed when they agree.
+  const auto check = [&](std::string_view key, const std::optional<std::int64_t>& given, size_t actual) {
+    if (given && *given != static_cast<std::int64_t>(actual)) {
+      Fail(*r.Find(key), "key '" + std::string(key) + "' = " + std::to_string(*given) + " disagrees with fleet.waypoints_m (" +
+                             std::to_string(actual) + "); with fleet.trajectory = 'table' the table sets it");
+    }
+  };
+  check("fleet.uavs", uavs, table.front().size());
+  check("fleet.epochs", epochs, table.size());
+  return table;
+}
+
+/// Altitude layers: at most fleet.layers of them, UAV j on layer j mod L (docs/model.md section 2,
+/// "Altitude layers and separation").
+void ReadAltitudeLayers(Reader& r, Scenario& s) {
+  const double altitude = r.Number("fleet.altitude_m", Range::Positive(10000.0));
+  const double spacing = r.Number("fleet.layer_spacing_m", Range::NonNegative(100.0));
+  const int max_layers = static_cast<int>(r.Integer("fleet.layers", 1, 1000));
+  const int m = static_cast<int>(s.plan.waypoints_xy.front().size());
+  const int layers = std::min(m, max_layers);
+  s.airspace.layers = layers;
+  s.airspace.layer_spacing_m = spacing;
+  s.airspace.shared_layers = m > layers;
+  const double lowest = altitude - 0.5 * (layers - 1) * spacing;
+  if (!(lowest > 0.0)) {
+    Fail(r.Require("fleet.altitude_m"),
+         "fleet.altitude_m = " + ShortestText(altitude) + " with " + std::to_string(layers) +
+             " layers of fleet.layer_spacing_m = " + ShortestText(spacing) + " puts the lowest layer at " +
+             ShortestText(lowest) + " m, below the ground; allowed: altitude_m > (layers - 1) / 2 * layer_spacing_m = " +
+             ShortestText(0.5 * (layers - 1) * spacing));
+  }
+  for (int j = 0; j < m; ++j) {
+    s.plan.altitude_m.push_back(altitude + ((j % layers) - 0.5 * (layers - 1)) * spacing);
+  }
+}
+
+/// towers.positions_m as given, or a generated layout over the area the trajectories cover.
+std::vector<Eigen::Vector2d> ReadTowerPositions(Reader& r, toml::table& root, const world::GridMap& map,
+                                                const std::vector<std::vector<Eigen::Vector2d>>& waypoints) {
+  const world::TowerLayout layout = world::TowerLayoutFromName(r.String("towers.layout", world::TowerLayoutNames()));
+  const std::optional<std::int64_t> count = r.OptionalInteger("towers.count", 1, kMaxTowers);
+  const toml::node& positions = r.Require("towers.positions_m");
+  if (layout == world::TowerLayout::kPositions) {
+    const std::vector<Eigen::Vector2d> xy = r.Points(positions, "towers.positions_m", map.size_m);
+    if (count && *count != static_cast<std::int64_t>(xy.size())) {
+      Fail(*r.Find("towers.count"), "key 'towers.count' = " + std::to_string(*count) +
+                                        " disagrees with towers.positions_m (" + std::to_string(xy.size()) +
+                                        "); with towers.layout = 'positions' the list sets it");
+    }
+    return xy;
+  }
+  if (!FromBase(positions)) {
+    Fail(positions, "key 'towers.positions_m' is only read with towers.layout = 'positions', not '" +
+                        r.String("towers.layout") + "'");
+  }
+  const int n = static_cast<int>(count.value_or(static_cast<std::int64_t>(positions.as_array()->size())));
+  toml::table& towers = *root.get("towers")->as_table();
+  towers.erase("positions_m");
+  towers.insert_or_assign("count", n);
+  // The area the trajectories cover, at least a region wide each way (a lawnmower of one epoch
+  // covers a line), inside the map.
+  auto [lo, hi] = world::CoveredArea(waypoints);
+  const Eigen::Vector2d pad = ((Eigen::Vector2d::Constant(map.region_size_m()) - (hi - lo)) / 2).cwiseMax(0.0);
+  lo = (lo - pad).cwiseMax(0.0);
+  hi = (hi + pad).cwiseMin(map.size_m);
+  return world::LayOutTowers(layout, n, lo, hi);
+}
+
+Scenario Build(toml::table& root) {
   Reader r(root);
   Scenario s;
   s.name = r.String("scenario.name");
@@ -424,6 +546,13 @@ Scenario Build(toml::table&& root) {
   s.map.size_m = r.Number("map.size_m", Range::Positive(1e6));
   s.map.regions_per_side = static_cast<int>(r.Integer("map.regions_per_side", 1, 1000));
 
+  s.plan.epoch_s = r.Number("fleet.epoch_s", Range::Positive(1e6));
+  s.cruise_speed_mps = r.Number("fleet.cruise_speed_mps", Range::Positive(100.0));
+  s.eta_u = r.Number("fleet.eta_u", Range{0.0, 1.0, false, true});
+  s.initial_soc = r.Number("fleet.initial_soc", Range{0.0, 1.0, false, true});
+  s.plan.waypoints_xy = ReadTrajectories(r, root, s.map, s.seed);
+  ReadAltitudeLayers(r, s);
+
   world::TowerSpec tower;
   tower.height_m = r.Number("towers.height_m", Range::Positive(1000.0));
   tower.mast_width_m = r.Number("towers.mast_width_m", Range::Positive(100.0));
@@ -431,43 +560,11 @@ Scenario Build(toml::table&& root) {
   tower.panel_size_m = r.Number("towers.panel_size_m", Range::Positive(50.0));
   tower.tx_power_w = r.Number("towers.tx_power_w", Range::NonNegative(1e6));
   tower.eta_t = r.Number("towers.eta_t", Range{0.0, 1.0, false, true});
-  const std::vector<Eigen::Vector2d> tower_xy =
-      r.Points(r.Require("towers.positions_m"), "towers.positions_m", s.map.size_m);
+  const std::vector<Eigen::Vector2d> tower_xy = ReadTowerPositions(r, root, s.map, s.plan.waypoints_xy);
   for (size_t i = 0; i < tower_xy.size(); ++i) {
     tower.id = static_cast<int>(i);
     tower.base_xy_m = tower_xy[i];
     s.towers.push_back(tower);
-  }
-
-  s.plan.epoch_s = r.Number("fleet.epoch_s", Range::Positive(1e6));
-  s.cruise_speed_mps = r.Number("fleet.cruise_speed_mps", Range::Positive(100.0));
-  const double altitude = r.Number("fleet.altitude_m", Range::Positive(10000.0));
-  const double spacing = r.Number("fleet.layer_spacing_m", Range::NonNegative(100.0));
-  s.eta_u = r.Number("fleet.eta_u", Range{0.0, 1.0, false, true});
-  s.initial_soc = r.Number("fleet.initial_soc", Range{0.0, 1.0, false, true});
-  const toml::node& table_node = r.Require("fleet.waypoints_m");
-  const toml::array* rows = table_node.as_array();
-  if (!rows || rows->empty()) {
-    Fail(table_node, "key 'fleet.waypoints_m' must be a non-empty array of rows of [x, y] points");
-  }
-  for (const toml::node& row : *rows) {
-    s.plan.waypoints_xy.push_back(r.Points(row, "fleet.waypoints_m", s.map.size_m));
-    if (s.plan.waypoints_xy.back().size() != s.plan.waypoints_xy.front().size() ||
-        s.plan.waypoints_xy.back().empty()) {
-      Fail(row, "key 'fleet.waypoints_m': every row must list the same number (>= 1) of UAVs");
-    }
-  }
-  const int m = s.plan.uavs();
-  for (int j = 0; j < m; ++j) {
-    const double h = altitude + (j - 0.5 * (m - 1)) * spacing;
-    if (!(h > 0.0)) {
-      Fail(r.Require("fleet.altitude_m"),
-           "fleet.altitude_m = " + ShortestText(altitude) + " with fleet.layer_spacing_m = " + ShortestText(spacing) +
-               " puts UAV " + std::to_string(j) + " at " + ShortestText(h) +
-               " m, below the ground; allowed: altitude_m > (M - 1) / 2 * layer_spacing_m = " +
-               ShortestText(0.5 * (m - 1) * spacing));
-    }
-    s.plan.altitude_m.push_back(h);
   }
 
   vehicles::QuadrotorSpec& a = s.airframe;
@@ -544,6 +641,7 @@ Scenario Build(toml::table&& root) {
   if (s.scheduling.policy == "exact" && !s.scheduling.epsilon) {
     Fail(r.Require("scheduler.policy"), "scheduler.policy 'exact' needs scheduler.epsilon (--epsilon E)");
   }
+  s.scheduling.time_budget_s = r.Number("scheduler.time_budget_s", Range::Positive(3600.0));
   s.tower_record_period_s = r.Number("simulation.tower_record_period_s", Range::Positive(1e6));
 
   const double epoch_ticks = s.plan.epoch_s * sim.physics_hz;
@@ -570,7 +668,7 @@ Scenario Load(std::optional<std::pair<std::string, std::string>> file,
   toml::table root = ParseToml(assets::PaperScenarioToml(), std::string(kBaseName));
   if (file) Merge(root, ParseToml(file->first, file->second), "");
   for (const ScenarioOverride& o : overrides) ApplyOverride(root, o);
-  return Build(std::move(root));
+  return Build(root);
 }
 
 }  // namespace
@@ -585,6 +683,25 @@ ScenarioOverride ParseOverride(const std::string& text) {
 
 Scenario LoadPaperScenario(const std::vector<ScenarioOverride>& overrides) {
   return Load(std::nullopt, overrides);
+}
+
+std::vector<std::string> BuiltinScenarioNames() { return {"paper", "city"}; }
+
+Scenario LoadBuiltinScenario(const std::string& name, const std::vector<ScenarioOverride>& overrides) {
+  if (name == "paper") return LoadPaperScenario(overrides);
+  if (name == "city") return Load(std::make_pair(std::string(assets::CityScenarioToml()), "city.toml (built-in)"), overrides);
+  std::string names;
+  for (const std::string& n : BuiltinScenarioNames()) names += (names.empty() ? "" : ", ") + n;
+  throw ScenarioError("no built-in scenario '" + name + "'; built-in: " + names);
+}
+
+Scenario LoadScenarioArgument(const std::string& arg, const std::vector<ScenarioOverride>& overrides) {
+  if (arg.empty()) return LoadPaperScenario(overrides);
+  const auto names = BuiltinScenarioNames();
+  if (std::find(names.begin(), names.end(), arg) != names.end() && !std::filesystem::exists(arg)) {
+    return LoadBuiltinScenario(arg, overrides);
+  }
+  return LoadScenarioFile(arg, overrides);
 }
 
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,

@@ -1,6 +1,7 @@
 #include "uavsim/engine/simulation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "uavsim/engine/physics_world.h"
@@ -41,7 +42,7 @@ std::unique_ptr<scheduler::Policy> MakeRunPolicy(const Scenario& s) {
   if (s.scheduling.policy == "none") return nullptr;
   return scheduler::MakePolicy(s.scheduling.policy,
                                s.scheduling.epsilon.value_or(scheduler::kPolicyDefaultEpsilon),
-                               s.scheduling.reward, s.seed);
+                               s.scheduling.reward, s.seed, s.scheduling.time_budget_s);
 }
 
 }  // namespace
@@ -182,11 +183,17 @@ void Simulation::BeginEpoch(int epoch) {
   record.t_s = time_s();
   record.state = Snapshot(epoch);
   if (policy_) {
+    // Timed for the record only: the decision itself depends on the state alone.
+    const auto start = std::chrono::steady_clock::now();
     record.decision = policy_->Decide(record.state);
+    record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   } else {
     const scheduler::RewardTerms r = scheduler::Reward(
         record.state, scheduler::Predict(record.state, {}), kObjectiveEpsilon, scheduler::RewardKind::kNormalized);
-    record.decision = {{}, r.reward, r.r_data, r.r_power};
+    record.decision.reward = r.reward;
+    record.decision.r_data = r.r_data;
+    record.decision.r_power = r.r_power;
+    record.decision.solver = "none";
   }
   for (const scheduler::Assignment& a : record.decision.matching) {
     UavState& uav = uavs_[a.uav];
@@ -209,11 +216,19 @@ Eigen::Vector3d Simulation::PanelTop(const ChargingTrip& trip) const {
 }
 
 Eigen::Vector3d Simulation::ApproachPoint(const UavState& uav) const {
-  // Each UAV approaches at its own height, its survey layer's offset above the lowest layer, so
-  // two trips crossing on their way to or from towers never share an altitude; all of them stay
-  // below the survey layers, so no trip crosses a surveying UAV's altitude near a tower.
-  const std::vector<double>& layers = scenario_.plan.altitude_m;
-  const double offset_m = layers[uav.id] - *std::min_element(layers.begin(), layers.end());
+  // With a layer each, a UAV approaches at its own height, its survey layer's offset above the
+  // lowest layer, so two trips crossing on their way to or from towers never share an altitude;
+  // all of them stay below the survey layers, so no trip crosses a surveying UAV's altitude near a
+  // tower. With shared layers, two UAVs bound for one tower may share a layer but never a panel,
+  // so each panel has its own approach height, a layer spacing above the previous panel's
+  // (docs/model.md section 2, "Altitude layers and separation").
+  double offset_m = 0.0;
+  if (scenario_.airspace.shared_layers) {
+    offset_m = uav.trip.panel * scenario_.airspace.layer_spacing_m;
+  } else {
+    const std::vector<double>& layers = scenario_.plan.altitude_m;
+    offset_m = layers[uav.id] - *std::min_element(layers.begin(), layers.end());
+  }
   return PanelTop(uav.trip) + Eigen::Vector3d(0, 0, scenario_.charging.approach_height_m + offset_m);
 }
 
@@ -311,12 +326,27 @@ void Simulation::Survey(UavState& uav) {
   uav.last_content_s = t;
 }
 
+const std::vector<Eigen::Vector2d>* Simulation::SeparationSteering() {
+  if (!scenario_.airspace.shared_layers) return nullptr;
+  separation_input_.resize(uavs_.size());
+  for (const UavState& uav : uavs_) {
+    // A UAV on the vertical leg above its panel keeps its column: the others steer around it.
+    const bool vertical_leg = uav.trip.phase == TripPhase::kDescending || uav.trip.phase == TripPhase::kClimbing;
+    separation_input_[uav.id] = {uav.body.p_W, uav.body.v_W, MotorsRunning(uav.mode), !vertical_leg};
+  }
+  const std::vector<Eigen::Vector2d>& steer = separation_.Steer(separation_input_);
+  separation_conflicts_ += separation_.conflicts();
+  return &steer;
+}
+
 void Simulation::ControlTick() {
   const int epoch = scenario_.plan.EpochAt(time_s());
+  const std::vector<Eigen::Vector2d>* steer = SeparationSteering();
   for (UavState& uav : uavs_) {
     if (uav.trip.phase == TripPhase::kOnPanel && time_s() >= uav.trip.depart_s) TakeOff(uav);
     if (!MotorsRunning(uav.mode)) continue;
-    const vehicles::FlightTarget target = TripTarget(uav, epoch);
+    vehicles::FlightTarget target = TripTarget(uav, epoch);
+    if (steer) target.steer_W = (*steer)[uav.id];
     rotors_[uav.id].Command(controller_.Update(target, uav.body, uav.control));
     if (uav.mode == FlightMode::kSurvey) Survey(uav);
   }

@@ -351,7 +351,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
     }
   }
 
-  // Held-out set: random region states (a fresh draw every kRendersPerDraw renders), poses over a
+  // Held-out set: random region states (a fresh draw every renders_per_draw renders), poses over a
   // random region of the state still wanted; a frame is kept under the class its pixels give, if
   // that class still wants frames. The run's own town, as the towers watch one town, but fires and
   // smoke of their own (other seeds) in random regions: a model that learnt which places burnt in
@@ -360,10 +360,14 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
   if (want > 0) {
     for (const char* cls : {"default", "smoke", "fire"}) fs::create_directories(dir / "test" / cls);
     Rng rng{Mix(r.seed, 3)};
+    // A draw serves kRendersPerDraw renders per 100 regions of the map: 24 on the paper's map,
+    // 2,400 on the city's 10,000 regions, whose scene takes seconds to build and whose one draw
+    // already holds thousands of regions of each state (docs/rendering.md, "At city scale").
     constexpr int kRendersPerDraw = 24;
+    const int renders_per_draw = kRendersPerDraw * std::max(1, r.map.region_count() / 100);
     const long max_renders = 200L * 3 * want + 1000;
     std::vector<RegionState> states(static_cast<size_t>(r.map.region_count()));
-    int draw = 0, since_draw = kRendersPerDraw;
+    int draw = 0, since_draw = renders_per_draw;
     auto Missing = [&] {
       for (int s = 0; s < 3; ++s)
         if (summary.test_per_class[s] < want) return true;
@@ -387,7 +391,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       if (summary.test_renders >= max_renders)
         throw std::runtime_error("WriteDataset: could not fill the test set after " +
                                  std::to_string(summary.test_renders) + " renders");
-      if (since_draw >= kRendersPerDraw) {
+      if (since_draw >= renders_per_draw) {
         for (auto& s : states) s = static_cast<RegionState>(rng.Below(3));
         backend.SetScene(BuildScene(r, builder, states, layout_seed, Mix(r.seed, 5 + draw)));
         ++draw;
@@ -400,7 +404,7 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
       for (int i = 0; i < static_cast<int>(states.size()); ++i)
         if (static_cast<int>(states[i]) == target) candidates.push_back(i);
       if (candidates.empty()) {
-        since_draw = kRendersPerDraw;  // none of that state in this draw: draw again
+        since_draw = renders_per_draw;  // none of that state in this draw: draw again
         ++summary.test_renders;
         continue;
       }

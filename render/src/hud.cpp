@@ -6,6 +6,7 @@
 #include FT_FREETYPE_H
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -115,6 +116,43 @@ void FillRing(RgbImage& image, double cu, double cv, double r0, double r1, Rgb c
   }
 }
 
+/// Blends `colour` at opacity `alpha` over the pixels within `half_width` of the segment from `a`
+/// to `b` [pixels], each by the share of its 4 x 4 samples that near.
+void FillSegment(RgbImage& image, ImagePoint a, ImagePoint b, double half_width, Rgb colour,
+                 double alpha) {
+  constexpr int kSamples = 4;
+  const int full = static_cast<int>(std::lround(std::clamp(alpha, 0.0, 1.0) * 255));
+  const double du = b.u - a.u, dv = b.v - a.v, length2 = du * du + dv * dv;
+  const int j0 = std::max(0, static_cast<int>(std::floor(std::min(a.v, b.v) - half_width)));
+  const int j1 =
+      std::min(image.height, static_cast<int>(std::ceil(std::max(a.v, b.v) + half_width)) + 1);
+  for (int j = j0; j < j1; ++j) {
+    // Only the columns that the segment's stretch over rows [j - half_width, j + 1 + half_width]
+    // reaches, so that a long slanting edge costs its length, not its bounding box.
+    double t0 = 0.0, t1 = 1.0;
+    if (dv != 0.0) {
+      t0 = std::clamp((j - half_width - a.v) / dv, 0.0, 1.0);
+      t1 = std::clamp((j + 1 + half_width - a.v) / dv, 0.0, 1.0);
+    }
+    const double u0 = a.u + t0 * du, u1 = a.u + t1 * du;
+    const int i0 = std::max(0, static_cast<int>(std::floor(std::min(u0, u1) - half_width)));
+    const int i1 =
+        std::min(image.width, static_cast<int>(std::ceil(std::max(u0, u1) + half_width)) + 1);
+    for (int i = i0; i < i1; ++i) {
+      int hits = 0;
+      for (int sj = 0; sj < kSamples; ++sj) {
+        for (int si = 0; si < kSamples; ++si) {
+          const double pu = i + (si + 0.5) / kSamples - a.u, pv = j + (sj + 0.5) / kSamples - a.v;
+          const double t = length2 > 0 ? std::clamp((pu * du + pv * dv) / length2, 0.0, 1.0) : 0.0;
+          const double eu = pu - t * du, ev = pv - t * dv;
+          hits += eu * eu + ev * ev <= half_width * half_width;
+        }
+      }
+      if (hits > 0) BlendPixel(image, i, j, colour, full * hits / (kSamples * kSamples));
+    }
+  }
+}
+
 Rgb MarkerColour(MarkerState state) {
   switch (state) {
     case MarkerState::kOnPanel:
@@ -125,6 +163,22 @@ Rgb MarkerColour(MarkerState state) {
       break;
   }
   return kMarkerFlying;
+}
+
+/// A count of frames as the HUD prints it: whole frames, NaN and negatives as 0.
+std::string FrameCount(double frames) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f", std::isfinite(frames) ? std::max(frames, 0.0) : 0.0);
+  return text;
+}
+
+/// A data bar in the rectangle: the dark track, filled from the left by `frames` of `full`
+/// (clamped; empty without a scale, `full` at most 0).
+void DrawDataBar(RgbImage& image, int x, int y, int w, int h, double frames, double full) {
+  FillRect(image, x, y, w, h, kTrack, kTrackAlpha);
+  const double fraction =
+      full > 0 && std::isfinite(frames) ? std::clamp(frames / full, 0.0, 1.0) : 0.0;
+  FillRect(image, x, y, static_cast<int>(std::lround(w * fraction)), h, kDataBlue, 1.0);
 }
 
 std::string FreeTypeReason(FT_Error error) {
@@ -138,6 +192,29 @@ Rgb BatteryColour(double soc) {
   if (soc > 0.5) return kBatteryGreen;
   if (soc >= 0.2) return kBatteryAmber;
   return kBatteryRed;  // and NaN
+}
+
+int ChargeBin(double soc) {
+  if (std::isnan(soc)) return 0;
+  return std::min(kChargeBins - 1, static_cast<int>(std::clamp(soc, 0.0, 1.0) * kChargeBins));
+}
+
+void DrawOutline(RgbImage& image, const std::vector<ImagePoint>& corners) {
+  CheckImage(image);
+  // Farther than this off the image a corner is no district's corner on screen; the limit also
+  // keeps the pixel arithmetic far from integer overflow.
+  const double reach = 4.0 * std::max(image.width, image.height);
+  for (const ImagePoint& c : corners) {
+    if (!(std::abs(c.u) < reach && std::abs(c.v) < reach)) return;  // NaN included
+  }
+  const double scale = std::min(image.width / kDesignWidth, image.height / kDesignHeight);
+  const double half = 0.5 * std::max(kOutlinePx * scale, 1.0), outline = std::max(scale, 1.0);
+  const std::size_t n = corners.size();
+  // The dark line all round first, so that the light one is unbroken where edges meet.
+  for (std::size_t k = 0; n > 1 && k < n; ++k)
+    FillSegment(image, corners[k], corners[(k + 1) % n], half + outline, kPanel, 0.6);
+  for (std::size_t k = 0; n > 1 && k < n; ++k)
+    FillSegment(image, corners[k], corners[(k + 1) % n], half, kOutlineColour, 1.0);
 }
 
 std::string FormatClock(double t_s) {
@@ -366,25 +443,34 @@ void Hud::DrawText(RgbImage& image, int x, int y, const std::string& text, int p
   }
 }
 
-int Hud::DrawClockPanel(RgbImage& image, double t_s, const std::string& caption, double scale) {
+int Hud::DrawClockPanel(RgbImage& image, double t_s, const std::vector<std::string>& captions,
+                        double scale) {
   const int margin = ScaledPx(16, scale), pad = ScaledPx(10, scale);
   const std::string clock = FormatClock(t_s);
   const int clock_px = ScaledFontPx(30, scale), caption_px = ScaledFontPx(18, scale);
   const TextExtent clock_box = MeasureText(clock, clock_px, HudFont::kMono);
-  const TextExtent caption_box = MeasureText(caption, caption_px);
   const int line_gap = ScaledPx(4, scale);
-  const int panel_h = pad + clock_box.height + line_gap + caption_box.height + pad;
-  FillRect(image, margin, margin, std::max(clock_box.width, caption_box.width) + 2 * pad, panel_h,
-           kPanel, kPanelAlpha);
+  int panel_w = clock_box.width, panel_h = pad + clock_box.height + pad;
+  std::vector<TextExtent> boxes;
+  for (const std::string& caption : captions) {
+    boxes.push_back(MeasureText(caption, caption_px));
+    panel_w = std::max(panel_w, boxes.back().width);
+    panel_h += line_gap + boxes.back().height;
+  }
+  FillRect(image, margin, margin, panel_w + 2 * pad, panel_h, kPanel, kPanelAlpha);
   DrawText(image, margin + pad, margin + pad, clock, clock_px, kTextWhite, HudFont::kMono);
-  DrawText(image, margin + pad, margin + pad + clock_box.height + line_gap, caption, caption_px,
-           kTextSoft);
+  int y = margin + pad + clock_box.height;
+  for (std::size_t k = 0; k < captions.size(); ++k) {
+    y += line_gap;
+    DrawText(image, margin + pad, y, captions[k], caption_px, kTextSoft);
+    y += boxes[k].height;
+  }
   return panel_h;
 }
 
 void Hud::DrawClock(RgbImage& image, double t_s, const std::string& caption) {
   CheckImage(image);
-  DrawClockPanel(image, t_s, caption, image.height / kDesignHeight);
+  DrawClockPanel(image, t_s, {caption}, image.height / kDesignHeight);
 }
 
 void Hud::DrawMarkers(RgbImage& image, const std::vector<UavMarker>& markers) {
@@ -419,117 +505,243 @@ void Hud::DrawMarkers(RgbImage& image, const std::vector<UavMarker>& markers) {
 void Hud::DrawHud(RgbImage& image, const HudState& state) {
   CheckImage(image);
   const std::size_t uavs = state.uav_soc.size();
-  if (state.uav_charging.size() != uavs || state.uav_dead.size() != uavs) {
+  if (state.uav_charging.size() != uavs || state.uav_falling.size() != uavs ||
+      state.uav_dead.size() != uavs) {
     throw std::invalid_argument("HUD: per-UAV vectors differ in length: uav_soc " +
                                 std::to_string(uavs) + ", uav_charging " +
-                                std::to_string(state.uav_charging.size()) + ", uav_dead " +
+                                std::to_string(state.uav_charging.size()) + ", uav_falling " +
+                                std::to_string(state.uav_falling.size()) + ", uav_dead " +
                                 std::to_string(state.uav_dead.size()));
   }
   // Design sizes (for 1280 x 720) scaled by the tighter of the two axes, so nothing outgrows a
   // narrow or short image.
   const double scale = std::min(image.width / kDesignWidth, image.height / kDesignHeight);
+
+  // Clock and policy, top left, and what the camera shows.
+  std::vector<std::string> captions = {"policy: " + state.policy};
+  if (!state.view.empty()) captions.push_back(state.view);
+  const int clock_panel_h = DrawClockPanel(image, state.t_s, captions, scale);
+
+  // The UAVs down the left below the clock, the towers at the bottom right.
+  const int top = ScaledPx(16, scale) + clock_panel_h + ScaledPx(12, scale);
+  if (uavs > static_cast<std::size_t>(kMostUavRows)) {
+    DrawFleetSummary(image, state, top, scale);
+  } else if (uavs > 0) {
+    DrawBatteryRows(image, state, top, scale);
+  }
+  const std::size_t towers = state.tower_frames.size();
+  if (towers > static_cast<std::size_t>(kMostTowerRows)) {
+    DrawTowerSummary(image, state, scale);
+  } else if (towers > 0) {
+    DrawTowerRows(image, state, scale);
+  }
+}
+
+void Hud::DrawBatteryRows(RgbImage& image, const HudState& state, int top, double scale) {
   auto px = [scale](double design) { return ScaledPx(design, scale); };
   auto font_px = [scale](double design) { return ScaledFontPx(design, scale); };
   const int margin = px(16), pad = px(10), gap = px(8);
-
-  // Clock and policy, top left.
-  const int clock_panel_h = DrawClockPanel(image, state.t_s, "policy: " + state.policy, scale);
-
   const int title_px = font_px(15);
-
-  // Battery bars, down the left below the clock; rows shrink to fit a large fleet.
-  if (uavs > 0) {
-    const int n = static_cast<int>(uavs);
-    const int top = margin + clock_panel_h + px(12);
-    const std::string title = "Battery";
-    const TextExtent title_box = MeasureText(title, title_px);
-    const int rows_h = image.height - margin - top - 2 * pad - title_box.height - gap;
-    const int row_h = std::clamp(rows_h / n, 1, px(28));
-    const int label_px = std::max(kMinFontPx, std::min(font_px(15), row_h * 3 / 4));
-    const int label_w = MeasureText("UAV " + std::to_string(n - 1), label_px).width;
-    const int value_w = std::max(MeasureText("100 %", label_px, HudFont::kMono).width,
-                                 MeasureText("dead", label_px, HudFont::kMono).width);
-    const int bar_w = px(150), bar_h = std::max(1, row_h / 2);
-    const int mark_h = std::max(1, row_h * 4 / 5), mark_w = std::max(1, mark_h * 3 / 5);
-    const int x_label = margin + pad;
-    const int x_bar = x_label + label_w + gap;
-    const int x_value = x_bar + bar_w + gap;
-    const int x_mark = x_value + value_w + gap;
-    const int panel_w = std::max(x_mark + mark_w + pad - margin, title_box.width + 2 * pad);
-    FillRect(image, margin, top, panel_w, 2 * pad + title_box.height + gap + n * row_h, kPanel,
-             kPanelAlpha);
-    DrawText(image, x_label, top + pad, title, title_px, kTextSoft);
-    for (int i = 0; i < n; ++i) {
-      const int row_y = top + pad + title_box.height + gap + i * row_h;
-      const bool dead = state.uav_dead[i];
-      const Rgb text_colour = dead ? kDeadGrey : kTextWhite;
-      const std::string label = "UAV " + std::to_string(i);
-      const TextExtent label_box = MeasureText(label, label_px);
-      DrawText(image, x_label, row_y + (row_h - label_box.height) / 2, label, label_px,
-               text_colour);
-      DrawBatteryBar(image, x_bar, row_y + (row_h - bar_h) / 2, bar_w, bar_h, state.uav_soc[i],
-                     dead);
-      const double soc =
-          std::isnan(state.uav_soc[i]) ? 0.0 : std::clamp(state.uav_soc[i], 0.0, 1.0);
-      char percent[16];
-      std::snprintf(percent, sizeof percent, "%3d %%", static_cast<int>(std::lround(soc * 100)));
-      const std::string value = dead ? "dead" : percent;
-      DrawText(image, x_value, row_y + (row_h - label_box.height) / 2, value, label_px, text_colour,
-               HudFont::kMono);
-      if (!dead && state.uav_charging[i]) {
-        DrawChargingMark(image, x_mark, row_y + (row_h - mark_h) / 2, mark_w, mark_h);
-      }
+  // Rows shrink to fit the fleet.
+  const int n = static_cast<int>(state.uav_soc.size());
+  const std::string title = "Battery";
+  const TextExtent title_box = MeasureText(title, title_px);
+  const int rows_h = image.height - margin - top - 2 * pad - title_box.height - gap;
+  const int row_h = std::clamp(rows_h / n, 1, px(28));
+  const int label_px = std::max(kMinFontPx, std::min(font_px(15), row_h * 3 / 4));
+  const int label_w = MeasureText("UAV " + std::to_string(n - 1), label_px).width;
+  const int value_w = std::max(MeasureText("100 %", label_px, HudFont::kMono).width,
+                               MeasureText("dead", label_px, HudFont::kMono).width);
+  const int bar_w = px(150), bar_h = std::max(1, row_h / 2);
+  const int mark_h = std::max(1, row_h * 4 / 5), mark_w = std::max(1, mark_h * 3 / 5);
+  const int x_label = margin + pad;
+  const int x_bar = x_label + label_w + gap;
+  const int x_value = x_bar + bar_w + gap;
+  const int x_mark = x_value + value_w + gap;
+  const int panel_w = std::max(x_mark + mark_w + pad - margin, title_box.width + 2 * pad);
+  FillRect(image, margin, top, panel_w, 2 * pad + title_box.height + gap + n * row_h, kPanel,
+           kPanelAlpha);
+  DrawText(image, x_label, top + pad, title, title_px, kTextSoft);
+  for (int i = 0; i < n; ++i) {
+    const int row_y = top + pad + title_box.height + gap + i * row_h;
+    const bool dead = state.uav_dead[i];
+    const Rgb text_colour = dead ? kDeadGrey : kTextWhite;
+    const std::string label = "UAV " + std::to_string(i);
+    const TextExtent label_box = MeasureText(label, label_px);
+    DrawText(image, x_label, row_y + (row_h - label_box.height) / 2, label, label_px, text_colour);
+    DrawBatteryBar(image, x_bar, row_y + (row_h - bar_h) / 2, bar_w, bar_h, state.uav_soc[i], dead);
+    const double soc = std::isnan(state.uav_soc[i]) ? 0.0 : std::clamp(state.uav_soc[i], 0.0, 1.0);
+    char percent[16];
+    std::snprintf(percent, sizeof percent, "%3d %%", static_cast<int>(std::lround(soc * 100)));
+    const std::string value = dead ? "dead" : percent;
+    DrawText(image, x_value, row_y + (row_h - label_box.height) / 2, value, label_px, text_colour,
+             HudFont::kMono);
+    if (!dead && state.uav_charging[i]) {
+      DrawChargingMark(image, x_mark, row_y + (row_h - mark_h) / 2, mark_w, mark_h);
     }
   }
+}
 
-  // Data bars, bottom right: frames each tower holds, against the run's scale.
-  if (!state.tower_frames.empty()) {
-    const int n = static_cast<int>(state.tower_frames.size());
-    const std::string title = "Frames at towers";
-    const TextExtent title_box = MeasureText(title, title_px);
-    // At most half the image's height.
-    const int row_h =
-        std::clamp((image.height / 2 - 2 * pad - title_box.height - gap) / n, 1, px(28));
-    const int label_px = std::max(kMinFontPx, std::min(font_px(15), row_h * 3 / 4));
-    const int label_w = MeasureText("Tower " + std::to_string(n - 1), label_px).width;
-    std::vector<std::string> counts;
-    int count_w = 0;
-    for (double frames : state.tower_frames) {
-      char text[32];
-      std::snprintf(text, sizeof text, "%.0f", std::isfinite(frames) ? std::max(frames, 0.0) : 0.0);
-      counts.emplace_back(text);
-      count_w = std::max(count_w, MeasureText(text, label_px, HudFont::kMono).width);
+// The fleet in a panel as tall as the paper's ten rows of batteries: a title, one line of counts
+// and a column per tenth of charge, its height the share of the fullest column, its count above
+// it, in the battery colour of its middle (two red, three amber, five green).
+void Hud::DrawFleetSummary(RgbImage& image, const HudState& state, int top, double scale) {
+  auto px = [scale](double design) { return ScaledPx(design, scale); };
+  auto font_px = [scale](double design) { return ScaledFontPx(design, scale); };
+  const int margin = px(16), pad = px(10), gap = px(8);
+  const int text_px = font_px(15), small_px = font_px(12);
+  int alive = 0, charging = 0, falling = 0, dead = 0;
+  std::array<int, kChargeBins> bins{};
+  for (std::size_t i = 0; i < state.uav_soc.size(); ++i) {
+    if (state.uav_dead[i]) {
+      ++dead;
+      continue;
     }
-    const int bar_w = px(200), bar_h = std::max(1, row_h / 2);
-    const int panel_w =
-        std::max(pad + label_w + gap + bar_w + gap + count_w + pad, title_box.width + 2 * pad);
-    const int panel_h = 2 * pad + title_box.height + gap + n * row_h;
-    const int panel_x = image.width - margin - panel_w;
-    const int panel_y = image.height - margin - panel_h;
-    FillRect(image, panel_x, panel_y, panel_w, panel_h, kPanel, kPanelAlpha);
-    DrawText(image, panel_x + pad, panel_y + pad, title, title_px, kTextSoft);
-    const int x_label = panel_x + pad;
-    const int x_bar = x_label + label_w + gap;
-    const int x_count = x_bar + bar_w + gap;
-    for (int i = 0; i < n; ++i) {
-      const int row_y = panel_y + pad + title_box.height + gap + i * row_h;
-      const std::string label = "Tower " + std::to_string(i);
-      const TextExtent label_box = MeasureText(label, label_px);
-      const int text_y = row_y + (row_h - label_box.height) / 2;
-      DrawText(image, x_label, text_y, label, label_px, kTextWhite);
-      const int bar_y = row_y + (row_h - bar_h) / 2;
-      FillRect(image, x_bar, bar_y, bar_w, bar_h, kTrack, kTrackAlpha);
-      const double frames = state.tower_frames[i];
-      const double fraction = state.max_tower_frames > 0 && std::isfinite(frames)
-                                  ? std::clamp(frames / state.max_tower_frames, 0.0, 1.0)
-                                  : 0.0;
-      FillRect(image, x_bar, bar_y, static_cast<int>(std::lround(bar_w * fraction)), bar_h,
-               kDataBlue, 1.0);
-      // Counts right-aligned, so their digits line up.
-      const int width = MeasureText(counts[i], label_px, HudFont::kMono).width;
-      DrawText(image, x_count + count_w - width, text_y, counts[i], label_px, kTextWhite,
-               HudFont::kMono);
-    }
+    ++alive;
+    charging += state.uav_charging[i];
+    falling += state.uav_falling[i];
+    ++bins[ChargeBin(state.uav_soc[i])];
+  }
+  const std::string title = "Fleet of " + std::to_string(state.uav_soc.size()) + " UAVs";
+  const std::string counts = "alive " + std::to_string(alive) + " \u00b7 charging " +
+                             std::to_string(charging) + " \u00b7 falling " +
+                             std::to_string(falling) + " \u00b7 dead " + std::to_string(dead);
+  const std::string chart = "Charge of the UAVs alive";
+  const TextExtent title_box = MeasureText(title, text_px);
+  const TextExtent counts_box = MeasureText(counts, text_px);
+  const TextExtent chart_box = MeasureText(chart, text_px);
+  const int slot_w = px(26), column_w = px(20), column_h = px(100);
+  const int chart_w = kChargeBins * slot_w - (slot_w - column_w);
+  const int count_h = MeasureText("0123456789", small_px, HudFont::kMono).height;
+  const std::string axis[3] = {"0 %", "50 %", "100 %"};
+  const int axis_h = MeasureText(axis[2], small_px).height;
+
+  const int x = margin + pad;
+  const int title_y = top + pad;
+  const int counts_y = title_y + title_box.height + gap;
+  const int chart_y = counts_y + counts_box.height + gap;
+  const int count_y = chart_y + chart_box.height + gap;
+  const int column_y = count_y + count_h + px(2);
+  const int axis_y = column_y + column_h + px(4);
+  const int panel_w =
+      2 * pad + std::max({title_box.width, counts_box.width, chart_box.width, chart_w});
+  FillRect(image, margin, top, panel_w, axis_y + axis_h + pad - top, kPanel, kPanelAlpha);
+  DrawText(image, x, title_y, title, text_px, kTextSoft);
+  DrawText(image, x, counts_y, counts, text_px, kTextWhite);
+  DrawText(image, x, chart_y, chart, text_px, kTextSoft);
+  const int most = std::max(1, *std::max_element(bins.begin(), bins.end()));
+  for (int b = 0; b < kChargeBins; ++b) {
+    const int column_x = x + b * slot_w;
+    FillRect(image, column_x, column_y, column_w, column_h, kTrack, kTrackAlpha);
+    const int fill_h =
+        static_cast<int>(std::lround(static_cast<double>(column_h) * bins[b] / most));
+    FillRect(image, column_x, column_y + column_h - fill_h, column_w, fill_h,
+             BatteryColour((b + 0.5) / kChargeBins), 1.0);
+    const std::string count = std::to_string(bins[b]);
+    const int count_w = MeasureText(count, small_px, HudFont::kMono).width;
+    DrawText(image, column_x + (column_w - count_w) / 2, count_y, count, small_px, kTextWhite,
+             HudFont::kMono);
+  }
+  // The axis under the columns' edges: empty, half and full charge.
+  const int axis_x[3] = {x, x + chart_w / 2 - MeasureText(axis[1], small_px).width / 2,
+                         x + chart_w - MeasureText(axis[2], small_px).width};
+  for (int k = 0; k < 3; ++k) DrawText(image, axis_x[k], axis_y, axis[k], small_px, kTextSoft);
+}
+
+void Hud::DrawTowerRows(RgbImage& image, const HudState& state, double scale) {
+  auto px = [scale](double design) { return ScaledPx(design, scale); };
+  auto font_px = [scale](double design) { return ScaledFontPx(design, scale); };
+  const int margin = px(16), pad = px(10), gap = px(8);
+  const int title_px = font_px(15);
+  // Data bars: frames each tower holds, against the run's scale.
+  const int n = static_cast<int>(state.tower_frames.size());
+  const std::string title = "Frames at towers";
+  const TextExtent title_box = MeasureText(title, title_px);
+  // At most half the image's height.
+  const int row_h =
+      std::clamp((image.height / 2 - 2 * pad - title_box.height - gap) / n, 1, px(28));
+  const int label_px = std::max(kMinFontPx, std::min(font_px(15), row_h * 3 / 4));
+  const int label_w = MeasureText("Tower " + std::to_string(n - 1), label_px).width;
+  std::vector<std::string> counts;
+  int count_w = 0;
+  for (double frames : state.tower_frames) {
+    counts.push_back(FrameCount(frames));
+    count_w = std::max(count_w, MeasureText(counts.back(), label_px, HudFont::kMono).width);
+  }
+  const int bar_w = px(200), bar_h = std::max(1, row_h / 2);
+  const int panel_w =
+      std::max(pad + label_w + gap + bar_w + gap + count_w + pad, title_box.width + 2 * pad);
+  const int panel_h = 2 * pad + title_box.height + gap + n * row_h;
+  const int panel_x = image.width - margin - panel_w;
+  const int panel_y = image.height - margin - panel_h;
+  FillRect(image, panel_x, panel_y, panel_w, panel_h, kPanel, kPanelAlpha);
+  DrawText(image, panel_x + pad, panel_y + pad, title, title_px, kTextSoft);
+  const int x_label = panel_x + pad;
+  const int x_bar = x_label + label_w + gap;
+  const int x_count = x_bar + bar_w + gap;
+  for (int i = 0; i < n; ++i) {
+    const int row_y = panel_y + pad + title_box.height + gap + i * row_h;
+    const std::string label = "Tower " + std::to_string(i);
+    const TextExtent label_box = MeasureText(label, label_px);
+    const int text_y = row_y + (row_h - label_box.height) / 2;
+    DrawText(image, x_label, text_y, label, label_px, kTextWhite);
+    DrawDataBar(image, x_bar, row_y + (row_h - bar_h) / 2, bar_w, bar_h, state.tower_frames[i],
+                state.max_tower_frames);
+    // Counts right-aligned, so their digits line up.
+    const int width = MeasureText(counts[i], label_px, HudFont::kMono).width;
+    DrawText(image, x_count + count_w - width, text_y, counts[i], label_px, kTextWhite,
+             HudFont::kMono);
+  }
+}
+
+// The towers in three rows of the paper's layout, on the run's scale: the most frames a tower
+// holds (and which tower), the mean, the least; the total in the title.
+void Hud::DrawTowerSummary(RgbImage& image, const HudState& state, double scale) {
+  auto px = [scale](double design) { return ScaledPx(design, scale); };
+  auto font_px = [scale](double design) { return ScaledFontPx(design, scale); };
+  const int margin = px(16), pad = px(10), gap = px(8);
+  const int text_px = font_px(15);
+  std::vector<double> frames;
+  for (double f : state.tower_frames) frames.push_back(std::isfinite(f) ? std::max(f, 0.0) : 0.0);
+  // The first tower of the most and of the least, so ties name the lowest id.
+  const auto most = std::max_element(frames.begin(), frames.end());
+  const auto least = std::min_element(frames.begin(), frames.end());
+  double total = 0;
+  for (double f : frames) total += f;
+  const double mean = total / static_cast<double>(frames.size());
+  const std::string title =
+      "Frames at " + std::to_string(frames.size()) + " towers, " + FrameCount(total) + " in all";
+  const std::string labels[3] = {"most \u00b7 tower " + std::to_string(most - frames.begin()),
+                                 "mean",
+                                 "least \u00b7 tower " + std::to_string(least - frames.begin())};
+  const double values[3] = {*most, mean, *least};
+  const TextExtent title_box = MeasureText(title, text_px);
+  int label_w = 0, count_w = 0;
+  std::string counts[3];
+  for (int k = 0; k < 3; ++k) {
+    counts[k] = FrameCount(values[k]);
+    label_w = std::max(label_w, MeasureText(labels[k], text_px).width);
+    count_w = std::max(count_w, MeasureText(counts[k], text_px, HudFont::kMono).width);
+  }
+  const int row_h = px(28), bar_w = px(200), bar_h = std::max(1, row_h / 2);
+  const int panel_w =
+      std::max(pad + label_w + gap + bar_w + gap + count_w + pad, title_box.width + 2 * pad);
+  const int panel_h = 2 * pad + title_box.height + gap + 3 * row_h;
+  const int panel_x = image.width - margin - panel_w;
+  const int panel_y = image.height - margin - panel_h;
+  FillRect(image, panel_x, panel_y, panel_w, panel_h, kPanel, kPanelAlpha);
+  DrawText(image, panel_x + pad, panel_y + pad, title, text_px, kTextSoft);
+  const int x_bar = panel_x + pad + label_w + gap;
+  const int x_count = x_bar + bar_w + gap;
+  for (int k = 0; k < 3; ++k) {
+    const int row_y = panel_y + pad + title_box.height + gap + k * row_h;
+    const int text_y = row_y + (row_h - MeasureText(labels[k], text_px).height) / 2;
+    DrawText(image, panel_x + pad, text_y, labels[k], text_px, kTextWhite);
+    DrawDataBar(image, x_bar, row_y + (row_h - bar_h) / 2, bar_w, bar_h, values[k],
+                state.max_tower_frames);
+    const int width = MeasureText(counts[k], text_px, HudFont::kMono).width;
+    DrawText(image, x_count + count_w - width, text_y, counts[k], text_px, kTextWhite,
+             HudFont::kMono);
   }
 }
 

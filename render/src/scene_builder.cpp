@@ -224,8 +224,19 @@ SceneSpec SceneBuilder::Build(const SceneLayout& layout) const {
     spec.regions[r].ground_material = ground_for(use, rng);
     spec.regions[r].state = layout.states[r];
 
+    // Only a tower within kTowerClearanceM of the region can keep a prop off its foot, and one
+    // within that and a lane of a road at its edge a vehicle: the others are left out of the
+    // checks, which give the same answers without them. Each of a city's 100 towers checked
+    // against every prop of its 10,000 regions was a fifth of building its scene.
     std::vector<Taken> taken;
-    for (const TowerPlacement& t : layout.towers) taken.push_back({t.base_xy_m, kTowerClearanceM});
+    std::vector<Eigen::Vector2d> near_towers;
+    for (const TowerPlacement& t : layout.towers) {
+      const Eigen::Vector2d nearest = t.base_xy_m.cwiseMax(lo).cwiseMin(hi);
+      if ((t.base_xy_m - nearest).norm() < kTowerClearanceM + road_half_width_m) {
+        near_towers.push_back(t.base_xy_m);
+        taken.push_back({t.base_xy_m, kTowerClearanceM});
+      }
+    }
     std::vector<RoadLine> region_roads;
     for (const RoadLine& line : roads) {
       const double c = line.along_x ? centre.y() : centre.x();
@@ -301,8 +312,8 @@ SceneSpec SceneBuilder::Build(const SceneLayout& layout) const {
           const double yaw = (line.along_x ? 0.0 : 0.5 * kPi) + (forward ? 0.0 : kPi);
           const std::string& model = Pick(rng, catalog_.vehicles);
           const bool by_tower =
-              std::any_of(layout.towers.begin(), layout.towers.end(), [&](const TowerPlacement& t) {
-                return (t.base_xy_m - p.head<2>()).norm() < kTowerClearanceM;
+              std::any_of(near_towers.begin(), near_towers.end(), [&](const Eigen::Vector2d& t) {
+                return (t - p.head<2>()).norm() < kTowerClearanceM;
               });
           if (!by_tower) spec.props.push_back({model, p, yaw, Eigen::Vector3d::Ones()});
         }

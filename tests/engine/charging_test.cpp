@@ -1,6 +1,9 @@
 // Charging trips flown for real: a matched UAV flies to its tower, lands on the panel, uploads,
 // charges at P_tx eta_T eta_U up to capacity, takes off and rejoins its trajectory; region events
 // and content; whole-run determinism and the paper's policies against each other.
+#include <sstream>
+#include <string>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -182,12 +185,23 @@ TEST(PaperRuns, AWholeRunIsByteIdenticalForTheSameSeed) {
   const Scenario s = LoadPaperScenario({{"scheduler.policy", "comp3"}, {"scenario.seed", "9"}});
   RunToFolder(s, {a, 1800.0, true});
   RunToFolder(s, {b, 1800.0, true});
-  for (const char* file : {"telemetry.csv", "towers.csv", "decisions.csv", "events.csv", "contents.csv",
-                           "scenario.toml", "states/epoch_3.json"}) {
+  for (const char* file : {"telemetry.csv", "towers.csv", "events.csv", "contents.csv", "scenario.toml",
+                           "states/epoch_3.json"}) {
     const std::string text = ReadFile(a / file);
     EXPECT_FALSE(text.empty()) << file;
     EXPECT_EQ(text, ReadFile(b / file)) << file;
   }
+  // decisions.csv too, but for its last column: each decision's wall time.
+  const auto without_wall_time = [](const std::string& csv) {
+    std::string kept;
+    std::istringstream in(csv);
+    for (std::string row; std::getline(in, row);) kept += row.substr(0, row.rfind(',')) + "\n";
+    return kept;
+  };
+  const std::string decisions = ReadFile(a / "decisions.csv");
+  const std::string header = decisions.substr(0, decisions.find('\n'));
+  EXPECT_TRUE(header.ends_with(",decide_wall_s")) << header;
+  EXPECT_EQ(without_wall_time(decisions), without_wall_time(ReadFile(b / "decisions.csv")));
 }
 
 }  // namespace

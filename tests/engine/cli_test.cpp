@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -212,6 +213,18 @@ INSTANTIATE_TEST_SUITE_P(
                  nullptr,
                  {"--onboard-video", "10"},
                  {"--onboard-video 10", "no UAV 10", "allowed: 0 to 9"}},
+        BadInput{"unknown_builtin_scenario",
+                 nullptr,
+                 {"town"},
+                 {"'town'", "neither a scenario file nor a built-in scenario", "paper, city"}},
+        BadInput{"table_with_a_generator",
+                 "[fleet]\ntrajectory = \"random\"\nwaypoints_m = [[[1, 2]]]\n",
+                 {"bad.toml"},
+                 {"bad.toml:3:", "'fleet.waypoints_m'", "only read with fleet.trajectory = 'table'"}},
+        BadInput{"onboard_video_beyond_the_city",
+                 nullptr,
+                 {"city", "--onboard-video", "1000"},
+                 {"no UAV 1000 in a fleet of 1000", "allowed: 0 to 999"}},
         BadInput{"onboard_video_negative",
                  nullptr,
                  {"--onboard-video", "-1", "--video"},
@@ -371,6 +384,49 @@ TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
   }
 }
 
+TEST_F(CliTest, TheCityFliesItsFirstEpochWithoutACollision) {
+  // The built-in city (1,000 UAVs, 100 towers of 5 panels, 12.5 km): its first epoch, as CI can
+  // afford it (docs/model.md section 2, "Generated scenarios").
+  const Result r = Uavsim({"run", "city", "--duration", "600", "--out", "city", "--quiet", "--no-render", "--no-report"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path run = dir_ / "city";
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(run / "summary.json"));
+  EXPECT_EQ(summary.at("scenario"), "city");
+  EXPECT_EQ(summary.at("uavs").size(), 1000u);
+  EXPECT_EQ(summary.at("tower_frames").size(), 100u);
+  EXPECT_EQ(summary.at("uav_collisions").get<int>(), 0) << summary.at("uav_collision_events").dump();
+  EXPECT_TRUE(summary.at("numerical_faults").empty());
+  EXPECT_EQ(summary.at("uavs_alive").get<int>(), 1000);
+  EXPECT_GT(summary.at("separation_conflicts").get<long>(), 0);
+  int landings = 0;
+  for (const nlohmann::json& u : summary.at("uavs")) landings += u.at("charging_sessions").get<int>();
+  // telemetry: t = 0..600 s at 1 Hz for 1,000 UAVs.
+  EXPECT_EQ(Lines(ReadFile(run / "telemetry.csv")).size(), 1u + 1000u * 601u);
+  // decisions.csv: epoch 1, one row per UAV; each tower gets at most its 5 panels; the decision
+  // names its solver and proves a gap in [0, 1).
+  const std::vector<std::string> rows = Lines(ReadFile(run / "decisions.csv"));
+  ASSERT_EQ(rows.size(), 1u + 1000u);
+  EXPECT_EQ(rows[0], kDecisionsHeader);
+  std::map<int, int> per_tower;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string> f = Fields(rows[i]);  // ...,solver,nodes,gap,decide_wall_s
+    ASSERT_EQ(f.size(), 11u) << rows[i];
+    EXPECT_TRUE(f[7] == "exact" || f[7] == "anytime") << rows[i];
+    const double gap = std::stod(f[9]);
+    EXPECT_GE(gap, 0.0);
+    EXPECT_LT(gap, 1.0);
+    if (f[3] != "-1") ++per_tower[std::stoi(f[3])];
+  }
+  int matched = 0;
+  for (const auto& [tower, uavs] : per_tower) {
+    EXPECT_LE(uavs, 5) << "tower " << tower;
+    matched += uavs;
+  }
+  // Every UAV sent to a tower in epoch 1 landed on its panel within the epoch.
+  EXPECT_GT(matched, 0);
+  EXPECT_EQ(landings, matched);
+}
+
 TEST_F(CliTest, RunWithoutQuietReportsTheFolder) {
   const Result r = Uavsim({"run", "--duration", "1", "--out", "run2", "--no-render"});
   ASSERT_EQ(r.status, 0) << r.output;
@@ -403,6 +459,22 @@ TEST_F(CliTest, ScheduleDecidesADumpedStateAndRejectsBadOnes) {
   EXPECT_EQ(towers.size(), 5u);
   // comp1 weighs energy only: its reward is its power term.
   EXPECT_DOUBLE_EQ(decision.at("reward").get<double>(), decision.at("r_power").get<double>());
+  // The paper's size is decided exactly within the default budget: no gap, the bound is the reward.
+  EXPECT_EQ(decision.at("solver"), "exact");
+  EXPECT_EQ(decision.at("gap").get<double>(), 0.0);
+  EXPECT_EQ(decision.at("upper_bound").get<double>(), decision.at("reward").get<double>());
+  EXPECT_GT(decision.at("nodes").get<long>(), 0);
+  EXPECT_GT(decision.at("wall_s").get<double>(), 0.0);
+  // A budget too small for the search stops it: the same state decided anytime, within the bound.
+  const Result tight = Uavsim({"schedule", "--state", state.string(), "--policy", "comp1", "--time-budget", "1e-7"});
+  ASSERT_EQ(tight.status, 0) << tight.output;
+  const nlohmann::json anytime = nlohmann::json::parse(tight.output);
+  EXPECT_EQ(anytime.at("solver"), "anytime");
+  EXPECT_LE(anytime.at("reward").get<double>(), decision.at("reward").get<double>());
+  EXPECT_GE(anytime.at("upper_bound").get<double>(), decision.at("reward").get<double>());
+  const Result no_budget = Uavsim({"schedule", "--state", state.string(), "--time-budget", "0"});
+  EXPECT_EQ(no_budget.status, kBadInput);
+  EXPECT_TRUE(Mentions(no_budget.output, "--time-budget")) << no_budget.output;
 
   // Bad input: exit status 2 and a message naming the file and the problem.
   nlohmann::json bad = nlohmann::json::parse(ReadFile(state));

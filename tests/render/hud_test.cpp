@@ -1,8 +1,10 @@
 // The HUD: text stays in its measured box and takes the asked colour, clipped text and markers
 // paint inside the image what they paint there unclipped, battery bars grow with the charge and
 // change colour at the thresholds, the composed HUD puts every UAV's bar, label and charge, every
-// tower's data bar and count and the clock where its layout says, and a UAV's marker rings the
-// pixel where the renderer draws the UAV, in its state's colour.
+// tower's data bar and count and the clock where its layout says, past 20 UAVs and 10 towers
+// their summaries (counts, a charge histogram, the most, mean and least frames) where theirs says,
+// a UAV's marker rings the pixel where the renderer draws the UAV, in its state's colour, and a
+// district's outline follows its edges.
 #include "uavsim/render/hud.h"
 
 #include <gtest/gtest.h>
@@ -15,6 +17,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "uavsim/render/camera.h"
@@ -145,6 +148,7 @@ HudState SampleState() {
   state.policy = "lookahead (horizon 3)";
   state.uav_soc = {0.92, 0.74, 0.55, 0.48, 0.31, 0.22, 0.15, 0.06, 0.64, 0.0};
   state.uav_charging = {false, false, true, false, false, true, true, false, false, false};
+  state.uav_falling = {false, false, false, false, false, false, false, true, false, false};
   state.uav_dead = {false, false, false, false, false, false, false, false, false, true};
   state.tower_frames = {1840, 920, 2400, 310, 0};
   state.max_tower_frames = 2400;
@@ -486,6 +490,246 @@ TEST(HudTest, DataBarsFollowTheRunsScale) {
   image = Filled(1280, 720, 128);
   hud.DrawHud(image, state);
   EXPECT_TRUE(RectsOf(image, kDataBlue).empty());
+}
+
+/// A city's fleet: 1,000 UAVs, 10 of them dead, the 990 alive in tenths of charge as
+/// kFleetBins says, 87 of them charging, 2 falling; 100 towers holding 10 times a permutation
+/// of 0-99 frames, tower 60 raised to tie tower 27's most (990), on a scale of 1,200.
+constexpr int kFleetBins[kChargeBins] = {10, 20, 40, 60, 80, 100, 120, 160, 200, 200};
+HudState CityState() {
+  HudState state;
+  state.t_s = 3600;
+  state.policy = "proposed";
+  for (int b = 0; b < kChargeBins; ++b) {
+    for (int k = 0; k < kFleetBins[b]; ++k) state.uav_soc.push_back(0.1 * b + 0.05);
+  }
+  state.uav_soc.resize(1000, 0.0);  // the dead
+  for (int i = 0; i < 1000; ++i) {
+    state.uav_charging.push_back(i < 990 && i % 11 == 3 && i / 11 < 87);
+    state.uav_falling.push_back(i == 4 || i == 5);
+    state.uav_dead.push_back(i >= 990);
+  }
+  for (int i = 0; i < 100; ++i) state.tower_frames.push_back(10.0 * (37 * i % 100));
+  state.tower_frames[60] = 990;
+  state.max_tower_frames = 1200;
+  state.view = "district x 6.0-8.0 km, y 3.0-5.0 km: 61 of 990 UAVs";
+  return state;
+}
+
+// Past 20 UAVs and 10 towers (hud.h), the HUD at 1280 x 720 summarises them where the paper's
+// rows are: under the clock and policy (and the district line under them, 4 px apart in 18 px
+// soft text), 12 px down, a panel of the fleet: 10 px in, its title in 15 px soft text, 8 px under
+// it the counts in white, 8 px under them the chart's title, 8 px under it each column's count
+// in 12 px mono, centred over its column, and 2 px under them the columns, 20 x 100 px at a
+// 26 px pitch, each filled from the bottom to its count's share of the fullest in the colour of
+// its tenth's middle, 4 px under them the axis. At the bottom right the towers' panel: its title
+// with the total, then three 28 px rows of a label, a 200 x 14 data bar and the count, right
+// aligned: the most (the first tower holding it), the mean, the least.
+TEST(HudTest, ALargeFleetAndManyTowersAreSummarisedWhereTheirRowsWere) {
+  Hud hud;
+  const HudState state = CityState();
+  RgbImage image = Filled(1280, 720, 128);
+  hud.DrawHud(image, state);
+  const int margin = 16, pad = 10, gap = 8;
+  const Rgb panel = kPanelOverGrey;
+
+  const TextExtent clock = hud.MeasureText("t = 01:00:00", 30, HudFont::kMono);
+  const TextExtent policy = hud.MeasureText("policy: proposed", 18);
+  const int view_y = margin + pad + clock.height + 4 + policy.height + 4;
+  ExpectText(hud, image, margin + pad, view_y, state.view, 18, kTextSoft, HudFont::kSans, panel);
+  const int clock_h = view_y + hud.MeasureText(state.view, 18).height + pad - margin;
+
+  const int top = margin + clock_h + 12;
+  const std::string title = "Fleet of 1000 UAVs";
+  const std::string counts = "alive 990 \u00b7 charging 87 \u00b7 falling 2 \u00b7 dead 10";
+  const std::string chart = "Charge of the UAVs alive";
+  const int x = margin + pad, title_y = top + pad;
+  const int counts_y = title_y + hud.MeasureText(title, 15).height + gap;
+  const int chart_y = counts_y + hud.MeasureText(counts, 15).height + gap;
+  const int count_y = chart_y + hud.MeasureText(chart, 15).height + gap;
+  const int column_y = count_y + hud.MeasureText("0123456789", 12, HudFont::kMono).height + 2;
+  ExpectText(hud, image, x, title_y, title, 15, kTextSoft, HudFont::kSans, panel);
+  ExpectText(hud, image, x, counts_y, counts, 15, kTextWhite, HudFont::kSans, panel);
+  ExpectText(hud, image, x, chart_y, chart, 15, kTextSoft, HudFont::kSans, panel);
+  const Rgb colours[kChargeBins] = {kBatteryRed,   kBatteryRed,   kBatteryAmber, kBatteryAmber,
+                                    kBatteryAmber, kBatteryGreen, kBatteryGreen, kBatteryGreen,
+                                    kBatteryGreen, kBatteryGreen};
+  std::vector<Rect> columns;
+  for (Rgb c : {kBatteryRed, kBatteryAmber, kBatteryGreen}) {
+    for (const Rect& r : RectsOf(image, c)) columns.push_back(r);
+  }
+  std::sort(columns.begin(), columns.end(), [](const Rect& a, const Rect& b) { return a.x < b.x; });
+  ASSERT_EQ(columns.size(), static_cast<std::size_t>(kChargeBins));
+  for (int b = 0; b < kChargeBins; ++b) {
+    const int height = static_cast<int>(std::lround(100.0 * kFleetBins[b] / 200));
+    const Rect& column = columns[b];
+    EXPECT_EQ(column.x, x + 26 * b) << "tenth " << b;
+    EXPECT_EQ(column.w, 20) << "tenth " << b;
+    EXPECT_EQ(column.y, column_y + 100 - height) << "tenth " << b;
+    EXPECT_EQ(column.h, height) << "tenth " << b;
+    EXPECT_TRUE(Near(At(image, column.x, column.y), colours[b], 0)) << "tenth " << b;
+    // Above the fill, the dark track to the column's top.
+    const std::uint8_t* track = At(image, column.x, column_y);
+    if (height < 100) {
+      EXPECT_LT(track[0] + track[1] + track[2], panel.r + panel.g + panel.b) << "tenth " << b;
+    }
+    const std::string count = std::to_string(kFleetBins[b]);
+    const int count_w = hud.MeasureText(count, 12, HudFont::kMono).width;
+    ExpectText(hud, image, column.x + (20 - count_w) / 2, count_y, count, 12, kTextWhite,
+               HudFont::kMono, panel);
+  }
+  const int axis_y = column_y + 100 + 4;
+  const int chart_w = 26 * kChargeBins - 6;
+  ExpectText(hud, image, x, axis_y, "0 %", 12, kTextSoft, HudFont::kSans, panel);
+  ExpectText(hud, image, x + chart_w - hud.MeasureText("100 %", 12).width, axis_y, "100 %", 12,
+             kTextSoft, HudFont::kSans, panel);
+
+  const std::string towers_title = "Frames at 100 towers, 50290 in all";
+  const std::string labels[3] = {"most \u00b7 tower 27", "mean", "least \u00b7 tower 0"};
+  const std::string values[3] = {"990", "503", "0"};
+  int label_w = 0, count_w = 0;
+  for (int k = 0; k < 3; ++k) {
+    label_w = std::max(label_w, hud.MeasureText(labels[k], 15).width);
+    count_w = std::max(count_w, hud.MeasureText(values[k], 15, HudFont::kMono).width);
+  }
+  const TextExtent towers_box = hud.MeasureText(towers_title, 15);
+  const int towers_w =
+      std::max(pad + label_w + gap + 200 + gap + count_w + pad, towers_box.width + 2 * pad);
+  const int towers_h = 2 * pad + towers_box.height + gap + 3 * 28;
+  const int panel_x = 1280 - margin - towers_w, panel_y = 720 - margin - towers_h;
+  ExpectText(hud, image, panel_x + pad, panel_y + pad, towers_title, 15, kTextSoft, HudFont::kSans,
+             panel);
+  const int x_bar = panel_x + pad + label_w + gap;
+  const std::vector<Rect> bars = RectsOf(image, kDataBlue);
+  ASSERT_EQ(bars.size(), 2u);       // the least, 0 frames, is an empty track
+  const int widths[2] = {165, 84};  // 200 px * 990 / 1200, * 502.9 / 1200
+  for (int k = 0; k < 3; ++k) {
+    const int row_y = panel_y + pad + towers_box.height + gap + k * 28;
+    const int text_y = row_y + (28 - hud.MeasureText(labels[k], 15).height) / 2;
+    ExpectText(hud, image, panel_x + pad, text_y, labels[k], 15, kTextWhite, HudFont::kSans, panel);
+    ExpectText(hud, image,
+               x_bar + 200 + gap + count_w - hud.MeasureText(values[k], 15, HudFont::kMono).width,
+               text_y, values[k], 15, kTextWhite, HudFont::kMono, panel);
+    if (k < 2) {
+      EXPECT_EQ(bars[k].x, x_bar) << labels[k];
+      EXPECT_EQ(bars[k].y, row_y + 7) << labels[k];
+      EXPECT_EQ(bars[k].w, widths[k]) << labels[k];
+      EXPECT_EQ(bars[k].h, 14) << labels[k];
+    }
+  }
+}
+
+// Twenty UAVs and ten towers still get a row each; one more of either gets the summary.
+TEST(HudTest, RowsUpToTwentyUavsAndTenTowers) {
+  Hud hud;
+  const auto bars_and_data = [&](int uavs, int towers) {
+    HudState state;
+    state.uav_soc.assign(uavs, 0.9);
+    state.uav_charging.assign(uavs, false);
+    state.uav_falling.assign(uavs, false);
+    state.uav_dead.assign(uavs, false);
+    state.tower_frames.assign(towers, 10);
+    state.max_tower_frames = 10;
+    RgbImage image = Filled(1280, 720, 128);
+    hud.DrawHud(image, state);
+    return std::pair{RectsOf(image, kBatteryGreen).size(), RectsOf(image, kDataBlue).size()};
+  };
+  EXPECT_EQ(bars_and_data(20, 10), std::pair(std::size_t{20}, std::size_t{10}));
+  // One column, the last tenth's; three data bars, all full.
+  EXPECT_EQ(bars_and_data(21, 11), std::pair(std::size_t{1}, std::size_t{3}));
+}
+
+/// The distance from (u, v) to the segment from `a` to `b` [pixels].
+double ToSegment(double u, double v, ImagePoint a, ImagePoint b) {
+  const double du = b.u - a.u, dv = b.v - a.v;
+  const double t = std::clamp(((u - a.u) * du + (v - a.v) * dv) / (du * du + dv * dv), 0.0, 1.0);
+  return std::hypot(u - a.u - t * du, v - a.v - t * dv);
+}
+
+// At 1280 x 720 the outline is a white line 2 px wide centred on the polygon's edges over a dark
+// one 4 px wide: a pixel whose centre is within a quarter pixel of an edge is white, one within
+// 1.9 px changed, nothing changes farther than 2 px and a pixel's half-diagonal from every edge,
+// and inside the polygon the frame is as it was; the bottom edge slants by 1 in 18.
+TEST(HudTest, AnOutlineFollowsItsEdges) {
+  const std::vector<ImagePoint> corners = {{100, 100}, {300, 100}, {420.3, 380.6}, {60.2, 400.9}};
+  const RgbImage before = Filled(1280, 720, 128);
+  RgbImage image = before;
+  DrawOutline(image, corners);
+  const Rgb grey{128, 128, 128};
+  int white = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      double nearest = 1e9;
+      for (std::size_t k = 0; k < corners.size(); ++k) {
+        nearest = std::min(nearest, ToSegment(x + 0.5, y + 0.5, corners[k], corners[(k + 1) % 4]));
+      }
+      const std::uint8_t* p = At(image, x, y);
+      if (nearest <= 0.25) {
+        EXPECT_TRUE(Near(p, kOutlineColour, 0)) << "(" << x << ", " << y << ")";
+      }
+      // Some of its samples within the dark line's 2 px, however the edge slants.
+      if (nearest <= 1.9) {
+        EXPECT_FALSE(Near(p, grey, 0)) << "(" << x << ", " << y << ")";
+      }
+      if (nearest > 2.0 + std::numbers::sqrt2 / 2) {
+        EXPECT_TRUE(Near(p, grey, 0)) << "(" << x << ", " << y << ")";
+      }
+      white += Near(p, kOutlineColour, 0);
+    }
+  }
+  // Top and bottom rows of the horizontal edge, by pixels: white on its two rows, the dark line's
+  // blend over the grey (kPanelOverGrey) on the rows either side, untouched beyond.
+  EXPECT_TRUE(Near(At(image, 200, 99), kOutlineColour, 0));
+  EXPECT_TRUE(Near(At(image, 200, 100), kOutlineColour, 0));
+  EXPECT_TRUE(Near(At(image, 200, 98), kPanelOverGrey, 0));
+  EXPECT_TRUE(Near(At(image, 200, 101), kPanelOverGrey, 0));
+  EXPECT_TRUE(Near(At(image, 200, 97), grey, 0));
+  EXPECT_TRUE(Near(At(image, 200, 102), grey, 0));
+  EXPECT_TRUE(Near(At(image, 220, 250), grey, 0));  // inside
+  // Between one and two white pixels a pixel of the 1,170 px perimeter: the line's 2 px, less the
+  // pixels its edges cross where it slants.
+  EXPECT_GT(white, 1170);
+  EXPECT_LT(white, 2 * 1170);
+}
+
+// An outline over the image's edge paints inside it what it paints there on a canvas wide (or
+// tall) enough to hold it all, the other side kept at 1280 or 720 so that the scale stays 1; one
+// with a corner not a number, or far off, paints nothing.
+TEST(HudTest, AnOutlineClipsAtTheImageEdge) {
+  constexpr int kBorder = 300;
+  RgbImage image = Filled(1280, 720, 128);
+  DrawOutline(image, {{-150.5, 200}, {400, 180.2}, {350, 600}, {-90, 650}});
+  RgbImage wide = Filled(1280 + kBorder, 720, 128);
+  DrawOutline(
+      wide,
+      {{kBorder - 150.5, 200}, {kBorder + 400, 180.2}, {kBorder + 350, 600}, {kBorder - 90, 650}});
+  EXPECT_EQ(image.rgb, Crop(wide, kBorder, 0, 1280, 720).rgb);
+  EXPECT_GT(CountIn(image, 0, 0, 1280, 720, kOutlineColour), 500);
+  EXPECT_GT(CountIn(wide, 0, 0, kBorder, 720, kOutlineColour), 100);  // the part cut off
+  image = Filled(1280, 720, 128);
+  DrawOutline(image, {{300, 500}, {700, 480.5}, {650, 900}, {280, 850}});
+  RgbImage tall = Filled(1280, 720 + kBorder, 128);
+  DrawOutline(tall, {{300, 500}, {700, 480.5}, {650, 900}, {280, 850}});
+  EXPECT_EQ(image.rgb, Crop(tall, 0, 0, 1280, 720).rgb);
+  EXPECT_GT(CountIn(tall, 0, 720, 1280, kBorder, kOutlineColour), 100);
+  const RgbImage untouched = Filled(1280, 720, 128);
+  for (const ImagePoint bad : {ImagePoint{std::nan(""), 10}, ImagePoint{10, 1e9}}) {
+    image = untouched;
+    DrawOutline(image, {{100, 100}, {300, 100}, bad});
+    EXPECT_EQ(image.rgb, untouched.rgb);
+  }
+}
+
+TEST(HudTest, ChargeBinsAreTenthsOfFullCharge) {
+  EXPECT_EQ(ChargeBin(0.0), 0);
+  EXPECT_EQ(ChargeBin(0.099), 0);
+  EXPECT_EQ(ChargeBin(0.1), 1);
+  EXPECT_EQ(ChargeBin(0.55), 5);
+  EXPECT_EQ(ChargeBin(0.999), 9);
+  EXPECT_EQ(ChargeBin(1.0), 9);
+  EXPECT_EQ(ChargeBin(1.7), 9);
+  EXPECT_EQ(ChargeBin(-0.2), 0);
+  EXPECT_EQ(ChargeBin(std::nan("")), 0);
 }
 
 TEST(HudTest, ChargingUavsCarryTheBolt) {

@@ -38,6 +38,9 @@ std::array<double, 4> FlightController::Update(const FlightTarget& target, const
     const double speed = std::min({spec_.max_speed_mps, spec_.position_gain * dist_h, brake_speed});
     v_cmd.head<2>() = e_h * (speed / dist_h);
   }
+  if (!target.steer_W.isZero()) {
+    v_cmd.head<2>() = ClampNorm(v_cmd.head<2>() + target.steer_W, spec_.max_speed_mps);
+  }
   const double max_vertical = target.max_vertical_mps > 0.0
                                   ? std::min(target.max_vertical_mps, spec_.max_climb_mps)
                                   : spec_.max_climb_mps;

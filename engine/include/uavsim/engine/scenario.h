@@ -55,6 +55,17 @@ struct SchedulingSpec {
   std::string policy;                  ///< "none" or a scheduler::PolicyNames() entry
   std::optional<double> epsilon;       ///< weight on R_data; absent: the policy's own
   scheduler::RewardKind reward = scheduler::RewardKind::kNormalized;
+  double time_budget_s = 0.0;          ///< wall time a decision may take, as a work limit [s]
+};
+
+/// The fleet's airspace (docs/model.md section 2, "Altitude layers and separation").
+struct AirspaceSpec {
+  int layers = 0;                ///< altitude layers in use, min(M, fleet.layers)
+  double layer_spacing_m = 0.0;  ///< between neighbouring layers
+  /// UAVs share layers (M > layers): trips approach their panel at the panel's own height and the
+  /// separation rule keeps flying UAVs apart. False when every UAV has a layer of its own (the
+  /// paper), which keeps those UAVs' flights as they were.
+  bool shared_layers = false;
 };
 
 struct Scenario {
@@ -64,6 +75,7 @@ struct Scenario {
   world::GridMap map;
   std::vector<world::TowerSpec> towers;
   world::FlightPlan plan;
+  AirspaceSpec airspace;
   double cruise_speed_mps = 0.0;  ///< v
   double eta_u = 0.0;             ///< UAV-side charging efficiency eta_U,j
   double initial_soc = 1.0;       ///< state of charge every UAV starts with
@@ -101,6 +113,18 @@ Scenario LoadPaperScenario(const std::vector<ScenarioOverride>& overrides = {});
 /// Loads `path` laid over the paper scenario, then `overrides`.
 Scenario LoadScenarioFile(const std::filesystem::path& path,
                           const std::vector<ScenarioOverride>& overrides = {});
+
+/// The scenarios compiled into the program, by the name `uavsim run NAME` knows them: "paper" (the
+/// base) and "city" (assets/scenarios/city.toml: 1,000 UAVs, 100 towers).
+std::vector<std::string> BuiltinScenarioNames();
+
+/// Loads the built-in scenario `name` (a BuiltinScenarioNames() entry) with `overrides`. Throws
+/// ScenarioError naming the built-in names for any other name.
+Scenario LoadBuiltinScenario(const std::string& name, const std::vector<ScenarioOverride>& overrides = {});
+
+/// What `uavsim run ARG` loads: the paper scenario for an empty `arg`, the built-in scenario of
+/// that name unless a file of that name exists, else the file `arg`.
+Scenario LoadScenarioArgument(const std::string& arg, const std::vector<ScenarioOverride>& overrides = {});
 
 /// Loads scenario text (named `source_name` in messages) laid over the paper scenario.
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,

@@ -2,7 +2,8 @@
 //   1. at an epoch boundary: regions change state, the policy decides a matching of UAVs to
 //      tower panels, and matched UAVs start their charging trips;
 //   2. on a control tick, every flying UAV's controller turns its target (its waypoint, or the
-//      next point of its charging trip) into rotor commands, and surveying UAVs capture content;
+//      next point of its charging trip, steered aside by the separation rule where UAVs share
+//      layers) into rotor commands, and surveying UAVs capture content;
 //      a UAV on a panel takes off when its departure time comes;
 //   3. every UAV's rotors advance their motor lag and give a wrench, applied to its body;
 //   4. Bullet takes one fixed step;
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "uavsim/engine/scenario.h"
+#include "uavsim/engine/separation.h"
 #include "uavsim/scheduler/matching.h"
 #include "uavsim/scheduler/policy.h"
 #include "uavsim/scheduler/state.h"
@@ -110,6 +112,7 @@ struct DecisionRecord {
   double t_s = 0.0;
   scheduler::State state;
   scheduler::Decision decision;
+  double wall_s = 0.0;  ///< wall time the policy took to decide [s]
 };
 
 class Simulation {
@@ -146,6 +149,9 @@ class Simulation {
   double first_death_s() const;
   const std::vector<UavCollision>& uav_collisions() const { return collisions_; }
   const std::vector<NumericalFault>& numerical_faults() const { return faults_; }
+  /// Conflicts the separation rule resolved, summed over control ticks (a pair in conflict for a
+  /// second at 48 Hz counts 48); 0 when every UAV has a layer of its own.
+  std::int64_t separation_conflicts() const { return separation_conflicts_; }
 
   /// The scheduler's snapshot for 0-based epoch `epoch`, taken now.
   scheduler::State Snapshot(int epoch) const;
@@ -154,6 +160,8 @@ class Simulation {
   void BeginEpoch(int epoch);
   void ScoreEpoch(int epoch);
   void ControlTick();
+  /// This control tick's steering of each UAV, or null when UAVs do not share layers.
+  const std::vector<Eigen::Vector2d>* SeparationSteering();
   vehicles::FlightTarget TripTarget(UavState& uav, int epoch);
   void Survey(UavState& uav);
   int SurveyedRegion(const UavState& uav) const;
@@ -186,6 +194,9 @@ class Simulation {
   int telemetry_every_ = 1;
   std::int64_t epoch_every_ = 1;
   std::vector<UavCollision> collisions_;
+  Separation separation_;
+  std::vector<SeparationInput> separation_input_;
+  std::int64_t separation_conflicts_ = 0;
 };
 
 }  // namespace uavsim::engine

@@ -1,6 +1,7 @@
 // The heads-up display painted over video frames on the CPU: text through FreeType (DejaVu fonts),
-// translucent panels, battery and data bars, and markers on the UAVs, which are too small to see
-// from an overview camera. FreeType types stay inside render/src/hud.cpp.
+// translucent panels, battery and data bars, a fleet's charge histogram, markers on the UAVs,
+// which are too small to see from an overview camera, and the outline of the district it follows.
+// FreeType types stay inside render/src/hud.cpp.
 //
 // Pixel coordinates are those of RgbImage: x right, y down, from the top-left corner; a rectangle
 // (x, y, w, h) covers [x, x + w) x [y, y + h). Everything drawn is clipped to the image.
@@ -29,11 +30,27 @@ struct HudState {
   std::string policy;                ///< the scheduling policy's name
   std::vector<double> uav_soc;       ///< state of charge, a fraction of full [0, 1]
   std::vector<bool> uav_charging;    ///< on a charging panel now
+  std::vector<bool> uav_falling;     ///< battery empty, motors stopped, not yet down
   std::vector<bool> uav_dead;        ///< battery exhausted: out of the run
   std::vector<double> tower_frames;  ///< frames each tower has received [frames]
   /// The length of a full data bar [frames]; at most 0 leaves every bar empty.
   double max_tower_frames = 0;
+  /// What the camera shows, a line under the policy when not empty: the district that the
+  /// overview of a fleet too large for one frame follows.
+  std::string view;
 };
+
+/// Up to this many UAVs the HUD gives each a battery row; a larger fleet gets its counts (alive,
+/// charging, falling, dead) and a histogram of the live UAVs' charge, in kChargeBins tenths.
+inline constexpr int kMostUavRows = 20;
+inline constexpr int kChargeBins = 10;
+/// Up to this many towers the HUD gives each a data bar; more get the most, the mean and the
+/// least frames a tower holds, as bars on the same scale, and the total.
+inline constexpr int kMostTowerRows = 10;
+
+/// The histogram bin of a state of charge `soc`: tenths of full, [0, 0.1) in 0, full in the last,
+/// clamped to [0, 1], NaN as 0.
+int ChargeBin(double soc);
 
 /// The fonts the HUD draws with.
 struct HudFonts {
@@ -78,6 +95,12 @@ struct UavMarker {
   MarkerState state = MarkerState::kFlying;
 };
 
+/// A point on an image [pixels], as ProjectToPixel gives it.
+struct ImagePoint {
+  double u = 0;
+  double v = 0;
+};
+
 /// The radius of a marker's ring on a 1280 x 720 image, scaled with the image like the HUD
 /// [pixels]: the ring is kMarkerRingPx thick, centred on this radius.
 inline constexpr double kMarkerRadiusPx = 9.0;
@@ -99,6 +122,17 @@ void DrawBatteryBar(RgbImage& image, int x, int y, int w, int h, double soc, boo
 
 /// A lightning bolt filling the rectangle, anti-aliased, in kChargingYellow.
 void DrawChargingMark(RgbImage& image, int x, int y, int w, int h);
+
+/// An outline's line on a 1280 x 720 image [pixels], scaled with the image like the markers, and
+/// its colour.
+inline constexpr double kOutlinePx = 2.0;
+inline constexpr Rgb kOutlineColour{255, 255, 255};
+
+/// The closed outline through `corners` (the district an overview follows, its corners on the
+/// ground): a line kOutlinePx wide in kOutlineColour over a dark one a pixel wider each side,
+/// anti-aliased and clipped to the image. Nothing is drawn when a corner is not a number or lies
+/// more than four times the image's size off it.
+void DrawOutline(RgbImage& image, const std::vector<ImagePoint>& corners);
 
 /// Draws text and the composed HUD. Holds the loaded fonts and a cache of rendered glyphs, so
 /// keep one for a whole video. Not thread-safe.
@@ -122,10 +156,11 @@ class Hud {
   void DrawText(RgbImage& image, int x, int y, const std::string& text, int pixel_size, Rgb colour,
                 HudFont font = HudFont::kSans);
 
-  /// The whole HUD: clock and policy at the top left, a battery bar per UAV along the left (with
-  /// the charging mark, or "dead"), a data bar per tower at the bottom right. Laid out for
-  /// 1280 x 720 and scaled with the image's size. Per-UAV vectors of unequal length:
-  /// std::invalid_argument with the lengths.
+  /// The whole HUD: clock and policy (and the view, if any) at the top left, a battery bar per
+  /// UAV along the left (with the charging mark, or "dead"), a data bar per tower at the bottom
+  /// right; past kMostUavRows UAVs or kMostTowerRows towers, their summaries in those places.
+  /// Laid out for 1280 x 720 and scaled with the image's size. Per-UAV vectors of unequal
+  /// length: std::invalid_argument with the lengths.
   void DrawHud(RgbImage& image, const HudState& state);
 
   /// The clock panel alone, at the top left as in DrawHud, with one line of `caption` under the
@@ -141,8 +176,16 @@ class Hud {
 
  private:
   struct Fonts;  // FreeType state and glyph cache
-  /// The clock over `caption` at the top left, sizes scaled by `scale`; returns the panel's height.
-  int DrawClockPanel(RgbImage& image, double t_s, const std::string& caption, double scale);
+  /// The clock over a line of each caption at the top left, sizes scaled by `scale`; returns the
+  /// panel's height.
+  int DrawClockPanel(RgbImage& image, double t_s, const std::vector<std::string>& captions,
+                     double scale);
+  /// DrawHud's parts, each in its panel: the UAVs' rows or summary from `top` down the left, the
+  /// towers' rows or summary at the bottom right.
+  void DrawBatteryRows(RgbImage& image, const HudState& state, int top, double scale);
+  void DrawFleetSummary(RgbImage& image, const HudState& state, int top, double scale);
+  void DrawTowerRows(RgbImage& image, const HudState& state, double scale);
+  void DrawTowerSummary(RgbImage& image, const HudState& state, double scale);
 
   std::unique_ptr<Fonts> fonts_;
 };

@@ -31,6 +31,9 @@ struct FlightTarget {
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();  ///< [m]
   double yaw_rad = 0.0;                                  ///< heading held [rad]
   double max_vertical_mps = 0.0;  ///< a tighter vertical speed limit (landing); 0: the spec's
+  /// Added to the position loop's horizontal speed command, the sum held to the speed limit:
+  /// steering aside from another UAV (engine/separation.h). Zero leaves the command untouched.
+  Eigen::Vector2d steer_W = Eigen::Vector2d::Zero();  ///< [m/s]
 };
 
 /// Evolving controller memory (integrator), copyable with the rest of the vehicle state.
