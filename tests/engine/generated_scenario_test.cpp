@@ -7,26 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include "support/scenario_errors.h"
+
 #include "uavsim/engine/scenario.h"
 
 namespace uavsim::engine {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& load) {
-  try {
-    load();
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a ScenarioError, but loading succeeded";
-  return "";
-}
-
-void ExpectMentions(const std::string& message, const std::vector<std::string>& parts) {
-  for (const std::string& part : parts) {
-    EXPECT_NE(message.find(part), std::string::npos) << "message does not mention \"" << part << "\":\n  " << message;
-  }
-}
+using testing::ErrorOf;
+using testing::ExpectMentions;
 
 const char* kSmallRandom =
     "[fleet]\ntrajectory = \"random\"\nuavs = 40\nepochs = 3\n"

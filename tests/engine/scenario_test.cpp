@@ -12,19 +12,13 @@
 
 #include <gtest/gtest.h>
 
+#include "support/scenario_errors.h"
+
 namespace uavsim::engine {
 namespace {
 
-// Runs `load`, expecting a ScenarioError; returns its message ("" and a failure if none).
-std::string ErrorOf(const std::function<void()>& load) {
-  try {
-    load();
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a ScenarioError, but loading succeeded";
-  return "";
-}
+using testing::ErrorOf;
+using testing::ExpectMentions;
 
 std::string TextError(const std::string& text, const std::string& source,
                       const std::vector<ScenarioOverride>& overrides = {}) {
@@ -33,14 +27,6 @@ std::string TextError(const std::string& text, const std::string& source,
 
 std::string SetError(const std::string& set) {
   return ErrorOf([&] { LoadPaperScenario({ParseOverride(set)}); });
-}
-
-// Expects every one of `parts` in `message`.
-void ExpectMentions(const std::string& message, const std::vector<std::string>& parts) {
-  for (const std::string& part : parts) {
-    EXPECT_NE(message.find(part), std::string::npos)
-        << "message does not mention \"" << part << "\":\n  " << message;
-  }
 }
 
 std::vector<std::string> Lines(const std::string& text) {
