@@ -4,6 +4,7 @@ add_library(uavsim_engine
   src/atomic_file.cpp
   src/compare.cpp
   src/dataset_run.cpp
+  src/fork_join.cpp
   src/physics_world.cpp
   src/run.cpp
   src/run_video.cpp

@@ -16,7 +16,7 @@ uavsim_add_test(vehicles_test
   LIBS uavsim::vehicles)
 
 uavsim_add_test(physics_test
-  SOURCES engine/physics_regression_test.cpp
+  SOURCES engine/physics_regression_test.cpp engine/parallel_step_test.cpp
   LIBS uavsim::engine)
 
 uavsim_add_test(engine_test

@@ -5,6 +5,8 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include "uavsim/engine/fork_join.h"
+
 namespace uavsim::engine {
 namespace {
 
@@ -24,15 +26,128 @@ int Rank(Contact c) {
   }
 }
 
+// Bodies per range of a parallel pass: a few microseconds of work, against a claim's cost of a
+// fraction of one.
+constexpr int kBodiesPerRange = 64;
+
+/// body(begin, end) over ranges that cover [0, n), on `parallel`'s threads when there is one.
+template <class Body>
+void ForRanges(ForkJoin* parallel, int n, const Body& body) {
+  if (parallel) {
+    parallel->For(n, kBodiesPerRange, body);
+  } else if (n > 0) {
+    body(0, n);
+  }
+}
+
+/// Bullet's sequential-impulse solver with the gyroscopic impulses of its bodies, the costly part
+/// of converting them, split over a ForkJoin. Solver bodies are still numbered in order on the
+/// calling thread, and the constraint iterations run there.
+class ParallelSolver : public btSequentialImpulseConstraintSolver {
+ public:
+  explicit ParallelSolver(ForkJoin* parallel) : parallel_(parallel) {}
+
+ protected:
+  // btSequentialImpulseConstraintSolver::convertBodies with its gyroscopic impulses after the
+  // numbering instead of between: each reads its own body and adds to its own solver body, which
+  // the numbering of later bodies neither reads nor moves (the pool is reserved up front).
+  void convertBodies(btCollisionObject** bodies, int n, const btContactSolverInfo& info) override {
+    for (int i = 0; i < n; ++i) bodies[i]->setCompanionId(-1);
+#if BT_THREADSAFE
+    m_kinematicBodyUniqueIdToSolverBodyTable.resize(0);
+#endif
+    m_tmpSolverBodyPool.reserve(n + 1);
+    m_tmpSolverBodyPool.resizeNoInitialize(0);  // Bullet's resize(0), without its unused fill value
+    solver_ids_.resize(n);
+    for (int i = 0; i < n; ++i) solver_ids_[i] = getOrInitSolverBody(*bodies[i], info.m_timeStep);
+    ForRanges(parallel_, n, [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) {
+        const btRigidBody* body = btRigidBody::upcast(bodies[i]);
+        if (!body || !body->getInvMass()) continue;
+        btSolverBody& solver_body = m_tmpSolverBodyPool[solver_ids_[i]];
+        const int flags = body->getFlags();
+        if (flags & BT_ENABLE_GYROSCOPIC_FORCE_EXPLICIT) {
+          const btVector3 gyro = body->computeGyroscopicForceExplicit(info.m_maxGyroscopicForce);
+          solver_body.m_externalTorqueImpulse -= gyro * body->getInvInertiaTensorWorld() * info.m_timeStep;
+        }
+        if (flags & BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_WORLD) {
+          solver_body.m_externalTorqueImpulse += body->computeGyroscopicImpulseImplicit_World(info.m_timeStep);
+        }
+        if (flags & BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY) {
+          solver_body.m_externalTorqueImpulse += body->computeGyroscopicImpulseImplicit_Body(info.m_timeStep);
+        }
+      }
+    });
+  }
+
+ private:
+  ForkJoin* parallel_;
+  std::vector<int> solver_ids_;
+};
+
+/// Bullet's world with its two passes over the dynamic bodies one at a time (damping and the
+/// predicted transform; the integration of the new transforms) split over a ForkJoin, as
+/// btDiscreteDynamicsWorldMt splits them where Bullet is built thread-safe (Debian's is not), and
+/// without the predictive-contact pass, which has nothing to do here. Each pass reads and writes
+/// its own body only, so every body ends in the bits the serial passes give it (docs/model.md
+/// section 7, "Cost at scale"). The rest of the step, the broadphase, narrowphase and solver,
+/// stays on the calling thread.
+class ParallelDynamicsWorld : public btDiscreteDynamicsWorld {
+ public:
+  ParallelDynamicsWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
+                        btCollisionConfiguration* config, ForkJoin* parallel)
+      : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, config), parallel_(parallel) {}
+
+ protected:
+  void predictUnconstraintMotion(btScalar dt) override {
+    ForBodies([dt](btRigidBody** bodies, int n) {
+      // btDiscreteDynamicsWorld::predictUnconstraintMotion, body by body.
+      for (int i = 0; i < n; ++i) {
+        btRigidBody* body = bodies[i];
+        if (body->isStaticOrKinematicObject()) continue;
+        body->applyDamping(dt);
+        body->predictIntegratedTransform(dt, body->getInterpolationWorldTransform());
+      }
+    });
+  }
+
+  // Bullet's pass integrates every body's transform only to sweep those with a CCD motion
+  // threshold, which PhysicsWorld sets on none, and resets hit fractions that only such sweeps
+  // change: it has nothing to do but release last step's (absent) predictive manifolds.
+  void createPredictiveContacts(btScalar) override { releasePredictiveContacts(); }
+
+  // Bullet's pass goes on to speculative restitution over the predictive manifolds, of which
+  // there are none.
+  void integrateTransforms(btScalar dt) override {
+    ForBodies([this, dt](btRigidBody** bodies, int n) {
+      integrateTransformsInternal(bodies, n, dt);
+    });
+  }
+
+ private:
+  /// pass(bodies, n) over ranges of the dynamic bodies.
+  template <class Pass>
+  void ForBodies(const Pass& pass) {
+    const int n = m_nonStaticRigidBodies.size();
+    if (n == 0) return;
+    btRigidBody** bodies = &m_nonStaticRigidBodies[0];
+    ForRanges(parallel_, n, [&](int begin, int end) { pass(bodies + begin, end - begin); });
+  }
+
+  ForkJoin* parallel_;
+};
+
 }  // namespace
 
 struct PhysicsWorld::Impl {
+  explicit Impl(ForkJoin* parallel) : solver(parallel), world(&dispatcher, &broadphase, &solver, &config, parallel) {}
+
   double dt = 0.0;
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  ParallelSolver solver;
+  ParallelDynamicsWorld world;
 
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> statics;
@@ -71,9 +186,19 @@ struct PhysicsWorld::Impl {
 };
 
 PhysicsWorld::PhysicsWorld(double gravity_mps2, double dt_s, const world::GridMap& map,
-                           const std::vector<world::TowerSpec>& towers)
-    : impl_(std::make_unique<Impl>()) {
+                           const std::vector<world::TowerSpec>& towers, ForkJoin* parallel)
+    : impl_(std::make_unique<Impl>(parallel)) {
   impl_->dt = dt_s;
+  // The broadphase refits a body's tree leaf when its box leaves the leaf, and a refit costs a
+  // tree update and two tree queries: for a fleet cruising at 20 m/s (8 cm a step) that was most
+  // of Bullet's step. Leaves stretched ahead of the motion by four half-extents last a dozen
+  // steps. The boxes themselves, hence which bodies touch, are unchanged (docs/model.md section
+  // 7, "Cost at scale").
+  constexpr double kLeafStretchHalfExtents = 4.0;
+  impl_->broadphase.setVelocityPrediction(kLeafStretchHalfExtents);
+  // Only moving bodies need new boxes: the ground, masts and panels never move, nor does a UAV
+  // asleep on its panel. Bullet's default refreshes every box every step.
+  impl_->world.setForceUpdateAllAabbs(false);
   impl_->world.setGravity(btVector3(0.0, 0.0, -gravity_mps2));
   // A finite slab rather than an infinite plane: an infinite plane's bounding box overlaps every
   // body, which would cost a narrow-phase test per UAV per step at 100 m altitude.

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
+#include "uavsim/engine/fork_join.h"
 #include "uavsim/engine/physics_world.h"
 #include "uavsim/scheduler/prediction.h"
 #include "uavsim/scheduler/reward.h"
@@ -30,6 +32,30 @@ constexpr double kRegionHysteresisM = 1.0;
 constexpr double kCollisionApartS = 1.0;
 // The weight and reward of the objective every run reports, whatever its policy optimizes.
 constexpr double kObjectiveEpsilon = 0.5;
+
+// Fleets from this size up may share each step's per-UAV work between threads, where that pays;
+// below it a loop costs less than handing half of it to another core (docs/model.md section 7,
+// "Cost at scale").
+constexpr int kParallelFromUavs = 200;
+// At most this many threads: Bullet's serial part of a step bounds what more would bring.
+constexpr unsigned kMaxThreads = 4;
+// UAVs per range of a parallel loop: microseconds of work against a claim's fraction of one.
+constexpr int kUavsPerRange = 32;
+
+std::unique_ptr<ForkJoin> MakeForkJoin(const Scenario& s, int threads) {
+  if (threads > 0) return std::make_unique<ForkJoin>(threads);
+  if (s.uav_count() < kParallelFromUavs) return std::make_unique<ForkJoin>(1);
+  return std::make_unique<ForkJoin>(static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, kMaxThreads)),
+                                    ForkJoin::Sharing::kWherePays);
+}
+
+/// f(uav) for every UAV, split over `parallel`'s threads: f must touch nothing but that UAV.
+template <class F>
+void ForEachUav(ForkJoin& parallel, std::vector<UavState>& uavs, const F& f) {
+  parallel.For(static_cast<int>(uavs.size()), kUavsPerRange, [&](int begin, int end) {
+    for (int j = begin; j < end; ++j) f(uavs[j]);
+  });
+}
 
 bool Finite(const vehicles::BodyState& s) {
   return s.p_W.allFinite() && s.v_W.allFinite() && s.q_WB.coeffs().allFinite() && s.w_B.allFinite();
@@ -59,14 +85,15 @@ std::string_view ModeName(FlightMode mode) {
   return "?";
 }
 
-Simulation::Simulation(const Scenario& scenario)
+Simulation::Simulation(const Scenario& scenario, int threads)
     : scenario_(scenario),
       power_model_(scenario.power, scenario.airframe.mass_kg * scenario.simulation.gravity_mps2),
       controller_(scenario.controller, scenario.airframe, scenario.simulation.gravity_mps2,
                   scenario.simulation.control_dt_s()),
+      parallel_(MakeForkJoin(scenario, threads)),
       physics_(std::make_unique<PhysicsWorld>(scenario.simulation.gravity_mps2,
                                               scenario.simulation.physics_dt_s(), scenario.map,
-                                              scenario.towers)),
+                                              scenario.towers, parallel_.get())),
       policy_(MakeRunPolicy(scenario)),
       events_(scenario.events, scenario.map.region_count(), scenario.seed) {
   const SimulationSpec& sim = scenario.simulation;
@@ -87,6 +114,8 @@ Simulation::Simulation(const Scenario& scenario)
     uav.thrust_n = rotors_.back().TotalThrust();
     uavs_.push_back(uav);
   }
+  targets_.resize(uavs_.size());
+  settlements_.resize(uavs_.size(), Settlement::kNone);
   for (const world::TowerSpec& t : scenario.towers) {
     towers_.push_back({t.id, 0, 0, std::vector<int>(t.panels, -1)});
   }
@@ -342,12 +371,19 @@ const std::vector<Eigen::Vector2d>* Simulation::SeparationSteering() {
 void Simulation::ControlTick() {
   const int epoch = scenario_.plan.EpochAt(time_s());
   const std::vector<Eigen::Vector2d>* steer = SeparationSteering();
+  // Take-offs and trip targets touch panels and the physics world, and captures append contents:
+  // both in id order. Between them each controller reads and writes its own UAV only, on any
+  // thread. A trip target leaves the motors as they were, so the same UAVs fly in all three loops.
   for (UavState& uav : uavs_) {
     if (uav.trip.phase == TripPhase::kOnPanel && time_s() >= uav.trip.depart_s) TakeOff(uav);
     if (!MotorsRunning(uav.mode)) continue;
-    vehicles::FlightTarget target = TripTarget(uav, epoch);
-    if (steer) target.steer_W = (*steer)[uav.id];
-    rotors_[uav.id].Command(controller_.Update(target, uav.body, uav.control));
+    targets_[uav.id] = TripTarget(uav, epoch);
+    if (steer) targets_[uav.id].steer_W = (*steer)[uav.id];
+  }
+  ForEachUav(*parallel_, uavs_, [this](UavState& uav) {
+    if (MotorsRunning(uav.mode)) rotors_[uav.id].Command(controller_.Update(targets_[uav.id], uav.body, uav.control));
+  });
+  for (UavState& uav : uavs_) {
     if (uav.mode == FlightMode::kSurvey) Survey(uav);
   }
 }
@@ -359,10 +395,10 @@ void Simulation::Step() {
     BeginEpoch(static_cast<int>(tick_ / epoch_every_));
   }
   if (tick_ % control_every_ == 0) ControlTick();
-  for (UavState& uav : uavs_) {
-    if (!physics_->HasBody(uav.id)) continue;
-    physics_->ApplyWrench(uav.id, rotors_[uav.id].Step(uav.body));
-  }
+  // A UAV's rotors and wrench touch its own rotor set and body only.
+  ForEachUav(*parallel_, uavs_, [this](UavState& uav) {
+    if (physics_->HasBody(uav.id)) physics_->ApplyWrench(uav.id, rotors_[uav.id].Step(uav.body));
+  });
   physics_->Step();
   ++tick_;
   for (const auto& [a, b] : physics_->NewUavCollisions()) {
@@ -376,8 +412,13 @@ void Simulation::Step() {
       last->last_contact_s = time_s();
     }
   }
+  // Each UAV's own update on any thread, then what touches shared state (faults, panels, towers,
+  // contents, the physics world) in id order: the order a serial loop gives it.
+  ForEachUav(*parallel_, uavs_, [this](UavState& uav) {
+    settlements_[uav.id] = physics_->HasBody(uav.id) ? AfterStep(uav) : Settlement::kNone;
+  });
   for (UavState& uav : uavs_) {
-    if (physics_->HasBody(uav.id)) AfterStep(uav);
+    if (settlements_[uav.id] != Settlement::kNone) Settle(uav, settlements_[uav.id]);
   }
   if (tick_ % epoch_every_ == 0 && tick_ / epoch_every_ <= scenario_.plan.epochs()) {
     ScoreEpoch(static_cast<int>(tick_ / epoch_every_) - 1);
@@ -398,16 +439,15 @@ void Simulation::ScoreEpoch(int epoch) {
       scheduler::Reward(state, realized, kObjectiveEpsilon, scheduler::RewardKind::kNormalized).reward);
 }
 
-void Simulation::AfterStep(UavState& uav) {
+Simulation::Settlement Simulation::AfterStep(UavState& uav) {
   const double dt = scenario_.simulation.physics_dt_s();
   const vehicles::BodyState previous = uav.body;
   uav.body = physics_->State(uav.id);
   if (!Finite(uav.body) || uav.body.v_W.norm() > kRunawaySpeedMps ||
       uav.body.w_B.norm() > kRunawayRateRadps) {
-    faults_.push_back({time_s(), uav.id, Finite(uav.body) ? "runaway state" : "non-finite state"});
+    const Settlement fault = Finite(uav.body) ? Settlement::kRunawayState : Settlement::kNonFiniteState;
     uav.body = previous;
-    Kill(uav);
-    return;
+    return fault;
   }
   uav.distance_m += (uav.body.p_W - previous.p_W).norm();
 
@@ -419,9 +459,7 @@ void Simulation::AfterStep(UavState& uav) {
     uav.battery.Drain(uav.power_w, dt);
     if (uav.battery.empty()) {
       rotors_[uav.id].Stop();
-      ReleasePanel(uav);
-      uav.trip = {};
-      uav.mode = FlightMode::kFalling;
+      return Settlement::kBatteryEmpty;
     }
   } else {
     uav.power_w = 0.0;
@@ -437,15 +475,44 @@ void Simulation::AfterStep(UavState& uav) {
     uav.charged_j += uav.battery.energy_j - before;
     uav.mode = uav.battery.energy_j < uav.battery.capacity_j ? FlightMode::kCharging : FlightMode::kLanded;
   }
+  return ContactSettlement(uav);
+}
 
+Simulation::Settlement Simulation::ContactSettlement(const UavState& uav) const {
   const Contact contact = physics_->LastContact(uav.id);
-  if (contact == Contact::kTower && uav.trip.phase == TripPhase::kDescending) {
-    Land(uav);
-  } else if (contact == Contact::kGround ||
-             (contact != Contact::kNone && uav.mode == FlightMode::kFalling)) {
-    // Touching the ground is the end of the vehicle, and so is a falling UAV hitting anything:
-    // a tower, or a UAV below it (which flies on, its collision recorded).
-    Kill(uav);
+  if (contact == Contact::kTower && uav.trip.phase == TripPhase::kDescending) return Settlement::kLand;
+  // Touching the ground is the end of the vehicle, and so is a falling UAV hitting anything: a
+  // tower, or a UAV below it (which flies on, its collision recorded).
+  if (contact == Contact::kGround || (contact != Contact::kNone && uav.mode == FlightMode::kFalling)) {
+    return Settlement::kKill;
+  }
+  return Settlement::kNone;
+}
+
+void Simulation::Settle(UavState& uav, Settlement settlement) {
+  switch (settlement) {
+    case Settlement::kNone:
+      return;
+    case Settlement::kNonFiniteState:
+    case Settlement::kRunawayState:
+      faults_.push_back(
+          {time_s(), uav.id, settlement == Settlement::kRunawayState ? "runaway state" : "non-finite state"});
+      Kill(uav);
+      return;
+    case Settlement::kBatteryEmpty:
+      // The motors stopped in AfterStep; the UAV falls from this step on, and a contact in this
+      // step already ends it (it has no trip left to land from).
+      ReleasePanel(uav);
+      uav.trip = {};
+      uav.mode = FlightMode::kFalling;
+      if (ContactSettlement(uav) == Settlement::kKill) Kill(uav);
+      return;
+    case Settlement::kLand:
+      Land(uav);
+      return;
+    case Settlement::kKill:
+      Kill(uav);
+      return;
   }
 }
 

@@ -14,6 +14,8 @@
 
 namespace uavsim::engine {
 
+class ForkJoin;
+
 /// What a body touched during the last step.
 enum class Contact {
   kNone,
@@ -24,9 +26,11 @@ enum class Contact {
 
 class PhysicsWorld {
  public:
-  /// Ground slab under (and well beyond) the map, towers as static bodies.
+  /// Ground slab under (and well beyond) the map, towers as static bodies. With `parallel`, which
+  /// must outlive the world, Bullet's per-body passes of each step are split over its threads;
+  /// the results are the same bits either way.
   PhysicsWorld(double gravity_mps2, double dt_s, const world::GridMap& map,
-               const std::vector<world::TowerSpec>& towers);
+               const std::vector<world::TowerSpec>& towers, ForkJoin* parallel = nullptr);
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;

@@ -11,6 +11,9 @@
 //      battery (an empty battery stops the motors), a UAV on a panel charges, a descending UAV
 //      that touches its panel lands and uploads its content, a contact while falling ends the
 //      UAV, and a non-finite or runaway state is recorded as a numerical fault.
+// In a large fleet the per-UAV work of steps 2, 3 and 5 runs on several threads, and what it does
+// to shared state is done after it in id order: the same bits as one thread (docs/model.md
+// section 7, "Cost at scale").
 #pragma once
 
 #include <cstdint>
@@ -34,6 +37,7 @@
 
 namespace uavsim::engine {
 
+class ForkJoin;
 class PhysicsWorld;
 
 enum class FlightMode {
@@ -117,7 +121,10 @@ struct DecisionRecord {
 
 class Simulation {
  public:
-  explicit Simulation(const Scenario& scenario);
+  /// `threads` share each step's per-UAV work and Bullet's per-body passes (docs/model.md section
+  /// 7, "Cost at scale"); 0 picks one for small fleets, and for large ones the cores, used while
+  /// sharing makes the run faster. Every count gives the same bits.
+  explicit Simulation(const Scenario& scenario, int threads = 0);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -165,7 +172,13 @@ class Simulation {
   vehicles::FlightTarget TripTarget(UavState& uav, int epoch);
   void Survey(UavState& uav);
   int SurveyedRegion(const UavState& uav) const;
-  void AfterStep(UavState& uav);
+  /// What a UAV's update after a physics step leaves to be done on shared state, in id order.
+  enum class Settlement : std::uint8_t { kNone, kNonFiniteState, kRunawayState, kBatteryEmpty, kLand, kKill };
+  /// The update of `uav`'s own state after a physics step; safe on any thread, for any UAV at once.
+  Settlement AfterStep(UavState& uav);
+  Settlement ContactSettlement(const UavState& uav) const;
+  /// The rest of AfterStep: faults, panels, uploads and the physics world's bodies.
+  void Settle(UavState& uav, Settlement settlement);
   void Land(UavState& uav);
   void TakeOff(UavState& uav);
   void ReleasePanel(UavState& uav);
@@ -178,11 +191,14 @@ class Simulation {
   Scenario scenario_;
   vehicles::RotorPowerModel power_model_;
   vehicles::FlightController controller_;
+  std::unique_ptr<ForkJoin> parallel_;  ///< before physics_, which uses it
   std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<scheduler::Policy> policy_;  ///< null for "none"
   world::RegionEvents events_;
   std::vector<UavState> uavs_;
   std::vector<vehicles::RotorSet> rotors_;
+  std::vector<vehicles::FlightTarget> targets_;  ///< this control tick's, by UAV id
+  std::vector<Settlement> settlements_;           ///< this step's, by UAV id
   std::vector<TowerState> towers_;
   std::vector<world::Content> contents_;
   std::vector<DecisionRecord> decisions_;
