@@ -75,6 +75,11 @@ add_test(NAME scripts.report
 set_tests_properties(scripts.report PROPERTIES
   ENVIRONMENT "UAVSIM_REPORT=${PROJECT_SOURCE_DIR}/scripts/report" TIMEOUT 600)
 
+# Every deliberate bug of tests/mutants.toml still applies to the sources: a change that moves a
+# mutant's line fails here, not at the next (long) mutant run.
+add_test(NAME scripts.mutants_apply
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/mutants --stale)
+
 # The paper scenario's golden digest (scripts/golden, tests/golden/paper.digest): one test a seed,
 # each flying the scenario with --no-render and with its dataset.
 foreach(seed 1 2)
