@@ -630,6 +630,9 @@ Scenario Build(toml::table& root) {
   s.charging.approach_height_m = r.Number("charging.approach_height_m", Range::Positive(1000.0));
   s.charging.landing_speed_mps = r.Number("charging.landing_speed_mps", Range::Positive(10.0));
   s.charging.return_margin_s = r.Number("charging.return_margin_s", Range::NonNegative(1e5));
+  s.charging.departure = r.String("charging.departure", {"in_time", "when_full"}) == "when_full"
+                             ? scheduler::Departure::kWhenFull
+                             : scheduler::Departure::kInTime;
 
   std::vector<std::string> policies = scheduler::PolicyNames();
   policies.insert(policies.begin(), "none");

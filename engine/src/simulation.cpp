@@ -25,6 +25,10 @@ constexpr double kTripPointSettledMps = 0.5;
 constexpr double kFinalDescentM = 3.0;
 // A returning UAV is back on its trajectory within this distance of its waypoint.
 constexpr double kRejoinedM = 2.0;
+// With charging.departure = "when_full", a tower's panels empty this far apart before the epoch's
+// end, panel by panel, so UAVs on neighbouring panels never take off together (docs/model.md
+// section 8, "Charging trips").
+constexpr double kPanelStaggerS = 5.0;
 // Region borders: a UAV hovering on a border jitters across it by millimetres; it must be this
 // far into the next region before it counts as having entered it.
 constexpr double kRegionHysteresisM = 1.0;
@@ -158,6 +162,7 @@ scheduler::State Simulation::Snapshot(int epoch) const {
   state.epoch_s = scenario_.plan.epoch_s;
   state.cruise_speed_mps = scenario_.cruise_speed_mps;
   state.reserve_fraction = scenario_.charging.reserve_fraction;
+  state.departure = scenario_.charging.departure;
   state.power = {power_model_.HoverPower(), power_model_.Power(scenario_.cruise_speed_mps)};
   for (size_t i = 0; i < towers_.size(); ++i) {
     const world::TowerSpec& spec = scenario_.towers[i];
@@ -196,12 +201,13 @@ void Simulation::BeginEpoch(int epoch) {
   if (epoch > 0) events_.Advance();
   region_history_.push_back(events_.states());
   // Every panel is free for the new decision. Trips should end within their epoch; one that is
-  // late ends here: a UAV still on its panel takes off, one not yet landed turns back to its
-  // trajectory, and climbing or returning UAVs fly on without holding their panel.
+  // late ends here: one not yet landed turns back to its trajectory, a returning UAV's way back is
+  // now its survey leg, a climbing one flies on without holding its panel, and a UAV still on its
+  // panel takes off unless the decision sends it to the same tower (below).
   for (UavState& uav : uavs_) {
     ReleasePanel(uav);
-    if (uav.trip.phase == TripPhase::kOnPanel) TakeOff(uav);
-    if (uav.trip.phase == TripPhase::kOutbound || uav.trip.phase == TripPhase::kDescending) {
+    if (uav.trip.phase != TripPhase::kNone && uav.trip.phase != TripPhase::kOnPanel &&
+        uav.trip.phase != TripPhase::kClimbing) {
       uav.trip = {};
       uav.mode = FlightMode::kSurvey;
     }
@@ -224,18 +230,43 @@ void Simulation::BeginEpoch(int epoch) {
     record.decision.r_power = r.r_power;
     record.decision.solver = "none";
   }
+  // A UAV on a panel of the tower it is matched to again keeps its panel and stays; any other on
+  // a panel takes off, and if it is matched elsewhere it first lifts straight up off its panel, so
+  // it never flies across the neighbouring panels at their height.
+  std::vector<const scheduler::Assignment*> moving;
   for (const scheduler::Assignment& a : record.decision.matching) {
     UavState& uav = uavs_[a.uav];
-    TowerState& tower = towers_[a.tower];
-    const auto free_panel = std::find(tower.panel_uav.begin(), tower.panel_uav.end(), -1);
-    // The matching respects panel counts, and every panel was freed above.
-    if (free_panel == tower.panel_uav.end()) throw std::logic_error("scheduler over-filled a tower");
-    *free_panel = uav.id;
-    uav.trip = {TripPhase::kOutbound, a.tower, static_cast<int>(free_panel - tower.panel_uav.begin()), 0.0};
-    uav.mode = FlightMode::kTransit;
-    uav.region = -1;
+    if (uav.trip.phase == TripPhase::kOnPanel && uav.trip.tower == a.tower) {
+      towers_[a.tower].panel_uav[uav.trip.panel] = uav.id;
+      uav.trip.depart_s = DepartureTime(uav);
+      uav.trip.epoch = epoch;
+    } else {
+      moving.push_back(&a);
+    }
   }
+  for (UavState& uav : uavs_) {
+    if (uav.trip.phase == TripPhase::kOnPanel && towers_[uav.trip.tower].panel_uav[uav.trip.panel] != uav.id) {
+      TakeOff(uav);
+    }
+  }
+  for (const scheduler::Assignment* a : moving) StartTrip(a->uav, a->tower);
   decisions_.push_back(std::move(record));
+}
+
+void Simulation::StartTrip(int uav_id, int tower_id) {
+  UavState& uav = uavs_[uav_id];
+  TowerState& tower = towers_[tower_id];
+  const auto free_panel = std::find(tower.panel_uav.begin(), tower.panel_uav.end(), -1);
+  // The matching respects panel counts, and every panel was freed or kept by its UAV.
+  if (free_panel == tower.panel_uav.end()) throw std::logic_error("scheduler over-filled a tower");
+  *free_panel = uav.id;
+  const bool lifting = uav.trip.phase == TripPhase::kClimbing;
+  const Eigen::Vector3d lift_to = lifting ? ApproachPoint(uav) : Eigen::Vector3d::Zero();
+  uav.trip = {lifting ? TripPhase::kLifting : TripPhase::kOutbound, tower_id,
+              static_cast<int>(free_panel - tower.panel_uav.begin()), 0.0, lift_to,
+              scenario_.plan.EpochAt(time_s())};
+  uav.mode = FlightMode::kTransit;
+  uav.region = -1;
 }
 
 // --- Control ---------------------------------------------------------------------------------
@@ -286,13 +317,22 @@ vehicles::FlightTarget Simulation::TripTarget(UavState& uav, int epoch) {
   const bool at_approach = (uav.body.p_W - approach).norm() < kTripPointReachedM &&
                            uav.body.v_W.norm() < kTripPointSettledMps;
   switch (uav.trip.phase) {
+    case TripPhase::kLifting:
+      if ((uav.body.p_W - uav.trip.lift_to_W).norm() < kTripPointReachedM) uav.trip.phase = TripPhase::kOutbound;
+      break;
     case TripPhase::kOutbound:
       if (at_approach) uav.trip.phase = TripPhase::kDescending;
       break;
     case TripPhase::kClimbing:
       if (at_approach) {
-        uav.trip.phase = TripPhase::kReturning;
         ReleasePanel(uav);
+        // A way back that starts in a later epoch than the trip's is that epoch's survey leg.
+        if (epoch > uav.trip.epoch) {
+          uav.trip = {};
+          uav.mode = FlightMode::kSurvey;
+        } else {
+          uav.trip.phase = TripPhase::kReturning;
+        }
       }
       break;
     case TripPhase::kReturning:
@@ -305,6 +345,9 @@ vehicles::FlightTarget Simulation::TripTarget(UavState& uav, int epoch) {
       break;
   }
   switch (uav.trip.phase) {
+    case TripPhase::kLifting:
+      target.position_W = uav.trip.lift_to_W;
+      break;
     case TripPhase::kOutbound:
     case TripPhase::kClimbing:
       target.position_W = approach;
@@ -375,7 +418,7 @@ void Simulation::ControlTick() {
   // both in id order. Between them each controller reads and writes its own UAV only, on any
   // thread. A trip target leaves the motors as they were, so the same UAVs fly in all three loops.
   for (UavState& uav : uavs_) {
-    if (uav.trip.phase == TripPhase::kOnPanel && time_s() >= uav.trip.depart_s) TakeOff(uav);
+    if (uav.trip.phase == TripPhase::kOnPanel && LeavesPanel(uav)) TakeOff(uav);
     if (!MotorsRunning(uav.mode)) continue;
     targets_[uav.id] = TripTarget(uav, epoch);
     if (steer) targets_[uav.id].steer_W = (*steer)[uav.id];
@@ -534,10 +577,23 @@ void Simulation::Land(UavState& uav) {
   }
   uav.buffer.clear();
   uav.buffer_frames = 0;
-  // Leave in time to be back at the waypoint by the end of the epoch.
+  uav.trip.depart_s = DepartureTime(uav);
+}
+
+double Simulation::DepartureTime(const UavState& uav) const {
+  // In time to be back at the waypoint by the end of the epoch, or with "when_full" at the end of
+  // the epoch, panel by panel, unless the battery is full before (LeavesPanel).
   const int epoch = scenario_.plan.EpochAt(time_s());
   const double epoch_end = (epoch + 1) * scenario_.plan.epoch_s;
-  uav.trip.depart_s = std::max(time_s(), epoch_end - ReturnFlightTime(uav, epoch));
+  const double before_end_s = scenario_.charging.departure == scheduler::Departure::kWhenFull
+                                  ? uav.trip.panel * kPanelStaggerS
+                                  : ReturnFlightTime(uav, epoch);
+  return std::max(time_s(), epoch_end - before_end_s);
+}
+
+bool Simulation::LeavesPanel(const UavState& uav) const {
+  if (time_s() >= uav.trip.depart_s) return true;
+  return scenario_.charging.departure == scheduler::Departure::kWhenFull && uav.mode == FlightMode::kLanded;
 }
 
 void Simulation::TakeOff(UavState& uav) {

@@ -26,7 +26,9 @@ ChargingTrip PlanChargingTrip(const State& state, int uav_index, int tower_index
   const Eigen::Vector3d& panel = state.towers[tower_index].panel_xyz;
   ChargingTrip trip;
   trip.go_s = (panel - uav.xyz).norm() / state.cruise_speed_mps;
-  trip.back_s = (uav.next_waypoint_xyz - panel).norm() / state.cruise_speed_mps;
+  if (state.departure == Departure::kInTime) {
+    trip.back_s = (uav.next_waypoint_xyz - panel).norm() / state.cruise_speed_mps;
+  }
   trip.charge_s = state.epoch_s - trip.go_s - trip.back_s;
   return trip;
 }
@@ -69,10 +71,12 @@ Prediction Predict(const State& state, const std::vector<Assignment>& matching) 
   p.energy_j.resize(uavs);
   p.buffer_frames.resize(uavs);
   p.tower_frames.resize(towers);
+  p.xyz.resize(uavs);
   for (std::size_t i = 0; i < towers; ++i) p.tower_frames[i] = state.towers[i].data_frames;
   for (std::size_t j = 0; j < uavs; ++j) {
     p.energy_j[j] = UnscheduledEnergy(state, static_cast<int>(j));
     p.buffer_frames[j] = state.uavs[j].alive ? state.uavs[j].buffer_frames : 0.0;
+    p.xyz[j] = state.uavs[j].next_waypoint_xyz;
   }
   for (const Assignment& a : matching) {
     const int j = index.uav_of_id[a.uav];
@@ -80,13 +84,14 @@ Prediction Predict(const State& state, const std::vector<Assignment>& matching) 
     p.energy_j[j] = ScheduledEnergy(state, j, i);
     p.tower_frames[i] += state.uavs[j].buffer_frames;
     p.buffer_frames[j] = 0.0;
+    if (state.departure == Departure::kWhenFull) p.xyz[j] = state.towers[i].panel_xyz;
   }
   return p;
 }
 
 State AdvanceEpoch(const State& state, const Prediction& prediction) {
   if (prediction.energy_j.size() != state.uavs.size() ||
-      prediction.buffer_frames.size() != state.uavs.size() ||
+      prediction.buffer_frames.size() != state.uavs.size() || prediction.xyz.size() != state.uavs.size() ||
       prediction.tower_frames.size() != state.towers.size()) {
     throw std::invalid_argument("AdvanceEpoch: the prediction is not of this state's size");
   }
@@ -96,7 +101,7 @@ State AdvanceEpoch(const State& state, const Prediction& prediction) {
   }
   for (std::size_t j = 0; j < next.uavs.size(); ++j) {
     UavSnapshot& uav = next.uavs[j];
-    uav.xyz = uav.next_waypoint_xyz;
+    uav.xyz = prediction.xyz[j];
     if (!uav.later_waypoints_xyz.empty()) {
       uav.next_waypoint_xyz = uav.later_waypoints_xyz.front();
       uav.later_waypoints_xyz.erase(uav.later_waypoints_xyz.begin());

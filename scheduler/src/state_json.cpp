@@ -184,6 +184,17 @@ UavSnapshot ReadUav(const Json& json, const std::string& path) {
   return u;
 }
 
+const char* DepartureName(Departure departure) {
+  return departure == Departure::kWhenFull ? "when_full" : "in_time";
+}
+
+Departure ReadDeparture(const Json& value) {
+  for (Departure d : {Departure::kInTime, Departure::kWhenFull}) {
+    if (value.is_string() && value.get<std::string>() == DepartureName(d)) return d;
+  }
+  throw StateError("departure = " + value.dump() + ": must be \"in_time\" or \"when_full\"");
+}
+
 OrderedJson PointJson(const Eigen::Vector3d& xyz) {
   return {xyz.x(), xyz.y(), xyz.z()};
 }
@@ -193,11 +204,12 @@ OrderedJson PointJson(const Eigen::Vector3d& xyz) {
 State StateFromJson(const std::string& text) {
   const Json root = ParseStrict(text);
   ExpectFields(root, "",
-               {"epoch_s", "cruise_speed_mps", "reserve_fraction", "power", "towers", "uavs"});
+               {"epoch_s", "cruise_speed_mps", "reserve_fraction", "power", "towers", "uavs"}, {"departure"});
   State state;
   state.epoch_s = ReadNumber(root["epoch_s"], "epoch_s");
   state.cruise_speed_mps = ReadNumber(root["cruise_speed_mps"], "cruise_speed_mps");
   state.reserve_fraction = ReadNumber(root["reserve_fraction"], "reserve_fraction");
+  if (root.contains("departure")) state.departure = ReadDeparture(root["departure"]);
   const Json& power = root["power"];
   ExpectFields(power, "power", {"hover_w", "cruise_w"});
   state.power.hover_w = ReadNumber(power["hover_w"], "power.hover_w");
@@ -220,6 +232,7 @@ std::string StateToJson(const State& state) {
   root["epoch_s"] = state.epoch_s;
   root["cruise_speed_mps"] = state.cruise_speed_mps;
   root["reserve_fraction"] = state.reserve_fraction;
+  if (state.departure != Departure::kInTime) root["departure"] = DepartureName(state.departure);
   root["power"] = {{"hover_w", state.power.hover_w}, {"cruise_w", state.power.cruise_w}};
   root["towers"] = OrderedJson::array();
   for (const TowerSnapshot& t : state.towers) {

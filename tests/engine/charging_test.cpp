@@ -18,12 +18,25 @@ namespace {
 using testing::ReadFile;
 
 // One UAV 200 m from a single tower, charged to half; comp1 (energy only) sends it to charge.
-Scenario OneUavOneTower(double epoch_s, double initial_soc) {
+Scenario OneUavOneTower(double epoch_s, double initial_soc, const std::string& departure = "in_time") {
   return LoadPaperScenario({{"towers.positions_m", "[[600, 600]]"},
                             {"fleet.waypoints_m", "[[[400, 600]], [[400, 600]]]"},
                             {"fleet.epoch_s", std::to_string(epoch_s)},
                             {"fleet.initial_soc", std::to_string(initial_soc)},
+                            {"charging.departure", "\"" + departure + "\""},
                             {"scheduler.policy", "comp1"}});
+}
+
+// Steps `sim` until its UAV leaves its panel, and returns that time (-1 if not before `until_s`).
+double TakeOffTime(Simulation& sim, double until_s) {
+  bool on_panel = sim.uavs()[0].trip.phase == TripPhase::kOnPanel;
+  while (sim.time_s() < until_s) {
+    sim.Step();
+    const bool now = sim.uavs()[0].trip.phase == TripPhase::kOnPanel;
+    if (on_panel && !now) return sim.time_s();
+    on_panel = now;
+  }
+  return -1.0;
 }
 
 TEST(Charging, TheTripLandsChargesAtTheExpectedRateAndRejoins) {
@@ -87,6 +100,43 @@ TEST(Charging, ChargingStopsAtCapacity) {
   // Full when the missing energy has come in at 121.5 W: within a tick of (E - e) / rate.
   EXPECT_NEAR(full_at_s - charging_from_s, (s.battery.capacity_j() - charging_from_j) / rate_w,
               s.simulation.physics_dt_s());
+}
+
+TEST(Charging, InTimeLeavesForTheWaypointAndWhenFullStaysUntilTheEpochEnds) {
+  // Half charged, 367,697 J x 0.5 is missing: no fill within a 600 s epoch at 121.5 W.
+  Simulation in_time(OneUavOneTower(600.0, 0.5, "in_time"));
+  const double in_time_s = TakeOffTime(in_time, 600.0);
+  // The return to the waypoint 200 m away takes about 30 s with its climb and 15 s margin.
+  EXPECT_GT(in_time_s, 500.0);
+  EXPECT_LT(in_time_s, 590.0);
+  // With when_full the UAV is on its panel at the boundary, matched to the same tower again, and
+  // keeps its panel through the second epoch: one landing, charging all the while.
+  Simulation when_full(OneUavOneTower(600.0, 0.5, "when_full"));
+  EXPECT_LT(TakeOffTime(when_full, 1200.0), 0.0);
+  const UavState& u = when_full.uavs()[0];
+  EXPECT_EQ(u.trip.phase, TripPhase::kOnPanel);
+  EXPECT_EQ(u.charging_sessions, 1);
+  EXPECT_EQ(when_full.decisions().size(), 2u);
+  EXPECT_EQ(when_full.decisions().back().decision.matching.size(), 1u);
+  EXPECT_EQ(when_full.towers()[0].panel_uav[0], 0);
+  EXPECT_GT(u.charged_j, in_time.uavs()[0].charged_j + 121.5 * 600.0 * 0.99);
+}
+
+TEST(Charging, WhenFullLeavesOnceTheBatteryIsFull) {
+  // 0.9 of the capacity: full after about 300 s of a 1,000 s epoch, then off within a control tick.
+  const Scenario s = OneUavOneTower(1000.0, 0.9, "when_full");
+  Simulation sim(s);
+  double full_at_s = -1.0;
+  while (sim.time_s() < 1000.0 && full_at_s < 0.0) {
+    sim.Step();
+    if (sim.uavs()[0].mode == FlightMode::kLanded) full_at_s = sim.time_s();
+  }
+  ASSERT_GT(full_at_s, 0.0);
+  const double left_s = TakeOffTime(sim, 1000.0);
+  EXPECT_GT(left_s, full_at_s);
+  EXPECT_LE(left_s - full_at_s, s.simulation.control_dt_s() + s.simulation.physics_dt_s());
+  sim.RunUntil(1000.0);
+  EXPECT_EQ(sim.uavs()[0].mode, FlightMode::kSurvey);  // back over its waypoint
 }
 
 TEST(Charging, LandingUploadsEveryContentOnBoard) {

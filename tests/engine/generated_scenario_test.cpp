@@ -31,6 +31,8 @@ TEST(CityScenario, IsTheIssuesCity) {
   for (const auto& t : city.towers) EXPECT_EQ(t.panels, 5);
   EXPECT_EQ(city.map.size_m, 12500.0);
   EXPECT_EQ(city.map.regions_per_side, 100);
+  EXPECT_EQ(city.charging.departure, scheduler::Departure::kWhenFull);  // long legs: charge to the epoch's end
+  EXPECT_EQ(LoadPaperScenario().charging.departure, scheduler::Departure::kInTime);
   // 21 shared layers, 40 m from the lowest to the highest, around the paper's 100 m.
   EXPECT_EQ(city.airspace.layers, 21);
   EXPECT_TRUE(city.airspace.shared_layers);

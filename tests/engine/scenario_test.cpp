@@ -197,6 +197,11 @@ TEST(ScenarioErrors, PresetOutsideTheListNamesTheAllowedPresets) {
                  {"preset.toml:2:", "'power.preset' = 'zeng'", "default, paper-printed, zeng2019"});
 }
 
+TEST(ScenarioErrors, DepartureOutsideTheListNamesTheAllowedRules) {
+  const std::string message = TextError("[charging]\ndeparture = \"later\"\n", "trip.toml");
+  ExpectMentions(message, {"trip.toml:2:", "'charging.departure' = 'later'", "in_time, when_full"});
+}
+
 TEST(ScenarioErrors, ControlRateThatDoesNotDividePhysicsRateNamesBoth) {
   const std::string message = TextError("[simulation]\ncontrol_hz = 50\n", "rate.toml");
   ExpectMentions(message,

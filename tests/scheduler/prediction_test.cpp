@@ -141,6 +141,32 @@ TEST(AdvanceEpoch, MovesAlongTheWaypointsAndAddsTheExpectedFrames) {
   EXPECT_NO_THROW(ValidateState(next));
 }
 
+TEST(ScheduledEnergy, WhenFullChargesToTheEpochsEndWithNoLegBack) {
+  // t_back = 0, t_c = 600 - 12.5 = 587.5 s:
+  // E' = min(200000 - 168.56 x 12.5 + 121.5 x 587.5, 367697) = 200000 - 2107 + 71381.25 = 269274.25 J
+  State s = OneTripState(200'000);
+  s.departure = Departure::kWhenFull;
+  const ChargingTrip trip = PlanChargingTrip(s, 0, 0);
+  EXPECT_EQ(trip.back_s, 0.0);
+  EXPECT_DOUBLE_EQ(trip.charge_s, 587.5);
+  EXPECT_NEAR(ScheduledEnergy(s, 0, 0), 269'274.25, kEnergyTolJ);
+  // Capped at capacity, with nothing taken off after.
+  s.uavs[0].energy_j = 350'000;
+  EXPECT_NEAR(ScheduledEnergy(s, 0, 0), 367'697.0, kEnergyTolJ);
+  // A 20 s epoch no longer has to fit the way back: 12.5 s out leaves 7.5 s on the panel.
+  s.epoch_s = 20.0;
+  EXPECT_TRUE(Feasible(s, 0, 0));
+}
+
+TEST(AdvanceEpoch, WhenFullAScheduledUavStartsTheNextEpochOnItsPanel) {
+  State s = OneTripState(200'000);
+  s.departure = Departure::kWhenFull;
+  s.uavs.push_back(PaperUav(1, {0, 0, 100}, {600, 800, 100}, 200'000, 25.0));
+  const State next = AdvanceEpoch(s, Predict(s, {{0, 0}}));
+  EXPECT_EQ(next.uavs[0].xyz, Eigen::Vector3d(240, 0, 30));    // q_0
+  EXPECT_EQ(next.uavs[1].xyz, Eigen::Vector3d(600, 800, 100));  // w_1: not scheduled
+}
+
 TEST(AdvanceEpoch, AUavEndingEmptyIsDeadAndWithoutLaterWaypointsStays) {
   State s = PaperConstants();
   s.towers.push_back(PaperTower(0, {0, 0, 30}, 1, 0.0));

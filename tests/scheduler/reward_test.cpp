@@ -26,7 +26,11 @@ State ThreeUavState() {
 }
 
 Prediction Predicted(std::vector<double> towers, std::vector<double> buffers) {
-  return {{500, 1000, 0}, std::move(towers), std::move(buffers)};
+  Prediction p;
+  p.energy_j = {500, 1000, 0};
+  p.tower_frames = std::move(towers);
+  p.buffer_frames = std::move(buffers);
+  return p;  // where the UAVs end (xyz) is not part of the reward
 }
 
 // Hand arithmetic on short decimals: equal up to a few ulp.

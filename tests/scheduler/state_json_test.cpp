@@ -51,6 +51,17 @@ TEST(StateFromJson, ReadsTheDesignExample) {
   EXPECT_EQ(s.uavs[0].energy_j, 300'000.0);
   EXPECT_TRUE(s.uavs[0].alive);
   EXPECT_TRUE(s.uavs[0].later_waypoints_xyz.empty());
+  EXPECT_EQ(s.departure, Departure::kInTime);  // the default when the field is absent
+}
+
+TEST(StateFromJson, DepartureIsReadWrittenWhenNotTheDefaultAndChecked) {
+  const State s = StateFromJson(Edited(R"("reserve_fraction": 0.05,)", R"("reserve_fraction": 0.05, "departure": "when_full",)"));
+  EXPECT_EQ(s.departure, Departure::kWhenFull);
+  EXPECT_NE(StateToJson(s).find(R"("departure": "when_full")"), std::string::npos) << StateToJson(s);
+  EXPECT_EQ(StateFromJson(StateToJson(s)).departure, Departure::kWhenFull);
+  const std::string error = ErrorOf(Edited(R"("reserve_fraction": 0.05,)", R"("reserve_fraction": 0.05, "departure": "later",)"));
+  EXPECT_NE(error.find("departure = \"later\""), std::string::npos) << error;
+  EXPECT_NE(error.find("in_time"), std::string::npos) << error;
 }
 
 TEST(StateFromJson, MalformedJsonGivesTheParserPosition) {
@@ -96,6 +107,7 @@ void ExpectSame(const State& a, const State& b) {
   EXPECT_EQ(a.epoch_s, b.epoch_s);
   EXPECT_EQ(a.cruise_speed_mps, b.cruise_speed_mps);
   EXPECT_EQ(a.reserve_fraction, b.reserve_fraction);
+  EXPECT_EQ(a.departure, b.departure);
   EXPECT_EQ(a.power.hover_w, b.power.hover_w);
   EXPECT_EQ(a.power.cruise_w, b.power.cruise_w);
   ASSERT_EQ(a.towers.size(), b.towers.size());

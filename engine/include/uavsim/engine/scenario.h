@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "uavsim/scheduler/reward.h"
+#include "uavsim/scheduler/state.h"
 #include "uavsim/vehicles/battery.h"
 #include "uavsim/vehicles/flight_controller.h"
 #include "uavsim/vehicles/quadrotor.h"
@@ -48,6 +49,7 @@ struct ChargingSpec {
   double approach_height_m = 0.0;  ///< the vertical descent onto the panel starts this high above it
   double landing_speed_mps = 0.0;  ///< descent speed of that last stretch
   double return_margin_s = 0.0;    ///< take-off this much earlier than the estimated return needs
+  scheduler::Departure departure = scheduler::Departure::kInTime;  ///< when a UAV leaves its panel
 };
 
 /// Which policy schedules the UAVs, and with which reward.

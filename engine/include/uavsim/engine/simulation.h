@@ -53,6 +53,7 @@ std::string_view ModeName(FlightMode mode);
 /// Where a UAV is in its charging trip.
 enum class TripPhase {
   kNone,        ///< not on a trip
+  kLifting,     ///< straight up off the panel it left at the decision, before flying outbound
   kOutbound,    ///< to the approach point above its panel
   kDescending,  ///< straight down onto the panel at the landing speed
   kOnPanel,     ///< landed: uploads on arrival, charges until departure
@@ -65,6 +66,8 @@ struct ChargingTrip {
   int tower = -1;
   int panel = -1;
   double depart_s = 0.0;  ///< take-off time, set on landing [s]
+  Eigen::Vector3d lift_to_W = Eigen::Vector3d::Zero();  ///< kLifting's end: above the panel left [m]
+  int epoch = -1;  ///< the epoch whose decision started the trip, or kept the UAV on its panel
 };
 
 /// Evolving state of one UAV, copyable.
@@ -180,6 +183,12 @@ class Simulation {
   /// The rest of AfterStep: faults, panels, uploads and the physics world's bodies.
   void Settle(UavState& uav, Settlement settlement);
   void Land(UavState& uav);
+  /// When a UAV that is on its panel now takes off, by `charging.departure`.
+  double DepartureTime(const UavState& uav) const;
+  /// Gives UAV `uav_id` a panel of tower `tower` for a trip decided at an epoch boundary.
+  void StartTrip(int uav_id, int tower);
+  /// Whether a UAV on its panel takes off at this control tick (`charging.departure`).
+  bool LeavesPanel(const UavState& uav) const;
   void TakeOff(UavState& uav);
   void ReleasePanel(UavState& uav);
   void Kill(UavState& uav);

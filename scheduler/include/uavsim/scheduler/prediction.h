@@ -13,6 +13,10 @@
 // Energies are clipped at 0; distances are between the 3D points given. The max(u - t_f, 0) only
 // matters when the next waypoint is more than one epoch of flight away: the UAV then hovers for no
 // time instead of being credited the negative hover time the formula as written would give.
+//
+// That is the paper's trip, State::departure = kInTime. With kWhenFull the scheduled UAV stays on
+// its panel to the epoch's end: t_back = 0, so t_c = u - t_go and E'_j = min(e_j - P_v t_go +
+// P_tx,i eta_T,i eta_U,j t_c, E_j), and it ends the epoch at q_i instead of w_j.
 #pragma once
 
 #include <vector>
@@ -25,7 +29,7 @@ namespace uavsim::scheduler {
 /// Times of UAV j's charging trip to tower i within one epoch.
 struct ChargingTrip {
   double go_s = 0.0;      ///< t_go, position to panel [s]
-  double back_s = 0.0;    ///< t_back, panel to next waypoint [s]
+  double back_s = 0.0;    ///< t_back, panel to next waypoint within the epoch (0 for kWhenFull) [s]
   double charge_s = 0.0;  ///< t_c = u - t_go - t_back, time on the panel (negative: no fit) [s]
 };
 
@@ -49,6 +53,7 @@ struct Prediction {
   std::vector<double> energy_j;       ///< E'_j [J] per UAV
   std::vector<double> tower_frames;   ///< d'_i per tower
   std::vector<double> buffer_frames;  ///< b'_j per UAV
+  std::vector<Eigen::Vector3d> xyz;   ///< where each UAV ends the epoch: w_j, or q_i (kWhenFull)
 };
 
 /// Applies `matching` (ids as in the state) for one epoch. Throws std::invalid_argument when the
@@ -56,8 +61,8 @@ struct Prediction {
 Prediction Predict(const State& state, const std::vector<Assignment>& matching);
 
 /// The state at the start of the next epoch when the epoch goes as `prediction` says: every UAV
-/// sits at its next waypoint, whose place the first of `later_waypoints_xyz` takes (a UAV without
-/// later waypoints keeps its waypoint); energies and tower frames are the predicted ones; buffers
+/// sits where the prediction ends it, and its next waypoint is the first of `later_waypoints_xyz`
+/// (a UAV without later waypoints keeps its waypoint); energies and tower frames are the predicted ones; buffers
 /// are b'_j plus the first of `expected_frames_per_epoch` (0 when empty), whose remaining entries
 /// move up; a UAV predicted to end with no energy is dead from then on.
 State AdvanceEpoch(const State& state, const Prediction& prediction);

@@ -48,11 +48,19 @@ struct PowerFigures {
   double cruise_w = 0.0;  ///< P_v = P(v) at the cruise speed [W]
 };
 
+/// When a UAV on its panel takes off again, which decides how its trip is predicted
+/// (docs/scheduler.md section 3; the simulator's `charging.departure`, docs/model.md section 8).
+enum class Departure {
+  kInTime,    ///< in time to be back at its next waypoint by the epoch's end (the paper's)
+  kWhenFull,  ///< at the epoch's end, or once full: the UAV ends the epoch on its panel
+};
+
 /// Everything the scheduler knows at a decision epoch.
 struct State {
   double epoch_s = 0.0;           ///< u, epoch length [s]
   double cruise_speed_mps = 0.0;  ///< v [m/s]
   double reserve_fraction = 0.0;  ///< f_res: a trip must leave e_j - P_v t_go >= f_res E_j
+  Departure departure = Departure::kInTime;
   PowerFigures power;
   std::vector<TowerSnapshot> towers;
   std::vector<UavSnapshot> uavs;
