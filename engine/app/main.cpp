@@ -37,6 +37,22 @@
 
 namespace {
 
+/// "a,b,c"
+std::string CommaList(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ",") + n;
+  return list;
+}
+
+/// "a, b, c": `names` in order, the first marked "(default)", with `before` ahead of them.
+std::string NameList(const std::string& before, const std::vector<std::string>& names) {
+  std::string list = before;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    list += (list.empty() ? "" : ", ") + names[k] + (k == 0 ? " (default)" : "");
+  }
+  return list;
+}
+
 namespace engine = uavsim::engine;
 namespace vehicles = uavsim::vehicles;
 namespace scheduler = uavsim::scheduler;
@@ -220,9 +236,9 @@ int Run(const RunArgs& a) {
 
 struct ScheduleArgs {
   std::string state_file;
-  std::string policy = "proposed";
+  std::string policy = scheduler::PolicyNames().front();
   std::string epsilon;
-  std::string reward = "normalized";
+  std::string reward = scheduler::RewardNames().front();
   std::uint64_t seed = 1;
   std::string time_budget = "1";
 };
@@ -242,11 +258,12 @@ int Schedule(const ScheduleArgs& a) {
       throw UsageError("--epsilon " + a.epsilon + ": expected a number in [0, 1]");
     }
   }
-  if (a.reward != "normalized" && a.reward != "paper") {
-    throw UsageError("--reward " + a.reward + ": allowed: normalized, paper");
+  scheduler::RewardKind kind;
+  try {
+    kind = scheduler::RewardFromName(a.reward);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("--" + std::string(e.what()));
   }
-  const scheduler::RewardKind kind = a.reward == "paper" ? scheduler::RewardKind::kPaper
-                                                         : scheduler::RewardKind::kNormalized;
   char* budget_end = nullptr;
   const double time_budget_s = std::strtod(a.time_budget.c_str(), &budget_end);
   if (budget_end == a.time_budget.c_str() || *budget_end != '\0' || !(time_budget_s > 0.0) ||
@@ -383,7 +400,7 @@ int Train(TrainArgs a) {
 
 struct CompareArgs {
   std::string scenario;
-  std::string policies = "proposed,comp1,comp2,comp3";
+  std::string policies = CommaList(scheduler::PaperPolicyNames());
   int seeds = 1;
   bool no_train = false;
   std::string out;
@@ -626,10 +643,9 @@ int main(int argc, char** argv) {
                       "(1,000 UAVs, 100 towers)")
       ->check(ScenarioFileOrName());
   run_cmd->add_option("--policy", run.policy,
-                      "Scheduling policy: none (no charging), proposed (default), comp1, comp2, comp3, exact, "
-                      "lookahead, nearest, threshold");
+                      "Scheduling policy: " + NameList("none (no charging)", scheduler::PolicyNames()));
   run_cmd->add_option("--epsilon", run.epsilon, "Weight on R_data in [0, 1] (default: the policy's own)");
-  run_cmd->add_option("--reward", run.reward, "Reward the policy optimizes: normalized (default) or paper");
+  run_cmd->add_option("--reward", run.reward, "Reward the policy optimizes: " + NameList("", scheduler::RewardNames()));
   run_cmd->add_flag("--video", run.video,
                     "Write video.mp4: H.264 1280 x 720, 30 frames/s, 60x time, overview camera, UAV markers and HUD");
   run_cmd->add_option("--onboard-video", run.onboard_video,
@@ -670,10 +686,9 @@ int main(int argc, char** argv) {
   ScheduleArgs schedule;
   CLI::App* schedule_cmd = app.add_subcommand("schedule", "Print one scheduling decision for a state file as JSON");
   schedule_cmd->add_option("--state", schedule.state_file, "State JSON (the format of states/epoch_<k>.json)")->required();
-  schedule_cmd->add_option("--policy", schedule.policy, "Policy: proposed, comp1, comp2, comp3, exact, lookahead, nearest, threshold")
-      ->capture_default_str();
+  schedule_cmd->add_option("--policy", schedule.policy, "Policy: " + NameList("", scheduler::PolicyNames()));
   schedule_cmd->add_option("--epsilon", schedule.epsilon, "Weight on R_data in [0, 1] (default: the policy's own)");
-  schedule_cmd->add_option("--reward", schedule.reward, "normalized or paper")->capture_default_str();
+  schedule_cmd->add_option("--reward", schedule.reward, "Reward: " + NameList("", scheduler::RewardNames()));
   schedule_cmd->add_option("--seed", schedule.seed, "Seed of comp3's random matching")->capture_default_str();
   schedule_cmd->add_option("--time-budget", schedule.time_budget,
                            "Seconds per decision, as a deterministic node limit of the search (docs/scheduler.md section 11)")

@@ -107,7 +107,7 @@ nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
   j["seed"] = s.seed;
   j["policy"] = s.scheduling.policy;
   j["epsilon"] = s.scheduling.epsilon ? ordered_json(*s.scheduling.epsilon) : ordered_json(nullptr);
-  j["reward"] = s.scheduling.reward == scheduler::RewardKind::kPaper ? "paper" : "normalized";
+  j["reward"] = scheduler::RewardName(s.scheduling.reward);
   j["sim_time_s"] = sim.time_s();
   j["wall_time_s"] = wall_s;
   j["realtime_factor"] = wall_s > 0.0 ? sim.time_s() / wall_s : 0.0;

@@ -638,9 +638,7 @@ Scenario Build(toml::table& root) {
   policies.insert(policies.begin(), "none");
   s.scheduling.policy = r.String("scheduler.policy", policies);
   s.scheduling.epsilon = r.OptionalNumber("scheduler.epsilon", Range::Closed(0.0, 1.0));
-  s.scheduling.reward = r.String("scheduler.reward", {"normalized", "paper"}) == "paper"
-                            ? scheduler::RewardKind::kPaper
-                            : scheduler::RewardKind::kNormalized;
+  s.scheduling.reward = scheduler::RewardFromName(r.String("scheduler.reward", scheduler::RewardNames()));
   if (s.scheduling.policy == "exact" && !s.scheduling.epsilon) {
     Fail(r.Require("scheduler.policy"), "scheduler.policy 'exact' needs scheduler.epsilon (--epsilon E)");
   }

@@ -113,23 +113,22 @@ class NearestTowerPolicy : public Policy {
   RewardKind kind_;
 };
 
-std::string AllowedNames() {
-  std::string names;
-  for (const std::string& n : PolicyNames()) names += (names.empty() ? "" : ", ") + n;
-  return names;
-}
-
 }  // namespace
 
 std::vector<std::string> PolicyNames() {
   return {"proposed", "comp1", "comp2", "comp3", "exact", "lookahead", "nearest", "threshold"};
 }
 
+std::vector<std::string> PaperPolicyNames() {
+  const std::vector<std::string> all = PolicyNames();
+  return {all.begin(), all.begin() + 4};
+}
+
 std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, RewardKind reward,
                                    std::uint64_t seed, double time_budget_s) {
   const auto names = PolicyNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
-    throw std::invalid_argument("unknown policy '" + name + "'; allowed: " + AllowedNames());
+    throw std::invalid_argument("unknown policy '" + name + "'; allowed: " + AllowedText(PolicyNames()));
   }
   CheckTimeBudget(time_budget_s);
   if (std::isnan(epsilon) || epsilon > 1.0) {

@@ -15,6 +15,19 @@ void CheckEpsilon(double epsilon) {
   }
 }
 
+std::string RewardName(RewardKind kind) { return kind == RewardKind::kPaper ? "paper" : "normalized"; }
+
+std::vector<std::string> RewardNames() {
+  return {RewardName(RewardKind::kNormalized), RewardName(RewardKind::kPaper)};
+}
+
+RewardKind RewardFromName(const std::string& name) {
+  for (RewardKind kind : {RewardKind::kNormalized, RewardKind::kPaper}) {
+    if (name == RewardName(kind)) return kind;
+  }
+  throw std::invalid_argument("reward '" + name + "' is not allowed; allowed: " + AllowedText(RewardNames()));
+}
+
 double JainIndex(std::span<const double> values) {
   double sum = 0.0;
   double sum_sq = 0.0;

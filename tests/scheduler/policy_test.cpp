@@ -32,6 +32,7 @@ std::string InvalidArgumentOf(const std::string& name, double epsilon) {
 }
 
 TEST(MakePolicy, NamesAndArguments) {
+  EXPECT_EQ(PaperPolicyNames(), (std::vector<std::string>{"proposed", "comp1", "comp2", "comp3"}));
   EXPECT_EQ(PolicyNames(), (std::vector<std::string>{"proposed", "comp1", "comp2", "comp3", "exact",
                                                      "lookahead", "nearest", "threshold"}));
   for (const std::string& name : PolicyNames()) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "scheduler_fixtures.h"
@@ -94,6 +95,17 @@ TEST(Reward, RejectsEpsilonOutsideTheUnitInterval) {
                std::invalid_argument);
   EXPECT_THROW(Reward(ThreeUavState(), Predicted({1}, {0, 0, 0}), 0.5, RewardKind::kPaper),
                std::invalid_argument);  // the prediction is not of this state's size
+}
+
+TEST(RewardNames, NameEachRewardOnceAndReadBack) {
+  EXPECT_EQ(RewardNames(), (std::vector<std::string>{"normalized", "paper"}));
+  for (const std::string& name : RewardNames()) EXPECT_EQ(RewardName(RewardFromName(name)), name);
+  try {
+    RewardFromName("fair");
+    ADD_FAILURE() << "no error for an unknown reward";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "reward 'fair' is not allowed; allowed: normalized, paper");
+  }
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
+#include "uavsim/scheduler/policy.h"
 #include "uavsim/learning/training_run.h"
 
 namespace uavsim::engine {
@@ -20,7 +21,7 @@ namespace uavsim::engine {
 struct CompareRequest {
   std::string scenario_file;                   ///< laid over the paper's; empty: the paper's
   std::vector<ScenarioOverride> overrides;     ///< --set, applied to every run
-  std::vector<std::string> policies = {"proposed", "comp1", "comp2", "comp3"};
+  std::vector<std::string> policies = scheduler::PaperPolicyNames();
   int seeds = 1;                               ///< seeds scenario.seed, scenario.seed + 1, ...
   double duration_s = 0.0;                     ///< 0: every epoch
   bool train = true;                           ///< render the datasets and train the towers

@@ -58,5 +58,7 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, Rewa
 
 /// The names MakePolicy accepts, in the order above.
 std::vector<std::string> PolicyNames();
+/// The paper's four (§IV-A), the first four of PolicyNames(): what a comparison flies by default.
+std::vector<std::string> PaperPolicyNames();
 
 }  // namespace uavsim::scheduler

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <span>
+#include <string>
+#include <vector>
 
 #include "uavsim/scheduler/prediction.h"
 #include "uavsim/scheduler/state.h"
@@ -19,6 +21,13 @@
 namespace uavsim::scheduler {
 
 enum class RewardKind { kPaper, kNormalized };
+
+/// "paper" or "normalized": the name scenarios, the command line and run records use.
+std::string RewardName(RewardKind kind);
+/// Every reward's name, the default ("normalized") first.
+std::vector<std::string> RewardNames();
+/// The reward named `name`; throws std::invalid_argument naming the allowed names otherwise.
+RewardKind RewardFromName(const std::string& name);
 
 /// sigma_0 of the paper reward [frames]: keeps R_data finite when every tower holds the same data.
 inline constexpr double kPaperSigma0Frames = 1.0;
