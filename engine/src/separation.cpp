@@ -21,12 +21,31 @@ std::int64_t CellKey(std::int64_t ix, std::int64_t iy) {
 }  // namespace
 
 Separation::Separation(const SeparationSpec& spec)
-    : spec_(spec), cell_m_(spec.max_closing_mps * spec.horizon_s + spec.horizontal_m) {}
+    : spec_(spec),
+      cell_m_(spec.max_closing_mps * spec.horizon_s + spec.horizontal_m),
+      conflict_{spec.horizontal_m, spec.vertical_m, spec.horizon_s} {
+  // Between two searches the pairs move apart or together by at most the closing speed times the
+  // time since the search, and their look-ahead ends that much later.
+  const double window_s = (spec.search_every - 1) * spec.call_dt_s;
+  const double margin_m = spec.max_closing_mps * window_s;
+  watch_ = {spec.horizontal_m + margin_m, spec.vertical_m + margin_m, spec.horizon_s + window_s};
+}
 
 const std::vector<Eigen::Vector2d>& Separation::Steer(const std::vector<SeparationInput>& uavs) {
-  const int n = static_cast<int>(uavs.size());
-  steer_.assign(n, Eigen::Vector2d::Zero());
+  if (calls_++ % spec_.search_every == 0 || steer_.size() != uavs.size()) Search(uavs);
+  steer_.assign(uavs.size(), Eigen::Vector2d::Zero());
   conflicts_ = 0;
+  for (const auto& [a, b] : watched_) Resolve(a, b, uavs);
+  for (Eigen::Vector2d& s : steer_) {
+    const double speed = s.norm();
+    if (speed > spec_.max_avoid_mps) s *= spec_.max_avoid_mps / speed;
+  }
+  return steer_;
+}
+
+void Separation::Search(const std::vector<SeparationInput>& uavs) {
+  const int n = static_cast<int>(uavs.size());
+  watched_.clear();
   cells_.clear();
   const auto cell_of = [this](const Eigen::Vector3d& p) {
     return std::make_pair(static_cast<std::int64_t>(std::floor(p.x() / cell_m_)),
@@ -47,56 +66,64 @@ const std::vector<Eigen::Vector2d>& Separation::Steer(const std::vector<Separati
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         const std::int64_t key = CellKey(ix + dx, iy + dy);
         auto it = std::lower_bound(cells_.begin(), cells_.end(), std::make_pair(key, a + 1));
-        for (; it != cells_.end() && it->first == key; ++it) Resolve(a, it->second, uavs);
+        for (; it != cells_.end() && it->first == key; ++it) {
+          const int b = it->second;
+          if ((uavs[a].yields || uavs[b].yields) && Closest(uavs[a], uavs[b], watch_)) watched_.emplace_back(a, b);
+        }
       }
     }
   }
-  for (Eigen::Vector2d& s : steer_) {
-    const double speed = s.norm();
-    if (speed > spec_.max_avoid_mps) s *= spec_.max_avoid_mps / speed;
-  }
-  return steer_;
 }
 
-void Separation::Resolve(int a, int b, const std::vector<SeparationInput>& uavs) {
-  const SeparationInput& ua = uavs[a];
-  const SeparationInput& ub = uavs[b];
-  if (!ua.yields && !ub.yields) return;
-  const Eigen::Vector3d d = ua.p_W - ub.p_W;
-  const Eigen::Vector3d w = ua.v_W - ub.v_W;
-  // The straight-line motions are within the protected height of each other during [t0, t1] of
-  // the horizon (all of it for two UAVs at one height, none for two layers apart) ...
+std::optional<Separation::Approach> Separation::Closest(const SeparationInput& a, const SeparationInput& b,
+                                                         const Zone& zone) const {
+  const Eigen::Vector3d d = a.p_W - b.p_W;
+  const Eigen::Vector3d w = a.v_W - b.v_W;
+  // The straight-line motions are within the zone's height of each other during [t0, t1] of
+  // the horizon (all of it for two UAVs at one height, none for two far apart in height) ...
   double t0 = 0.0;
-  double t1 = spec_.horizon_s;
+  double t1 = zone.horizon_s;
   if (std::abs(w.z()) > kTiny) {
-    const double ta = (-spec_.vertical_m - d.z()) / w.z();
-    const double tb = (spec_.vertical_m - d.z()) / w.z();
+    const double ta = (-zone.vertical_m - d.z()) / w.z();
+    const double tb = (zone.vertical_m - d.z()) / w.z();
     t0 = std::max(t0, std::min(ta, tb));
     t1 = std::min(t1, std::max(ta, tb));
-  } else if (std::abs(d.z()) >= spec_.vertical_m) {
-    return;
+  } else if (std::abs(d.z()) >= zone.vertical_m) {
+    return std::nullopt;
   }
-  if (t0 > t1) return;
-  // ... and a conflict when, during that window, they come within the protected radius.
+  if (t0 > t1) return std::nullopt;
+  // ... and inside the zone when, during that window, they come within its radius.
   const Eigen::Vector2d dh = d.head<2>();
   const Eigen::Vector2d wh = w.head<2>();
   const double w2 = wh.squaredNorm();
   const double t = w2 > kTiny * kTiny ? std::clamp(-dh.dot(wh) / w2, t0, t1) : t0;
   const Eigen::Vector2d miss = dh + wh * t;
-  const double miss_m = miss.norm();
-  if (miss_m >= spec_.horizontal_m) return;
+  if (miss.norm() >= zone.horizontal_m) return std::nullopt;
+  return Approach{miss, wh, t};
+}
+
+void Separation::Resolve(int a, int b, const std::vector<SeparationInput>& uavs) {
+  const SeparationInput& ua = uavs[a];
+  const SeparationInput& ub = uavs[b];
+  if (!ua.flying || !ub.flying || (!ua.yields && !ub.yields)) return;
+  const std::optional<Approach> approach = Closest(ua, ub, conflict_);
+  if (!approach) return;
   ++conflicts_;
+  const Eigen::Vector2d& miss = approach->miss;
+  const Eigen::Vector2d& wh = approach->relative_velocity;
+  const double miss_m = miss.norm();
+  const Eigen::Vector2d dh = (ua.p_W - ub.p_W).head<2>();
   Eigen::Vector2d away;
   if (miss_m > kTiny) {
     away = miss / miss_m;
-  } else if (std::sqrt(w2) > kTiny) {
-    away = Eigen::Vector2d(-wh.y(), wh.x()) / std::sqrt(w2);  // head on: a keeps left, b right
+  } else if (wh.norm() > kTiny) {
+    away = Eigen::Vector2d(-wh.y(), wh.x()) / wh.norm();  // head on: a keeps left, b right
   } else if (dh.norm() > kTiny) {
     away = dh / dh.norm();
   } else {
     away = Eigen::Vector2d::UnitX();
   }
-  const double speed = kSteerGain * (spec_.horizontal_m - miss_m) / std::max(t, kMinTimeToCloseS);
+  const double speed = kSteerGain * (spec_.horizontal_m - miss_m) / std::max(approach->t_s, kMinTimeToCloseS);
   const double share_a = ua.yields ? (ub.yields ? 0.5 : 1.0) : 0.0;
   steer_[a] += share_a * speed * away;
   steer_[b] -= (1.0 - share_a) * speed * away;

@@ -102,6 +102,7 @@ Simulation::Simulation(const Scenario& scenario, int threads)
       events_(scenario.events, scenario.map.region_count(), scenario.seed) {
   const SimulationSpec& sim = scenario.simulation;
   control_every_ = sim.physics_hz / sim.control_hz;
+  separation_ = Separation({.call_dt_s = sim.control_dt_s()});
   telemetry_every_ = sim.physics_hz / sim.telemetry_hz;
   epoch_every_ = std::llround(scenario.plan.epoch_s * sim.physics_hz);
   const double hover_speed = controller_.HoverRotorSpeed();

@@ -94,5 +94,37 @@ TEST(Separation, SteeringIsCappedAtTheLargestAvoidanceSpeed) {
   EXPECT_NEAR(steer[0].norm(), SeparationSpec{}.max_avoid_mps, 1e-12);
 }
 
+TEST(Separation, WatchedPairsAreResolvedWithTheirCurrentMotionBetweenSearches) {
+  // Head on with a 7 m lateral offset: outside the 5 m radius, inside the watch radius of
+  // 5 m + 50 m/s x 3 ticks / 48 Hz = 8.125 m, so the search keeps the pair.
+  Separation sep;
+  sep.Steer({Flying({0, 0, 100}, {20, 0, 0}), Flying({100, 7, 100}, {-20, 0, 0})});
+  EXPECT_EQ(sep.conflicts(), 0);
+  EXPECT_EQ(sep.watched(), 1);
+  // One tick later the second UAV has drifted to a 2 m offset: the pair is resolved from its
+  // motion now, exactly as a fresh search would.
+  const std::vector<SeparationInput> now{Flying({0, 0, 100}, {20, 0, 0}), Flying({100, 2, 100}, {-20, 0, 0})};
+  const std::vector<Eigen::Vector2d> between = sep.Steer(now);
+  EXPECT_EQ(sep.conflicts(), 1);
+  Separation fresh;
+  const auto& expected = fresh.Steer(now);
+  EXPECT_EQ(between[0], expected[0]);
+  EXPECT_EQ(between[1], expected[1]);
+}
+
+TEST(Separation, APairOutsideTheWatchZoneWaitsForTheNextSearch) {
+  // 20 m apart sideways and flying parallel: not watched. Teleported head on, the pair is seen
+  // at the fifth call, the next search, and not before.
+  Separation sep;
+  sep.Steer({Flying({0, 0, 100}, {20, 0, 0}), Flying({0, 20, 100}, {20, 0, 0})});
+  EXPECT_EQ(sep.watched(), 0);
+  const std::vector<SeparationInput> head_on{Flying({0, 0, 100}, {20, 0, 0}), Flying({100, 0, 100}, {-20, 0, 0})};
+  for (int call = 1; call < SeparationSpec{}.search_every; ++call) {
+    EXPECT_TRUE(sep.Steer(head_on)[0].isZero()) << "call " << call;
+  }
+  EXPECT_FALSE(sep.Steer(head_on)[0].isZero());
+  EXPECT_EQ(sep.conflicts(), 1);
+}
+
 }  // namespace
 }  // namespace uavsim::engine
