@@ -1,9 +1,9 @@
-# Assets compiled into the program. The built-in scenarios are embedded so `uavsim run` works from
-# any folder; editing a TOML re-runs the configure step that embeds it.
-set(UAVSIM_PAPER_SCENARIO ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper.toml)
+# Assets compiled into the program. The city scenario is embedded so `uavsim run city` works from
+# any folder; editing it re-runs the configure step that embeds it. The paper scenario, the base
+# of all, is written from the scenario schema (engine/src/scenario_schema.cpp), and
+# scenarios/paper.toml is that text for readers, kept current by a test.
 set(UAVSIM_CITY_SCENARIO ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/city.toml)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${UAVSIM_PAPER_SCENARIO} ${UAVSIM_CITY_SCENARIO})
-file(READ ${UAVSIM_PAPER_SCENARIO} UAVSIM_PAPER_SCENARIO_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${UAVSIM_CITY_SCENARIO})
 file(READ ${UAVSIM_CITY_SCENARIO} UAVSIM_CITY_SCENARIO_TEXT)
 configure_file(embedded_scenarios.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cpp @ONLY)
 

@@ -1,3 +1,10 @@
+# The scenario schema (every key, declared once): small, so tests of other modules can read the
+# paper scenario without the simulator.
+add_library(uavsim_scenario_schema src/scenario_schema.cpp)
+add_library(uavsim::scenario_schema ALIAS uavsim_scenario_schema)
+target_include_directories(uavsim_scenario_schema PUBLIC include)
+target_link_libraries(uavsim_scenario_schema PRIVATE uavsim::scheduler uavsim::vehicles uavsim::world uavsim_options)
+
 # The simulation: scenario loading, Bullet world ownership and stepping, run recording, and the
 # `uavsim` command-line program (app/).
 add_library(uavsim_engine
@@ -16,10 +23,10 @@ target_include_directories(uavsim_engine PUBLIC include)
 # scripts/report (Debian's python3-matplotlib) draws the reports' plots.
 target_compile_definitions(uavsim_engine PRIVATE UAVSIM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_link_libraries(uavsim_engine
-  PUBLIC uavsim::learning uavsim::render uavsim::scheduler uavsim::vehicles uavsim::world
+  PUBLIC uavsim::learning uavsim::render uavsim::scenario_schema uavsim::scheduler uavsim::vehicles uavsim::world
   PRIVATE uavsim::assets PkgConfig::BULLET tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
           uavsim_options)
 
-add_executable(uavsim app/main.cpp)
+add_executable(uavsim app/main.cpp app/scenario_command.cpp)
 set_target_properties(uavsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(uavsim PRIVATE uavsim::engine uavsim::bench CLI11::CLI11 uavsim_options)

@@ -21,13 +21,14 @@ uavsim_add_test(physics_test
 
 uavsim_add_test(engine_test
   SOURCES engine/scenario_test.cpp
+          engine/scenario_schema_test.cpp
           engine/airspace_test.cpp
           engine/charging_test.cpp
           engine/cli_test.cpp
           engine/run_video_test.cpp
           engine/generated_scenario_test.cpp
           engine/separation_test.cpp
-  LIBS uavsim::engine nlohmann_json::nlohmann_json PkgConfig::LIBAV)  # support/video.h decodes
+  LIBS uavsim::engine nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::LIBAV)  # support/video.h decodes
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
 
 uavsim_add_test(world_test
@@ -44,7 +45,7 @@ uavsim_add_test(scheduler_test
           scheduler/solvers_test.cpp
           scheduler/state_json_test.cpp
           scheduler/state_test.cpp
-  LIBS uavsim::scheduler uavsim::assets tomlplusplus::tomlplusplus)
+  LIBS uavsim::scheduler uavsim::scenario_schema tomlplusplus::tomlplusplus)
 
 # The video test decodes what it wrote, so it uses libavformat/libavcodec itself.
 uavsim_add_test(video_test SOURCES render/video_writer_test.cpp render/hud_test.cpp
@@ -79,6 +80,10 @@ set_tests_properties(scripts.report PROPERTIES
 # mutant's line fails here, not at the next (long) mutant run.
 add_test(NAME scripts.mutants_apply
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/mutants --stale)
+
+# The reference of every scenario key and the paper scenario's file say what the schema says.
+add_test(NAME scripts.scenario_keys
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/scenario-keys --check --bin $<TARGET_FILE:uavsim>)
 
 # The paper scenario's golden digest (scripts/golden, tests/golden/paper.digest): one test a seed,
 # each flying the scenario with --no-render and with its dataset.

@@ -20,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scenario_command.h"
 #include "uavsim/bench/physics_bench.h"
 #include "uavsim/bench/render_bench.h"
 #include "uavsim/bench/scheduler_bench.h"
@@ -215,11 +216,7 @@ int Run(const RunArgs& a) {
                 options.out_dir.c_str(), result.sim_time_s, result.wall_time_s,
                 result.sim_time_s / result.wall_time_s, result.uavs_alive, scenario.uav_count());
   }
-  if (!a.no_render) {
-    engine::DatasetOptions dataset;
-    dataset.test_frames_per_class = a.test_frames;
-    RenderDataset(options.out_dir, dataset, a.quiet);
-  }
+  if (!a.no_render) RenderDataset(options.out_dir, dataset, a.quiet);
   if (!a.no_report) engine::WriteRunReport(options.out_dir);
   if (a.quiet) return 0;
   // Where to look, last, so that it is what a terminal shows when the run ends.

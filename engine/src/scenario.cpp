@@ -12,64 +12,18 @@
 #include <toml++/toml.h>
 
 #include "uavsim/assets/embedded_scenarios.h"
+#include "uavsim/engine/scenario_schema.h"
 #include "uavsim/scheduler/policy.h"
 #include "uavsim/world/generators.h"
 
 namespace uavsim::engine {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::string_view kBaseName = "paper.toml (built-in)";
 constexpr std::string_view kSetPrefix = "--set ";
-// Sizes a scenario may ask for: far beyond city scale, and small enough that a typo such as
-// fleet.uavs = 1e9 fails at once instead of exhausting memory.
-constexpr std::int64_t kMaxUavs = 100000;
-constexpr std::int64_t kMaxEpochs = 100000;
-constexpr std::int64_t kMaxTowers = 10000;
+// A generated table's size: far beyond city scale (the schema bounds fleet.uavs and fleet.epochs
+// alone the same way), and small enough that a typo fails at once instead of exhausting memory.
 constexpr std::int64_t kMaxWaypoints = 10000000;  // 160 MB of table
-
-/// The shortest text that reads back as `x`, so a value just outside a range never prints as
-/// its bound ("100.0000001", not "100").
-std::string ShortestText(double x) {
-  char buf[64];
-  const auto end = std::to_chars(buf, buf + sizeof(buf), x).ptr;
-  return std::string(buf, end);
-}
-
-/// An interval of allowed values, printed the way a reader expects: "(0, 100]".
-struct Range {
-  double lo = -kInf;
-  double hi = kInf;
-  bool lo_closed = true;
-  bool hi_closed = true;
-
-  static Range Positive(double hi = kInf) { return {0.0, hi, false, true}; }
-  static Range NonNegative(double hi = kInf) { return {0.0, hi, true, true}; }
-  static Range Closed(double lo, double hi) { return {lo, hi, true, true}; }
-
-  bool Contains(double x) const {
-    if (!std::isfinite(x)) return false;
-    const bool above = lo_closed ? x >= lo : x > lo;
-    const bool below = hi_closed ? x <= hi : x < hi;
-    return above && below;
-  }
-  std::string str() const {
-    std::ostringstream out;
-    auto bound = [&out](double v) {
-      if (std::isinf(v)) {
-        out << (v > 0 ? "inf" : "-inf");
-      } else {
-        out << ShortestText(v);
-      }
-    };
-    out << (lo_closed && !std::isinf(lo) ? '[' : '(');
-    bound(lo);
-    out << ", ";
-    bound(hi);
-    out << (hi_closed && !std::isinf(hi) ? ']' : ')');
-    return out.str();
-  }
-};
 
 std::string TypeName(const toml::node& node) {
   switch (node.type()) {
@@ -171,14 +125,18 @@ void ApplyOverride(toml::table& root, const ScenarioOverride& o) {
   table->insert_or_assign(parts.back(), std::move(value));
 }
 
-/// Reads typed, range-checked values from the merged table and remembers every key it was asked
-/// for, so that whatever is left over is reported as unknown.
+/// Reads typed values from the merged table, each checked against its key's declaration in the
+/// schema (uavsim/engine/scenario_schema.h); any key the schema does not declare is unknown.
 class Reader {
  public:
-  explicit Reader(const toml::table& root) : root_(root) {}
+  explicit Reader(const toml::table& root) : root_(root) {
+    for (const ScenarioTable& table : ScenarioSchema()) {
+      for (const ScenarioKey& key : table.keys) known_.insert(std::string(key.name));
+    }
+  }
 
   const toml::node* Find(std::string_view key) {
-    known_.insert(std::string(key));
+    Declared(key);
     const toml::node* node = &root_;
     for (const std::string& part : SplitKey(key)) {
       const toml::table* table = node->as_table();
@@ -194,30 +152,29 @@ class Reader {
     return *node;
   }
 
-  double Number(std::string_view key, const Range& range) {
-    return CheckedNumber(Require(key), std::string(key), range);
-  }
+  double Number(std::string_view key) { return CheckedNumber(Require(key), std::string(key), Declared(key).range); }
 
-  std::optional<double> OptionalNumber(std::string_view key, const Range& range) {
+  std::optional<double> OptionalNumber(std::string_view key) {
     const toml::node* node = Find(key);
     if (!node) return std::nullopt;
-    return CheckedNumber(*node, std::string(key), range);
+    return CheckedNumber(*node, std::string(key), Declared(key).range);
   }
 
-  std::int64_t Integer(std::string_view key, std::int64_t lo, std::int64_t hi) {
+  std::int64_t Integer(std::string_view key) {
     const toml::node& node = Require(key);
     if (!node.is_integer()) Fail(node, "key '" + std::string(key) + "' must be an integer, not " + TypeName(node));
     const std::int64_t v = node.as_integer()->get();
-    if (v < lo || v > hi) {
-      Fail(node, "key '" + std::string(key) + "' = " + std::to_string(v) +
-                     " is out of range; allowed: [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    const ScenarioKey& declared = Declared(key);
+    if (v < declared.int_lo || v > declared.int_hi) {
+      Fail(node, "key '" + std::string(key) + "' = " + std::to_string(v) + " is out of range; allowed: [" +
+                     std::to_string(declared.int_lo) + ", " + std::to_string(declared.int_hi) + "]");
     }
     return v;
   }
 
-  std::optional<std::int64_t> OptionalInteger(std::string_view key, std::int64_t lo, std::int64_t hi) {
+  std::optional<std::int64_t> OptionalInteger(std::string_view key) {
     if (!Find(key)) return std::nullopt;
-    return Integer(key, lo, hi);
+    return Integer(key);
   }
 
   bool Boolean(std::string_view key) {
@@ -226,14 +183,17 @@ class Reader {
     return node.as_boolean()->get();
   }
 
-  std::string String(std::string_view key, const std::vector<std::string>& allowed = {}) {
+  /// A string, one of the key's choices where it declares them.
+  std::string String(std::string_view key) {
     const toml::node& node = Require(key);
     if (!node.is_string()) Fail(node, "key '" + std::string(key) + "' must be a string, not " + TypeName(node));
     std::string v = node.as_string()->get();
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(node, "key '" + std::string(key) + "' = '" + v + "' is not allowed; allowed: " + list);
+    const ScenarioKey& declared = Declared(key);
+    if (declared.choices) {
+      const std::vector<std::string> allowed = declared.choices();
+      if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+        Fail(node, "key '" + std::string(key) + "' = '" + v + "' is not allowed; allowed: " + declared.ChoiceList());
+      }
     }
     return v;
   }
@@ -250,6 +210,12 @@ class Reader {
     return values;
   }
 
+  /// The array of numbers a kNumbers key declares.
+  std::vector<double> Numbers(std::string_view key) {
+    const ScenarioKey& declared = Declared(key);
+    return Numbers(Require(key), std::string(key), static_cast<size_t>(declared.length), declared.range);
+  }
+
   /// Three probabilities (default, smoke, fire) that sum to 1.
   world::StateDistribution Distribution(const toml::node& node, const std::string& key) {
     const std::vector<double> p = Numbers(node, key, world::kRegionStateCount, Range::Closed(0.0, 1.0));
@@ -260,8 +226,8 @@ class Reader {
     return {p[0], p[1], p[2]};
   }
 
-  Eigen::Vector3d Vector3(std::string_view key, const Range& range) {
-    const std::vector<double> v = Numbers(Require(key), std::string(key), 3, range);
+  Eigen::Vector3d Vector3(std::string_view key) {
+    const std::vector<double> v = Numbers(key);
     return {v[0], v[1], v[2]};
   }
 
@@ -277,10 +243,17 @@ class Reader {
     return points;
   }
 
-  /// Throws for the first key in the table that nothing asked for.
+  /// Throws for the first key in the table that the schema does not declare.
   void RejectUnknown() const { RejectUnknownIn(root_, ""); }
 
  private:
+  /// Every key the loader reads is declared: reading one that is not is a bug of the loader.
+  static const ScenarioKey& Declared(std::string_view key) {
+    const ScenarioKey* declared = FindScenarioKey(key);
+    if (!declared) throw std::logic_error("scenario key '" + std::string(key) + "' is read but not declared");
+    return *declared;
+  }
+
   double CheckedNumber(const toml::node& node, const std::string& key, const Range& range) {
     if (!node.is_number()) Fail(node, "key '" + key + "' must be a number, not " + TypeName(node));
     const double v = node.value<double>().value();
@@ -326,18 +299,17 @@ class Reader {
 /// override given, or the preset.
 vehicles::RotorPowerParams ReadPower(Reader& r, const toml::node*& blame) {
   blame = &r.Require("power.preset");
-  vehicles::RotorPowerParams p = vehicles::RotorPowerPreset(
-      r.String("power.preset", vehicles::RotorPowerPresetNames()));
+  vehicles::RotorPowerParams p = vehicles::RotorPowerPreset(r.String("power.preset"));
   // Each preset parameter may be overridden by its own key.
   const struct {
     const char* key;
     double* field;
   } overrides[] = {
       {"power.profile_drag_coeff", &p.profile_drag_coeff},
-      {"power.air_density_kgpm3", &p.air_density},
+      {"power.air_density_kgpm3", &p.air_density_kgpm3},
       {"power.rotor_solidity", &p.rotor_solidity},
       {"power.rotor_disc_area_m2", &p.rotor_disc_area_m2},
-      {"power.blade_angular_velocity_radps", &p.blade_angular_velocity},
+      {"power.blade_angular_velocity_radps", &p.blade_angular_velocity_radps},
       {"power.rotor_radius_m", &p.rotor_radius_m},
       {"power.induced_power_factor", &p.induced_power_factor},
       {"power.fuselage_drag_ratio", &p.fuselage_drag_ratio},
@@ -345,13 +317,12 @@ vehicles::RotorPowerParams ReadPower(Reader& r, const toml::node*& blame) {
       {"power.weight_n", &p.weight_n},
   };
   for (const auto& o : overrides) {
-    const Range range = o.field == &p.induced_power_factor ? Range::NonNegative() : Range::Positive();
-    if (auto v = r.OptionalNumber(o.key, range)) {
+    if (auto v = r.OptionalNumber(o.key)) {
       *o.field = *v;
       blame = r.Find(o.key);
     }
   }
-  if (auto v0 = r.OptionalNumber("power.induced_velocity_mps", Range::Positive())) {
+  if (auto v0 = r.OptionalNumber("power.induced_velocity_mps")) {
     p.induced_velocity_rule = vehicles::InducedVelocityRule::kPrinted;
     p.induced_velocity_mps = *v0;
     blame = r.Find("power.induced_velocity_mps");
@@ -417,9 +388,9 @@ bool FromBase(const toml::node& node) {
 /// scenario names the generator and its sizes, not the paper's table.
 std::vector<std::vector<Eigen::Vector2d>> ReadTrajectories(Reader& r, toml::table& root,
                                                            const world::GridMap& map, std::uint64_t seed) {
-  const world::Trajectory kind = world::TrajectoryFromName(r.String("fleet.trajectory", world::TrajectoryNames()));
-  const std::optional<std::int64_t> uavs = r.OptionalInteger("fleet.uavs", 1, kMaxUavs);
-  const std::optional<std::int64_t> epochs = r.OptionalInteger("fleet.epochs", 1, kMaxEpochs);
+  const world::Trajectory kind = world::TrajectoryFromName(r.String("fleet.trajectory"));
+  const std::optional<std::int64_t> uavs = r.OptionalInteger("fleet.uavs");
+  const std::optional<std::int64_t> epochs = r.OptionalInteger("fleet.epochs");
   const toml::node& table_node = r.Require("fleet.waypoints_m");
   if (kind != world::Trajectory::kTable) {
     if (!FromBase(table_node)) {
@@ -465,9 +436,9 @@ std::vector<std::vector<Eigen::Vector2d>> ReadTrajectories(Reader& r, toml::tabl
 /// Altitude layers: at most fleet.layers of them, UAV j on layer j mod L (docs/model.md section 2,
 /// "Altitude layers and separation").
 void ReadAltitudeLayers(Reader& r, Scenario& s) {
-  const double altitude = r.Number("fleet.altitude_m", Range::Positive(10000.0));
-  const double spacing = r.Number("fleet.layer_spacing_m", Range::NonNegative(100.0));
-  const int max_layers = static_cast<int>(r.Integer("fleet.layers", 1, 1000));
+  const double altitude = r.Number("fleet.altitude_m");
+  const double spacing = r.Number("fleet.layer_spacing_m");
+  const int max_layers = static_cast<int>(r.Integer("fleet.layers"));
   const int m = static_cast<int>(s.plan.waypoints_xy.front().size());
   const int layers = std::min(m, max_layers);
   s.airspace.layers = layers;
@@ -489,8 +460,8 @@ void ReadAltitudeLayers(Reader& r, Scenario& s) {
 /// towers.positions_m as given, or a generated layout over the area the trajectories cover.
 std::vector<Eigen::Vector2d> ReadTowerPositions(Reader& r, toml::table& root, const world::GridMap& map,
                                                 const std::vector<std::vector<Eigen::Vector2d>>& waypoints) {
-  const world::TowerLayout layout = world::TowerLayoutFromName(r.String("towers.layout", world::TowerLayoutNames()));
-  const std::optional<std::int64_t> count = r.OptionalInteger("towers.count", 1, kMaxTowers);
+  const world::TowerLayout layout = world::TowerLayoutFromName(r.String("towers.layout"));
+  const std::optional<std::int64_t> count = r.OptionalInteger("towers.count");
   const toml::node& positions = r.Require("towers.positions_m");
   if (layout == world::TowerLayout::kPositions) {
     const std::vector<Eigen::Vector2d> xy = r.Points(positions, "towers.positions_m", map.size_m);
@@ -528,12 +499,12 @@ Scenario Build(toml::table& root) {
     Fail(r.Require("scenario.name"),
          "key 'scenario.name' = '" + s.name + "' is not allowed; allowed: letters, digits, '_', '.', '-'");
   }
-  s.seed = static_cast<std::uint64_t>(r.Integer("scenario.seed", 0, std::numeric_limits<std::int64_t>::max()));
+  s.seed = static_cast<std::uint64_t>(r.Integer("scenario.seed"));
 
   SimulationSpec& sim = s.simulation;
-  sim.physics_hz = static_cast<int>(r.Integer("simulation.physics_hz", 10, 100000));
-  sim.control_hz = static_cast<int>(r.Integer("simulation.control_hz", 1, sim.physics_hz));
-  sim.telemetry_hz = static_cast<int>(r.Integer("simulation.telemetry_hz", 1, sim.physics_hz));
+  sim.physics_hz = static_cast<int>(r.Integer("simulation.physics_hz"));
+  sim.control_hz = static_cast<int>(r.Integer("simulation.control_hz"));
+  sim.telemetry_hz = static_cast<int>(r.Integer("simulation.telemetry_hz"));
   for (const char* key : {"simulation.control_hz", "simulation.telemetry_hz"}) {
     const int hz = static_cast<int>(r.Require(key).as_integer()->get());
     if (sim.physics_hz % hz != 0) {
@@ -541,25 +512,25 @@ Scenario Build(toml::table& root) {
                                " must divide simulation.physics_hz = " + std::to_string(sim.physics_hz));
     }
   }
-  sim.gravity_mps2 = r.Number("simulation.gravity_mps2", Range::Positive(100.0));
+  sim.gravity_mps2 = r.Number("simulation.gravity_mps2");
 
-  s.map.size_m = r.Number("map.size_m", Range::Positive(1e6));
-  s.map.regions_per_side = static_cast<int>(r.Integer("map.regions_per_side", 1, 1000));
+  s.map.size_m = r.Number("map.size_m");
+  s.map.regions_per_side = static_cast<int>(r.Integer("map.regions_per_side"));
 
-  s.plan.epoch_s = r.Number("fleet.epoch_s", Range::Positive(1e6));
-  s.cruise_speed_mps = r.Number("fleet.cruise_speed_mps", Range::Positive(100.0));
-  s.eta_u = r.Number("fleet.eta_u", Range{0.0, 1.0, false, true});
-  s.initial_soc = r.Number("fleet.initial_soc", Range{0.0, 1.0, false, true});
+  s.plan.epoch_s = r.Number("fleet.epoch_s");
+  s.cruise_speed_mps = r.Number("fleet.cruise_speed_mps");
+  s.eta_u = r.Number("fleet.eta_u");
+  s.initial_soc = r.Number("fleet.initial_soc");
   s.plan.waypoints_xy = ReadTrajectories(r, root, s.map, s.seed);
   ReadAltitudeLayers(r, s);
 
   world::TowerSpec tower;
-  tower.height_m = r.Number("towers.height_m", Range::Positive(1000.0));
-  tower.mast_width_m = r.Number("towers.mast_width_m", Range::Positive(100.0));
-  tower.panels = static_cast<int>(r.Integer("towers.panels", 1, 16));
-  tower.panel_size_m = r.Number("towers.panel_size_m", Range::Positive(50.0));
-  tower.tx_power_w = r.Number("towers.tx_power_w", Range::NonNegative(1e6));
-  tower.eta_t = r.Number("towers.eta_t", Range{0.0, 1.0, false, true});
+  tower.height_m = r.Number("towers.height_m");
+  tower.mast_width_m = r.Number("towers.mast_width_m");
+  tower.panels = static_cast<int>(r.Integer("towers.panels"));
+  tower.panel_size_m = r.Number("towers.panel_size_m");
+  tower.tx_power_w = r.Number("towers.tx_power_w");
+  tower.eta_t = r.Number("towers.eta_t");
   const std::vector<Eigen::Vector2d> tower_xy = ReadTowerPositions(r, root, s.map, s.plan.waypoints_xy);
   for (size_t i = 0; i < tower_xy.size(); ++i) {
     tower.id = static_cast<int>(i);
@@ -568,16 +539,16 @@ Scenario Build(toml::table& root) {
   }
 
   vehicles::QuadrotorSpec& a = s.airframe;
-  a.mass_kg = r.Number("vehicle.mass_kg", Range::Positive(1000.0));
-  a.inertia_kgm2 = r.Vector3("vehicle.inertia_kgm2", Range::Positive(1000.0));
-  a.collision_box_m = r.Vector3("vehicle.collision_box_m", Range::Positive(10.0));
-  a.arm_length_m = r.Number("vehicle.arm_length_m", Range::Positive(5.0));
-  a.thrust_coeff = r.Number("vehicle.thrust_coeff", Range::Positive(1.0));
-  a.torque_coeff = r.Number("vehicle.torque_coeff", Range::Positive(1.0));
-  a.max_rotor_speed = r.Number("vehicle.max_rotor_speed_radps", Range::Positive(1e5));
-  a.motor_time_constant_s = r.Number("vehicle.motor_time_constant_s", Range::NonNegative(10.0));
-  a.drag_linear = r.Vector3("vehicle.drag_linear", Range::NonNegative(1000.0));
-  a.drag_quadratic = r.Vector3("vehicle.drag_quadratic", Range::NonNegative(1000.0));
+  a.mass_kg = r.Number("vehicle.mass_kg");
+  a.inertia_kgm2 = r.Vector3("vehicle.inertia_kgm2");
+  a.collision_box_m = r.Vector3("vehicle.collision_box_m");
+  a.arm_length_m = r.Number("vehicle.arm_length_m");
+  a.thrust_coeff = r.Number("vehicle.thrust_coeff");
+  a.torque_coeff = r.Number("vehicle.torque_coeff");
+  a.max_rotor_speed_radps = r.Number("vehicle.max_rotor_speed_radps");
+  a.motor_time_constant_s = r.Number("vehicle.motor_time_constant_s");
+  a.drag_linear = r.Vector3("vehicle.drag_linear");
+  a.drag_quadratic = r.Vector3("vehicle.drag_quadratic");
   const double weight = a.mass_kg * sim.gravity_mps2;
   if (!(a.max_total_thrust_n() >= 1.2 * weight)) {
     std::ostringstream msg;
@@ -587,15 +558,15 @@ Scenario Build(toml::table& root) {
   }
 
   vehicles::ControllerSpec& c = s.controller;
-  c.position_gain = r.Number("controller.position_gain", Range::Positive(1e4));
-  c.velocity_gain = r.Number("controller.velocity_gain", Range::Positive(1e4));
-  c.velocity_integral_gain = r.Number("controller.velocity_integral_gain", Range::NonNegative(1e4));
-  c.attitude_gain = r.Number("controller.attitude_gain", Range::Positive(1e4));
-  c.rate_gain = r.Number("controller.rate_gain", Range::Positive(1e6));
-  c.max_climb_mps = r.Number("controller.max_climb_mps", Range::Positive(100.0));
-  c.max_accel_mps2 = r.Number("controller.max_accel_mps2", Range::Positive(100.0));
-  c.max_tilt_rad = r.Number("controller.max_tilt_deg", Range{0.0, 80.0, false, true}) * std::numbers::pi / 180.0;
-  c.max_rate_radps = r.Number("controller.max_rate_degps", Range::Positive(1e4)) * std::numbers::pi / 180.0;
+  c.position_gain = r.Number("controller.position_gain");
+  c.velocity_gain = r.Number("controller.velocity_gain");
+  c.velocity_integral_gain = r.Number("controller.velocity_integral_gain");
+  c.attitude_gain = r.Number("controller.attitude_gain");
+  c.rate_gain = r.Number("controller.rate_gain");
+  c.max_climb_mps = r.Number("controller.max_climb_mps");
+  c.max_accel_mps2 = r.Number("controller.max_accel_mps2");
+  c.max_tilt_rad = r.Number("controller.max_tilt_deg") * std::numbers::pi / 180.0;
+  c.max_rate_radps = r.Number("controller.max_rate_degps") * std::numbers::pi / 180.0;
   c.max_speed_mps = s.cruise_speed_mps;
 
   const toml::node* power_blame = nullptr;
@@ -617,33 +588,28 @@ Scenario Build(toml::table& root) {
     s.events.transition[from] = r.Distribution(*rows_from->get(from), "events.transition");
   }
 
-  s.content.period_s = r.Number("content.period_s", Range::Positive(1e6));
-  const std::vector<double> frames =
-      r.Numbers(r.Require("content.frames"), "content.frames", world::kRegionStateCount, Range::Closed(0, 1000));
+  s.content.period_s = r.Number("content.period_s");
+  const std::vector<double> frames = r.Numbers("content.frames");
   for (int k = 0; k < world::kRegionStateCount; ++k) {
     if (frames[k] != std::floor(frames[k])) Fail(r.Require("content.frames"), "key 'content.frames' must hold whole numbers");
     s.content.frames[k] = static_cast<int>(frames[k]);
   }
-  s.content.bytes_per_frame = r.Number("content.bytes_per_frame", Range::NonNegative(1e9));
+  s.content.bytes_per_frame = r.Number("content.bytes_per_frame");
 
-  s.charging.reserve_fraction = r.Number("charging.reserve_fraction", Range::Closed(0.0, 1.0));
-  s.charging.approach_height_m = r.Number("charging.approach_height_m", Range::Positive(1000.0));
-  s.charging.landing_speed_mps = r.Number("charging.landing_speed_mps", Range::Positive(10.0));
-  s.charging.return_margin_s = r.Number("charging.return_margin_s", Range::NonNegative(1e5));
-  s.charging.departure = r.String("charging.departure", {"in_time", "when_full"}) == "when_full"
-                             ? scheduler::Departure::kWhenFull
-                             : scheduler::Departure::kInTime;
+  s.charging.reserve_fraction = r.Number("charging.reserve_fraction");
+  s.charging.approach_height_m = r.Number("charging.approach_height_m");
+  s.charging.landing_speed_mps = r.Number("charging.landing_speed_mps");
+  s.charging.return_margin_s = r.Number("charging.return_margin_s");
+  s.charging.departure = scheduler::DepartureFromName(r.String("charging.departure"));
 
-  std::vector<std::string> policies = scheduler::PolicyNames();
-  policies.insert(policies.begin(), "none");
-  s.scheduling.policy = r.String("scheduler.policy", policies);
-  s.scheduling.epsilon = r.OptionalNumber("scheduler.epsilon", Range::Closed(0.0, 1.0));
-  s.scheduling.reward = scheduler::RewardFromName(r.String("scheduler.reward", scheduler::RewardNames()));
+  s.scheduling.policy = r.String("scheduler.policy");
+  s.scheduling.epsilon = r.OptionalNumber("scheduler.epsilon");
+  s.scheduling.reward = scheduler::RewardFromName(r.String("scheduler.reward"));
   if (s.scheduling.policy == "exact" && !s.scheduling.epsilon) {
     Fail(r.Require("scheduler.policy"), "scheduler.policy 'exact' needs scheduler.epsilon (--epsilon E)");
   }
-  s.scheduling.time_budget_s = r.Number("scheduler.time_budget_s", Range::Positive(3600.0));
-  s.tower_record_period_s = r.Number("simulation.tower_record_period_s", Range::Positive(1e6));
+  s.scheduling.time_budget_s = r.Number("scheduler.time_budget_s");
+  s.tower_record_period_s = r.Number("simulation.tower_record_period_s");
 
   const double epoch_ticks = s.plan.epoch_s * sim.physics_hz;
   if (std::abs(epoch_ticks - std::round(epoch_ticks)) > 1e-6) {
@@ -651,9 +617,9 @@ Scenario Build(toml::table& root) {
                                          " must be a whole number of physics steps (1 / physics_hz)");
   }
 
-  s.battery.capacity_mah = r.Number("battery.capacity_mah", Range::Positive(1e7));
-  s.battery.voltage_v = r.Number("battery.voltage_v", Range::Positive(1000.0));
-  s.battery.avionics_w = r.Number("battery.avionics_w", Range::NonNegative(1e4));
+  s.battery.capacity_mah = r.Number("battery.capacity_mah");
+  s.battery.voltage_v = r.Number("battery.voltage_v");
+  s.battery.avionics_w = r.Number("battery.avionics_w");
 
   r.RejectUnknown();
 
@@ -666,7 +632,7 @@ Scenario Build(toml::table& root) {
 
 Scenario Load(std::optional<std::pair<std::string, std::string>> file,
               const std::vector<ScenarioOverride>& overrides) {
-  toml::table root = ParseToml(assets::PaperScenarioToml(), std::string(kBaseName));
+  toml::table root = ParseToml(PaperScenarioToml(), std::string(kBaseName));
   if (file) Merge(root, ParseToml(file->first, file->second), "");
   for (const ScenarioOverride& o : overrides) ApplyOverride(root, o);
   return Build(root);

@@ -16,6 +16,21 @@ std::string AllowedText(const std::vector<std::string>& names) {
   return text;
 }
 
+const char* DepartureName(Departure departure) {
+  return departure == Departure::kWhenFull ? "when_full" : "in_time";
+}
+
+std::vector<std::string> DepartureNames() {
+  return {DepartureName(Departure::kInTime), DepartureName(Departure::kWhenFull)};
+}
+
+Departure DepartureFromName(const std::string& name) {
+  for (Departure d : {Departure::kInTime, Departure::kWhenFull}) {
+    if (name == DepartureName(d)) return d;
+  }
+  throw StateError("departure = \"" + name + "\": must be one of " + AllowedText(DepartureNames()));
+}
+
 std::string NumberText(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";

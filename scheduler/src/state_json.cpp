@@ -184,15 +184,9 @@ UavSnapshot ReadUav(const Json& json, const std::string& path) {
   return u;
 }
 
-const char* DepartureName(Departure departure) {
-  return departure == Departure::kWhenFull ? "when_full" : "in_time";
-}
-
 Departure ReadDeparture(const Json& value) {
-  for (Departure d : {Departure::kInTime, Departure::kWhenFull}) {
-    if (value.is_string() && value.get<std::string>() == DepartureName(d)) return d;
-  }
-  throw StateError("departure = " + value.dump() + ": must be \"in_time\" or \"when_full\"");
+  if (!value.is_string()) throw StateError("departure = " + value.dump() + ": must be one of " + AllowedText(DepartureNames()));
+  return DepartureFromName(value.get<std::string>());
 }
 
 OrderedJson PointJson(const Eigen::Vector3d& xyz) {

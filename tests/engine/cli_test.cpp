@@ -22,6 +22,7 @@
 #include "support/files.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
+#include "uavsim/engine/scenario_schema.h"
 
 namespace uavsim::engine {
 namespace {
@@ -647,6 +648,33 @@ TEST_F(CliTest, HelpExitsZero) {
   EXPECT_EQ(run.status, 0) << run.output;
   EXPECT_TRUE(Mentions(run.output, "--duration")) << run.output;
   EXPECT_TRUE(Mentions(run.output, "--set")) << run.output;
+}
+
+TEST_F(CliTest, ScenarioPrintsAResolvedScenarioThePaperBaseAndTheKeys) {
+  const Result city = Uavsim({"scenario", "city", "--set", "fleet.uavs=20"});
+  ASSERT_EQ(city.status, 0) << city.output;
+  EXPECT_EQ(city.output, LoadBuiltinScenario("city", {{"fleet.uavs", "20"}}).resolved_toml);
+  const Result base = Uavsim({"scenario", "--base"});
+  ASSERT_EQ(base.status, 0) << base.output;
+  EXPECT_EQ(base.output, PaperScenarioToml());
+  const Result keys = Uavsim({"scenario", "--keys"});
+  ASSERT_EQ(keys.status, 0) << keys.output;
+  EXPECT_TRUE(Mentions(keys.output, "fleet.altitude_m")) << keys.output;
+  EXPECT_TRUE(Mentions(keys.output, "(0, 10000]")) << keys.output;
+  const Result markdown = Uavsim({"scenario", "--keys", "--markdown"});
+  EXPECT_EQ(markdown.output, ScenarioKeysMarkdown());
+}
+
+TEST_F(CliTest, ScenarioRejectsBadInputWithStatus2) {
+  const Result alone = Uavsim({"scenario", "--markdown"});
+  EXPECT_EQ(alone.status, kBadInput) << alone.output;
+  EXPECT_TRUE(Mentions(alone.output, "--keys")) << alone.output;
+  const Result unknown = Uavsim({"scenario", "--set", "fleet.bogus=1"});
+  EXPECT_EQ(unknown.status, kBadInput) << unknown.output;
+  EXPECT_TRUE(Mentions(unknown.output, "unknown key 'fleet.bogus'")) << unknown.output;
+  const Result missing = Uavsim({"scenario", "no_such.toml"});
+  EXPECT_EQ(missing.status, kBadInput) << missing.output;
+  EXPECT_TRUE(Mentions(missing.output, "no_such.toml")) << missing.output;
 }
 
 TEST_F(CliTest, NoSubcommandIsBadInput) {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "uavsim/assets/embedded_scenarios.h"
+#include "uavsim/engine/scenario_schema.h"
 
 namespace uavsim::scheduler::testing {
 namespace {
@@ -126,7 +126,7 @@ State RandomFleetState(std::uint64_t seed, int uavs, int towers, int panels, int
 }
 
 State PaperEpochOneState(std::uint64_t frames_seed) {
-  const toml::table scenario = toml::parse(assets::PaperScenarioToml());
+  const toml::table scenario = toml::parse(engine::PaperScenarioToml());
   State s = PaperConstants();
   for (const Eigen::Vector3d& xyz :
        Points(*scenario["towers"]["positions_m"].as_array(), kPanelHeightM)) {

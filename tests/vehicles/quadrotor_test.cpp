@@ -16,7 +16,7 @@ QuadrotorSpec Airframe() {
   s.arm_length_m = 0.175;
   s.thrust_coeff = 1.0e-5;
   s.torque_coeff = 1.6e-7;
-  s.max_rotor_speed = 1000.0;
+  s.max_rotor_speed_radps = 1000.0;
   s.motor_time_constant_s = 0.03;
   return s;
 }

@@ -94,7 +94,7 @@ std::array<double, 4> FlightController::Update(const FlightTarget& target, const
 
   // Mixer: thrust per rotor, saturated, then rotor speeds.
   const std::array<double, 4> thrust = mixer_.Mix(collective, torque);
-  const double max_rotor_thrust = airframe_.thrust_coeff * airframe_.max_rotor_speed * airframe_.max_rotor_speed;
+  const double max_rotor_thrust = airframe_.thrust_coeff * airframe_.max_rotor_speed_radps * airframe_.max_rotor_speed_radps;
   std::array<double, 4> speed{};
   for (int i = 0; i < 4; ++i) {
     speed[i] = std::sqrt(std::clamp(thrust[i], 0.0, max_rotor_thrust) / airframe_.thrust_coeff);

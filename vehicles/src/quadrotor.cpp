@@ -37,7 +37,7 @@ RotorSet::RotorSet(const QuadrotorSpec& spec, double physics_dt_s) : spec_(spec)
 }
 
 void RotorSet::Command(const std::array<double, 4>& speed_cmd) {
-  for (int i = 0; i < 4; ++i) speed_cmd_[i] = std::clamp(speed_cmd[i], 0.0, spec_.max_rotor_speed);
+  for (int i = 0; i < 4; ++i) speed_cmd_[i] = std::clamp(speed_cmd[i], 0.0, spec_.max_rotor_speed_radps);
 }
 
 void RotorSet::SetSpeeds(const std::array<double, 4>& speed) {

@@ -12,10 +12,10 @@ namespace {
 RotorPowerParams PrintedTable() {
   RotorPowerParams p;
   p.profile_drag_coeff = 0.012;
-  p.air_density = 1.225;
+  p.air_density_kgpm3 = 1.225;
   p.rotor_solidity = 0.05;
   p.rotor_disc_area_m2 = 0.503;  // printed; pi R^2 = 0.50265, within the 0.5 % check
-  p.blade_angular_velocity = 300.0;
+  p.blade_angular_velocity_radps = 300.0;
   p.rotor_radius_m = 0.4;
   p.induced_power_factor = 0.1;
   p.fuselage_drag_ratio = 0.6;
@@ -76,10 +76,10 @@ RotorPowerParams RotorPowerPreset(std::string_view name) {
 RotorPowerModel::RotorPowerModel(const RotorPowerParams& params, double body_weight_n)
     : params_(params) {
   CheckPositive("profile_drag_coeff", params.profile_drag_coeff);
-  CheckPositive("air_density_kgpm3", params.air_density);
+  CheckPositive("air_density_kgpm3", params.air_density_kgpm3);
   CheckPositive("rotor_solidity", params.rotor_solidity);
   CheckPositive("rotor_disc_area_m2", params.rotor_disc_area_m2);
-  CheckPositive("blade_angular_velocity_radps", params.blade_angular_velocity);
+  CheckPositive("blade_angular_velocity_radps", params.blade_angular_velocity_radps);
   CheckPositive("rotor_radius_m", params.rotor_radius_m);
   CheckPositive("tip_speed_mps", params.tip_speed_mps);
   CheckPositive("fuselage_drag_ratio", params.fuselage_drag_ratio);
@@ -91,7 +91,7 @@ RotorPowerModel::RotorPowerModel(const RotorPowerParams& params, double body_wei
   constexpr double kBlades = 4.0;  // Phantom 4: the solidity formula's b
   CheckDerived("rotor_disc_area_m2", params.rotor_disc_area_m2, std::numbers::pi * radius * radius,
                "pi R^2");
-  CheckDerived("tip_speed_mps", params.tip_speed_mps, params.blade_angular_velocity * radius,
+  CheckDerived("tip_speed_mps", params.tip_speed_mps, params.blade_angular_velocity_radps * radius,
                "Omega R");
   CheckDerived("rotor_solidity", params.rotor_solidity, 0.0157 * kBlades / (std::numbers::pi * radius),
                "0.0157 b / (pi R)");
@@ -101,10 +101,10 @@ RotorPowerModel::RotorPowerModel(const RotorPowerParams& params, double body_wei
   weight_n_ = params.weight_n > 0.0 ? params.weight_n : body_weight_n;
   CheckPositive("weight_n", weight_n_);
 
-  const double rho = params.air_density;
+  const double rho = params.air_density_kgpm3;
   const double s = params.rotor_solidity;
   const double area = params.rotor_disc_area_m2;
-  const double omega_r = params.blade_angular_velocity * radius;
+  const double omega_r = params.blade_angular_velocity_radps * radius;
   blade_profile_power_w_ = params.profile_drag_coeff / 8.0 * rho * s * area * omega_r * omega_r * omega_r;
   induced_power_w_ =
       (1.0 + params.induced_power_factor) * std::pow(weight_n_, 1.5) / std::sqrt(2.0 * rho * area);

@@ -5,10 +5,8 @@
 
 namespace uavsim::assets {
 
-/// Text of assets/scenarios/paper.toml, the base of every scenario.
-std::string_view PaperScenarioToml();
-
-/// Text of assets/scenarios/city.toml, laid over the paper's like any scenario file.
+/// Text of assets/scenarios/city.toml, laid over the paper's like any scenario file (the paper's,
+/// the base of every scenario, is uavsim::engine::PaperScenarioToml()).
 std::string_view CityScenarioToml();
 
 }  // namespace uavsim::assets

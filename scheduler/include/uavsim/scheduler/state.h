@@ -55,6 +55,13 @@ enum class Departure {
   kWhenFull,  ///< at the epoch's end, or once full: the UAV ends the epoch on its panel
 };
 
+/// "in_time" or "when_full", as scenarios and state files spell them.
+const char* DepartureName(Departure departure);
+/// Every DepartureName, in the enum's order.
+std::vector<std::string> DepartureNames();
+/// The departure named `name`; throws StateError naming the allowed ones for any other name.
+Departure DepartureFromName(const std::string& name);
+
 /// Everything the scheduler knows at a decision epoch.
 struct State {
   double epoch_s = 0.0;           ///< u, epoch length [s]

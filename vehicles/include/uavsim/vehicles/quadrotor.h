@@ -20,12 +20,14 @@ struct QuadrotorSpec {
   double arm_length_m = 0.0;                                    ///< centre to rotor axis [m]
   double thrust_coeff = 0.0;        ///< k_f: rotor thrust = k_f w^2 [N/(rad/s)^2]
   double torque_coeff = 0.0;        ///< k_m: rotor drag torque = k_m w^2 [N m/(rad/s)^2]
-  double max_rotor_speed = 0.0;     ///< [rad/s]
+  double max_rotor_speed_radps = 0.0;  ///< [rad/s]
   double motor_time_constant_s = 0.0;  ///< first-order lag of rotor speed [s]
   Eigen::Vector3d drag_linear = Eigen::Vector3d::Zero();     ///< F = -c1 v, per world axis [N s/m]
   Eigen::Vector3d drag_quadratic = Eigen::Vector3d::Zero();  ///< F = -c2 |v| v [N s^2/m^2]
 
-  double max_total_thrust_n() const { return 4.0 * thrust_coeff * max_rotor_speed * max_rotor_speed; }
+  double max_total_thrust_n() const {
+    return 4.0 * thrust_coeff * max_rotor_speed_radps * max_rotor_speed_radps;
+  }
   /// Air drag [N] at velocity `v_W` in still air: -(c1 v + c2 |v| v), per world axis.
   Eigen::Vector3d Drag(const Eigen::Vector3d& v_W) const {
     return -(drag_linear.cwiseProduct(v_W) + drag_quadratic.cwiseProduct(v_W) * v_W.norm());
@@ -57,7 +59,7 @@ class RotorSet {
  public:
   explicit RotorSet(const QuadrotorSpec& spec, double physics_dt_s);
 
-  /// Rotor speed commands [rad/s], clamped to [0, max_rotor_speed].
+  /// Rotor speed commands [rad/s], clamped to [0, max_rotor_speed_radps].
   void Command(const std::array<double, 4>& speed_cmd);
   /// All commands to zero: the motors stop (they spin down with the motor lag).
   void Stop() { speed_cmd_.fill(0.0); }

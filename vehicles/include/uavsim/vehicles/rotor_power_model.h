@@ -23,19 +23,19 @@ enum class InducedVelocityRule {
 
 /// Constant parameters of the rotary-wing power model. SI units.
 struct RotorPowerParams {
-  std::string preset;                 ///< Name the parameters came from.
-  double profile_drag_coeff = 0.0;    ///< delta [-]
-  double air_density = 0.0;           ///< rho [kg/m^3]
-  double rotor_solidity = 0.0;        ///< s [-]
-  double rotor_disc_area_m2 = 0.0;    ///< A [m^2]
-  double blade_angular_velocity = 0;  ///< Omega [rad/s]
-  double rotor_radius_m = 0.0;        ///< R [m]
-  double induced_power_factor = 0.0;  ///< k, incremental correction to induced power [-]
-  double fuselage_drag_ratio = 0.0;   ///< d_0 [-]
-  double tip_speed_mps = 0.0;         ///< U_tip [m/s]
-  double weight_n = 0.0;              ///< W [N]; 0 means "m g of the simulated body".
+  std::string preset;                       ///< Name the parameters came from.
+  double profile_drag_coeff = 0.0;          ///< delta [-]
+  double air_density_kgpm3 = 0.0;           ///< rho [kg/m^3]
+  double rotor_solidity = 0.0;              ///< s [-]
+  double rotor_disc_area_m2 = 0.0;          ///< A [m^2]
+  double blade_angular_velocity_radps = 0;  ///< Omega [rad/s]
+  double rotor_radius_m = 0.0;              ///< R [m]
+  double induced_power_factor = 0.0;        ///< k, incremental correction to induced power [-]
+  double fuselage_drag_ratio = 0.0;         ///< d_0 [-]
+  double tip_speed_mps = 0.0;               ///< U_tip [m/s]
+  double weight_n = 0.0;                    ///< W [N]; 0 means "m g of the simulated body".
   InducedVelocityRule induced_velocity_rule = InducedVelocityRule::kDerived;
-  double induced_velocity_mps = 0.0;  ///< v_0 [m/s] when the rule is kPrinted.
+  double induced_velocity_mps = 0.0;        ///< v_0 [m/s] when the rule is kPrinted.
 };
 
 /// Names of the built-in presets: "default", "paper-printed", "zeng2019".
