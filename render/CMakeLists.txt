@@ -20,12 +20,13 @@ add_library(uavsim_render
   src/sun.cpp
   src/hud.cpp
   src/mipmaps.cpp
-  src/video_writer.cpp)
+  src/video_writer.cpp
+  src/detection_labels.cpp)
 add_library(uavsim::render ALIAS uavsim_render)
 target_include_directories(uavsim_render PUBLIC include PRIVATE src)
 target_link_libraries(uavsim_render
   PUBLIC uavsim::world Eigen3::Eigen
-  PRIVATE PkgConfig::OSMESA assimp::assimp PNG::PNG PkgConfig::LIBAV Freetype::Freetype
+  PRIVATE PkgConfig::OSMESA assimp::assimp PNG::PNG PkgConfig::LIBAV Freetype::Freetype nlohmann_json::nlohmann_json
           uavsim_options)
 # The source tree's assets, for the engine and tests to hand to an AssetLibrary.
 target_compile_definitions(uavsim_render PUBLIC UAVSIM_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -57,12 +57,13 @@ uavsim_add_test(render_test
   SOURCES render/asset_library_test.cpp
           render/camera_test.cpp
           render/dataset_test.cpp
+          render/detection_labels_test.cpp
           render/mipmaps_test.cpp
           render/osmesa_backend_test.cpp
           render/png_io_test.cpp
           render/scene_builder_test.cpp
           render/sun_test.cpp
-  LIBS uavsim::render PNG::PNG)
+  LIBS uavsim::render PNG::PNG nlohmann_json::nlohmann_json)
 
 # Tower learning on synthetic images (libtorch, CPU, one thread).
 uavsim_add_test(learning_test

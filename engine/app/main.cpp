@@ -170,7 +170,17 @@ struct RunArgs {
   bool no_render = false;
   bool no_report = false;
   int test_frames = 300;
+  std::string dataset_format = "imagefolder";
 };
+
+/// The formats of a --dataset-format list.
+std::vector<uavsim::render::DatasetFormat> DatasetFormats(const std::string& list) {
+  try {
+    return uavsim::render::ParseDatasetFormats(list);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("--dataset-format " + list + ": " + e.what());
+  }
+}
 
 /// Renders a run's dataset and reports it (unless quiet).
 void RenderDataset(const std::filesystem::path& run_dir, const engine::DatasetOptions& options, bool quiet) {
@@ -191,6 +201,9 @@ int Run(const RunArgs& a) {
   if (!a.epsilon.empty()) flags.push_back({"scheduler.epsilon", a.epsilon, "--epsilon " + a.epsilon});
   if (!a.reward.empty()) flags.push_back({"scheduler.reward", a.reward, "--reward " + a.reward});
   const engine::Scenario scenario = LoadScenario(a.scenario, a.sets, ParseSeed(a.seed_text), flags);
+  engine::DatasetOptions dataset;
+  dataset.test_frames_per_class = a.test_frames;
+  dataset.formats = DatasetFormats(a.dataset_format);
   engine::RunOptions options;
   options.duration_s = a.duration_s;
   options.dump_states = a.dump_states;
@@ -659,6 +672,12 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--no-render", run.no_render, "Skip rendering the dataset (the captures are still recorded)");
   run_cmd->add_option("--test-frames", run.test_frames, "Held-out test frames per class in dataset/test")
       ->check(CLI::Range(0, 100000))->capture_default_str();
+  run_cmd->add_option("--dataset-format", run.dataset_format,
+                      "Dataset layouts, comma-separated: imagefolder (always written: a folder a class), coco "
+                      "(dataset/coco.json), yolo (dataset/yolo/)")
+      ->capture_default_str();
+
+  uavsim::app::AddScenarioCommand(app);
 
   std::string render_dir;
   engine::DatasetOptions render_options;
@@ -671,6 +690,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100000))->capture_default_str();
   bool render_quiet = false;
   render_cmd->add_flag("--quiet", render_quiet, "Print nothing but errors");
+  std::string render_formats = "imagefolder";
+  render_cmd->add_option("--dataset-format", render_formats,
+                         "Dataset layouts, comma-separated: imagefolder (always written: a folder a class), coco "
+                         "(dataset/coco.json), yolo (dataset/yolo/)")
+      ->capture_default_str();
 
   std::string preset, speeds = "0:30:1";
   std::vector<std::string> power_sets;
@@ -812,6 +836,7 @@ int main(int argc, char** argv) {
     if (*train_cmd) return Train(train);
     if (*compare_cmd) return Compare(compare);
     if (*render_cmd) {
+      render_options.formats = DatasetFormats(render_formats);
       RenderDataset(render_dir, render_options, render_quiet);
       return 0;
     }

@@ -23,6 +23,7 @@ render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, co
   request.camera.height = options.height;
   request.test_frames_per_class = options.test_frames_per_class;
   request.out_dir = options.out_dir.empty() ? run_dir : options.out_dir;
+  request.formats = options.formats;
   try {
     request.captures = render::ReadCaptures(run_dir / "contents.csv");
     request.region_history = render::ReadRegionHistory(run_dir / "events.csv");

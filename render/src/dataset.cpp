@@ -18,6 +18,7 @@
 #include <thread>
 #include <utility>
 
+#include "uavsim/render/detection_labels.h"
 #include "uavsim/render/image.h"
 #include "uavsim/render/segmentation.h"
 
@@ -269,190 +270,251 @@ std::uint64_t RunEventSeed(std::uint64_t run_seed, int epoch) {
   return Mix(Mix(run_seed, 2), static_cast<std::uint64_t>(epoch));
 }
 
-DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend,
-                            const SceneBuilder& builder) {
+namespace {
+
+/// One dataset being written: its frames, in the order they are drawn, go to a `.partial` folder
+/// with their manifest lines (and detection labels where asked), and Finish swaps it in.
+class DatasetWriter {
+ public:
+  DatasetWriter(const DatasetRequest& r, RenderBackend& backend, const SceneBuilder& builder)
+      : r_(r),
+        backend_(backend),
+        builder_(builder),
+        layout_seed_(RunLayoutSeed(r.seed)),
+        pixels_(static_cast<long>(r.camera.width) * r.camera.height),
+        final_dir_(r.out_dir / "dataset"),
+        dir_(r.out_dir / "dataset.partial"),
+        detection_(std::find_if(r.formats.begin(), r.formats.end(), [](DatasetFormat f) {
+                     return f != DatasetFormat::kImageFolder;
+                   }) != r.formats.end()),
+        // One compressing thread a core: they share the cores with llvmpipe's rasteriser threads
+        // and take up what drawing leaves idle.
+        pngs_(std::thread::hardware_concurrency()) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+
+  void WriteContentFrames();
+  void WriteTestFrames();
+  DatasetSummary Finish();
+
+ private:
+  struct Drawn {
+    CameraView view;
+    SceneSnapshot snap;
+    Counts counts;
+    RegionState label = RegionState::kDefault;
+  };
+
+  int EpochOf(const Capture& c) const {
+    const int last_epoch = static_cast<int>(r_.region_history.size()) - 1;
+    return std::clamp(static_cast<int>(std::floor(c.t_s / r_.epoch_s)), 0, last_epoch);
+  }
+  /// Draws the camera at p, q at time t_s with `uavs` in view, and labels the frame.
+  Drawn Draw(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, double t_s, std::vector<UavPose> uavs);
+  void WriteCapture(const Capture& c);
+  /// Queues the drawn frame as `rel` with its manifest line and, where asked, its instances.
+  void Keep(const std::string& rel, const Drawn& d, int tower, int uav, int content, int region,
+            RegionState region_state, const char* split);
+  void WriteManifest() const;
+
+  const DatasetRequest& r_;
+  RenderBackend& backend_;
+  const SceneBuilder& builder_;
+  const std::uint64_t layout_seed_;
+  const long pixels_;
+  const fs::path final_dir_;
+  const fs::path dir_;
+  const bool detection_;  // a detection format is asked for: instances are found
+  std::vector<Capture> captures_;
+  std::string manifest_;
+  std::vector<LabelledImage> labelled_;
+  DatasetSummary summary_;
+  Frame frame_;
+  PngWriters pngs_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+DatasetWriter::Drawn DatasetWriter::Draw(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, double t_s,
+                                         std::vector<UavPose> uavs) {
+  Drawn d;
+  d.view.spec = r_.camera;
+  d.view.pose = GimbalCameraPose(p, q, r_.camera.gimbal_pitch_rad);
+  d.snap.t_s = t_s;
+  d.snap.uavs = std::move(uavs);
+  d.snap.atmosphere.hour = r_.hour;
+  backend_.Render(d.snap, d.view, FrameOutputs{false, true}, &frame_);
+  d.counts = Count(frame_.segmentation);
+  d.label = LabelOfCounts(d.counts, pixels_);
+  return d;
+}
+
+void DatasetWriter::Keep(const std::string& rel, const Drawn& d, int tower, int uav, int content, int region,
+                         RegionState region_state, const char* split) {
+  if (detection_) {
+    labelled_.push_back({rel, split, tower, r_.camera.width, r_.camera.height, FindInstances(frame_.segmentation)});
+  }
+  pngs_.Write(dir_ / rel, std::move(frame_.rgb));
+  manifest_ += ManifestLine(rel, d.label, tower, uav, content, region, region_state, d.snap.t_s, r_.camera,
+                            d.view.pose, d.counts);
+}
+
+void DatasetWriter::WriteContentFrames() {
+  captures_ = r_.captures;
+  std::stable_sort(captures_.begin(), captures_.end(), [&](const Capture& a, const Capture& b) {
+    const int ea = EpochOf(a), eb = EpochOf(b);
+    return ea != eb ? ea < eb : a.content < b.content;
+  });
+  int scene_epoch = -1;
+  for (const Capture& c : captures_) {
+    if (c.region < 0 || c.region >= r_.map.region_count())
+      throw std::invalid_argument("WriteDataset: content " + std::to_string(c.content) +
+                                  " has no region on the map");
+    const int e = EpochOf(c);
+    if (e != scene_epoch) {  // captures are sorted by epoch: one scene per epoch
+      backend_.SetScene(BuildScene(r_, builder_, r_.region_history[e], layout_seed_, RunEventSeed(r_.seed, e)));
+      scene_epoch = e;
+    }
+    WriteCapture(c);
+  }
+}
+
+void DatasetWriter::WriteCapture(const Capture& c) {
+  const std::string tower_dir = c.tower >= 0 ? "tower_" + std::to_string(c.tower) : std::string("undelivered");
+  const std::optional<Eigen::Vector3d> track_at_capture = r_.fleet.PositionAt(c.uav, c.t_s);
+  for (int k = 0; k < c.frames; ++k) {
+    const double t_s = c.t_s + k * kFrameSpacingS;
+    Eigen::Vector3d p = c.p_W;
+    Eigen::Quaterniond q = c.q_WB;
+    // Where the UAV went since the capture, from its track (none without one); frame 0 is the
+    // recorded pose itself.
+    const std::optional<Eigen::Vector3d> track_now = r_.fleet.PositionAt(c.uav, t_s);
+    if (k > 0 && track_at_capture && track_now) p += *track_now - *track_at_capture;
+    if (k > 0) {  // later frames are jittered around that
+      Rng rng{Mix(Mix(r_.seed, static_cast<std::uint64_t>(c.content)), static_cast<std::uint64_t>(k))};
+      q = Yaw(rng.Uniform(-kJitterYawRad, kJitterYawRad)) * q;
+      p += Eigen::Vector3d(rng.Uniform(-kJitterXyM, kJitterXyM), rng.Uniform(-kJitterXyM, kJitterXyM),
+                           rng.Uniform(-kJitterZM, kJitterZM));
+    }
+    const Drawn d = Draw(p, q, t_s, FleetAt(r_.fleet, t_s, c.uav));
+    const std::string rel = tower_dir + "/" + ClassName(d.label) + "/c" + std::to_string(c.content) + "_f" +
+                            std::to_string(k) + ".png";
+    fs::create_directories((dir_ / rel).parent_path());
+    Keep(rel, d, c.tower, c.uav, c.content, c.region, c.state, "train");
+    ++summary_.frames;
+    ++summary_.per_class[static_cast<int>(d.label)];
+  }
+}
+
+// Held-out set: random region states (a fresh draw every renders_per_draw renders), poses over a
+// random region of the state still wanted; a frame is kept under the class its pixels give, if
+// that class still wants frames. The run's own town, as the towers watch one town, but fires and
+// smoke of their own (other seeds) in random regions: a model that learnt which places burnt in
+// the run rather than what fire looks like fails here.
+void DatasetWriter::WriteTestFrames() {
+  const int want = r_.test_frames_per_class;
+  if (want <= 0) return;
+  for (const char* cls : {"default", "smoke", "fire"}) fs::create_directories(dir_ / "test" / cls);
+  Rng rng{Mix(r_.seed, 3)};
+  // A draw serves kRendersPerDraw renders per 100 regions of the map: 24 on the paper's map,
+  // 2,400 on the city's 10,000 regions, whose scene takes seconds to build and whose one draw
+  // already holds thousands of regions of each state (docs/rendering.md, "At city scale").
+  constexpr int kRendersPerDraw = 24;
+  const int renders_per_draw = kRendersPerDraw * std::max(1, r_.map.region_count() / 100);
+  const long max_renders = 200L * 3 * want + 1000;
+  std::vector<RegionState> states(static_cast<size_t>(r_.map.region_count()));
+  int draw = 0, since_draw = renders_per_draw;
+  auto missing = [&] {
+    return std::any_of(summary_.test_per_class.begin(), summary_.test_per_class.end(),
+                       [&](int have) { return have < want; });
+  };
+  const double region_m = r_.map.region_size_m();
+  // The camera heights the fleet flew at (its survey layers), a few metres either way: the test
+  // set judges the towers' models on the views they will be given, from anywhere over any
+  // region at any heading.
+  double low_m = kTestAltitudeM[0], high_m = kTestAltitudeM[1];
+  if (!captures_.empty()) {
+    const auto [lowest, highest] = std::minmax_element(
+        captures_.begin(), captures_.end(), [](const Capture& a, const Capture& b) { return a.p_W.z() < b.p_W.z(); });
+    low_m = lowest->p_W.z() - kTestAltitudeMarginM;
+    high_m = highest->p_W.z() + kTestAltitudeMarginM;
+  }
+  while (missing()) {
+    if (summary_.test_renders >= max_renders)
+      throw std::runtime_error("WriteDataset: could not fill the test set after " +
+                               std::to_string(summary_.test_renders) + " renders");
+    if (since_draw >= renders_per_draw) {
+      for (auto& s : states) s = static_cast<RegionState>(rng.Below(3));
+      backend_.SetScene(BuildScene(r_, builder_, states, layout_seed_, Mix(r_.seed, 5 + draw)));
+      ++draw;
+      since_draw = 0;
+    }
+    // The class to aim at: the first one still short, then a region of that state.
+    int target = 0;
+    while (summary_.test_per_class[target] >= want) ++target;
+    std::vector<int> candidates;
+    for (int i = 0; i < static_cast<int>(states.size()); ++i)
+      if (static_cast<int>(states[i]) == target) candidates.push_back(i);
+    ++summary_.test_renders;
+    if (candidates.empty()) {
+      since_draw = renders_per_draw;  // none of that state in this draw: draw again
+      continue;
+    }
+    const int region = candidates[static_cast<size_t>(rng.Below(static_cast<int>(candidates.size())))];
+    const Eigen::Vector2d centre = r_.map.RegionCentre(region);
+    const Eigen::Vector3d p(centre.x() + rng.Uniform(-0.4, 0.4) * region_m,
+                            centre.y() + rng.Uniform(-0.4, 0.4) * region_m, rng.Uniform(low_m, high_m));
+    const Eigen::Quaterniond q = Yaw(rng.Uniform(-std::numbers::pi, std::numbers::pi));
+    const Drawn d = Draw(p, q, rng.Uniform(0.0, 600.0), {});
+    ++since_draw;
+    const bool clear = d.label == RegionState::kFire ||
+                       (d.counts.fire == 0 &&
+                        (d.label == RegionState::kSmoke || d.counts.smoke < kClearSmokeFraction * pixels_));
+    int& have = summary_.test_per_class[static_cast<int>(d.label)];
+    if (have >= want || !clear) continue;
+    char name[32];
+    std::snprintf(name, sizeof name, "t%06d.png", summary_.test_frames);
+    Keep("test/" + ClassName(d.label) + "/" + name, d, -1, -1, -1, region, states[static_cast<size_t>(region)],
+         "test");
+    ++have;
+    ++summary_.test_frames;
+  }
+}
+
+void DatasetWriter::WriteManifest() const {
+  const fs::path tmp = dir_ / "manifest.jsonl.tmp";
+  std::ofstream out(tmp, std::ios::binary);
+  out << manifest_;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  fs::rename(tmp, dir_ / "manifest.jsonl");
+}
+
+DatasetSummary DatasetWriter::Finish() {
+  pngs_.Finish();
+  WriteManifest();
+  const auto asked = [&](DatasetFormat f) { return std::find(r_.formats.begin(), r_.formats.end(), f) != r_.formats.end(); };
+  if (asked(DatasetFormat::kCoco)) WriteCoco(dir_, labelled_);
+  if (asked(DatasetFormat::kYolo)) WriteYolo(dir_, labelled_);
+  fs::remove_all(final_dir_);
+  fs::rename(dir_, final_dir_);
+  summary_.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  return summary_;
+}
+
+}  // namespace
+
+DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend, const SceneBuilder& builder) {
   if (r.region_history.empty()) throw std::invalid_argument("WriteDataset: no region history");
   if (!(r.epoch_s > 0)) throw std::invalid_argument("WriteDataset: epoch_s must be positive");
   for (const auto& states : r.region_history) {
     if (static_cast<int>(states.size()) != r.map.region_count())
       throw std::invalid_argument("WriteDataset: region states do not match the map");
   }
-  const std::uint64_t layout_seed = RunLayoutSeed(r.seed);
-  const fs::path final_dir = r.out_dir / "dataset";
-  const fs::path dir = r.out_dir / "dataset.partial";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-
-  const long pixels = static_cast<long>(r.camera.width) * r.camera.height;
-  const int last_epoch = static_cast<int>(r.region_history.size()) - 1;
-  auto EpochOf = [&](const Capture& c) {
-    const int e = static_cast<int>(std::floor(c.t_s / r.epoch_s));
-    return std::clamp(e, 0, last_epoch);
-  };
-  std::vector<Capture> captures = r.captures;
-  std::stable_sort(captures.begin(), captures.end(), [&](const Capture& a, const Capture& b) {
-    const int ea = EpochOf(a), eb = EpochOf(b);
-    return ea != eb ? ea < eb : a.content < b.content;
-  });
-
-  std::string manifest;
-  DatasetSummary summary;
-  const FrameOutputs outputs{false, true};
-  Frame frame;
-  const auto start = std::chrono::steady_clock::now();
-  // One compressing thread a core: they share the cores with llvmpipe's rasteriser threads and
-  // take up what drawing leaves idle.
-  PngWriters pngs(std::thread::hardware_concurrency());
-  int scene_epoch = -1;
-  for (const Capture& c : captures) {
-    if (c.region < 0 || c.region >= r.map.region_count())
-      throw std::invalid_argument("WriteDataset: content " + std::to_string(c.content) +
-                                  " has no region on the map");
-    const int e = EpochOf(c);
-    if (e != scene_epoch) {  // captures are sorted by epoch: one scene per epoch
-      backend.SetScene(BuildScene(r, builder, r.region_history[e], layout_seed, RunEventSeed(r.seed, e)));
-      scene_epoch = e;
-    }
-    const std::string tower_dir =
-        c.tower >= 0 ? "tower_" + std::to_string(c.tower) : std::string("undelivered");
-    const std::optional<Eigen::Vector3d> track_at_capture = r.fleet.PositionAt(c.uav, c.t_s);
-    for (int k = 0; k < c.frames; ++k) {
-      const double t_s = c.t_s + k * kFrameSpacingS;
-      Eigen::Vector3d p = c.p_W;
-      Eigen::Quaterniond q = c.q_WB;
-      // Where the UAV went since the capture, from its track (none without one); frame 0 is the
-      // recorded pose itself.
-      const std::optional<Eigen::Vector3d> track_now = r.fleet.PositionAt(c.uav, t_s);
-      if (k > 0 && track_at_capture && track_now) p += *track_now - *track_at_capture;
-      if (k > 0) {  // later frames are jittered around that
-        Rng rng{Mix(Mix(r.seed, static_cast<std::uint64_t>(c.content)), static_cast<std::uint64_t>(k))};
-        q = Yaw(rng.Uniform(-kJitterYawRad, kJitterYawRad)) * q;
-        p += Eigen::Vector3d(rng.Uniform(-kJitterXyM, kJitterXyM), rng.Uniform(-kJitterXyM, kJitterXyM),
-                             rng.Uniform(-kJitterZM, kJitterZM));
-      }
-      CameraView view;
-      view.spec = r.camera;
-      view.pose = GimbalCameraPose(p, q, r.camera.gimbal_pitch_rad);
-      SceneSnapshot snap;
-      snap.t_s = t_s;
-      snap.uavs = FleetAt(r.fleet, snap.t_s, c.uav);
-      snap.atmosphere.hour = r.hour;
-      backend.Render(snap, view, outputs, &frame);
-      const Counts counts = Count(frame.segmentation);
-      const RegionState label = LabelOfCounts(counts, pixels);
-      const std::string rel = tower_dir + "/" + ClassName(label) + "/c" + std::to_string(c.content) +
-                              "_f" + std::to_string(k) + ".png";
-      fs::create_directories((dir / rel).parent_path());
-      pngs.Write(dir / rel, std::move(frame.rgb));
-      manifest += ManifestLine(rel, label, c.tower, c.uav, c.content, c.region, c.state, snap.t_s,
-                               r.camera, view.pose, counts);
-      ++summary.frames;
-      ++summary.per_class[static_cast<int>(label)];
-    }
-  }
-
-  // Held-out set: random region states (a fresh draw every renders_per_draw renders), poses over a
-  // random region of the state still wanted; a frame is kept under the class its pixels give, if
-  // that class still wants frames. The run's own town, as the towers watch one town, but fires and
-  // smoke of their own (other seeds) in random regions: a model that learnt which places burnt in
-  // the run rather than what fire looks like fails here.
-  const int want = r.test_frames_per_class;
-  if (want > 0) {
-    for (const char* cls : {"default", "smoke", "fire"}) fs::create_directories(dir / "test" / cls);
-    Rng rng{Mix(r.seed, 3)};
-    // A draw serves kRendersPerDraw renders per 100 regions of the map: 24 on the paper's map,
-    // 2,400 on the city's 10,000 regions, whose scene takes seconds to build and whose one draw
-    // already holds thousands of regions of each state (docs/rendering.md, "At city scale").
-    constexpr int kRendersPerDraw = 24;
-    const int renders_per_draw = kRendersPerDraw * std::max(1, r.map.region_count() / 100);
-    const long max_renders = 200L * 3 * want + 1000;
-    std::vector<RegionState> states(static_cast<size_t>(r.map.region_count()));
-    int draw = 0, since_draw = renders_per_draw;
-    auto Missing = [&] {
-      for (int s = 0; s < 3; ++s)
-        if (summary.test_per_class[s] < want) return true;
-      return false;
-    };
-    const double region_m = r.map.region_size_m();
-    // The camera heights the fleet flew at (its survey layers), a few metres either way: the test
-    // set judges the towers' models on the views they will be given, from anywhere over any
-    // region at any heading.
-    double low_m = kTestAltitudeM[0], high_m = kTestAltitudeM[1];
-    if (!captures.empty()) {
-      low_m = high_m = captures.front().p_W.z();
-      for (const Capture& c : captures) {
-        low_m = std::min(low_m, c.p_W.z());
-        high_m = std::max(high_m, c.p_W.z());
-      }
-      low_m -= kTestAltitudeMarginM;
-      high_m += kTestAltitudeMarginM;
-    }
-    while (Missing()) {
-      if (summary.test_renders >= max_renders)
-        throw std::runtime_error("WriteDataset: could not fill the test set after " +
-                                 std::to_string(summary.test_renders) + " renders");
-      if (since_draw >= renders_per_draw) {
-        for (auto& s : states) s = static_cast<RegionState>(rng.Below(3));
-        backend.SetScene(BuildScene(r, builder, states, layout_seed, Mix(r.seed, 5 + draw)));
-        ++draw;
-        since_draw = 0;
-      }
-      // The class to aim at: the first one still short, then a region of that state.
-      int target = 0;
-      while (summary.test_per_class[target] >= want) ++target;
-      std::vector<int> candidates;
-      for (int i = 0; i < static_cast<int>(states.size()); ++i)
-        if (static_cast<int>(states[i]) == target) candidates.push_back(i);
-      if (candidates.empty()) {
-        since_draw = renders_per_draw;  // none of that state in this draw: draw again
-        ++summary.test_renders;
-        continue;
-      }
-      const int region = candidates[static_cast<size_t>(rng.Below(static_cast<int>(candidates.size())))];
-      const Eigen::Vector2d centre = r.map.RegionCentre(region);
-      const Eigen::Vector3d p(centre.x() + rng.Uniform(-0.4, 0.4) * region_m,
-                              centre.y() + rng.Uniform(-0.4, 0.4) * region_m, rng.Uniform(low_m, high_m));
-      const Eigen::Quaterniond q = Yaw(rng.Uniform(-std::numbers::pi, std::numbers::pi));
-      const double t_s = rng.Uniform(0.0, 600.0);
-      CameraView view;
-      view.spec = r.camera;
-      view.pose = GimbalCameraPose(p, q, r.camera.gimbal_pitch_rad);
-      SceneSnapshot snap;
-      snap.t_s = t_s;
-      snap.atmosphere.hour = r.hour;
-      backend.Render(snap, view, outputs, &frame);
-      ++summary.test_renders;
-      ++since_draw;
-      const Counts counts = Count(frame.segmentation);
-      const RegionState label = LabelOfCounts(counts, pixels);
-      const bool clear = label == RegionState::kFire ||
-                         (counts.fire == 0 && (label == RegionState::kSmoke || counts.smoke < kClearSmokeFraction * pixels));
-      int& have = summary.test_per_class[static_cast<int>(label)];
-      if (have >= want || !clear) continue;
-      char name[32];
-      std::snprintf(name, sizeof name, "t%06d.png", summary.test_frames);
-      const std::string rel = "test/" + ClassName(label) + "/" + name;
-      pngs.Write(dir / rel, std::move(frame.rgb));
-      manifest += ManifestLine(rel, label, -1, -1, -1, region, states[static_cast<size_t>(region)],
-                               t_s, r.camera, view.pose, counts);
-      ++have;
-      ++summary.test_frames;
-    }
-  }
-
-  pngs.Finish();
-  {
-    const fs::path tmp = dir / "manifest.jsonl.tmp";
-    std::ofstream out(tmp, std::ios::binary);
-    out << manifest;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    fs::rename(tmp, dir / "manifest.jsonl");
-  }
-  fs::remove_all(final_dir);
-  fs::rename(dir, final_dir);
-  summary.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return summary;
+  DatasetWriter writer(r, backend, builder);
+  writer.WriteContentFrames();
+  writer.WriteTestFrames();
+  return writer.Finish();
 }
 
 namespace {

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #include "uavsim/render/dataset.h"
 
@@ -22,6 +23,7 @@ struct DatasetOptions {
   int height = 224;                  ///< [pixels]
   int test_frames_per_class = 300;   ///< held-out frames of each class
   std::filesystem::path out_dir;     ///< where dataset/ goes; empty: the run folder
+  std::vector<render::DatasetFormat> formats = {render::DatasetFormat::kImageFolder};
 };
 
 /// Renders the dataset of the run in `run_dir` (scenario.toml, contents.csv, events.csv,

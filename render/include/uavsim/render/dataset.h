@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <optional>
 #include <vector>
+#include "uavsim/render/detection_labels.h"
 #include "uavsim/render/camera.h"
 #include "uavsim/render/render_backend.h"
 #include "uavsim/render/scene.h"
@@ -83,6 +84,8 @@ struct DatasetRequest {
   double hour = 12.0;      ///< local solar time of the light
   int test_frames_per_class = 300;
   std::filesystem::path out_dir;  ///< the dataset goes to out_dir / "dataset"
+  /// ImageFolder is always written (the towers train on it); kCoco and kYolo add their files.
+  std::vector<DatasetFormat> formats = {DatasetFormat::kImageFolder};
 };
 
 struct DatasetSummary {
