@@ -27,6 +27,15 @@ target_link_libraries(uavsim_engine
   PRIVATE uavsim::assets PkgConfig::BULLET tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
           uavsim_options)
 
-add_executable(uavsim app/main.cpp app/scenario_command.cpp)
+add_executable(uavsim
+  app/main.cpp
+  app/cli.cpp
+  app/bench_command.cpp
+  app/compare_command.cpp
+  app/power_command.cpp
+  app/run_command.cpp
+  app/scenario_command.cpp
+  app/schedule_command.cpp
+  app/train_command.cpp)
 set_target_properties(uavsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(uavsim PRIVATE uavsim::engine uavsim::bench CLI11::CLI11 uavsim_options)

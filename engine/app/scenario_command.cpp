@@ -1,10 +1,11 @@
-#include "scenario_command.h"
-
+// `uavsim scenario`: the scenario schema's reference, the paper scenario it writes, and any
+// scenario resolved as a run would load it (docs/scenario-keys.md).
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "commands.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/scenario_schema.h"
 
@@ -20,7 +21,8 @@ struct ScenarioArgs {
 };
 
 void PrintScenario(const ScenarioArgs& a) {
-  if (a.markdown && !a.keys) throw engine::ScenarioError("--markdown formats the reference of --keys; add --keys");
+  if (a.markdown && !a.keys)
+    throw engine::ScenarioError("--markdown formats the reference of --keys; add --keys");
   if (a.keys) {
     std::cout << (a.markdown ? engine::ScenarioKeysMarkdown() : engine::ScenarioKeysText());
     return;
@@ -38,14 +40,19 @@ void PrintScenario(const ScenarioArgs& a) {
 
 void AddScenarioCommand(CLI::App& app) {
   auto args = std::make_shared<ScenarioArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "scenario", "Print a scenario as a run resolves it, the paper scenario's base, or the reference of every key");
-  cmd->add_option("scenario", args->scenario,
-                  "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city");
-  cmd->add_option("--set", args->sets, "Override a scenario key, e.g. --set fleet.altitude_m=120 (repeatable)");
-  CLI::Option* keys = cmd->add_flag("--keys", args->keys,
-                                    "Print every scenario key: type, unit, default (the paper's), allowed values, what it sets");
-  cmd->add_flag("--markdown", args->markdown, "With --keys: as Markdown (docs/scenario-keys.md is this text)");
+  CLI::App* cmd = app.add_subcommand("scenario",
+                                     "Print a scenario as a run resolves it, the paper scenario's "
+                                     "base, or the reference of every key");
+  cmd->add_option(
+      "scenario", args->scenario,
+      "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city");
+  cmd->add_option("--set", args->sets,
+                  "Override a scenario key, e.g. --set fleet.altitude_m=120 (repeatable)");
+  CLI::Option* keys = cmd->add_flag(
+      "--keys", args->keys,
+      "Print every scenario key: type, unit, default (the paper's), allowed values, what it sets");
+  cmd->add_flag("--markdown", args->markdown,
+                "With --keys: as Markdown (docs/scenario-keys.md is this text)");
   cmd->add_flag("--base", args->base,
                 "Print the paper scenario as the schema writes it, the base of every scenario "
                 "(assets/scenarios/paper.toml is this text)")

@@ -31,31 +31,54 @@ std::string JoinNames(const std::vector<std::string>& names) {
 // Key builders, so that each declaration below reads as one line of the reference.
 ScenarioKey Integer(std::string_view name, std::int64_t lo, std::int64_t hi, std::string_view unit,
                     std::string_view default_toml, std::string_view doc) {
-  return {.name = name, .kind = KeyKind::kInteger, .unit = unit, .default_toml = default_toml, .doc = doc,
-          .int_lo = lo, .int_hi = hi};
+  return {.name = name,
+          .kind = KeyKind::kInteger,
+          .unit = unit,
+          .default_toml = default_toml,
+          .doc = doc,
+          .int_lo = lo,
+          .int_hi = hi};
 }
 
-ScenarioKey Number(std::string_view name, Range range, std::string_view unit, std::string_view default_toml,
-                   std::string_view doc) {
-  return {.name = name, .kind = KeyKind::kNumber, .unit = unit, .default_toml = default_toml, .doc = doc,
+ScenarioKey Number(std::string_view name, Range range, std::string_view unit,
+                   std::string_view default_toml, std::string_view doc) {
+  return {.name = name,
+          .kind = KeyKind::kNumber,
+          .unit = unit,
+          .default_toml = default_toml,
+          .doc = doc,
           .range = range};
 }
 
 ScenarioKey Numbers(std::string_view name, int length, Range range, std::string_view unit,
                     std::string_view default_toml, std::string_view doc) {
-  return {.name = name, .kind = KeyKind::kNumbers, .unit = unit, .default_toml = default_toml, .doc = doc,
-          .range = range, .length = length};
+  return {.name = name,
+          .kind = KeyKind::kNumbers,
+          .unit = unit,
+          .default_toml = default_toml,
+          .doc = doc,
+          .range = range,
+          .length = length};
 }
 
 ScenarioKey Choice(std::string_view name, std::function<std::vector<std::string>()> choices,
                    std::string_view default_toml, std::string_view doc) {
-  return {.name = name, .kind = KeyKind::kString, .unit = "", .default_toml = default_toml, .doc = doc,
+  return {.name = name,
+          .kind = KeyKind::kString,
+          .unit = "",
+          .default_toml = default_toml,
+          .doc = doc,
           .choices = std::move(choices)};
 }
 
 ScenarioKey Other(std::string_view name, KeyKind kind, std::string_view unit, std::string_view also,
                   std::string_view default_toml, std::string_view doc) {
-  return {.name = name, .kind = kind, .unit = unit, .default_toml = default_toml, .doc = doc, .also = also};
+  return {.name = name,
+          .kind = kind,
+          .unit = unit,
+          .default_toml = default_toml,
+          .doc = doc,
+          .also = also};
 }
 
 /// `key` with what else the loader checks, in words.
@@ -91,47 +114,80 @@ constexpr std::string_view kPaperTransition = R"([
   [0.30, 0.20, 0.50],  # from fire
 ])";
 
-std::vector<ScenarioTable> Declare() {
-  const Range positive = Range::Positive();
+ScenarioTable TableScenario() {
+  return {"scenario",
+          "",
+          {
+              Other("scenario.name", KeyKind::kString, "", "letters, digits, '_', '.', '-'",
+                    R"("paper")", "names the run folder runs/<name>-<policy>-seed<seed>"),
+              Integer("scenario.seed", 0, kMaxSeed, "", "1",
+                      "seed of every random draw (region events, generators)"),
+          }};
+}
+
+ScenarioTable TableSimulation() {
   return {
-      {"scenario", "", {
-          Other("scenario.name", KeyKind::kString, "", "letters, digits, '_', '.', '-'", R"("paper")",
-                "names the run folder runs/<name>-<policy>-seed<seed>"),
-          Integer("scenario.seed", 0, kMaxSeed, "", "1", "seed of every random draw (region events, generators)"),
-      }},
-      {"simulation", "", {
+      "simulation",
+      "",
+      {
           Integer("simulation.physics_hz", 10, 100000, "Hz", "240",
                   "fixed physics step 1/physics_hz, stepped explicitly (no hidden accumulator)"),
           Also(Integer("simulation.control_hz", 1, 100000, "Hz", "48", "flight-controller rate"),
                "must divide physics_hz"),
-          Also(Integer("simulation.telemetry_hz", 1, 100000, "Hz", "1", "telemetry.csv rows per UAV per simulated second"),
+          Also(Integer("simulation.telemetry_hz", 1, 100000, "Hz", "1",
+                       "telemetry.csv rows per UAV per simulated second"),
                "must divide physics_hz"),
           Number("simulation.tower_record_period_s", Range::Positive(1e6), "s", "10.0",
                  "towers.csv: every tower's data this often"),
-          Number("simulation.gravity_mps2", Range::Positive(100.0), "m/s^2", "9.80665", "gravitational acceleration"),
-      }},
-      {"map", "", {
-          Number("map.size_m", Range::Positive(1e6), "m", "1250.0", "side of the square map"),
-          Integer("map.regions_per_side", 1, 1000, "", "10", "the map's grid: regions_per_side^2 square regions"),
-      }},
-      {"towers",
-       "N = 5 towers in a quincunx, one charging panel each (H_i = 1). layout \"grid\" or \"hex\" spreads\n"
-       "towers.count of them over the area the trajectories cover instead.",
-       {
-           Choice("towers.layout", world::TowerLayoutNames, R"("positions")",
-                  "where the towers stand: positions_m, or generated"),
-           Other("towers.positions_m", KeyKind::kOther, "m", "[x, y] points on the map; only with layout 'positions'",
-                 "[[312.5, 312.5], [937.5, 312.5], [625.0, 625.0], [312.5, 937.5], [937.5, 937.5]]",
-                 "tower bases"),
-           Integer("towers.count", 1, kMaxTowers, "", "", "towers a generated layout places (default: 5)"),
-           Number("towers.height_m", Range::Positive(1000.0), "m", "30.0", "top of the mast"),
-           Number("towers.mast_width_m", Range::Positive(100.0), "m", "2.0", "side of the square mast"),
-           Integer("towers.panels", 1, 16, "", "1", "charging panels a tower (H_i), stacked on the mast"),
-           Number("towers.panel_size_m", Range::Positive(50.0), "m", "1.5", "side of a square panel"),
-           Number("towers.tx_power_w", Range::NonNegative(1e6), "W", "150.0", "P_tx,i: a panel's transmitted power"),
-           Number("towers.eta_t", Range::Fraction(), "", "0.9", "eta_T,i: the tower-side charging efficiency"),
-       }},
-      {"fleet", "", {
+          Number("simulation.gravity_mps2", Range::Positive(100.0), "m/s^2", "9.80665",
+                 "gravitational acceleration"),
+      }};
+}
+
+ScenarioTable TableMap() {
+  return {"map",
+          "",
+          {
+              Number("map.size_m", Range::Positive(1e6), "m", "1250.0", "side of the square map"),
+              Integer("map.regions_per_side", 1, 1000, "", "10",
+                      "the map's grid: regions_per_side^2 square regions"),
+          }};
+}
+
+ScenarioTable TableTowers() {
+  return {
+      "towers",
+      "N = 5 towers in a quincunx, one charging panel each (H_i = 1). layout \"grid\" or \"hex\" "
+      "spreads\n"
+      "towers.count of them over the area the trajectories cover instead.",
+      {
+          Choice("towers.layout", world::TowerLayoutNames, R"("positions")",
+                 "where the towers stand: positions_m, or generated"),
+          Other("towers.positions_m", KeyKind::kOther, "m",
+                "[x, y] points on the map; only with layout 'positions'",
+                "[[312.5, 312.5], [937.5, 312.5], [625.0, 625.0], [312.5, 937.5], [937.5, 937.5]]",
+                "tower bases"),
+          Integer("towers.count", 1, kMaxTowers, "", "",
+                  "towers a generated layout places (default: 5)"),
+          Number("towers.height_m", Range::Positive(1000.0), "m", "30.0", "top of the mast"),
+          Number("towers.mast_width_m", Range::Positive(100.0), "m", "2.0",
+                 "side of the square mast"),
+          Integer("towers.panels", 1, 16, "", "1",
+                  "charging panels a tower (H_i), stacked on the mast"),
+          Number("towers.panel_size_m", Range::Positive(50.0), "m", "1.5",
+                 "side of a square panel"),
+          Number("towers.tx_power_w", Range::NonNegative(1e6), "W", "150.0",
+                 "P_tx,i: a panel's transmitted power"),
+          Number("towers.eta_t", Range::Fraction(), "", "0.9",
+                 "eta_T,i: the tower-side charging efficiency"),
+      }};
+}
+
+ScenarioTable TableFleet() {
+  return {
+      "fleet",
+      "",
+      {
           Number("fleet.epoch_s", Range::Positive(1e6), "s", "600.0",
                  "u: one row of the waypoint table per epoch; a whole number of physics steps"),
           Number("fleet.cruise_speed_mps", Range::Positive(100.0), "m/s", "20.0", "v"),
@@ -140,114 +196,193 @@ std::vector<ScenarioTable> Declare() {
           Number("fleet.layer_spacing_m", Range::NonNegative(100.0), "m", "2.0",
                  "UAV j flies layer j mod L at h + (j mod L - (L - 1) / 2) * spacing"),
           Also(Integer("fleet.layers", 1, 1000, "", "21",
-                       "at most this many altitude layers (L = min(M, layers)): 40 m; the paper's 10 have one each"),
+                       "at most this many altitude layers (L = min(M, layers)): 40 m; the paper's "
+                       "10 have one each"),
                "the lowest layer above the ground"),
-          Number("fleet.eta_u", Range::Fraction(), "", "0.9", "eta_U,j: the UAV-side charging efficiency"),
-          Number("fleet.initial_soc", Range::Fraction(), "", "1.0", "state of charge every UAV starts with"),
+          Number("fleet.eta_u", Range::Fraction(), "", "0.9",
+                 "eta_U,j: the UAV-side charging efficiency"),
+          Number("fleet.initial_soc", Range::Fraction(), "", "1.0",
+                 "state of charge every UAV starts with"),
           Choice("fleet.trajectory", world::TrajectoryNames, R"("table")",
                  "the waypoint table, or a generator (docs/model.md section 2)"),
-          Integer("fleet.uavs", 1, kMaxUavs, "", "", "M for a generated trajectory (default: the table's 10)"),
-          Integer("fleet.epochs", 1, kMaxEpochs, "", "", "epochs for a generated trajectory (default: the table's 10)"),
+          Integer("fleet.uavs", 1, kMaxUavs, "", "",
+                  "M for a generated trajectory (default: the table's 10)"),
+          Integer("fleet.epochs", 1, kMaxEpochs, "", "",
+                  "epochs for a generated trajectory (default: the table's 10)"),
           Other("fleet.waypoints_m", KeyKind::kOther, "m",
-                "rows of [x, y] points, one a UAV, on the map; only with trajectory 'table'", kPaperWaypoints,
+                "rows of [x, y] points, one a UAV, on the map; only with trajectory 'table'",
+                kPaperWaypoints,
                 "waypoints_m[k][j]: UAV j's (x, y) in epoch k + 1; UAVs start airborne at row 1"),
-      }},
-      {"vehicle", "Rigid body of the seed's W = 1,375 g (DJI Phantom 4 Pro class), X configuration.", {
+      }};
+}
+
+ScenarioTable TableVehicle() {
+  return {
+      "vehicle",
+      "Rigid body of the seed's W = 1,375 g (DJI Phantom 4 Pro class), X configuration.",
+      {
           Number("vehicle.mass_kg", Range::Positive(1000.0), "kg", "1.375", "rigid-body mass"),
-          Numbers("vehicle.inertia_kgm2", 3, Range::Positive(1000.0), "kg m^2", "[0.0140, 0.0140, 0.0250]",
-                  "principal inertia, body axes"),
-          Numbers("vehicle.collision_box_m", 3, Range::Positive(10.0), "m", "[0.35, 0.35, 0.12]", "hull extents"),
-          Number("vehicle.arm_length_m", Range::Positive(5.0), "m", "0.175", "centre to motor: 350 mm motor-to-motor"),
-          Number("vehicle.thrust_coeff", Range::Positive(1.0), "N/(rad/s)^2", "1.0e-5", "k_f: hover at 581 rad/s"),
+          Numbers("vehicle.inertia_kgm2", 3, Range::Positive(1000.0), "kg m^2",
+                  "[0.0140, 0.0140, 0.0250]", "principal inertia, body axes"),
+          Numbers("vehicle.collision_box_m", 3, Range::Positive(10.0), "m", "[0.35, 0.35, 0.12]",
+                  "hull extents"),
+          Number("vehicle.arm_length_m", Range::Positive(5.0), "m", "0.175",
+                 "centre to motor: 350 mm motor-to-motor"),
+          Number("vehicle.thrust_coeff", Range::Positive(1.0), "N/(rad/s)^2", "1.0e-5",
+                 "k_f: hover at 581 rad/s"),
           Number("vehicle.torque_coeff", Range::Positive(1.0), "N m/(rad/s)^2", "1.6e-7", "k_m"),
           Also(Number("vehicle.max_rotor_speed_radps", Range::Positive(1e5), "rad/s", "1000.0",
                       "40 N total thrust, a thrust-to-weight ratio of 3"),
                "4 thrust_coeff max_rotor_speed_radps^2 >= 1.2 mass_kg gravity_mps2"),
-          Number("vehicle.motor_time_constant_s", Range::NonNegative(10.0), "s", "0.03", "first-order rotor lag"),
-          Numbers("vehicle.drag_linear", 3, Range::NonNegative(1000.0), "N s/m", "[0.03, 0.03, 0.05]",
-                  "linear drag per world axis"),
-          Numbers("vehicle.drag_quadratic", 3, Range::NonNegative(1000.0), "N s^2/m^2", "[0.008, 0.008, 0.02]",
-                  "quadratic drag per world axis: 3.8 N at 20 m/s"),
-      }},
-      {"controller", "", {
-          Number("controller.position_gain", Range::Positive(1e4), "1/s", "0.8", "position error to velocity"),
-          Number("controller.velocity_gain", Range::Positive(1e4), "1/s", "2.0", "velocity error to acceleration"),
-          Number("controller.velocity_integral_gain", Range::NonNegative(1e4), "1/s^2", "0.4",
-                 "integral of the velocity error"),
-          Number("controller.attitude_gain", Range::Positive(1e4), "1/s", "6.0", "attitude error to body rate"),
-          Number("controller.rate_gain", Range::Positive(1e6), "1/s", "18.0", "body-rate error to angular acceleration"),
-          Number("controller.max_climb_mps", Range::Positive(100.0), "m/s", "5.0", "largest vertical speed"),
-          Number("controller.max_accel_mps2", Range::Positive(100.0), "m/s^2", "4.0", "largest horizontal acceleration"),
-          Number("controller.max_tilt_deg", Range{0.0, 80.0, false, true}, "deg", "35.0", "largest tilt"),
-          Number("controller.max_rate_degps", Range::Positive(1e4), "deg/s", "200.0", "largest body rate"),
-      }},
-      {"power",
-       "Rotary-wing power model (paper section II-D) fed with the simulated horizontal speed every physics\n"
-       "tick. Presets: \"default\" (printed table, W = m g, v_0 derived), \"paper-printed\" (v_0 = 4.03 as\n"
-       "printed), \"zeng2019\" (W = 20 N, v_0 = 4.03). Any parameter of the preset can be overridden with its\n"
-       "own key; derived parameters are checked when the scenario loads.",
-       {
-           Also(Choice("power.preset", vehicles::RotorPowerPresetNames, R"("default")", "the parameter set"),
-                "the derived parameters consistent"),
-           Other("power.thrust_coupled", KeyKind::kBoolean, "", "", "false",
-                 "true: the actual rotor thrust replaces W, so climbs cost what they should"),
-           Number("power.profile_drag_coeff", positive, "", "", "delta: overrides the preset's"),
-           Number("power.air_density_kgpm3", positive, "kg/m^3", "", "rho: overrides the preset's"),
-           Number("power.rotor_solidity", positive, "", "", "s: overrides the preset's"),
-           Number("power.rotor_disc_area_m2", positive, "m^2", "", "A: overrides the preset's"),
-           Number("power.blade_angular_velocity_radps", positive, "rad/s", "", "Omega: overrides the preset's"),
-           Number("power.rotor_radius_m", positive, "m", "", "R: overrides the preset's"),
-           Number("power.induced_power_factor", Range::NonNegative(), "", "", "k: overrides the preset's"),
-           Number("power.fuselage_drag_ratio", positive, "", "", "d_0: overrides the preset's"),
-           Number("power.tip_speed_mps", positive, "m/s", "", "U_tip: overrides the preset's"),
-           Number("power.weight_n", positive, "N", "", "W: overrides the preset's"),
-           Number("power.induced_velocity_mps", positive, "m/s", "",
-                  "v_0 as given instead of derived from W, rho and A"),
-       }},
-      {"battery", "", {
-          Number("battery.capacity_mah", Range::Positive(1e7), "mAh", "5870.0", "5,870 mAh x 17.4 V = 367,697 J"),
-          Number("battery.voltage_v", Range::Positive(1000.0), "V", "17.4", "nominal voltage"),
-          Number("battery.avionics_w", Range::NonNegative(1e4), "W", "0.0", "drawn while landed with motors stopped"),
-      }},
-      {"events",
-       "Every region is default, smoke or fire (paper section II-A: damage events i.i.d. over the regions).\n"
-       "Initial states are drawn i.i.d.; at each epoch boundary each region moves by this Markov chain.",
-       {
-           Also(Numbers("events.initial", 3, Range::Closed(0.0, 1.0), "", "[0.6, 0.25, 0.15]",
-                       "P(default), P(smoke), P(fire)"),
-               "sum to 1"),
-           Other("events.transition", KeyKind::kOther, "", "3 rows (from default, smoke, fire) of 3 probabilities that sum to 1",
-                 kPaperTransition, "the Markov chain of a region's state, epoch to epoch"),
-       }},
-      {"content", "A UAV generates a content on entering a region it surveys and again every period_s over it.", {
-          Number("content.period_s", Range::Positive(1e6), "s", "60.0", "a content's period over one region"),
+          Number("vehicle.motor_time_constant_s", Range::NonNegative(10.0), "s", "0.03",
+                 "first-order rotor lag"),
+          Numbers("vehicle.drag_linear", 3, Range::NonNegative(1000.0), "N s/m",
+                  "[0.03, 0.03, 0.05]", "linear drag per world axis"),
+          Numbers("vehicle.drag_quadratic", 3, Range::NonNegative(1000.0), "N s^2/m^2",
+                  "[0.008, 0.008, 0.02]", "quadratic drag per world axis: 3.8 N at 20 m/s"),
+      }};
+}
+
+ScenarioTable TableController() {
+  return {"controller",
+          "",
+          {
+              Number("controller.position_gain", Range::Positive(1e4), "1/s", "0.8",
+                     "position error to velocity"),
+              Number("controller.velocity_gain", Range::Positive(1e4), "1/s", "2.0",
+                     "velocity error to acceleration"),
+              Number("controller.velocity_integral_gain", Range::NonNegative(1e4), "1/s^2", "0.4",
+                     "integral of the velocity error"),
+              Number("controller.attitude_gain", Range::Positive(1e4), "1/s", "6.0",
+                     "attitude error to body rate"),
+              Number("controller.rate_gain", Range::Positive(1e6), "1/s", "18.0",
+                     "body-rate error to angular acceleration"),
+              Number("controller.max_climb_mps", Range::Positive(100.0), "m/s", "5.0",
+                     "largest vertical speed"),
+              Number("controller.max_accel_mps2", Range::Positive(100.0), "m/s^2", "4.0",
+                     "largest horizontal acceleration"),
+              Number("controller.max_tilt_deg", Range{0.0, 80.0, false, true}, "deg", "35.0",
+                     "largest tilt"),
+              Number("controller.max_rate_degps", Range::Positive(1e4), "deg/s", "200.0",
+                     "largest body rate"),
+          }};
+}
+
+ScenarioTable TablePower() {
+  const Range positive = Range::Positive();
+  return {
+      "power",
+      "Rotary-wing power model (paper section II-D) fed with the simulated horizontal speed every "
+      "physics\n"
+      "tick. Presets: \"default\" (printed table, W = m g, v_0 derived), \"paper-printed\" (v_0 = "
+      "4.03 as\n"
+      "printed), \"zeng2019\" (W = 20 N, v_0 = 4.03). Any parameter of the preset can be "
+      "overridden with its\n"
+      "own key; derived parameters are checked when the scenario loads.",
+      {
+          Also(Choice("power.preset", vehicles::RotorPowerPresetNames, R"("default")",
+                      "the parameter set"),
+               "the derived parameters consistent"),
+          Other("power.thrust_coupled", KeyKind::kBoolean, "", "", "false",
+                "true: the actual rotor thrust replaces W, so climbs cost what they should"),
+          Number("power.profile_drag_coeff", positive, "", "", "delta: overrides the preset's"),
+          Number("power.air_density_kgpm3", positive, "kg/m^3", "", "rho: overrides the preset's"),
+          Number("power.rotor_solidity", positive, "", "", "s: overrides the preset's"),
+          Number("power.rotor_disc_area_m2", positive, "m^2", "", "A: overrides the preset's"),
+          Number("power.blade_angular_velocity_radps", positive, "rad/s", "",
+                 "Omega: overrides the preset's"),
+          Number("power.rotor_radius_m", positive, "m", "", "R: overrides the preset's"),
+          Number("power.induced_power_factor", Range::NonNegative(), "", "",
+                 "k: overrides the preset's"),
+          Number("power.fuselage_drag_ratio", positive, "", "", "d_0: overrides the preset's"),
+          Number("power.tip_speed_mps", positive, "m/s", "", "U_tip: overrides the preset's"),
+          Number("power.weight_n", positive, "N", "", "W: overrides the preset's"),
+          Number("power.induced_velocity_mps", positive, "m/s", "",
+                 "v_0 as given instead of derived from W, rho and A"),
+      }};
+}
+
+ScenarioTable TableBattery() {
+  return {"battery",
+          "",
+          {
+              Number("battery.capacity_mah", Range::Positive(1e7), "mAh", "5870.0",
+                     "5,870 mAh x 17.4 V = 367,697 J"),
+              Number("battery.voltage_v", Range::Positive(1000.0), "V", "17.4", "nominal voltage"),
+              Number("battery.avionics_w", Range::NonNegative(1e4), "W", "0.0",
+                     "drawn while landed with motors stopped"),
+          }};
+}
+
+ScenarioTable TableEvents() {
+  return {"events",
+          "Every region is default, smoke or fire (paper section II-A: damage events i.i.d. over "
+          "the regions).\n"
+          "Initial states are drawn i.i.d.; at each epoch boundary each region moves by this "
+          "Markov chain.",
+          {
+              Also(Numbers("events.initial", 3, Range::Closed(0.0, 1.0), "", "[0.6, 0.25, 0.15]",
+                           "P(default), P(smoke), P(fire)"),
+                   "sum to 1"),
+              Other("events.transition", KeyKind::kOther, "",
+                    "3 rows (from default, smoke, fire) of 3 probabilities that sum to 1",
+                    kPaperTransition, "the Markov chain of a region's state, epoch to epoch"),
+          }};
+}
+
+ScenarioTable TableContent() {
+  return {
+      "content",
+      "A UAV generates a content on entering a region it surveys and again every period_s over it.",
+      {
+          Number("content.period_s", Range::Positive(1e6), "s", "60.0",
+                 "a content's period over one region"),
           Also(Numbers("content.frames", 3, Range::Closed(0, 1000), "", "[2, 4, 8]",
                        "frames per content over a default, smoke, fire region"),
                "whole numbers"),
-          Number("content.bytes_per_frame", Range::NonNegative(1e9), "B", "150528", "one 224 x 224 RGB frame"),
-      }},
-      {"charging", "", {
-          Number("charging.reserve_fraction", Range::Closed(0.0, 1.0), "", "0.05",
-                 "f_res: a trip must leave this share of the capacity on arrival"),
-          Number("charging.approach_height_m", Range::Positive(1000.0), "m", "10.0",
-                 "vertical descent onto the panel from this height above it"),
-          Number("charging.landing_speed_mps", Range::Positive(10.0), "m/s", "1.0", "descent speed onto the panel"),
-          Number("charging.return_margin_s", Range::NonNegative(1e5), "s", "15.0",
-                 "take off this much earlier than the estimated return flight needs"),
-          Choice("charging.departure", scheduler::DepartureNames, R"("in_time")",
-                 "in_time: back at the waypoint by the epoch's end; when_full: stay until full or the epoch ends"),
-      }},
-      {"scheduler", "", {
-          Also(Choice("scheduler.policy", SchedulerPolicies, R"("proposed")",
-                      "who decides the charging trips (docs/scheduler.md)"),
-               "'exact' needs epsilon"),
-          Choice("scheduler.reward", scheduler::RewardNames, R"("normalized")",
-                 "the reward the policy optimizes (docs/scheduler.md section 4)"),
-          Number("scheduler.time_budget_s", Range::Positive(3600.0), "s", "1.0",
-                 "a decision's wall time, as a deterministic work limit (docs/scheduler.md)"),
-          Number("scheduler.epsilon", Range::Closed(0.0, 1.0), "", "", "weight on R_data (default: the policy's own)"),
-      }},
-  };
+          Number("content.bytes_per_frame", Range::NonNegative(1e9), "B", "150528",
+                 "one 224 x 224 RGB frame"),
+      }};
+}
+
+ScenarioTable TableCharging() {
+  return {"charging",
+          "",
+          {
+              Number("charging.reserve_fraction", Range::Closed(0.0, 1.0), "", "0.05",
+                     "f_res: a trip must leave this share of the capacity on arrival"),
+              Number("charging.approach_height_m", Range::Positive(1000.0), "m", "10.0",
+                     "vertical descent onto the panel from this height above it"),
+              Number("charging.landing_speed_mps", Range::Positive(10.0), "m/s", "1.0",
+                     "descent speed onto the panel"),
+              Number("charging.return_margin_s", Range::NonNegative(1e5), "s", "15.0",
+                     "take off this much earlier than the estimated return flight needs"),
+              Choice("charging.departure", scheduler::DepartureNames, R"("in_time")",
+                     "in_time: back at the waypoint by the epoch's end; when_full: stay until full "
+                     "or the epoch ends"),
+          }};
+}
+
+ScenarioTable TableScheduler() {
+  return {"scheduler",
+          "",
+          {
+              Also(Choice("scheduler.policy", SchedulerPolicies, R"("proposed")",
+                          "who decides the charging trips (docs/scheduler.md)"),
+                   "'exact' needs epsilon"),
+              Choice("scheduler.reward", scheduler::RewardNames, R"("normalized")",
+                     "the reward the policy optimizes (docs/scheduler.md section 4)"),
+              Number("scheduler.time_budget_s", Range::Positive(3600.0), "s", "1.0",
+                     "a decision's wall time, as a deterministic work limit (docs/scheduler.md)"),
+              Number("scheduler.epsilon", Range::Closed(0.0, 1.0), "", "",
+                     "weight on R_data (default: the policy's own)"),
+          }};
+}
+
+std::vector<ScenarioTable> Declare() {
+  return {TableScenario(), TableSimulation(), TableMap(),      TableTowers(),  TableFleet(),
+          TableVehicle(),  TableController(), TablePower(),    TableBattery(), TableEvents(),
+          TableContent(),  TableCharging(),   TableScheduler()};
 }
 
 /// `text` on one line, for a table.
@@ -274,12 +409,18 @@ std::string MarkdownCell(std::string_view text) {
 
 std::string TypeText(const ScenarioKey& key) {
   switch (key.kind) {
-    case KeyKind::kInteger: return "integer";
-    case KeyKind::kNumber: return "number";
-    case KeyKind::kBoolean: return "boolean";
-    case KeyKind::kString: return "string";
-    case KeyKind::kNumbers: return std::to_string(key.length) + " numbers";
-    case KeyKind::kOther: return "array";
+    case KeyKind::kInteger:
+      return "integer";
+    case KeyKind::kNumber:
+      return "number";
+    case KeyKind::kBoolean:
+      return "boolean";
+    case KeyKind::kString:
+      return "string";
+    case KeyKind::kNumbers:
+      return std::to_string(key.length) + " numbers";
+    case KeyKind::kOther:
+      return "array";
   }
   return "";
 }
@@ -325,17 +466,28 @@ std::string ShortestText(double x) {
   return std::string(buf, end);
 }
 
-std::string ScenarioKey::ChoiceList() const { return choices ? JoinNames(choices()) : ""; }
+std::string ScenarioKey::ChoiceList() const {
+  return choices ? JoinNames(choices()) : "";
+}
 
 std::string ScenarioKey::Allowed() const {
   std::string text;
   switch (kind) {
-    case KeyKind::kInteger: text = "[" + std::to_string(int_lo) + ", " + std::to_string(int_hi) + "]"; break;
+    case KeyKind::kInteger:
+      text = "[" + std::to_string(int_lo) + ", " + std::to_string(int_hi) + "]";
+      break;
     case KeyKind::kNumber:
-    case KeyKind::kNumbers: text = range.lo == -kInf && range.hi == kInf ? "" : range.str(); break;
-    case KeyKind::kBoolean: text = "true, false"; break;
-    case KeyKind::kString: text = ChoiceList(); break;
-    case KeyKind::kOther: break;
+    case KeyKind::kNumbers:
+      text = range.lo == -kInf && range.hi == kInf ? "" : range.str();
+      break;
+    case KeyKind::kBoolean:
+      text = "true, false";
+      break;
+    case KeyKind::kString:
+      text = ChoiceList();
+      break;
+    case KeyKind::kOther:
+      break;
   }
   if (!also.empty()) text += (text.empty() ? "" : "; ") + std::string(also);
   return text;
@@ -357,12 +509,17 @@ const ScenarioKey* FindScenarioKey(std::string_view name) {
 
 std::string PaperScenarioToml() {
   std::ostringstream out;
-  out << "# The paper's scenario: Park et al., \"Workload-Aware Scheduling using Markov Decision Process for\n"
-         "# Infrastructure-Assisted Learning-Based Multi-UAV Surveillance Networks\" (IEEE Access), section IV-A.\n"
+  out << "# The paper's scenario: Park et al., \"Workload-Aware Scheduling using Markov Decision "
+         "Process for\n"
+         "# Infrastructure-Assisted Learning-Based Multi-UAV Surveillance Networks\" (IEEE "
+         "Access), section IV-A.\n"
          "#\n"
-         "# This is the base of every scenario: a scenario file or `--set key=value` only changes the keys it\n"
-         "# names. Written by `uavsim scenario --base` from the schema (engine/src/scenario_schema.cpp);\n"
-         "# docs/scenario-keys.md lists every key with its unit and allowed values, and docs/model.md\n"
+         "# This is the base of every scenario: a scenario file or `--set key=value` only changes "
+         "the keys it\n"
+         "# names. Written by `uavsim scenario --base` from the schema "
+         "(engine/src/scenario_schema.cpp);\n"
+         "# docs/scenario-keys.md lists every key with its unit and allowed values, and "
+         "docs/model.md\n"
          "# explains every value that the paper does not give.\n";
   for (const ScenarioTable& table : ScenarioSchema()) {
     out << "\n[" << table.name << "]\n";
@@ -386,29 +543,34 @@ std::string PaperScenarioToml() {
 std::string ScenarioKeysMarkdown() {
   std::ostringstream out;
   out << "# Scenario keys\n\n"
-         "Every key a scenario file or `--set key=value` may set, generated by `uavsim scenario --keys\n"
-         "--markdown` from the schema (`engine/src/scenario_schema.cpp`); a test fails when this file is\n"
-         "not current. The defaults are the paper scenario's (`assets/scenarios/paper.toml`, written by\n"
-         "`uavsim scenario --base`); an optional key has none. docs/model.md explains the values.\n";
+         "Every key a scenario file or `--set key=value` may set, generated by `uavsim scenario "
+         "--keys\n"
+         "--markdown` from the schema (`engine/src/scenario_schema.cpp`); a test fails when this "
+         "file is\n"
+         "not current. The defaults are the paper scenario's (`assets/scenarios/paper.toml`, "
+         "written by\n"
+         "`uavsim scenario --base`); an optional key has none. docs/model.md explains the "
+         "values.\n";
   for (const ScenarioTable& table : ScenarioSchema()) {
     out << "\n## [" << table.name << "]\n\n";
     if (!table.doc.empty()) out << MarkdownCell(table.doc) << "\n\n";
     out << "| key | type | unit | default | allowed | what it sets |\n|---|---|---|---|---|---|\n";
     for (const ScenarioKey& key : table.keys) {
       out << "| `" << key.name.substr(table.name.size() + 1) << "` | " << TypeText(key) << " | "
-          << MarkdownCell(key.unit) << " | " << MarkdownCell(DefaultText(key)) << " | " << MarkdownCell(key.Allowed())
-          << " | " << MarkdownCell(key.doc) << " |\n";
+          << MarkdownCell(key.unit) << " | " << MarkdownCell(DefaultText(key)) << " | "
+          << MarkdownCell(key.Allowed()) << " | " << MarkdownCell(key.doc) << " |\n";
     }
   }
   return out.str();
 }
 
 std::string ScenarioKeysText() {
-  std::vector<std::vector<std::string>> rows{{"key", "type", "unit", "default", "allowed", "what it sets"}};
+  std::vector<std::vector<std::string>> rows{
+      {"key", "type", "unit", "default", "allowed", "what it sets"}};
   for (const ScenarioTable& table : ScenarioSchema()) {
     for (const ScenarioKey& key : table.keys) {
-      rows.push_back({std::string(key.name), TypeText(key), std::string(key.unit), DefaultText(key), key.Allowed(),
-                      OneLine(key.doc)});
+      rows.push_back({std::string(key.name), TypeText(key), std::string(key.unit), DefaultText(key),
+                      key.Allowed(), OneLine(key.doc)});
     }
   }
   std::vector<size_t> width(rows.front().size(), 0);

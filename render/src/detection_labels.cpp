@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "uavsim/render/segmentation.h"
 
@@ -75,7 +74,9 @@ void WriteText(const fs::path& file, const std::string& text) {
 
 }  // namespace
 
-std::vector<std::string> DatasetFormatNames() { return {"imagefolder", "coco", "yolo"}; }
+std::vector<std::string> DatasetFormatNames() {
+  return {"imagefolder", "coco", "yolo"};
+}
 
 std::vector<DatasetFormat> ParseDatasetFormats(const std::string& list) {
   const std::vector<std::string> names = DatasetFormatNames();
@@ -86,7 +87,8 @@ std::vector<DatasetFormat> ParseDatasetFormats(const std::string& list) {
     const std::string name = list.substr(start, comma - start);
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end()) {
-      throw std::invalid_argument("dataset format '" + name + "' is not one of " + JoinNames(names));
+      throw std::invalid_argument("dataset format '" + name + "' is not one of " +
+                                  JoinNames(names));
     }
     const auto format = static_cast<DatasetFormat>(it - names.begin());
     if (std::find(formats.begin(), formats.end(), format) != formats.end()) {
@@ -113,20 +115,29 @@ void WriteCoco(const fs::path& dataset_dir, const std::vector<LabelledImage>& im
   for (size_t i = 0; i < images.size(); ++i) {
     const LabelledImage& image = images[i];
     const int image_id = static_cast<int>(i) + 1;
-    image_list.push_back({{"id", image_id}, {"file_name", image.file}, {"width", image.width},
-                          {"height", image.height}, {"split", image.split}, {"tower", image.tower}});
+    image_list.push_back({{"id", image_id},
+                          {"file_name", image.file},
+                          {"width", image.width},
+                          {"height", image.height},
+                          {"split", image.split},
+                          {"tower", image.tower}});
     for (const Instance& c : image.instances) {
-      annotations.push_back({{"id", static_cast<int>(annotations.size()) + 1}, {"image_id", image_id},
-                             {"category_id", c.category + 1}, {"bbox", {c.x, c.y, c.w, c.h}},
-                             {"area", c.area}, {"iscrowd", 0}});
+      annotations.push_back({{"id", static_cast<int>(annotations.size()) + 1},
+                             {"image_id", image_id},
+                             {"category_id", c.category + 1},
+                             {"bbox", {c.x, c.y, c.w, c.h}},
+                             {"area", c.area},
+                             {"iscrowd", 0}});
     }
   }
   Json categories = Json::array();
   for (int k = 0; k < static_cast<int>(std::size(kDetectionCategories)); ++k) {
-    categories.push_back({{"id", k + 1}, {"name", kDetectionCategories[k]}, {"supercategory", "hazard"}});
+    categories.push_back(
+        {{"id", k + 1}, {"name", kDetectionCategories[k]}, {"supercategory", "hazard"}});
   }
   Json coco;
-  coco["info"] = {{"description", "uavsim dataset: fire and smoke instances from the renderer's segmentation"}};
+  coco["info"] = {
+      {"description", "uavsim dataset: fire and smoke instances from the renderer's segmentation"}};
   coco["images"] = std::move(image_list);
   coco["annotations"] = std::move(annotations);
   coco["categories"] = std::move(categories);
@@ -141,24 +152,29 @@ void WriteYolo(const fs::path& dataset_dir, const std::vector<LabelledImage>& im
     fs::create_directories(yolo / "labels" / image.split);
     has_test = has_test || image.split == "test";
     const std::string stem = FlatStem(image.file);
-    const fs::path target = yolo / "images" / image.split / (stem + fs::path(image.file).extension().string());
+    const fs::path target =
+        yolo / "images" / image.split / (stem + fs::path(image.file).extension().string());
     std::error_code linked;
     fs::create_hard_link(dataset_dir / image.file, target, linked);
     if (linked) fs::copy_file(dataset_dir / image.file, target);
     std::string lines;
     for (const Instance& c : image.instances) {
       char line[96];
-      std::snprintf(line, sizeof line, "%d %.6f %.6f %.6f %.6f\n", c.category, (c.x + 0.5 * c.w) / image.width,
-                    (c.y + 0.5 * c.h) / image.height, static_cast<double>(c.w) / image.width,
+      std::snprintf(line, sizeof line, "%d %.6f %.6f %.6f %.6f\n", c.category,
+                    (c.x + 0.5 * c.w) / image.width, (c.y + 0.5 * c.h) / image.height,
+                    static_cast<double>(c.w) / image.width,
                     static_cast<double>(c.h) / image.height);
       lines += line;
     }
     WriteText(yolo / "labels" / image.split / (stem + ".txt"), lines);
   }
-  std::string yaml = "# uavsim dataset: fire and smoke instances (docs/rendering.md, \"Detection formats\")\n";
-  yaml += "path: .\ntrain: images/train\nval: images/" + std::string(has_test ? "test" : "train") + "\n";
+  std::string yaml =
+      "# uavsim dataset: fire and smoke instances (docs/rendering.md, \"Detection formats\")\n";
+  yaml += "path: .\ntrain: images/train\nval: images/" + std::string(has_test ? "test" : "train") +
+          "\n";
   yaml += "nc: " + std::to_string(std::size(kDetectionCategories)) + "\nnames: [";
-  for (size_t k = 0; k < std::size(kDetectionCategories); ++k) yaml += (k ? ", " : "") + std::string(kDetectionCategories[k]);
+  for (size_t k = 0; k < std::size(kDetectionCategories); ++k)
+    yaml += (k ? ", " : "") + std::string(kDetectionCategories[k]);
   WriteText(yolo / "data.yaml", yaml + "]\n");
 }
 

@@ -3,13 +3,13 @@
 // itself.
 #include "uavsim/engine/scenario_schema.h"
 
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <toml++/toml.h>
 
 #include "support/scenario_errors.h"
 #include "uavsim/engine/scenario.h"
@@ -42,7 +42,8 @@ TEST(ScenarioSchema, NamesAreUniqueDottedAndInTheirTable) {
   for (const ScenarioTable& table : ScenarioSchema()) {
     for (const ScenarioKey& key : table.keys) {
       EXPECT_TRUE(names.insert(key.name).second) << key.name << " is declared twice";
-      EXPECT_EQ(key.name.substr(0, table.name.size() + 1), std::string(table.name) + ".") << key.name;
+      EXPECT_EQ(key.name.substr(0, table.name.size() + 1), std::string(table.name) + ".")
+          << key.name;
       EXPECT_FALSE(key.doc.empty()) << key.name << " has no documentation";
     }
   }
@@ -65,7 +66,8 @@ TEST(ScenarioSchema, TheLoaderEnforcesTheRangesTheReferenceStates) {
     const std::string name(key->name);
     std::vector<std::string> outside;
     if (key->kind == KeyKind::kInteger) {
-      if (key->int_hi < std::numeric_limits<std::int64_t>::max()) outside.push_back(std::to_string(key->int_hi + 1));
+      if (key->int_hi < std::numeric_limits<std::int64_t>::max())
+        outside.push_back(std::to_string(key->int_hi + 1));
       outside.push_back(std::to_string(key->int_lo - 1));
     } else if (key->kind == KeyKind::kNumber || key->kind == KeyKind::kNumbers) {
       std::vector<double> values;
@@ -82,11 +84,13 @@ TEST(ScenarioSchema, TheLoaderEnforcesTheRangesTheReferenceStates) {
       }
     }
     for (const std::string& value : outside) {
-      const std::string allowed = key->kind == KeyKind::kInteger
-                                      ? "[" + std::to_string(key->int_lo) + ", " + std::to_string(key->int_hi) + "]"
-                                      : key->range.str();
+      const std::string allowed =
+          key->kind == KeyKind::kInteger
+              ? "[" + std::to_string(key->int_lo) + ", " + std::to_string(key->int_hi) + "]"
+              : key->range.str();
       ExpectMentions(SetError(name, value), {"'" + name + "'", "out of range", allowed});
-      EXPECT_NE(key->Allowed().find(allowed), std::string::npos) << name << ": the reference says " << key->Allowed();
+      EXPECT_NE(key->Allowed().find(allowed), std::string::npos)
+          << name << ": the reference says " << key->Allowed();
     }
   }
 }
@@ -95,7 +99,8 @@ TEST(ScenarioSchema, ChoicesInTheReferenceAreTheOnesTheLoaderAccepts) {
   for (const ScenarioKey* key : AllKeys()) {
     if (!key->choices) continue;
     const std::string name(key->name);
-    ExpectMentions(SetError(name, "no-such-name"), {"'" + name + "'", "not allowed", key->ChoiceList()});
+    ExpectMentions(SetError(name, "no-such-name"),
+                   {"'" + name + "'", "not allowed", key->ChoiceList()});
   }
   // A choice the reference lists is one the loader takes.
   EXPECT_EQ(LoadPaperScenario({{"charging.departure", "when_full"}}).charging.departure,
@@ -106,7 +111,8 @@ TEST(ScenarioSchema, ThePaperScenarioHoldsEveryDefaultAndNothingElse) {
   const toml::table base = toml::parse(PaperScenarioToml());
   std::set<std::string> leaves;
   for (auto&& [table_name, table] : base) {
-    for (auto&& [key, node] : *table.as_table()) leaves.insert(std::string(table_name.str()) + "." + std::string(key.str()));
+    for (auto&& [key, node] : *table.as_table())
+      leaves.insert(std::string(table_name.str()) + "." + std::string(key.str()));
   }
   for (const ScenarioKey* key : AllKeys()) {
     const bool has_default = !key->default_toml.empty();
@@ -119,7 +125,8 @@ TEST(ScenarioSchema, AResolvedScenarioLoadsBackToItself) {
   // What `uavsim scenario` prints and a run folder keeps is a scenario of its own.
   for (const Scenario& s :
        {LoadBuiltinScenario("city"),
-        LoadPaperScenario({{"fleet.trajectory", "random"}, {"fleet.uavs", "30"}, {"towers.layout", "hex"}})}) {
+        LoadPaperScenario(
+            {{"fleet.trajectory", "random"}, {"fleet.uavs", "30"}, {"towers.layout", "hex"}})}) {
     const Scenario again = LoadScenarioText(s.resolved_toml, "resolved.toml");
     EXPECT_EQ(again.resolved_toml, s.resolved_toml);
     EXPECT_EQ(again.uav_count(), s.uav_count());

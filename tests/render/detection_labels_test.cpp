@@ -27,24 +27,28 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-SegmentationImage Blank(int w, int h) { return {w, h, std::vector<std::uint8_t>(static_cast<size_t>(w) * h, 0)}; }
+SegmentationImage Blank(int w, int h) {
+  return {w, h, std::vector<std::uint8_t>(static_cast<size_t>(w) * h, 0)};
+}
 
 void Fill(SegmentationImage& seg, SegClass id, int x0, int y0, int w, int h) {
   for (int y = y0; y < y0 + h; ++y) {
-    for (int x = x0; x < x0 + w; ++x) seg.class_id[static_cast<size_t>(y) * seg.width + x] = static_cast<std::uint8_t>(id);
+    for (int x = x0; x < x0 + w; ++x)
+      seg.class_id[static_cast<size_t>(y) * seg.width + x] = static_cast<std::uint8_t>(id);
   }
 }
 
 bool Same(const Instance& a, const Instance& b) {
-  return a.category == b.category && a.x == b.x && a.y == b.y && a.w == b.w && a.h == b.h && a.area == b.area;
+  return a.category == b.category && a.x == b.x && a.y == b.y && a.w == b.w && a.h == b.h &&
+         a.area == b.area;
 }
 
 TEST(FindInstances, ComponentsAreEightConnectedAndSpecksAreLeftOut) {
   SegmentationImage seg = Blank(40, 30);
-  Fill(seg, SegClass::kFire, 2, 3, 4, 5);    // 20 px
-  Fill(seg, SegClass::kFire, 6, 8, 3, 3);    // touches the first at a corner only: one instance
-  Fill(seg, SegClass::kFire, 20, 20, 2, 4);  // 8 px: under kMinInstancePixels
-  Fill(seg, SegClass::kSmoke, 10, 0, 12, 6); // 72 px, beside a building
+  Fill(seg, SegClass::kFire, 2, 3, 4, 5);     // 20 px
+  Fill(seg, SegClass::kFire, 6, 8, 3, 3);     // touches the first at a corner only: one instance
+  Fill(seg, SegClass::kFire, 20, 20, 2, 4);   // 8 px: under kMinInstancePixels
+  Fill(seg, SegClass::kSmoke, 10, 0, 12, 6);  // 72 px, beside a building
   Fill(seg, SegClass::kBuilding, 22, 0, 5, 5);
   Fill(seg, SegClass::kSmoke, 30, 10, 3, 3);  // 9 px: just kept
   const std::vector<Instance> found = FindInstances(seg);
@@ -62,7 +66,8 @@ TEST(FindInstances, AFrameWithoutFireOrSmokeHasNone) {
 
 TEST(DatasetFormats, ParseNamesEveryWrongEntry) {
   EXPECT_EQ(ParseDatasetFormats("imagefolder,coco,yolo"),
-            (std::vector<DatasetFormat>{DatasetFormat::kImageFolder, DatasetFormat::kCoco, DatasetFormat::kYolo}));
+            (std::vector<DatasetFormat>{DatasetFormat::kImageFolder, DatasetFormat::kCoco,
+                                        DatasetFormat::kYolo}));
   EXPECT_EQ(ParseDatasetFormats("yolo"), std::vector<DatasetFormat>{DatasetFormat::kYolo});
   for (const std::string bad : {"voc", "coco,", "", "coco,coco"}) {
     try {
@@ -84,7 +89,12 @@ class DetectionFiles : public ::testing::Test {
     fs::create_directories(scratch_ / "test/smoke");
     std::ofstream(scratch_ / "tower_0/fire/c3_f1.png") << "png one";
     std::ofstream(scratch_ / "test/smoke/t000000.png") << "png two";
-    images_ = {{"tower_0/fire/c3_f1.png", "train", 0, 200, 100, {{0, 10, 20, 30, 40, 900}, {1, 0, 0, 200, 100, 5000}}},
+    images_ = {{"tower_0/fire/c3_f1.png",
+                "train",
+                0,
+                200,
+                100,
+                {{0, 10, 20, 30, 40, 900}, {1, 0, 0, 200, 100, 5000}}},
                {"test/smoke/t000000.png", "test", -1, 200, 100, {}}};
   }
   uavsim::testing::ScratchDir scratch_;
@@ -121,14 +131,16 @@ TEST_F(DetectionFiles, YoloLabelsAreNormalisedCentresAndTheImagesTheDatasetsOwn)
   EXPECT_EQ(uavsim::testing::ReadFile(yolo / "labels/test/test_smoke_t000000.txt"), "");
   const fs::path image = yolo / "images/train/tower_0_fire_c3_f1.png";
   EXPECT_EQ(uavsim::testing::ReadFile(image), "png one");
-  struct stat a {}, b {};
+  struct stat a {
+  }, b{};
   ASSERT_EQ(::stat(image.c_str(), &a), 0);
   ASSERT_EQ(::stat((scratch_ / "tower_0/fire/c3_f1.png").c_str(), &b), 0);
   EXPECT_EQ(a.st_ino, b.st_ino) << "the image is a hard link, not a copy";
   EXPECT_TRUE(fs::exists(yolo / "images/test/test_smoke_t000000.png"));
-  EXPECT_EQ(uavsim::testing::ReadFile(yolo / "data.yaml"),
-            "# uavsim dataset: fire and smoke instances (docs/rendering.md, \"Detection formats\")\n"
-            "path: .\ntrain: images/train\nval: images/test\nnc: 2\nnames: [fire, smoke]\n");
+  EXPECT_EQ(
+      uavsim::testing::ReadFile(yolo / "data.yaml"),
+      "# uavsim dataset: fire and smoke instances (docs/rendering.md, \"Detection formats\")\n"
+      "path: .\ntrain: images/train\nval: images/test\nnc: 2\nnames: [fire, smoke]\n");
 }
 
 TEST(DetectionDataset, InstancesAgreeWithTheManifestOfARenderedDataset) {
@@ -143,7 +155,8 @@ TEST(DetectionDataset, InstancesAgreeWithTheManifestOfARenderedDataset) {
   r.region_history[0][4] = world::RegionState::kSmoke;
   for (int id = 0; id < 9; ++id) {
     const Eigen::Vector2d c = r.map.RegionCentre(id);
-    r.captures.push_back(Capture{id, 0, id, r.region_history[0][id], 10.0 + id, 2, Eigen::Vector3d(c.x(), c.y(), 60.0),
+    r.captures.push_back(Capture{id, 0, id, r.region_history[0][id], 10.0 + id, 2,
+                                 Eigen::Vector3d(c.x(), c.y(), 60.0),
                                  Eigen::Quaterniond::Identity(), 0});
   }
   r.camera.width = 96;
@@ -182,7 +195,9 @@ TEST(DetectionDataset, InstancesAgreeWithTheManifestOfARenderedDataset) {
     // Instances cover a class's pixels but its specks: never more than the manifest counts.
     EXPECT_LE(area[id][0], manifest.at(file)["fire_pixels"].get<long>()) << file;
     EXPECT_LE(area[id][1], manifest.at(file)["smoke_pixels"].get<long>()) << file;
-    EXPECT_TRUE(fs::exists(dir / "yolo/labels" / (manifest.at(file)["tower"] == -1 ? "test" : "train"))) << file;
+    EXPECT_TRUE(
+        fs::exists(dir / "yolo/labels" / (manifest.at(file)["tower"] == -1 ? "test" : "train")))
+        << file;
   }
 }
 

@@ -28,8 +28,12 @@ struct Range {
   bool lo_closed = true;
   bool hi_closed = true;
 
-  static Range Positive(double hi = std::numeric_limits<double>::infinity()) { return {0.0, hi, false, true}; }
-  static Range NonNegative(double hi = std::numeric_limits<double>::infinity()) { return {0.0, hi, true, true}; }
+  static Range Positive(double hi = std::numeric_limits<double>::infinity()) {
+    return {0.0, hi, false, true};
+  }
+  static Range NonNegative(double hi = std::numeric_limits<double>::infinity()) {
+    return {0.0, hi, true, true};
+  }
   static Range Closed(double lo, double hi) { return {lo, hi, true, true}; }
   static Range Fraction() { return {0.0, 1.0, false, true}; }  ///< (0, 1]: an efficiency, a share
 
@@ -56,7 +60,7 @@ struct ScenarioKey {
   Range range = {};               ///< kNumber, kNumbers: each number's range
   std::int64_t int_lo = 0;        ///< kInteger
   std::int64_t int_hi = 0;
-  int length = 0;                             ///< kNumbers
+  int length = 0;                                          ///< kNumbers
   std::function<std::vector<std::string>()> choices = {};  ///< kString: the names allowed
   std::string_view also = {};  ///< what else the loader checks, in words ("must divide physics_hz")
 

@@ -1,0 +1,140 @@
+// `uavsim compare`: the policies over the same seeds, trained, into one report.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli.h"
+#include "commands.h"
+#include "uavsim/engine/compare.h"
+#include "uavsim/learning/training_run.h"
+#include "uavsim/scheduler/policy.h"
+
+namespace uavsim::app {
+namespace {
+
+struct CompareArgs {
+  std::string scenario;
+  std::string policies = CommaList(scheduler::PaperPolicyNames());
+  int seeds = 1;
+  bool no_train = false;
+  std::string out;
+  double duration_s = 0.0;
+  std::vector<std::string> sets;
+  std::string model = "cnn";
+  int epochs = 20;
+  int threads = 0;
+  int test_frames = 300;
+  bool quiet = false;
+};
+
+/// `uavsim compare`: the policies over the same seeds, trained, into one report.
+void Compare(const CompareArgs& a) {
+  engine::CompareRequest request;
+  request.scenario_file = a.scenario;
+  for (const std::string& s : a.sets) request.overrides.push_back(engine::ParseOverride(s));
+  request.policies.clear();
+  std::stringstream list(a.policies);
+  for (std::string p; std::getline(list, p, ',');) {
+    if (p.empty())
+      throw UsageError("--policies " + a.policies + ": expected names separated by commas");
+    request.policies.push_back(p);
+  }
+  if (request.policies.empty()) throw UsageError("--policies: expected at least one policy");
+  request.seeds = a.seeds;
+  request.duration_s = a.duration_s;
+  request.train = !a.no_train;
+  request.training.model = a.model;
+  request.training.epochs = a.epochs;
+  request.training.input_size = uavsim::learning::DefaultInputSize(a.model);
+  request.training.threads =
+      a.threads > 0 ? a.threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  request.test_frames_per_class = a.test_frames;
+  const engine::Scenario first = LoadScenario(a.scenario, a.sets, std::nullopt);
+  request.out_dir = a.out.empty() ? std::filesystem::path("runs") / ("compare-" + first.name)
+                                  : std::filesystem::path(a.out);
+  const double duration = a.duration_s > 0.0 ? a.duration_s : first.plan.duration_s();
+
+  std::optional<ProgressLine> line;
+  TrainingBar bar(!a.quiet);
+  engine::CompareProgress progress;
+  progress.stage = [&](const std::string& stage) {
+    line.reset();
+    bar.Clear();
+    if (!a.quiet) std::fprintf(stderr, "%s\n", stage.c_str());
+    line.emplace(!a.quiet, duration);
+  };
+  progress.run = [&](const engine::Simulation& sim) { line->Update(sim); };
+  progress.training = [&](int tower, int towers, int epoch, std::int64_t done, std::int64_t total,
+                          const uavsim::learning::EpochStats& running) {
+    bar.Update("tower " + std::to_string(tower + 1) + "/" + std::to_string(towers), epoch, a.epochs,
+               done, total, running);
+  };
+  if (!a.no_train && a.model != "cnn" && !a.quiet) {
+    std::fprintf(stderr, "note: %s on a CPU takes long; cnn is the CPU default\n", a.model.c_str());
+  }
+  const engine::CompareResult result = engine::RunComparison(request, progress);
+  line.reset();
+  bar.Clear();
+  if (!a.quiet) {
+    std::printf("compared %zu policies over %d seed(s) (%d runs) in %.0f s; report: %s\n",
+                request.policies.size(), request.seeds, result.runs, result.wall_s,
+                result.report.c_str());
+  }
+  return;
+}
+
+}  // namespace
+
+void AddCompareCommand(CLI::App& app) {
+  auto args = std::make_shared<CompareArgs>();
+  CompareArgs& compare = *args;
+  CLI::App* compare_cmd =
+      app.add_subcommand("compare",
+                         "Fly the policies over the same seeds, train the towers, and write "
+                         "report.html with the paper's figures");
+  compare_cmd
+      ->add_option(
+          "scenario", compare.scenario,
+          "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city")
+      ->check(ScenarioFileOrName());
+  compare_cmd->add_option("--policies", compare.policies, "Policies, comma-separated")
+      ->capture_default_str();
+  compare_cmd
+      ->add_option("--seeds", compare.seeds,
+                   "Seeds per policy: the scenario's seed and the next ones")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  compare_cmd->add_flag("--no-train", compare.no_train,
+                        "Skip datasets and training (energy, data and fairness only)");
+  compare_cmd->add_option("--out", compare.out, "Output folder (default: runs/compare-<scenario>)");
+  compare_cmd
+      ->add_option("--duration", compare.duration_s,
+                   "Stop each run after S simulated seconds (default: every epoch)")
+      ->check(Positive("a number of seconds"));
+  compare_cmd->add_option("--set", compare.sets,
+                          "Override a scenario key in every run (repeatable)");
+  compare_cmd
+      ->add_option("--model", compare.model,
+                   "Tower model: cnn (CPU default), resnet18, resnet50, vgg16")
+      ->check(CLI::IsMember(uavsim::learning::ModelNames()))
+      ->capture_default_str();
+  compare_cmd->add_option("--epochs", compare.epochs, "Training epochs (the paper: 20)")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  compare_cmd->add_option("--threads", compare.threads, "Training threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  compare_cmd->add_option("--test-frames", compare.test_frames, "Held-out test frames per class")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  compare_cmd->add_flag("--quiet", compare.quiet, "Print nothing but errors");
+  compare_cmd->callback([args] { Compare(*args); });
+}
+
+}  // namespace uavsim::app
