@@ -489,9 +489,8 @@ std::vector<Eigen::Vector2d> ReadTowerPositions(Reader& r, toml::table& root, co
   return world::LayOutTowers(layout, n, lo, hi);
 }
 
-Scenario Build(toml::table& root) {
-  Reader r(root);
-  Scenario s;
+/// [scenario] and [simulation].
+void ReadSimulation(Reader& r, Scenario& s) {
   s.name = r.String("scenario.name");
   if (s.name.empty() || s.name.find_first_not_of(
                             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") !=
@@ -513,7 +512,10 @@ Scenario Build(toml::table& root) {
     }
   }
   sim.gravity_mps2 = r.Number("simulation.gravity_mps2");
+}
 
+/// [map] and [fleet]: the map, the trajectories and their altitude layers.
+void ReadFleet(Reader& r, toml::table& root, Scenario& s) {
   s.map.size_m = r.Number("map.size_m");
   s.map.regions_per_side = static_cast<int>(r.Integer("map.regions_per_side"));
 
@@ -523,7 +525,10 @@ Scenario Build(toml::table& root) {
   s.initial_soc = r.Number("fleet.initial_soc");
   s.plan.waypoints_xy = ReadTrajectories(r, root, s.map, s.seed);
   ReadAltitudeLayers(r, s);
+}
 
+/// [towers].
+void ReadTowers(Reader& r, toml::table& root, Scenario& s) {
   world::TowerSpec tower;
   tower.height_m = r.Number("towers.height_m");
   tower.mast_width_m = r.Number("towers.mast_width_m");
@@ -537,7 +542,11 @@ Scenario Build(toml::table& root) {
     tower.base_xy_m = tower_xy[i];
     s.towers.push_back(tower);
   }
+}
 
+/// [vehicle], [controller] and [power]: the airframe, its flight controller and its power model.
+void ReadVehicle(Reader& r, Scenario& s) {
+  const SimulationSpec& sim = s.simulation;
   vehicles::QuadrotorSpec& a = s.airframe;
   a.mass_kg = r.Number("vehicle.mass_kg");
   a.inertia_kgm2 = r.Vector3("vehicle.inertia_kgm2");
@@ -577,7 +586,10 @@ Scenario Build(toml::table& root) {
   } catch (const std::invalid_argument& e) {
     Fail(*power_blame, e.what());
   }
+}
 
+/// [events] and [content].
+void ReadEvents(Reader& r, Scenario& s) {
   s.events.initial = r.Distribution(r.Require("events.initial"), "events.initial");
   const toml::node& transition = r.Require("events.transition");
   const toml::array* rows_from = transition.as_array();
@@ -595,7 +607,11 @@ Scenario Build(toml::table& root) {
     s.content.frames[k] = static_cast<int>(frames[k]);
   }
   s.content.bytes_per_frame = r.Number("content.bytes_per_frame");
+}
 
+/// [charging], [scheduler] and [battery].
+void ReadCharging(Reader& r, Scenario& s) {
+  const SimulationSpec& sim = s.simulation;
   s.charging.reserve_fraction = r.Number("charging.reserve_fraction");
   s.charging.approach_height_m = r.Number("charging.approach_height_m");
   s.charging.landing_speed_mps = r.Number("charging.landing_speed_mps");
@@ -620,7 +636,17 @@ Scenario Build(toml::table& root) {
   s.battery.capacity_mah = r.Number("battery.capacity_mah");
   s.battery.voltage_v = r.Number("battery.voltage_v");
   s.battery.avionics_w = r.Number("battery.avionics_w");
+}
 
+Scenario Build(toml::table& root) {
+  Reader r(root);
+  Scenario s;
+  ReadSimulation(r, s);
+  ReadFleet(r, root, s);
+  ReadTowers(r, root, s);
+  ReadVehicle(r, s);
+  ReadEvents(r, s);
+  ReadCharging(r, s);
   r.RejectUnknown();
 
   std::ostringstream resolved;
