@@ -32,6 +32,7 @@ add_executable(uavsim
   app/cli.cpp
   app/bench_command.cpp
   app/compare_command.cpp
+  app/policies_command.cpp
   app/power_command.cpp
   app/run_command.cpp
   app/scenario_command.cpp

@@ -75,7 +75,7 @@ uavsim_add_test(learning_test
 add_test(NAME scripts.report
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_test.py)
 set_tests_properties(scripts.report PROPERTIES
-  ENVIRONMENT "UAVSIM_REPORT=${PROJECT_SOURCE_DIR}/scripts/report" TIMEOUT 600)
+  ENVIRONMENT "UAVSIM_REPORT=${PROJECT_SOURCE_DIR}/scripts/report;UAVSIM_BIN=$<TARGET_FILE:uavsim>" TIMEOUT 600)
 
 # Every deliberate bug of tests/mutants.toml still applies to the sources: a change that moves a
 # mutant's line fails here, not at the next (long) mutant run.

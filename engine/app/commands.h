@@ -15,5 +15,6 @@ void AddScheduleCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddTrainCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
+void AddPoliciesCommand(CLI::App& app);
 
 }  // namespace uavsim::app

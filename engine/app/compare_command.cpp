@@ -104,7 +104,8 @@ void AddCompareCommand(CLI::App& app) {
           "scenario", compare.scenario,
           "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city")
       ->check(ScenarioFileOrName());
-  compare_cmd->add_option("--policies", compare.policies, "Policies, comma-separated")
+  compare_cmd->add_option("--policies", compare.policies,
+                          "Policies, comma-separated, of " + CommaList(scheduler::PolicyNames()) + " and none (uavsim policies)")
       ->capture_default_str();
   compare_cmd
       ->add_option("--seeds", compare.seeds,

@@ -17,7 +17,7 @@ using AddCommand = void (*)(CLI::App&);
 constexpr AddCommand kCommands[] = {
     uavsim::app::AddRunCommand,   uavsim::app::AddScenarioCommand, uavsim::app::AddRenderCommand,
     uavsim::app::AddPowerCommand, uavsim::app::AddScheduleCommand, uavsim::app::AddBenchCommand,
-    uavsim::app::AddTrainCommand, uavsim::app::AddCompareCommand,
+    uavsim::app::AddTrainCommand, uavsim::app::AddCompareCommand,  uavsim::app::AddPoliciesCommand,
 };
 
 }  // namespace

@@ -30,9 +30,13 @@ Scenario LoadFor(const CompareRequest& request, const std::string& policy, std::
 /// Runs scripts/report with `args`; its own messages go to stderr, its confirmation is dropped.
 void RunReportScript(const std::vector<std::string>& args) {
   const std::string script = std::string(UAVSIM_SCRIPTS_DIR) + "/report";
+  // The script colours and sorts policies by the registry it is given.
+  const std::string policies = RunPoliciesJson();
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(script.c_str()));
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(const_cast<char*>("--policies"));
+  argv.push_back(const_cast<char*>(policies.c_str()));
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -49,6 +53,22 @@ void RunReportScript(const std::vector<std::string>& args) {
 }
 
 }  // namespace
+
+std::vector<scheduler::PolicyInfo> RunPolicies() {
+  std::vector<scheduler::PolicyInfo> policies = {
+      {"none", "no charging: the UAVs survey until their batteries run out", "#222222", false}};
+  const auto& registry = scheduler::PolicyRegistry();
+  policies.insert(policies.end(), registry.begin(), registry.end());
+  return policies;
+}
+
+std::string RunPoliciesJson() {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const scheduler::PolicyInfo& p : RunPolicies()) {
+    list.push_back({{"name", p.name}, {"summary", p.summary}, {"colour", p.colour}, {"paper", p.paper}});
+  }
+  return list.dump();
+}
 
 void WriteRunReport(const fs::path& run_dir) { RunReportScript({run_dir.string()}); }
 

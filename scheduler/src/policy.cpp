@@ -115,13 +115,33 @@ class NearestTowerPolicy : public Policy {
 
 }  // namespace
 
+const std::vector<PolicyInfo>& PolicyRegistry() {
+  static const std::vector<PolicyInfo> registry = {
+      {"proposed", "the paper's: the exact one-step optimum of the reward, epsilon 0.5", "#1f5fa8", true},
+      {"comp1", "the paper's energy-only comparison: the exact one-step optimum, epsilon 0", "#2e9e44", true},
+      {"comp2", "the paper's data-only comparison: the exact one-step optimum, epsilon 1", "#e8820c", true},
+      {"comp3", "the paper's random comparison: a uniformly random feasible matching", "#8a8a8a", true},
+      {"exact", "the exact one-step optimum with the epsilon given", "#8e5cc2", false},
+      {"lookahead", "a finite-horizon MDP over 3 epochs, discount 0.95", "#8c564b", false},
+      {"nearest", "lowest state of charge first, each to its nearest free feasible tower", "#d45fae", false},
+      {"threshold", "UAVs below state of charge 0.5, lowest first, each to its nearest free tower", "#17a2b8",
+       false},
+  };
+  return registry;
+}
+
 std::vector<std::string> PolicyNames() {
-  return {"proposed", "comp1", "comp2", "comp3", "exact", "lookahead", "nearest", "threshold"};
+  std::vector<std::string> names;
+  for (const PolicyInfo& p : PolicyRegistry()) names.push_back(p.name);
+  return names;
 }
 
 std::vector<std::string> PaperPolicyNames() {
-  const std::vector<std::string> all = PolicyNames();
-  return {all.begin(), all.begin() + 4};
+  std::vector<std::string> names;
+  for (const PolicyInfo& p : PolicyRegistry()) {
+    if (p.paper) names.push_back(p.name);
+  }
+  return names;
 }
 
 std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, RewardKind reward,

@@ -23,6 +23,7 @@
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/scenario_schema.h"
+#include "uavsim/scheduler/policy.h"
 
 namespace uavsim::engine {
 namespace {
@@ -667,6 +668,22 @@ TEST_F(CliTest, ScenarioPrintsAResolvedScenarioThePaperBaseAndTheKeys) {
   EXPECT_TRUE(Mentions(keys.output, "(0, 10000]")) << keys.output;
   const Result markdown = Uavsim({"scenario", "--keys", "--markdown"});
   EXPECT_EQ(markdown.output, ScenarioKeysMarkdown());
+}
+
+TEST_F(CliTest, PoliciesListTheRegistryWithNoChargingFirst) {
+  const Result r = Uavsim({"policies", "--json"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json list = nlohmann::json::parse(r.output);
+  std::vector<std::string> names;
+  for (const auto& p : list) names.push_back(p["name"]);
+  std::vector<std::string> expected = scheduler::PolicyNames();
+  expected.insert(expected.begin(), "none");
+  EXPECT_EQ(names, expected);
+  EXPECT_EQ(list[1]["colour"], scheduler::PolicyRegistry().front().colour);
+  EXPECT_TRUE(list[1]["paper"].get<bool>());
+  EXPECT_FALSE(list[0]["paper"].get<bool>());
+  const Result text = Uavsim({"policies"});
+  EXPECT_TRUE(Mentions(text.output, "lookahead")) << text.output;
 }
 
 TEST_F(CliTest, ScenarioRejectsBadInputWithStatus2) {

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <map>
+#include <regex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -46,6 +48,15 @@ TEST(MakePolicy, NamesAndArguments) {
   EXPECT_NE(InvalidArgumentOf("comp1", std::nan("")), "");
   EXPECT_NE(InvalidArgumentOf("exact", kPolicyDefaultEpsilon).find("needs an epsilon"),
             std::string::npos);
+}
+
+TEST(PolicyRegistry, EveryPolicyHasADistinctColourAndASummary) {
+  std::set<std::string> colours;
+  for (const PolicyInfo& p : PolicyRegistry()) {
+    EXPECT_TRUE(std::regex_match(p.colour, std::regex("#[0-9a-f]{6}"))) << p.name << ": " << p.colour;
+    EXPECT_TRUE(colours.insert(p.colour).second) << p.name << " shares its colour";
+    EXPECT_FALSE(p.summary.empty()) << p.name;
+  }
 }
 
 // A paper-like state at a later epoch: drained batteries, stored frames, towers with data.

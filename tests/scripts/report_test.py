@@ -301,6 +301,18 @@ class SingleRunTest(ReportTestCase):
         leftovers = [n for n in os.listdir(run) if n.startswith(".report")]
         self.assertEqual(leftovers, [])
 
+    def test_policy_colours_come_from_the_registry(self):
+        # The registry uavsim passes decides a policy's colour in the plots.
+        run = self.path("run")
+        make_run(run, "proposed", 3, 0.7342, [12, 30, 25, 0, 18])
+        registry = json.dumps([{"name": "proposed", "summary": "s", "colour": "#123456", "paper": True}])
+        self.assert_ok(self.report(run, "--policies", registry))
+        with open(os.path.join(run, "report", "energy.svg"), encoding="utf-8") as f:
+            self.assertIn("#123456", f.read())
+        bad = self.report(run, "--policies", "[{\"name\": \"proposed\"}]")
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("report: --policies: not a policy registry", bad.stderr)
+
     def test_without_training(self):
         run = self.path("run")
         make_run(run, "comp1", 1, 0.9, [5, 5, 5])

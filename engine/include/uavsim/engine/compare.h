@@ -48,6 +48,14 @@ struct CompareResult {
 /// std::runtime_error if a file cannot be written or the report fails.
 CompareResult RunComparison(const CompareRequest& request, const CompareProgress& progress = {});
 
+/// Every policy a run can fly, as the reports draw them: "none" (no charging) and then the
+/// scheduler's registry (scheduler::PolicyRegistry()).
+std::vector<scheduler::PolicyInfo> RunPolicies();
+
+/// RunPolicies() as the JSON array `uavsim policies --json` prints and scripts/report reads:
+/// objects with name, summary, colour and paper.
+std::string RunPoliciesJson();
+
 /// Writes `run_dir/report.html` for one run folder with scripts/report. Throws std::runtime_error
 /// with the script's exit status if it fails.
 void WriteRunReport(const std::filesystem::path& run_dir);

@@ -56,9 +56,20 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, double epsilon, Rewa
                                    std::uint64_t seed,
                                    double time_budget_s = kPolicyDefaultTimeBudgetS);
 
-/// The names MakePolicy accepts, in the order above.
+/// One policy as every part of uavsim lists it: `--help`, `uavsim compare`, the reports' colours
+/// and the tests read PolicyRegistry(), and MakePolicy makes each of its entries.
+struct PolicyInfo {
+  std::string name;
+  std::string summary;  ///< what it does, in a line
+  std::string colour;   ///< "#rrggbb": its colour in every plot of every report
+  bool paper = false;   ///< one of the paper's four (§IV-A), what a comparison flies by default
+};
+
+/// Every policy MakePolicy makes, in the order above.
+const std::vector<PolicyInfo>& PolicyRegistry();
+/// The registry's names, in its order.
 std::vector<std::string> PolicyNames();
-/// The paper's four (§IV-A), the first four of PolicyNames(): what a comparison flies by default.
+/// The paper's four (§IV-A), in the registry's order: what a comparison flies by default.
 std::vector<std::string> PaperPolicyNames();
 
 }  // namespace uavsim::scheduler
