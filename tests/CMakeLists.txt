@@ -32,7 +32,7 @@ uavsim_add_test(engine_test
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
 
 uavsim_add_test(world_test
-  SOURCES world/region_events_test.cpp world/generators_test.cpp
+  SOURCES world/region_events_test.cpp world/generators_test.cpp world/random_test.cpp
   LIBS uavsim::world)
 
 uavsim_add_test(scheduler_test

@@ -21,6 +21,7 @@
 #include "uavsim/render/detection_labels.h"
 #include "uavsim/render/image.h"
 #include "uavsim/render/segmentation.h"
+#include "uavsim/world/random.h"
 
 namespace uavsim::render {
 namespace {
@@ -28,22 +29,8 @@ namespace {
 namespace fs = std::filesystem;
 using world::RegionState;
 
-// splitmix64: a portable, seedable stream (std distributions differ between standard libraries).
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-std::uint64_t Mix(std::uint64_t a, std::uint64_t b) { return Mix(Mix(a) ^ (b * 0xd6e8feb86659fd93ULL)); }
-
-struct Rng {
-  std::uint64_t state;
-  std::uint64_t Next() { return state = Mix(state); }
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-  int Below(int n) { return static_cast<int>(Next() % static_cast<std::uint64_t>(n)); }
-};
+using world::Mix;
+using Rng = world::SplitMix64;
 
 // The frames of a content are taken kFrameSpacingS apart as the UAV flies on (20 m apart at the
 // cruise speed, a ninth of the footprint from 100 m), each from where the UAV then is; the gimbal

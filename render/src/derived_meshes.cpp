@@ -8,7 +8,7 @@
 
 #include <Eigen/LU>
 
-#include "fixed_hash.h"
+#include "uavsim/world/random.h"
 
 namespace uavsim::render {
 
@@ -136,7 +136,7 @@ Model ScorchDisc(int sides) {
   disc.vertices.push_back(vertex(0.0, 0.0));
   for (int k = 0; k < sides; ++k) {
     const double a = 2.0 * std::numbers::pi * k / sides;
-    const double r = 0.8 + 0.2 * Hash01(k + 1);
+    const double r = 0.8 + 0.2 * world::Hash01(k + 1);
     disc.vertices.push_back(vertex(r * std::cos(a), r * std::sin(a)));
   }
   for (int k = 0; k < sides; ++k) {

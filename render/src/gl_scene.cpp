@@ -7,10 +7,10 @@
 #include <stdexcept>
 
 #include "derived_meshes.h"
-#include "fixed_hash.h"
 #include "frustum.h"
 #include "shaders.h"
 #include "uavsim/world/tower.h"
+#include "uavsim/world/random.h"
 
 namespace uavsim::render {
 namespace {
@@ -130,13 +130,13 @@ PuffPlace PlaceOf(const SmokePlume& plume, std::size_t p, int i, double t_s) {
   PuffPlace at;
   at.rise = s;
   at.radius = plume.base_radius_m + (plume.top_radius_m - plume.base_radius_m) * std::sqrt(s);
-  const Eigen::Vector3d jitter(Hash01(4 * key) - 0.5, Hash01(4 * key + 1) - 0.5, 0.0);
+  const Eigen::Vector3d jitter(world::Hash01(4 * key) - 0.5, world::Hash01(4 * key + 1) - 0.5, 0.0);
   at.centre = plume.source_m +
               Eigen::Vector3d(plume.drift_m.x() * s, plume.drift_m.y() * s, s * plume.height_m) +
               jitter * (0.8 * at.radius) + Eigen::Vector3d(0, 0, 0.5 * at.radius);
   // Fades in over the plume's first rise and out towards the top.
   at.opacity = plume.opacity * std::min(1.0, s / plume.fade_in) * (1.0 - s) * (1.0 - s);
-  at.spin = kTwoPi * Hash01(4 * key + 2) + 0.1 * t_s * (Hash01(4 * key + 3) - 0.5);
+  at.spin = kTwoPi * world::Hash01(4 * key + 2) + 0.1 * t_s * (world::Hash01(4 * key + 3) - 0.5);
   return at;
 }
 
@@ -496,7 +496,7 @@ void GlScene::SetScene(const SceneSpec& scene) {
       const double r = kScorchScale * fire.radius_m;
       AddInstance(
           mesh, fire.centre_m + Eigen::Vector3d(0, 0, kScorchLiftM),
-          Eigen::Quaterniond(Eigen::AngleAxisd(kTwoPi * Hash01(f), Eigen::Vector3d::UnitZ())),
+          Eigen::Quaterniond(Eigen::AngleAxisd(kTwoPi * world::Hash01(f), Eigen::Vector3d::UnitZ())),
           Eigen::Vector3d(r, r, 1.0), &instances);
     }
   }
@@ -809,14 +809,14 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
       if (fire.glow <= 0.0 ||
           !frustum.SphereVisible(fire_bounds_[f].centre_W, fire_bounds_[f].radius_m))
         continue;
-      const double turn = kTwoPi * Hash01(f + 7);
+      const double turn = kTwoPi * world::Hash01(f + 7);
       if (pass == 0) {
         const double half = kEmberScale * fire.radius_m;
         push(fire.centre_m + Eigen::Vector3d(0, 0, kEmberLiftM), half, half, turn, ember_layer_,
              std::min(1.0, fire.glow), Eigen::Vector3f::Ones());
         ++embers;
       } else {
-        const double flicker = 0.85 + 0.15 * std::sin(kTwoPi * (1.3 * t + Hash01(f + 11)));
+        const double flicker = 0.85 + 0.15 * std::sin(kTwoPi * (1.3 * t + world::Hash01(f + 11)));
         const double half = kGlowScale * fire.radius_m;
         push(fire.centre_m + Eigen::Vector3d(0, 0, kGlowLiftM), half, half, turn, glow_layer_,
              fire.glow * flicker, Eigen::Vector3f::Ones());
