@@ -23,7 +23,7 @@ target_include_directories(uavsim_engine PUBLIC include)
 # scripts/report (Debian's python3-matplotlib) draws the reports' plots.
 target_compile_definitions(uavsim_engine PRIVATE UAVSIM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_link_libraries(uavsim_engine
-  PUBLIC uavsim::learning uavsim::render uavsim::scenario_schema uavsim::scheduler uavsim::vehicles uavsim::world
+  PUBLIC uavsim::learning uavsim::records uavsim::render uavsim::scenario_schema uavsim::scheduler uavsim::vehicles uavsim::world
   PRIVATE uavsim::assets PkgConfig::BULLET tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
           uavsim_options)
 

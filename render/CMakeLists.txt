@@ -25,7 +25,7 @@ add_library(uavsim_render
 add_library(uavsim::render ALIAS uavsim_render)
 target_include_directories(uavsim_render PUBLIC include PRIVATE src)
 target_link_libraries(uavsim_render
-  PUBLIC uavsim::world Eigen3::Eigen
+  PUBLIC uavsim::records uavsim::world Eigen3::Eigen
   PRIVATE PkgConfig::OSMESA assimp::assimp PNG::PNG PkgConfig::LIBAV Freetype::Freetype nlohmann_json::nlohmann_json
           uavsim_options)
 # The source tree's assets, for the engine and tests to hand to an AssetLibrary.

@@ -8,12 +8,12 @@
 namespace uavsim::engine {
 
 render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, const DatasetOptions& options) {
-  for (const char* file : {"scenario.toml", "contents.csv", "events.csv", "telemetry.csv"}) {
+  for (const char* file : {records::kScenarioToml, records::kContentsCsv, records::kEventsCsv, records::kTelemetryCsv}) {
     if (!std::filesystem::is_regular_file(run_dir / file)) {
       throw RunFolderError((run_dir / file).string() + ": missing; a run folder written by `uavsim run` holds it");
     }
   }
-  const Scenario scenario = LoadScenarioFile(run_dir / "scenario.toml");
+  const Scenario scenario = LoadScenarioFile(run_dir / records::kScenarioToml);
   render::DatasetRequest request;
   request.map = scenario.map;
   for (const world::TowerSpec& t : scenario.towers) request.towers.push_back({t.base_xy_m, t.height_m});
@@ -25,9 +25,9 @@ render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, co
   request.out_dir = options.out_dir.empty() ? run_dir : options.out_dir;
   request.formats = options.formats;
   try {
-    request.captures = render::ReadCaptures(run_dir / "contents.csv");
-    request.region_history = render::ReadRegionHistory(run_dir / "events.csv");
-    request.fleet = render::ReadFleetTrack(run_dir / "telemetry.csv");
+    request.captures = records::ReadCaptures(run_dir / records::kContentsCsv);
+    request.region_history = records::ReadRegionHistory(run_dir / records::kEventsCsv);
+    request.fleet = records::ReadFleetTrack(run_dir / records::kTelemetryCsv);
   } catch (const std::runtime_error& e) {
     throw RunFolderError(e.what());
   }

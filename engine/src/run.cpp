@@ -12,6 +12,7 @@
 
 #include "uavsim/engine/atomic_file.h"
 #include "uavsim/engine/run_video.h"
+#include "uavsim/records/run_folder.h"
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state_json.h"
 
@@ -42,8 +43,8 @@ void WriteTowerRows(std::FILE* out, const Simulation& sim) {
 
 void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) {
   const Scenario& s = sim.scenario();
-  AtomicFile decisions(dir / "decisions.csv");
-  std::fprintf(decisions.get(), "%s\n", kDecisionsHeader);
+  AtomicFile decisions(dir / records::kDecisionsCsv);
+  std::fprintf(decisions.get(), "%s\n", records::kDecisionsHeader);
   for (const DecisionRecord& d : sim.decisions()) {
     // An empty gap: the policy proves no bound (comp3, nearest, threshold, none).
     char gap_text[32] = "";
@@ -62,8 +63,8 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   }
   decisions.Commit();
 
-  AtomicFile events(dir / "events.csv");
-  std::fprintf(events.get(), "%s\n", kEventsHeader);
+  AtomicFile events(dir / records::kEventsCsv);
+  std::fprintf(events.get(), "%s\n", records::kEventsHeader);
   for (size_t k = 0; k < sim.region_history().size(); ++k) {
     const auto& states = sim.region_history()[k];
     for (size_t r = 0; r < states.size(); ++r) {
@@ -74,8 +75,8 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   }
   events.Commit();
 
-  AtomicFile contents(dir / "contents.csv");
-  std::fprintf(contents.get(), "%s\n", kContentsHeader);
+  AtomicFile contents(dir / records::kContentsCsv);
+  std::fprintf(contents.get(), "%s\n", records::kContentsHeader);
   for (const world::Content& c : sim.contents()) {
     std::fprintf(contents.get(), "%d,%d,%d,%s,%.3f,%d,%.3f,%.3f,%.3f,%.9f,%.9f,%.9f,%.9f,%d,%.3f\n", c.id, c.uav,
                  c.region, world::RegionStateName(c.state).data(), c.t_s, c.frames, Mm(c.p_W.x()),
@@ -195,10 +196,10 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
 
   Simulation sim(scenario);
   const double duration = options.duration_s > 0.0 ? options.duration_s : scenario.plan.duration_s();
-  AtomicFile telemetry(options.out_dir / "telemetry.csv");
-  AtomicFile towers(options.out_dir / "towers.csv");
-  std::fprintf(telemetry.get(), "%s\n", kTelemetryHeader);
-  std::fprintf(towers.get(), "%s\n", kTowersHeader);
+  AtomicFile telemetry(options.out_dir / records::kTelemetryCsv);
+  AtomicFile towers(options.out_dir / records::kTowersCsv);
+  std::fprintf(telemetry.get(), "%s\n", records::kTelemetryHeader);
+  std::fprintf(towers.get(), "%s\n", records::kTowersHeader);
   WriteTelemetryRows(telemetry.get(), sim);
   WriteTowerRows(towers.get(), sim);
   const SimulationSpec& spec = scenario.simulation;
@@ -235,7 +236,7 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
     summary["onboard_video_uav"] = *options.onboard_video_uav;
     summary["onboard_video_frames"] = onboard_frames;
   }
-  WriteTextAtomically(options.out_dir / "summary.json", summary.dump(2) + "\n");
+  WriteTextAtomically(options.out_dir / records::kSummaryJson, summary.dump(2) + "\n");
   return {sim.time_s(), wall_s, sim.uavs_alive()};
 }
 

@@ -27,6 +27,8 @@ namespace uavsim::render {
 namespace {
 
 namespace fs = std::filesystem;
+using records::Capture;
+using records::FleetTrack;
 using world::RegionState;
 
 using world::Mix;
@@ -221,21 +223,6 @@ SceneSpec BuildScene(const DatasetRequest& r, const SceneBuilder& builder,
 }
 
 }  // namespace
-
-std::optional<Eigen::Vector3d> FleetTrack::PositionAt(int uav, double t_s) const {
-  if (uav < 0 || uav >= static_cast<int>(uavs.size()) || uavs[static_cast<size_t>(uav)].empty()) return std::nullopt;
-  const std::vector<Fix>& fixes = uavs[static_cast<size_t>(uav)];
-  const auto after =
-      std::upper_bound(fixes.begin(), fixes.end(), t_s, [](double t, const Fix& f) { return t < f.t_s; });
-  const Fix& before = after == fixes.begin() ? fixes.front() : *(after - 1);
-  if (before.dead) return std::nullopt;
-  Eigen::Vector3d p_W = before.p_W;
-  if (after != fixes.begin() && after != fixes.end() && after->t_s > before.t_s) {
-    const double w = (t_s - before.t_s) / (after->t_s - before.t_s);
-    p_W += w * (after->p_W - before.p_W);
-  }
-  return p_W;
-}
 
 std::vector<UavPose> FleetAt(const FleetTrack& track, double t_s, int except_uav) {
   std::vector<UavPose> poses;
@@ -502,181 +489,6 @@ DatasetSummary WriteDataset(const DatasetRequest& r, RenderBackend& backend, con
   writer.WriteContentFrames();
   writer.WriteTestFrames();
   return writer.Finish();
-}
-
-namespace {
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-[[noreturn]] void Fail(const fs::path& file, int line, const std::string& why) {
-  throw std::runtime_error(file.string() + ":" + std::to_string(line) + ": " + why);
-}
-
-long ToInt(const std::string& s, const fs::path& f, int line, const char* col) {
-  try {
-    size_t n = 0;
-    const long v = std::stol(s, &n);
-    if (n == s.size()) return v;
-  } catch (const std::exception&) {
-  }
-  Fail(f, line, std::string("bad integer in column ") + col + ": '" + s + "'");
-}
-
-double ToDouble(const std::string& s, const fs::path& f, int line, const char* col) {
-  try {
-    size_t n = 0;
-    const double v = std::stod(s, &n);
-    if (n == s.size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
-  Fail(f, line, std::string("bad number in column ") + col + ": '" + s + "'");
-}
-
-RegionState ToState(const std::string& s, const fs::path& f, int line) {
-  for (int k = 0; k < world::kRegionStateCount; ++k) {
-    if (s == world::RegionStateName(static_cast<RegionState>(k))) return static_cast<RegionState>(k);
-  }
-  Fail(f, line, "bad region state '" + s + "'");
-}
-
-struct Csv {
-  fs::path file;
-  std::ifstream in;
-  std::map<std::string, size_t> columns;
-  int line_no = 1;
-
-  explicit Csv(const fs::path& f) : file(f), in(f) {
-    if (!in) throw std::runtime_error("cannot read " + f.string());
-    std::string header;
-    if (!std::getline(in, header)) Fail(file, 1, "no header");
-    if (!header.empty() && header.back() == '\r') header.pop_back();
-    const auto names = SplitCsv(header);
-    for (size_t i = 0; i < names.size(); ++i) columns[names[i]] = i;
-  }
-  size_t Column(const char* name) {
-    const auto it = columns.find(name);
-    if (it == columns.end()) Fail(file, 1, std::string("no column '") + name + "'");
-    return it->second;
-  }
-  // The next non-empty row, or false at the end.
-  bool Next(std::vector<std::string>* cells) {
-    std::string line;
-    while (std::getline(in, line)) {
-      ++line_no;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (line.empty()) continue;
-      *cells = SplitCsv(line);
-      if (cells->size() != columns.size())
-        Fail(file, line_no, "expected " + std::to_string(columns.size()) + " fields, got " +
-                                std::to_string(cells->size()));
-      return true;
-    }
-    return false;
-  }
-};
-
-}  // namespace
-
-std::vector<Capture> ReadCaptures(const fs::path& contents_csv) {
-  Csv csv(contents_csv);
-  const size_t c_content = csv.Column("content"), c_uav = csv.Column("uav"),
-               c_region = csv.Column("region"), c_state = csv.Column("state"),
-               c_t = csv.Column("t_s"), c_frames = csv.Column("frames"), c_x = csv.Column("x_m"),
-               c_y = csv.Column("y_m"), c_z = csv.Column("z_m"), c_qw = csv.Column("qw"),
-               c_qx = csv.Column("qx"), c_qy = csv.Column("qy"), c_qz = csv.Column("qz"),
-               c_tower = csv.Column("tower");
-  std::vector<Capture> out;
-  std::vector<std::string> row;
-  while (csv.Next(&row)) {
-    const int n = csv.line_no;
-    const fs::path& f = csv.file;
-    Capture c;
-    c.content = static_cast<int>(ToInt(row[c_content], f, n, "content"));
-    c.uav = static_cast<int>(ToInt(row[c_uav], f, n, "uav"));
-    c.region = static_cast<int>(ToInt(row[c_region], f, n, "region"));
-    c.state = ToState(row[c_state], f, n);
-    c.t_s = ToDouble(row[c_t], f, n, "t_s");
-    c.frames = static_cast<int>(ToInt(row[c_frames], f, n, "frames"));
-    if (c.frames < 0) Fail(f, n, "negative frames");
-    c.p_W = {ToDouble(row[c_x], f, n, "x_m"), ToDouble(row[c_y], f, n, "y_m"),
-             ToDouble(row[c_z], f, n, "z_m")};
-    c.q_WB = Eigen::Quaterniond(ToDouble(row[c_qw], f, n, "qw"), ToDouble(row[c_qx], f, n, "qx"),
-                                ToDouble(row[c_qy], f, n, "qy"), ToDouble(row[c_qz], f, n, "qz"));
-    if (c.q_WB.norm() < 1e-6) Fail(f, n, "zero quaternion");
-    c.q_WB.normalize();
-    c.tower = static_cast<int>(ToInt(row[c_tower], f, n, "tower"));
-    out.push_back(c);
-  }
-  return out;
-}
-
-FleetTrack ReadFleetTrack(const fs::path& telemetry_csv) {
-  Csv csv(telemetry_csv);
-  const size_t c_t = csv.Column("t_s"), c_uav = csv.Column("uav"), c_x = csv.Column("x_m"),
-               c_y = csv.Column("y_m"), c_z = csv.Column("z_m"), c_mode = csv.Column("mode");
-  FleetTrack track;
-  std::vector<std::string> row;
-  while (csv.Next(&row)) {
-    const int n = csv.line_no;
-    const fs::path& f = csv.file;
-    const long uav = ToInt(row[c_uav], f, n, "uav");
-    if (uav < 0 || uav > 1000000) Fail(f, n, "uav out of range");
-    if (static_cast<size_t>(uav) >= track.uavs.size()) track.uavs.resize(static_cast<size_t>(uav) + 1);
-    std::vector<FleetTrack::Fix>& fixes = track.uavs[static_cast<size_t>(uav)];
-    FleetTrack::Fix fix;
-    fix.t_s = ToDouble(row[c_t], f, n, "t_s");
-    if (!fixes.empty() && !(fix.t_s > fixes.back().t_s))
-      Fail(f, n, "rows of uav " + std::to_string(uav) + " out of time order");
-    fix.p_W = {ToDouble(row[c_x], f, n, "x_m"), ToDouble(row[c_y], f, n, "y_m"),
-               ToDouble(row[c_z], f, n, "z_m")};
-    fix.dead = row[c_mode] == "dead";
-    fixes.push_back(fix);
-  }
-  return track;
-}
-
-std::vector<std::vector<RegionState>> ReadRegionHistory(const fs::path& events_csv) {
-  Csv csv(events_csv);
-  const size_t c_epoch = csv.Column("epoch"), c_region = csv.Column("region"),
-               c_state = csv.Column("state");
-  std::vector<std::vector<RegionState>> history;
-  std::vector<std::vector<bool>> seen;
-  std::vector<std::string> row;
-  while (csv.Next(&row)) {
-    const int n = csv.line_no;
-    const long epoch = ToInt(row[c_epoch], csv.file, n, "epoch");
-    const long region = ToInt(row[c_region], csv.file, n, "region");
-    if (epoch < 1 || epoch > 1000000) Fail(csv.file, n, "epoch out of range");
-    if (region < 0 || region > 1000000) Fail(csv.file, n, "region out of range");
-    const RegionState s = ToState(row[c_state], csv.file, n);
-    if (static_cast<size_t>(epoch) > history.size()) {
-      history.resize(static_cast<size_t>(epoch));
-      seen.resize(static_cast<size_t>(epoch));
-    }
-    auto& h = history[static_cast<size_t>(epoch - 1)];
-    auto& sn = seen[static_cast<size_t>(epoch - 1)];
-    if (static_cast<size_t>(region) >= h.size()) {
-      h.resize(static_cast<size_t>(region) + 1, RegionState::kDefault);
-      sn.resize(static_cast<size_t>(region) + 1, false);
-    }
-    if (sn[static_cast<size_t>(region)]) Fail(csv.file, n, "region listed twice in one epoch");
-    h[static_cast<size_t>(region)] = s;
-    sn[static_cast<size_t>(region)] = true;
-  }
-  for (size_t e = 0; e < history.size(); ++e) {
-    if (history[e].size() != history.front().size() ||
-        std::find(seen[e].begin(), seen[e].end(), false) != seen[e].end())
-      throw std::runtime_error(events_csv.string() + ": epoch " + std::to_string(e + 1) +
-                               " does not list every region");
-  }
-  return history;
 }
 
 }  // namespace uavsim::render

@@ -23,6 +23,7 @@
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/scenario_schema.h"
+#include "uavsim/records/run_folder.h"
 #include "uavsim/scheduler/policy.h"
 
 namespace uavsim::engine {
@@ -342,7 +343,7 @@ TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
   EXPECT_EQ(
       rows[0],
       "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode");
-  EXPECT_EQ(rows[0], kTelemetryHeader);
+  EXPECT_EQ(rows[0], records::kTelemetryHeader);
   // t = 0, 1, ..., 5 s at 1 Hz for 10 UAVs, after the header.
   ASSERT_EQ(rows.size(), 1u + 10u * 6u);
   for (int second = 0; second <= 5; ++second) {
@@ -412,7 +413,7 @@ TEST_F(CliTest, TheCityFliesItsFirstEpochWithoutACollision) {
   // names its solver and proves a gap in [0, 1).
   const std::vector<std::string> rows = Lines(ReadFile(run / "decisions.csv"));
   ASSERT_EQ(rows.size(), 1u + 1000u);
-  EXPECT_EQ(rows[0], kDecisionsHeader);
+  EXPECT_EQ(rows[0], records::kDecisionsHeader);
   std::map<int, int> per_tower;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const std::vector<std::string> f = Fields(rows[i]);  // ...,solver,nodes,gap,decide_wall_s

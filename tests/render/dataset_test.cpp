@@ -28,6 +28,11 @@ namespace uavsim::render {
 namespace {
 
 namespace fs = std::filesystem;
+using records::Capture;
+using records::FleetTrack;
+using records::ReadCaptures;
+using records::ReadFleetTrack;
+using records::ReadRegionHistory;
 using world::RegionState;
 
 DatasetRequest Request(const fs::path& out) {

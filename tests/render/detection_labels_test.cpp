@@ -25,6 +25,7 @@ namespace uavsim::render {
 namespace {
 
 namespace fs = std::filesystem;
+using records::Capture;
 using Json = nlohmann::json;
 
 SegmentationImage Blank(int w, int h) {

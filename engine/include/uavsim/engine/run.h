@@ -33,18 +33,6 @@ struct RunResult {
   int uavs_alive = 0;
 };
 
-/// The CSV headers, exactly as written.
-inline constexpr const char* kTelemetryHeader =
-    "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode";
-inline constexpr const char* kTowersHeader = "t_s,tower,frames,contents";
-/// decisions.csv: solver, nodes and gap say how the epoch was decided (docs/scheduler.md);
-/// decide_wall_s, its wall time, is the one column that differs between two runs of one scenario.
-inline constexpr const char* kDecisionsHeader =
-    "epoch,t_s,uav,tower,reward,r_data,r_power,solver,nodes,gap,decide_wall_s";
-inline constexpr const char* kEventsHeader = "epoch,t_s,region,x_m,y_m,state";
-inline constexpr const char* kContentsHeader =
-    "content,uav,region,state,t_s,frames,x_m,y_m,z_m,qw,qx,qy,qz,tower,delivered_t_s";
-
 /// Checks what `options` ask of `scenario` (an onboard video's UAV must be in the fleet):
 /// std::invalid_argument saying what is allowed otherwise.
 void CheckRunOptions(const Scenario& scenario, const RunOptions& options);

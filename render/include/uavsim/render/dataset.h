@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <optional>
 #include <vector>
+#include "uavsim/records/run_folder.h"
 #include "uavsim/render/detection_labels.h"
 #include "uavsim/render/camera.h"
 #include "uavsim/render/render_backend.h"
@@ -39,36 +40,9 @@ inline constexpr double kSmokeFraction = 0.02;  ///< smoke pixels for class `smo
 /// a thin veil of smoke is a fair training frame but a coin toss to judge a model by.
 inline constexpr double kClearSmokeFraction = 0.005;
 
-/// One content of contents.csv: what a UAV captured of one region at one time.
-struct Capture {
-  int content = 0;
-  int uav = 0;
-  int region = 0;
-  world::RegionState state = world::RegionState::kDefault;
-  double t_s = 0.0;
-  int frames = 0;
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
-  int tower = -1;  ///< tower that received it, -1 if undelivered
-};
-
-/// Where every UAV was through a run, from telemetry.csv: its positions at the telemetry rate.
-struct FleetTrack {
-  struct Fix {
-    double t_s = 0.0;
-    Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< centre of mass [m]
-    bool dead = false;                              ///< on the ground after a fall, or removed
-  };
-  std::vector<std::vector<Fix>> uavs;  ///< by UAV id, each in time order
-
-  /// Where `uav` was at `t_s`: linear between the fixes around t_s, held before the first and
-  /// after the last; nothing for a UAV without fixes or dead by then.
-  std::optional<Eigen::Vector3d> PositionAt(int uav, double t_s) const;
-};
-
-/// Every UAV of `track` but `except_uav` at `t_s` (FleetTrack::PositionAt), for the scene: level
+/// Every UAV of `track` but `except_uav` at `t_s` (records::FleetTrack::PositionAt), for the scene: level
 /// and heading east, as the flight controller holds yaw 0. A UAV dead by then is left out.
-std::vector<UavPose> FleetAt(const FleetTrack& track, double t_s, int except_uav);
+std::vector<UavPose> FleetAt(const records::FleetTrack& track, double t_s, int except_uav);
 
 struct DatasetRequest {
   world::GridMap map;
@@ -76,9 +50,9 @@ struct DatasetRequest {
   /// Region states per epoch: region_history[e] holds from e * epoch_s (one entry per region).
   std::vector<std::vector<world::RegionState>> region_history;
   double epoch_s = 1.0;
-  std::vector<Capture> captures;
+  std::vector<records::Capture> captures;
   /// The other UAVs drawn in a content frame, where they were at its time; empty: none.
-  FleetTrack fleet;
+  records::FleetTrack fleet;
   CameraSpec camera;
   std::uint64_t seed = 0;  ///< the town, the fires, the jitter and the test set
   double hour = 12.0;      ///< local solar time of the light
@@ -114,19 +88,5 @@ DatasetSummary WriteDataset(const DatasetRequest& request, RenderBackend& backen
 
 /// The class a segmentation is labelled with (thresholds above).
 world::RegionState LabelOf(const SegmentationImage& segmentation);
-
-/// Reads a run folder's contents.csv (columns by header name). Throws std::runtime_error naming
-/// `file:line` on a malformed row or a missing column.
-std::vector<Capture> ReadCaptures(const std::filesystem::path& contents_csv);
-
-/// Reads a run folder's telemetry.csv (columns by header name: t_s, uav, x_m, y_m, z_m, mode).
-/// Throws std::runtime_error naming `file:line` on a malformed row, a missing column, a negative
-/// UAV id or a UAV's rows out of time order.
-FleetTrack ReadFleetTrack(const std::filesystem::path& telemetry_csv);
-
-/// Reads a run folder's events.csv (epoch 1-based, one row per region) into per-epoch states.
-/// Throws std::runtime_error naming `file:line` on a malformed row.
-std::vector<std::vector<world::RegionState>> ReadRegionHistory(
-    const std::filesystem::path& events_csv);
 
 }  // namespace uavsim::render

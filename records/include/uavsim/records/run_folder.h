@@ -1,0 +1,80 @@
+// The run folder's records, owned here: the name of every file `uavsim run` writes, the CSV
+// headers it writes them with, and the readers of the records that other parts read back (the
+// dataset is rendered from contents.csv, events.csv and telemetry.csv). README "The run folder"
+// and docs/model.md section 9 say what each column holds.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "uavsim/world/region_events.h"
+
+namespace uavsim::records {
+
+/// The files of a run folder.
+inline constexpr const char* kScenarioToml = "scenario.toml";
+inline constexpr const char* kTelemetryCsv = "telemetry.csv";
+inline constexpr const char* kTowersCsv = "towers.csv";
+inline constexpr const char* kDecisionsCsv = "decisions.csv";
+inline constexpr const char* kEventsCsv = "events.csv";
+inline constexpr const char* kContentsCsv = "contents.csv";
+inline constexpr const char* kSummaryJson = "summary.json";
+
+/// The CSV headers, exactly as written.
+inline constexpr const char* kTelemetryHeader =
+    "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode";
+inline constexpr const char* kTowersHeader = "t_s,tower,frames,contents";
+/// decisions.csv: solver, nodes and gap say how the epoch was decided (docs/scheduler.md);
+/// decide_wall_s, its wall time, is the one column that differs between two runs of one scenario.
+inline constexpr const char* kDecisionsHeader =
+    "epoch,t_s,uav,tower,reward,r_data,r_power,solver,nodes,gap,decide_wall_s";
+inline constexpr const char* kEventsHeader = "epoch,t_s,region,x_m,y_m,state";
+inline constexpr const char* kContentsHeader =
+    "content,uav,region,state,t_s,frames,x_m,y_m,z_m,qw,qx,qy,qz,tower,delivered_t_s";
+
+/// One content of contents.csv: what a UAV captured of one region at one time.
+struct Capture {
+  int content = 0;
+  int uav = 0;
+  int region = 0;
+  world::RegionState state = world::RegionState::kDefault;
+  double t_s = 0.0;
+  int frames = 0;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  int tower = -1;  ///< tower that received it, -1 if undelivered
+};
+
+/// Where every UAV was through a run, from telemetry.csv: its positions at the telemetry rate.
+struct FleetTrack {
+  struct Fix {
+    double t_s = 0.0;
+    Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< centre of mass [m]
+    bool dead = false;                              ///< on the ground after a fall, or removed
+  };
+  std::vector<std::vector<Fix>> uavs;  ///< by UAV id, each in time order
+
+  /// Where `uav` was at `t_s`: linear between the fixes around t_s, held before the first and
+  /// after the last; nothing for a UAV without fixes or dead by then.
+  std::optional<Eigen::Vector3d> PositionAt(int uav, double t_s) const;
+};
+
+/// Reads a run folder's contents.csv (columns by header name). Throws std::runtime_error naming
+/// `file:line` on a malformed row or a missing column.
+std::vector<Capture> ReadCaptures(const std::filesystem::path& contents_csv);
+
+/// Reads a run folder's telemetry.csv (columns by header name: t_s, uav, x_m, y_m, z_m, mode).
+/// Throws std::runtime_error naming `file:line` on a malformed row, a missing column, a negative
+/// UAV id or a UAV's rows out of time order.
+FleetTrack ReadFleetTrack(const std::filesystem::path& telemetry_csv);
+
+/// Reads a run folder's events.csv (epoch 1-based, one row per region) into per-epoch states.
+/// Throws std::runtime_error naming `file:line` on a malformed row.
+std::vector<std::vector<world::RegionState>> ReadRegionHistory(
+    const std::filesystem::path& events_csv);
+
+}  // namespace uavsim::records
