@@ -31,6 +31,10 @@ uavsim_add_test(engine_test
   LIBS uavsim::engine nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::LIBAV)  # support/video.h decodes
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
 
+uavsim_add_test(records_test
+  SOURCES records/run_folder_test.cpp
+  LIBS uavsim::records)
+
 uavsim_add_test(world_test
   SOURCES world/region_events_test.cpp world/generators_test.cpp world/random_test.cpp
   LIBS uavsim::world)

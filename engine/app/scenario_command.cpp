@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.h"
 #include "commands.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/scenario_schema.h"
@@ -44,8 +45,9 @@ void AddScenarioCommand(CLI::App& app) {
                                      "Print a scenario as a run resolves it, the paper scenario's "
                                      "base, or the reference of every key");
   cmd->add_option(
-      "scenario", args->scenario,
-      "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city");
+         "scenario", args->scenario,
+         "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city")
+      ->check(ScenarioFileOrName());
   cmd->add_option("--set", args->sets,
                   "Override a scenario key, e.g. --set fleet.altitude_m=120 (repeatable)");
   CLI::Option* keys = cmd->add_flag(

@@ -696,7 +696,8 @@ TEST_F(CliTest, ScenarioRejectsBadInputWithStatus2) {
   EXPECT_TRUE(Mentions(unknown.output, "unknown key 'fleet.bogus'")) << unknown.output;
   const Result missing = Uavsim({"scenario", "no_such.toml"});
   EXPECT_EQ(missing.status, kBadInput) << missing.output;
-  EXPECT_TRUE(Mentions(missing.output, "no_such.toml")) << missing.output;
+  EXPECT_TRUE(Mentions(missing.output, "'no_such.toml' is neither a scenario file nor a built-in scenario"))
+      << missing.output;
 }
 
 TEST_F(CliTest, NoSubcommandIsBadInput) {

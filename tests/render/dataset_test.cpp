@@ -30,9 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using records::Capture;
 using records::FleetTrack;
-using records::ReadCaptures;
-using records::ReadFleetTrack;
-using records::ReadRegionHistory;
 using world::RegionState;
 
 DatasetRequest Request(const fs::path& out) {
@@ -492,84 +489,6 @@ TEST_F(DatasetTest, AnotherUavBelowTheCameraIsInTheFrame) {
   r.out_dir = root_ / "again";
   WriteDataset(r, backend_, builder_);
   EXPECT_TRUE(Files(root_ / "with" / "dataset") == Files(root_ / "again" / "dataset"));
-}
-
-TEST_F(DatasetTest, CsvFilesAreReadBackAndBadRowsNamed) {
-  fs::create_directories(root_);
-  const fs::path contents = root_ / "contents.csv";
-  {
-    std::ofstream out(contents);
-    out << "content,uav,region,state,t_s,frames,x_m,y_m,z_m,qw,qx,qy,qz,tower,delivered_t_s\n"
-        << "0,1,2,fire,12.500,3,1.000,2.000,50.000,1.000000000,0.000000000,0.000000000,0.000000000,0,30.000\n"
-        << "1,0,4,smoke,13.000,2,5.000,6.000,40.000,1.000000000,0.000000000,0.000000000,0.000000000,-1,-1.000\n";
-  }
-  const auto caps = ReadCaptures(contents);
-  ASSERT_EQ(caps.size(), 2u);
-  EXPECT_EQ(caps[0].region, 2);
-  EXPECT_EQ(caps[0].state, RegionState::kFire);
-  EXPECT_EQ(caps[0].frames, 3);
-  EXPECT_DOUBLE_EQ(caps[0].p_W.z(), 50.0);
-  EXPECT_EQ(caps[1].tower, -1);
-  {
-    std::ofstream out(contents, std::ios::app);
-    out << "2,0,4,smoke,abc,2,5.000,6.000,40.000,1,0,0,0,-1,-1.000\n";
-  }
-  try {
-    ReadCaptures(contents);
-    FAIL() << "a malformed row was read";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("contents.csv:4"), std::string::npos) << e.what();
-  }
-
-  const fs::path events = root_ / "events.csv";
-  {
-    std::ofstream out(events);
-    out << "epoch,t_s,region,x_m,y_m,state\n"
-        << "1,0.000,0,1.0,1.0,default\n1,0.000,1,2.0,1.0,fire\n"
-        << "2,100.000,0,1.0,1.0,smoke\n2,100.000,1,2.0,1.0,fire\n";
-  }
-  const auto h = ReadRegionHistory(events);
-  ASSERT_EQ(h.size(), 2u);
-  EXPECT_EQ(h[0], (std::vector<RegionState>{RegionState::kDefault, RegionState::kFire}));
-  EXPECT_EQ(h[1], (std::vector<RegionState>{RegionState::kSmoke, RegionState::kFire}));
-  {
-    std::ofstream out(events, std::ios::app);
-    out << "3,200.000,0,1.0,1.0,burning\n";
-  }
-  try {
-    ReadRegionHistory(events);
-    FAIL() << "a malformed row was read";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("events.csv:6"), std::string::npos) << e.what();
-  }
-
-  const fs::path telemetry = root_ / "telemetry.csv";
-  {
-    std::ofstream out(telemetry);
-    out << "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode\n"
-        << "0.000,0,1.000,2.000,100.000,0,0,0,0,12,130,367697,1.000000,survey\n"
-        << "0.000,1,5.000,6.000,98.000,0,0,0,0,12,130,367697,1.000000,transit\n"
-        << "1.000,0,1.500,2.000,100.000,0,0,0,0,12,130,367500,0.999000,survey\n"
-        << "1.000,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead\n";
-  }
-  const FleetTrack track = ReadFleetTrack(telemetry);
-  ASSERT_EQ(track.uavs.size(), 2u);
-  ASSERT_EQ(track.uavs[0].size(), 2u);
-  EXPECT_DOUBLE_EQ(track.uavs[0][1].t_s, 1.0);
-  EXPECT_DOUBLE_EQ(track.uavs[0][1].p_W.x(), 1.5);
-  EXPECT_FALSE(track.uavs[1][0].dead);
-  EXPECT_TRUE(track.uavs[1][1].dead);
-  {
-    std::ofstream out(telemetry, std::ios::app);
-    out << "0.500,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead\n";
-  }
-  try {
-    ReadFleetTrack(telemetry);
-    FAIL() << "rows out of time order were read";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("telemetry.csv:6"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("time order"), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace

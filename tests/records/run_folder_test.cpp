@@ -1,0 +1,101 @@
+// The run folder's readers on rows written under the headers `uavsim run` writes: values read
+// back by column name, and a malformed row named by file and line.
+#include "uavsim/records/run_folder.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "support/files.h"
+
+namespace uavsim::records {
+namespace {
+
+namespace fs = std::filesystem;
+using world::RegionState;
+
+TEST(RunFolder, CsvFilesWrittenUnderTheirHeadersAreReadBackAndBadRowsNamed) {
+  // Rows as `uavsim run` writes them, under the headers it writes.
+  const uavsim::testing::ScratchDir scratch("run_folder");
+  const fs::path root = scratch.path();
+  const fs::path contents = root / kContentsCsv;
+  {
+    std::ofstream out(contents);
+    out << kContentsHeader << "\n"
+        << "0,1,2,fire,12.500,3,1.000,2.000,50.000,1.000000000,0.000000000,0.000000000,0.000000000,0,30.000\n"
+        << "1,0,4,smoke,13.000,2,5.000,6.000,40.000,1.000000000,0.000000000,0.000000000,0.000000000,-1,-1.000\n";
+  }
+  const auto caps = ReadCaptures(contents);
+  ASSERT_EQ(caps.size(), 2u);
+  EXPECT_EQ(caps[0].region, 2);
+  EXPECT_EQ(caps[0].state, RegionState::kFire);
+  EXPECT_EQ(caps[0].frames, 3);
+  EXPECT_DOUBLE_EQ(caps[0].p_W.z(), 50.0);
+  EXPECT_EQ(caps[1].tower, -1);
+  {
+    std::ofstream out(contents, std::ios::app);
+    out << "2,0,4,smoke,abc,2,5.000,6.000,40.000,1,0,0,0,-1,-1.000\n";
+  }
+  try {
+    ReadCaptures(contents);
+    FAIL() << "a malformed row was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("contents.csv:4"), std::string::npos) << e.what();
+  }
+
+  const fs::path events = root / kEventsCsv;
+  {
+    std::ofstream out(events);
+    out << kEventsHeader << "\n"
+        << "1,0.000,0,1.0,1.0,default\n1,0.000,1,2.0,1.0,fire\n"
+        << "2,100.000,0,1.0,1.0,smoke\n2,100.000,1,2.0,1.0,fire\n";
+  }
+  const auto h = ReadRegionHistory(events);
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_EQ(h[0], (std::vector<RegionState>{RegionState::kDefault, RegionState::kFire}));
+  EXPECT_EQ(h[1], (std::vector<RegionState>{RegionState::kSmoke, RegionState::kFire}));
+  {
+    std::ofstream out(events, std::ios::app);
+    out << "3,200.000,0,1.0,1.0,burning\n";
+  }
+  try {
+    ReadRegionHistory(events);
+    FAIL() << "a malformed row was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("events.csv:6"), std::string::npos) << e.what();
+  }
+
+  const fs::path telemetry = root / kTelemetryCsv;
+  {
+    std::ofstream out(telemetry);
+    out << kTelemetryHeader << "\n"
+        << "0.000,0,1.000,2.000,100.000,0,0,0,0,12,130,367697,1.000000,survey\n"
+        << "0.000,1,5.000,6.000,98.000,0,0,0,0,12,130,367697,1.000000,transit\n"
+        << "1.000,0,1.500,2.000,100.000,0,0,0,0,12,130,367500,0.999000,survey\n"
+        << "1.000,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead\n";
+  }
+  const FleetTrack track = ReadFleetTrack(telemetry);
+  ASSERT_EQ(track.uavs.size(), 2u);
+  ASSERT_EQ(track.uavs[0].size(), 2u);
+  EXPECT_DOUBLE_EQ(track.uavs[0][1].t_s, 1.0);
+  EXPECT_DOUBLE_EQ(track.uavs[0][1].p_W.x(), 1.5);
+  EXPECT_FALSE(track.uavs[1][0].dead);
+  EXPECT_TRUE(track.uavs[1][1].dead);
+  {
+    std::ofstream out(telemetry, std::ios::app);
+    out << "0.500,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead\n";
+  }
+  try {
+    ReadFleetTrack(telemetry);
+    FAIL() << "rows out of time order were read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("telemetry.csv:6"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("time order"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace uavsim::records
