@@ -376,7 +376,10 @@ void GlScene::AddInstance(int mesh, const Eigen::Vector3d& p_W, const Eigen::Qua
   out->push_back(i);
 }
 
-void GlScene::SetScene(const SceneSpec& scene) {
+namespace {
+
+/// A scene's map and regions agree, or std::invalid_argument says how they do not.
+void CheckSceneMap(const SceneSpec& scene) {
   const world::GridMap& map = scene.map;
   if (map.size_m <= 0.0 || map.regions_per_side <= 0) {
     throw std::invalid_argument("scene map: size " + std::to_string(map.size_m) + " m with " +
@@ -388,12 +391,26 @@ void GlScene::SetScene(const SceneSpec& scene) {
                                 " region looks for a map of " + std::to_string(map.region_count()) +
                                 " regions");
   }
+}
+
+}  // namespace
+
+void GlScene::SetScene(const SceneSpec& scene) {
+  CheckSceneMap(scene);
   materials_.clear();
   material_index_.clear();
   meshes_.clear();
   Geometry geometry;
   std::vector<Instance> instances;
+  AddGround(scene, &geometry, &instances);
+  AddProps(scene, &geometry, &instances);
+  SortIntoCells(scene.map, instances);
+  UploadGeometry(geometry);
+  ReserveFrameSpace(SetEffects(scene));
+}
 
+void GlScene::AddGround(const SceneSpec& scene, Geometry* geometry, std::vector<Instance>* instances) {
+  const world::GridMap& map = scene.map;
   // Ground: the tile model with each region's material, scaled to the region; as a grid when
   // a macro texture modulates it per vertex.
   const Model& ground = assets_.LoadModel(scene.ground_asset);
@@ -417,16 +434,16 @@ void GlScene::SetScene(const SceneSpec& scene) {
         throw std::invalid_argument("region " + std::to_string(r) + ": ground material '" + name +
                                     "' is not in " + ground.file.string());
       }
-      const int mesh = AddMesh(ground_mesh, material, Layer::kGround, &geometry);
+      const int mesh = AddMesh(ground_mesh, material, Layer::kGround, geometry);
       if (macro) {
         meshes_[mesh].coarse_ground =
-            AddMesh(coarse_ground_grid_, material, Layer::kGround, &geometry);
+            AddMesh(coarse_ground_grid_, material, Layer::kGround, geometry);
       }
       it = ground_meshes.emplace(name, mesh).first;
     }
     const Eigen::Vector2d c = map.RegionCentre(r);
     AddInstance(it->second, Eigen::Vector3d(c.x() - tile_centre.x(), c.y() - tile_centre.y(), 0.0),
-                Eigen::Quaterniond::Identity(), tile_scale, &instances);
+                Eigen::Quaterniond::Identity(), tile_scale, instances);
   }
   // An apron of bare ground around the map, continuing its edge regions, so cameras over the
   // border see land rather than sky.
@@ -438,29 +455,32 @@ void GlScene::SetScene(const SceneSpec& scene) {
       const Eigen::Vector2d c((ix + 0.5) * cell_m, (iy + 0.5) * cell_m);
       AddInstance(ground_meshes.at(scene.regions[edge].ground_material),
                   Eigen::Vector3d(c.x() - tile_centre.x(), c.y() - tile_centre.y(), 0.0),
-                  Eigen::Quaterniond::Identity(), tile_scale, &instances);
+                  Eigen::Quaterniond::Identity(), tile_scale, instances);
     }
   }
+}
 
+void GlScene::AddProps(const SceneSpec& scene, Geometry* geometry, std::vector<Instance>* instances) {
+  const Model& ground = assets_.LoadModel(scene.ground_asset);
   std::map<std::string, int> prop_meshes;
   const auto prop_mesh = [&](const std::string& asset) {
     auto it = prop_meshes.find(asset);
     if (it == prop_meshes.end()) {
       const Model& model = assets_.LoadModel(asset);
-      const int mesh = AddMesh(model, -1, Layer::kProp, &geometry);
+      const int mesh = AddMesh(model, -1, Layer::kProp, geometry);
       if (model.triangles() >= kCoarseFromTriangles) {
         auto coarse = coarse_models_.find(&model);
         if (coarse == coarse_models_.end()) {
           coarse = coarse_models_.emplace(&model, ClusterVertices(model, kCoarseCells)).first;
         }
-        const int coarse_mesh = AddMesh(coarse->second, -1, Layer::kProp, &geometry);
+        const int coarse_mesh = AddMesh(coarse->second, -1, Layer::kProp, geometry);
         meshes_[mesh].coarse = coarse_mesh;
         auto tiny = tiny_models_.find(&model);
         if (tiny == tiny_models_.end()) {
           tiny = tiny_models_.emplace(&model, ClusterVertices(model, kTinyCells)).first;
         }
         if (tiny->second.triangles() < coarse->second.triangles()) {
-          meshes_[mesh].tiny = AddMesh(tiny->second, -1, Layer::kProp, &geometry);
+          meshes_[mesh].tiny = AddMesh(tiny->second, -1, Layer::kProp, geometry);
         }
       }
       it = prop_meshes.emplace(asset, mesh).first;
@@ -470,7 +490,7 @@ void GlScene::SetScene(const SceneSpec& scene) {
   for (const PropPlacement& p : scene.props) {
     AddInstance(prop_mesh(p.asset), p.position_m,
                 Eigen::Quaterniond(Eigen::AngleAxisd(p.yaw_rad, Eigen::Vector3d::UnitZ())), p.scale,
-                &instances);
+                instances);
   }
   if (!scene.towers.empty()) {
     const int mesh = prop_mesh(scene.tower_asset);
@@ -480,7 +500,7 @@ void GlScene::SetScene(const SceneSpec& scene) {
     for (const TowerPlacement& t : scene.towers) {
       AddInstance(mesh, Eigen::Vector3d(t.base_xy_m.x(), t.base_xy_m.y(), 0.0),
                   Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.0, 1.0, t.height_m / mast_m),
-                  &instances);
+                  instances);
     }
   }
   if (!scene.fires.empty()) {
@@ -490,18 +510,22 @@ void GlScene::SetScene(const SceneSpec& scene) {
                                   " has no ground_burnt material for their scorched ground");
     }
     scorch_disc_.materials = {ground.materials[burnt]};
-    const int mesh = AddMesh(scorch_disc_, -1, Layer::kProp, &geometry);
+    const int mesh = AddMesh(scorch_disc_, -1, Layer::kProp, geometry);
     for (std::size_t f = 0; f < scene.fires.size(); ++f) {
       const FireSpec& fire = scene.fires[f];
       const double r = kScorchScale * fire.radius_m;
       AddInstance(
           mesh, fire.centre_m + Eigen::Vector3d(0, 0, kScorchLiftM),
           Eigen::Quaterniond(Eigen::AngleAxisd(kTwoPi * world::Hash01(f), Eigen::Vector3d::UnitZ())),
-          Eigen::Vector3d(r, r, 1.0), &instances);
+          Eigen::Vector3d(r, r, 1.0), instances);
     }
   }
   uav_mesh_ = assets_.HasModel(scene.uav_asset) ? prop_mesh(scene.uav_asset) : -1;
+}
 
+void GlScene::SortIntoCells(const world::GridMap& map, const std::vector<Instance>& instances) {
+  const double cell_m = map.region_size_m();
+  const int side = map.regions_per_side;
   // Cells: one per region; an instance belongs to the region under its origin (clamped).
   cells_.assign(map.region_count(), Cell{});
   std::vector<int> cell_of(instances.size());
@@ -528,7 +552,9 @@ void GlScene::SetScene(const SceneSpec& scene) {
     c.lo = c.lo.cwiseMin(instances[i].centre_W - r);
     c.hi = c.hi.cwiseMax(instances[i].centre_W + r);
   }
+}
 
+void GlScene::UploadGeometry(const Geometry& geometry) {
   glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(geometry.vertices.size() * sizeof(Vertex)),
                geometry.vertices.data(), GL_STATIC_DRAW);
@@ -537,21 +563,22 @@ void GlScene::SetScene(const SceneSpec& scene) {
                static_cast<GLsizeiptr>(geometry.indices.size() * sizeof(std::uint32_t)),
                geometry.indices.data(), GL_STATIC_DRAW);
   glBindVertexArray(0);
+}
 
+GlScene::EffectCounts GlScene::SetEffects(const SceneSpec& scene) {
   // Fire and smoke.
   fires_ = scene.fires;
   fire_bounds_.clear();
-  std::size_t sprites = 0;
+  EffectCounts counts;
   for (const FireSpec& f : fires_) {
     double top = 0.0;
     for (const Flame& flame : f.flames) top = std::max(top, flame.height_m);
     const double reach = std::max(kGlowScale * f.radius_m, f.radius_m + (1.0 + kFlameLeap) * top);
     fire_bounds_.push_back({f.centre_m.cast<float>(), static_cast<float>(reach + 1.0)});
-    sprites += f.flames.size() + 2;
+    counts.sprites += f.flames.size() + 2;
   }
   plumes_ = scene.smoke;
   plume_bounds_.clear();
-  std::size_t puffs = 0;
   for (const SmokePlume& p : plumes_) {
     if (p.texture < 0 || p.texture >= static_cast<int>(scene.effects.smoke.size())) {
       throw std::invalid_argument("smoke plume texture " + std::to_string(p.texture) + " of " +
@@ -561,11 +588,14 @@ void GlScene::SetScene(const SceneSpec& scene) {
         p.source_m + 0.5 * Eigen::Vector3d(p.drift_m.x(), p.drift_m.y(), p.height_m);
     const double reach = 0.5 * std::hypot(p.height_m, p.drift_m.norm()) + 1.5 * p.top_radius_m;
     plume_bounds_.push_back({mid.cast<float>(), static_cast<float>(reach)});
-    puffs += static_cast<std::size_t>(std::max(p.puffs, 0));
+    counts.puffs += static_cast<std::size_t>(std::max(p.puffs, 0));
   }
-  sprites += puffs;
+  counts.sprites += counts.puffs;
   if (!fires_.empty() || !plumes_.empty()) BuildEffects(scene.effects);
+  return counts;
+}
 
+void GlScene::ReserveFrameSpace(const EffectCounts& counts) {
   // Per-frame work space, so frames allocate nothing.
   visible_.assign(meshes_.size(), {});
   std::vector<std::size_t> per_mesh(meshes_.size(), 0);
@@ -579,8 +609,8 @@ void GlScene::SetScene(const SceneSpec& scene) {
   uav_instances_.reserve(kUavHeadroom);
   scene_instances_ = instances_.size() + kUavHeadroom;
   instance_staging_.reserve(scene_instances_ * kInstanceFloats);
-  puffs_.reserve(puffs);
-  scene_sprites_ = sprites;
+  puffs_.reserve(counts.puffs);
+  scene_sprites_ = counts.sprites;
   sprite_staging_.reserve(scene_sprites_ * kSpriteFloats);
 }
 

@@ -107,6 +107,18 @@ class GlScene {
   };
 
   struct Geometry;
+  /// Sprites and smoke puffs a scene's effects draw at most: what the frame buffers reserve.
+  struct EffectCounts {
+    std::size_t sprites = 0;
+    std::size_t puffs = 0;
+  };
+  // SetScene's steps, in their order.
+  void AddGround(const SceneSpec& scene, Geometry* geometry, std::vector<Instance>* instances);
+  void AddProps(const SceneSpec& scene, Geometry* geometry, std::vector<Instance>* instances);
+  void SortIntoCells(const world::GridMap& map, const std::vector<Instance>& instances);
+  void UploadGeometry(const Geometry& geometry);
+  EffectCounts SetEffects(const SceneSpec& scene);
+  void ReserveFrameSpace(const EffectCounts& counts);
   int AddMesh(const Model& model, int material_override, Layer layer, Geometry* geometry);
   int AddMaterial(const Material& material);
   GLuint TextureOf(const Texture* texture);
