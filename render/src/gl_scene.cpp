@@ -802,7 +802,6 @@ void GlScene::DrawMeshes(const MeshUniforms& u, bool cutout, float macro_level, 
 void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
                           const Eigen::Matrix4d& view_proj, StreamBuffers& stream,
                           FrameStats* stats) {
-  const double t = snapshot.t_s;
   const Frustum frustum(view_proj);
   const Eigen::Vector3d forward = view.pose.q_WC * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d cam_right = view.pose.q_WC * Eigen::Vector3d::UnitX();
@@ -812,27 +811,33 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
   const double from_above = std::abs(forward.z());
   const Eigen::Vector3d flame_up =
       (from_above * cam_up + (1.0 - from_above) * Eigen::Vector3d::UnitZ()).normalized();
-  const auto push = [this](const Eigen::Vector3d& centre, double half_h, double half_w,
-                           double rotation, double layer, double opacity,
-                           const Eigen::Vector3f& tint) {
-    const float v[kSpriteFloats] = {static_cast<float>(centre.x()),
-                                    static_cast<float>(centre.y()),
-                                    static_cast<float>(centre.z()),
-                                    static_cast<float>(half_h),
-                                    static_cast<float>(half_w),
-                                    static_cast<float>(rotation),
-                                    static_cast<float>(layer),
-                                    static_cast<float>(opacity),
-                                    tint.x(),
-                                    tint.y(),
-                                    tint.z(),
-                                    0.0f};
-    sprite_staging_.insert(sprite_staging_.end(), v, v + kSpriteFloats);
-  };
   sprite_staging_.clear();
+  const FireSprites n = StageFires(snapshot.t_s, frustum, flame_up);
+  StageSmoke(snapshot.t_s, view, frustum);
+  if (n.embers + n.glows + n.flames + static_cast<int>(puffs_.size()) == 0) return;
+  DrawStaged(n, snapshot, view, view_proj, cam_right, cam_up, flame_up, stream, stats);
+}
 
+void GlScene::PushSprite(const Eigen::Vector3d& centre, double half_h, double half_w, double rotation,
+                         double layer, double opacity, const Eigen::Vector3f& tint) {
+  const float v[kSpriteFloats] = {static_cast<float>(centre.x()),
+                                  static_cast<float>(centre.y()),
+                                  static_cast<float>(centre.z()),
+                                  static_cast<float>(half_h),
+                                  static_cast<float>(half_w),
+                                  static_cast<float>(rotation),
+                                  static_cast<float>(layer),
+                                  static_cast<float>(opacity),
+                                  tint.x(),
+                                  tint.y(),
+                                  tint.z(),
+                                  0.0f};
+  sprite_staging_.insert(sprite_staging_.end(), v, v + kSpriteFloats);
+}
+
+GlScene::FireSprites GlScene::StageFires(double t, const Frustum& frustum, const Eigen::Vector3d& flame_up) {
   // Embers and glows: decals on the ground, turned a fixed way per fire.
-  int embers = 0, glows = 0;
+  FireSprites n;
   for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t f = 0; f < fires_.size(); ++f) {
       const FireSpec& fire = fires_[f];
@@ -842,20 +847,19 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
       const double turn = kTwoPi * world::Hash01(f + 7);
       if (pass == 0) {
         const double half = kEmberScale * fire.radius_m;
-        push(fire.centre_m + Eigen::Vector3d(0, 0, kEmberLiftM), half, half, turn, ember_layer_,
+        PushSprite(fire.centre_m + Eigen::Vector3d(0, 0, kEmberLiftM), half, half, turn, ember_layer_,
              std::min(1.0, fire.glow), Eigen::Vector3f::Ones());
-        ++embers;
+        ++n.embers;
       } else {
         const double flicker = 0.85 + 0.15 * std::sin(kTwoPi * (1.3 * t + world::Hash01(f + 11)));
         const double half = kGlowScale * fire.radius_m;
-        push(fire.centre_m + Eigen::Vector3d(0, 0, kGlowLiftM), half, half, turn, glow_layer_,
+        PushSprite(fire.centre_m + Eigen::Vector3d(0, 0, kGlowLiftM), half, half, turn, glow_layer_,
              fire.glow * flicker, Eigen::Vector3f::Ones());
-        ++glows;
+        ++n.glows;
       }
     }
   }
   // Flames: a frame of the animation each, flickering in height, standing on their base.
-  int flames = 0;
   for (std::size_t f = 0; f < fires_.size(); ++f) {
     if (fires_[f].flames.empty() ||
         !frustum.SphereVisible(fire_bounds_[f].centre_W, fire_bounds_[f].radius_m)) {
@@ -866,11 +870,16 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
           flame.height_m * (1.0 + kFlameLeap * std::sin(kTwoPi * (1.7 * t + flame.phase)));
       const double frame = std::floor(t * kFlameFps + flame.phase * flame_layers_);
       const double layer = frame - flame_layers_ * std::floor(frame / flame_layers_);
-      push(flame.base_m + 0.5 * h * flame_up, 0.5 * h, 0.5 * flame.width_m, 0.0, layer, 1.0,
+      PushSprite(flame.base_m + 0.5 * h * flame_up, 0.5 * h, 0.5 * flame.width_m, 0.0, layer, 1.0,
            Eigen::Vector3f::Ones());
-      ++flames;
+      ++n.flames;
     }
   }
+  return n;
+}
+
+void GlScene::StageSmoke(double t, const CameraView& view, const Frustum& frustum) {
+  const Eigen::Vector3d forward = view.pose.q_WC * Eigen::Vector3d::UnitZ();
   // Smoke: puffs climb from the source to the top, widening, drifting and fading; drawn back to
   // front.
   puffs_.clear();
@@ -930,9 +939,12 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
             [](const Puff& a, const Puff& b) { return a.depth_m > b.depth_m; });
   for (const Puff& puff : puffs_)
     sprite_staging_.insert(sprite_staging_.end(), puff.data.begin(), puff.data.end());
-  const int sprites = embers + glows + flames + static_cast<int>(puffs_.size());
-  if (sprites == 0) return;
+}
 
+void GlScene::DrawStaged(const FireSprites& n, const SceneSnapshot& snapshot, const CameraView& view,
+                         const Eigen::Matrix4d& view_proj, const Eigen::Vector3d& cam_right,
+                         const Eigen::Vector3d& cam_up, const Eigen::Vector3d& flame_up, StreamBuffers& stream,
+                         FrameStats* stats) {
   Upload(stream.sprites, sprite_staging_, kSpriteFloats, scene_sprites_, &stream.sprite_capacity);
 
   const SunLight sun = SunAt(snapshot.atmosphere.hour);
@@ -971,24 +983,24 @@ void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
   // One blend for both draw buffers: each output's own alpha weighs it, so the class buffer
   // (alpha 0 or 1) is kept or replaced exactly.
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  draw(embers, 0, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kFire,
+  draw(n.embers, 0, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kFire,
        kFireClassOpacity);
   glBlendFunc(GL_ONE, GL_ONE);
   // Glow and smoke leave the class buffer alone (smoke is labelled from its coverage): masking it
   // spares llvmpipe the blend there.
   glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  draw(glows, 1, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kBackground,
+  draw(n.glows, 1, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kBackground,
        kNoClass);
   glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  draw(flames, 0, cam_right, flame_up, SegClass::kFire, kFireClassOpacity);
+  draw(n.flames, 0, cam_right, flame_up, SegClass::kFire, kFireClassOpacity);
   glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   // Smoke's coverage accumulates in alpha: a' = a + (1 - a) a_dst.
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   draw(static_cast<int>(puffs_.size()), 2, cam_right, cam_up, SegClass::kBackground, kNoClass);
   glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  stats->sprites_drawn = sprites;
+  stats->sprites_drawn = n.embers + n.glows + n.flames + static_cast<int>(puffs_.size());
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
 }

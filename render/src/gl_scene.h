@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gl.h"
+#include "frustum.h"
 #include "gl_program.h"
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/render_backend.h"
@@ -129,6 +130,21 @@ class GlScene {
   void DrawMeshes(const MeshUniforms& u, bool cutout, float macro_level, FrameStats* stats);
   void DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
                    const Eigen::Matrix4d& view_proj, StreamBuffers& stream, FrameStats* stats);
+  // DrawSprites' steps: the fires' and the smoke's sprites staged on the CPU (sprite_staging_,
+  // puffs_), then drawn.
+  struct FireSprites {
+    int embers = 0;
+    int glows = 0;
+    int flames = 0;
+  };
+  void PushSprite(const Eigen::Vector3d& centre, double half_h, double half_w, double rotation,
+                  double layer, double opacity, const Eigen::Vector3f& tint);
+  FireSprites StageFires(double t, const Frustum& frustum, const Eigen::Vector3d& flame_up);
+  void StageSmoke(double t, const CameraView& view, const Frustum& frustum);
+  void DrawStaged(const FireSprites& n, const SceneSnapshot& snapshot, const CameraView& view,
+                  const Eigen::Matrix4d& view_proj, const Eigen::Vector3d& cam_right,
+                  const Eigen::Vector3d& cam_up, const Eigen::Vector3d& flame_up,
+                  StreamBuffers& stream, FrameStats* stats);
   /// Stream `index`, made on first use.
   StreamBuffers& Stream(int index);
   /// Binds `buffer` as the array buffer and uploads `data`, records of `floats` floats, into it;
