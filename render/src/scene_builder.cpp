@@ -130,6 +130,323 @@ SceneBuilder::Footprint SceneBuilder::FootprintOf(const std::string& model) cons
   return it != footprints_.end() && it->first == model ? it->second : Footprint{};
 }
 
+namespace {
+
+/// The land use's ground material: the first the catalog has of those it wants.
+std::string GroundFor(const PropCatalog& catalog, LandUse use, Rng& rng) {
+  std::vector<std::string> wanted;
+  switch (use) {
+    case LandUse::kUrban:
+      wanted = {"ground_concrete"};
+      break;
+    case LandUse::kSuburban:
+      wanted = {"ground_grass"};
+      break;
+    case LandUse::kFarmland:
+      wanted = {rng.Uniform() < 0.6 ? "ground_field" : "ground_dry_grass", "ground_grass"};
+      break;
+    case LandUse::kForest:
+      wanted = {"ground_forest_floor", "ground_grass"};
+      break;
+    case LandUse::kScrub:
+      wanted = {rng.Uniform() < 0.5 ? "ground_dirt" : "ground_dry_grass", "ground_grass"};
+      break;
+  }
+  for (const std::string& w : wanted) {
+    if (std::binary_search(catalog.ground_materials.begin(), catalog.ground_materials.end(), w))
+      return w;
+  }
+  return catalog.ground_materials.front();
+}
+
+/// Districts scattered over the map, each with a land use; a region takes its nearest one's.
+std::vector<std::pair<Eigen::Vector2d, LandUse>> PlaceDistricts(const SceneLayout& layout) {
+  const world::GridMap& map = layout.map;
+  Rng district_rng(layout.layout_seed, kDistrictStream);
+  const int districts = std::max(3, map.region_count() / 6);
+  std::vector<std::pair<Eigen::Vector2d, LandUse>> centres;
+  for (int d = 0; d < districts; ++d) {
+    const Eigen::Vector2d at(district_rng.Uniform() * map.size_m,
+                             district_rng.Uniform() * map.size_m);
+    const double u = district_rng.Uniform();
+    const LandUse use = u < 0.15   ? LandUse::kUrban
+                        : u < 0.45 ? LandUse::kSuburban
+                        : u < 0.70 ? LandUse::kFarmland
+                        : u < 0.90 ? LandUse::kForest
+                                   : LandUse::kScrub;
+    centres.emplace_back(at, use);
+  }
+  return centres;
+}
+
+LandUse NearestUse(const std::vector<std::pair<Eigen::Vector2d, LandUse>>& centres,
+                   const Eigen::Vector2d& centre) {
+  LandUse use = centres.front().second;
+  double best = std::numeric_limits<double>::max();
+  for (const auto& [at, u] : centres) {
+    if ((at - centre).squaredNorm() < best) {
+      best = (at - centre).squaredNorm();
+      use = u;
+    }
+  }
+  return use;
+}
+
+}  // namespace
+
+struct SceneBuilder::Roads {
+  std::vector<RoadLine> lines;
+  double length_m = 0.0;      ///< of one road segment, along the road
+  double half_width_m = 0.0;  ///< of the road
+  bool long_x = true;         ///< the segment model's long side is its x
+};
+
+/// One region's props by its land use: roads, crossings, buildings, plants and vehicles, each
+/// placed inside the region, off the roads and clear of what is there and of the towers' feet.
+class SceneBuilder::Furnisher {
+ public:
+  Furnisher(const SceneBuilder& builder, const SceneLayout& layout, const Roads& roads, int region,
+            Rng& rng, std::vector<PropPlacement>* props)
+      : builder_(builder),
+        catalog_(builder.catalog_),
+        roads_(roads),
+        cell_(layout.map.region_size_m()),
+        rng_(rng),
+        props_(*props) {
+    const Eigen::Vector2d centre = layout.map.RegionCentre(region);
+    lo_ = centre - Eigen::Vector2d::Constant(0.5 * cell_);
+    hi_ = centre + Eigen::Vector2d::Constant(0.5 * cell_);
+    // Only a tower within kTowerClearanceM of the region can keep a prop off its foot, and one
+    // within that and a lane of a road at its edge a vehicle: the others are left out of the
+    // checks, which give the same answers without them. Each of a city's 100 towers checked
+    // against every prop of its 10,000 regions was a fifth of building its scene.
+    for (const TowerPlacement& t : layout.towers) {
+      const Eigen::Vector2d nearest = t.base_xy_m.cwiseMax(lo_).cwiseMin(hi_);
+      if ((t.base_xy_m - nearest).norm() < kTowerClearanceM + roads_.half_width_m) {
+        near_towers_.push_back(t.base_xy_m);
+        taken_.push_back({t.base_xy_m, kTowerClearanceM});
+      }
+    }
+    for (const RoadLine& line : roads_.lines) {
+      const double c = line.along_x ? centre.y() : centre.x();
+      if (std::abs(line.offset_m - c) < 0.5 * cell_) region_roads_.push_back(line);
+    }
+  }
+
+  void Furnish(LandUse use) {
+    // Road segments end to end, stretched a little so whole segments fill the region.
+    for (const RoadLine& line : region_roads_) {
+      const int segments = std::max(1, static_cast<int>(std::lround(cell_ / roads_.length_m)));
+      const double stretch = cell_ / (segments * roads_.length_m);
+      for (int s = 0; s < segments; ++s) {
+        const double along = (line.along_x ? lo_.x() : lo_.y()) + (s + 0.5) * cell_ / segments;
+        const Eigen::Vector3d p = line.along_x ? Eigen::Vector3d(along, line.offset_m, 0.0)
+                                               : Eigen::Vector3d(line.offset_m, along, 0.0);
+        const double yaw = (line.along_x == roads_.long_x) ? 0.0 : 0.5 * kPi;
+        const Eigen::Vector3d scale =
+            roads_.long_x ? Eigen::Vector3d(stretch, 1.0, 1.0) : Eigen::Vector3d(1.0, stretch, 1.0);
+        props_.push_back({Pick(rng_, catalog_.roads), p, yaw, scale});
+      }
+    }
+    // A crossing square where an east-west and a north-south road meet in this region.
+    if (!catalog_.crossings.empty()) {
+      for (const RoadLine& a : region_roads_) {
+        for (const RoadLine& b : region_roads_) {
+          if (!a.along_x || b.along_x) continue;
+          props_.push_back({Pick(rng_, catalog_.crossings), Eigen::Vector3d(b.offset_m, a.offset_m, 0.0),
+                            0.0, Eigen::Vector3d::Ones()});
+        }
+      }
+    }
+    switch (use) {
+      case LandUse::kUrban:
+        Urban();
+        break;
+      case LandUse::kSuburban:
+        StreetHouses(0.85);
+        Scatter(catalog_.houses, region_roads_.empty() ? 14 : 6, 0.9, 1.1, 1.0);
+        Scatter(catalog_.trees, static_cast<int>(25 + rng_.Below(20)), 0.7, 1.3, 0.7);
+        Scatter(catalog_.bushes, static_cast<int>(15 + rng_.Below(20)), 0.7, 1.4, 0.8);
+        Scatter(catalog_.vehicles, static_cast<int>(2 + rng_.Below(4)), 1.0, 1.0, 1.0);
+        RoadTraffic(static_cast<int>(2 + rng_.Below(4)));
+        break;
+      case LandUse::kFarmland:
+        Farmland();
+        break;
+      case LandUse::kForest:
+        Scatter(catalog_.trees, static_cast<int>(90 + rng_.Below(50)), 0.7, 1.4, 0.45);
+        Scatter(catalog_.bushes, static_cast<int>(10 + rng_.Below(15)), 0.8, 1.5, 0.6);
+        RoadTraffic(static_cast<int>(rng_.Below(2)));
+        break;
+      case LandUse::kScrub:
+        Scatter(catalog_.trees, static_cast<int>(8 + rng_.Below(18)), 0.6, 1.1, 0.6);
+        Scatter(catalog_.bushes, static_cast<int>(20 + rng_.Below(30)), 0.6, 1.5, 0.8);
+        Scatter(catalog_.houses, static_cast<int>(rng_.Below(2)), 0.9, 1.0, 1.0);
+        Scatter(catalog_.vehicles, static_cast<int>(rng_.Below(2)), 1.0, 1.0, 1.0);
+        RoadTraffic(static_cast<int>(rng_.Below(3)));
+        break;
+    }
+  }
+
+ private:
+  bool ClearOfRoads(const Eigen::Vector2d& p, double radius) const {
+    for (const RoadLine& line : region_roads_) {
+      const double across = line.along_x ? p.y() : p.x();
+      if (std::abs(across - line.offset_m) < roads_.half_width_m + kRoadMarginM + radius) return false;
+    }
+    return true;
+  }
+
+  // Places `model` if its footprint circle (shrunk by `overlap`, 1 for none) is inside the
+  // region, off the roads and clear of what is there.
+  bool Place(const std::string& model, const Eigen::Vector2d& p, double yaw, double scale,
+             double overlap = 1.0) {
+    const Footprint f = builder_.FootprintOf(model);
+    const double radius = std::hypot(f.half_x_m, f.half_y_m) * scale * overlap;
+    if (p.x() - radius < lo_.x() || p.y() - radius < lo_.y() || p.x() + radius > hi_.x() ||
+        p.y() + radius > hi_.y() || !ClearOfRoads(p, radius)) {
+      return false;
+    }
+    for (const Taken& t : taken_) {
+      if ((t.centre - p).norm() < t.radius_m + radius) return false;
+    }
+    taken_.push_back({p, radius});
+    props_.push_back({model, Eigen::Vector3d(p.x(), p.y(), 0.0), yaw, Eigen::Vector3d::Constant(scale)});
+    return true;
+  }
+
+  Eigen::Vector2d RandomPoint() {
+    return Eigen::Vector2d(Between(rng_, lo_.x(), hi_.x()), Between(rng_, lo_.y(), hi_.y()));
+  }
+
+  // Vehicles on the roads, in either lane, facing along it.
+  void RoadTraffic(int count) {
+    if (catalog_.vehicles.empty()) return;
+    for (const RoadLine& line : region_roads_) {
+      for (int k = 0; k < count; ++k) {
+        const double along =
+            Between(rng_, line.along_x ? lo_.x() : lo_.y(), line.along_x ? hi_.x() : hi_.y());
+        const bool forward = rng_.Uniform() < 0.5;
+        const double lane = (forward ? -0.5 : 0.5) * roads_.half_width_m;
+        const Eigen::Vector3d p = line.along_x
+                                      ? Eigen::Vector3d(along, line.offset_m + lane, 0.0)
+                                      : Eigen::Vector3d(line.offset_m + lane, along, 0.0);
+        const double yaw = (line.along_x ? 0.0 : 0.5 * kPi) + (forward ? 0.0 : kPi);
+        const std::string& model = Pick(rng_, catalog_.vehicles);
+        const bool by_tower =
+            std::any_of(near_towers_.begin(), near_towers_.end(), [&](const Eigen::Vector2d& t) {
+              return (t - p.head<2>()).norm() < kTowerClearanceM;
+            });
+        if (!by_tower) props_.push_back({model, p, yaw, Eigen::Vector3d::Ones()});
+      }
+    }
+  }
+
+  void Scatter(const std::vector<std::string>& models, int count, double scale_lo, double scale_hi,
+               double overlap) {
+    if (models.empty()) return;
+    for (int k = 0; k < count; ++k) {
+      Place(Pick(rng_, models), RandomPoint(), Between(rng_, 0.0, 2.0 * kPi),
+            Between(rng_, scale_lo, scale_hi), overlap);
+    }
+  }
+
+  // Houses in rows facing the roads, both sides.
+  void StreetHouses(double fill) {
+    if (catalog_.houses.empty()) return;
+    for (const RoadLine& line : region_roads_) {
+      for (double side_sign : {-1.0, 1.0}) {
+        double along = (line.along_x ? lo_.x() : lo_.y()) + Between(rng_, 4.0, 12.0);
+        const double end = line.along_x ? hi_.x() : hi_.y();
+        while (along < end) {
+          const std::string& model = Pick(rng_, catalog_.houses);
+          const Footprint f = builder_.FootprintOf(model);
+          const double setback = roads_.half_width_m + kRoadMarginM + 5.0 + f.half_y_m;
+          const double across = line.offset_m + side_sign * setback;
+          const Eigen::Vector2d p =
+              line.along_x ? Eigen::Vector2d(along, across) : Eigen::Vector2d(across, along);
+          // The model's +y side faces the road.
+          const double yaw = (line.along_x ? 0.0 : -0.5 * kPi) + (side_sign > 0 ? kPi : 0.0);
+          if (rng_.Uniform() < fill)
+            Place(model, p, yaw + Between(rng_, -0.05, 0.05), Between(rng_, 0.9, 1.1));
+          along += 2.0 * f.half_x_m + Between(rng_, 6.0, 14.0);
+        }
+      }
+    }
+  }
+
+  void Urban() {
+    const std::vector<std::string>& buildings =
+        catalog_.blocks.empty() ? catalog_.houses : catalog_.blocks;
+    const int grid = 4;
+    for (int i = 0; i < grid * grid; ++i) {
+      const Eigen::Vector2d p =
+          lo_ + cell_ * Eigen::Vector2d((i % grid + 0.5) / grid, (i / grid + 0.5) / grid);
+      if (!buildings.empty() && rng_.Uniform() < 0.8) {
+        Place(Pick(rng_, buildings), p, 0.5 * kPi * static_cast<double>(rng_.Below(4)),
+              Between(rng_, 0.85, 1.1));
+      }
+    }
+    Scatter(catalog_.trees, 6, 0.7, 1.0, 0.6);
+    Scatter(catalog_.bushes, 8, 0.8, 1.2, 0.8);
+    Scatter(catalog_.vehicles, 6, 1.0, 1.0, 1.0);
+    RoadTraffic(static_cast<int>(3 + rng_.Below(6)));
+  }
+
+  // A farmstead of a house or two, and a line of trees along one field edge.
+  void Farmland() {
+    const Eigen::Vector2d yard = RandomPoint();
+    const int buildings = static_cast<int>(rng_.Below(3));
+    for (int k = 0; k < buildings && !catalog_.houses.empty(); ++k) {
+      Place(Pick(rng_, catalog_.houses),
+            yard + Eigen::Vector2d(Between(rng_, -15, 15), Between(rng_, -15, 15)),
+            Between(rng_, 0.0, 2.0 * kPi), 1.0);
+    }
+    if (!catalog_.vehicles.empty() && rng_.Uniform() < 0.5) {
+      Place(Pick(rng_, catalog_.vehicles),
+            yard + Eigen::Vector2d(Between(rng_, -20, 20), Between(rng_, -20, 20)),
+            Between(rng_, 0.0, 2.0 * kPi), 1.0);
+    }
+    if (!catalog_.trees.empty()) {
+      const bool along_x = rng_.Uniform() < 0.5;
+      const double at = Between(rng_, 8.0, cell_ - 8.0);
+      for (double s = 5.0; s < cell_ - 5.0; s += Between(rng_, 5.0, 8.0)) {
+        const Eigen::Vector2d p =
+            lo_ + (along_x ? Eigen::Vector2d(s, at) : Eigen::Vector2d(at, s));
+        Place(Pick(rng_, catalog_.trees), p, Between(rng_, 0.0, 2.0 * kPi),
+              Between(rng_, 0.8, 1.2), 0.4);
+      }
+    }
+    RoadTraffic(static_cast<int>(rng_.Below(3)));
+  }
+
+  const SceneBuilder& builder_;
+  const PropCatalog& catalog_;
+  const Roads& roads_;
+  const double cell_;
+  Rng& rng_;
+  std::vector<PropPlacement>& props_;
+  Eigen::Vector2d lo_, hi_;
+  std::vector<Taken> taken_;
+  std::vector<Eigen::Vector2d> near_towers_;
+  std::vector<RoadLine> region_roads_;
+};
+
+SceneBuilder::Roads SceneBuilder::LayOutRoads(const world::GridMap& map) const {
+  // Straight lines along every third row and column of regions, through the centres.
+  Roads roads;
+  if (catalog_.roads.empty()) return roads;
+  const Footprint f = FootprintOf(catalog_.roads.front());
+  roads.long_x = f.half_x_m >= f.half_y_m;
+  roads.length_m = 2.0 * std::max(f.half_x_m, f.half_y_m);
+  roads.half_width_m = std::min(f.half_x_m, f.half_y_m);
+  for (int k = 1; k < map.regions_per_side; k += kRoadEvery) {
+    roads.lines.push_back({true, (k + 0.5) * map.region_size_m()});
+    roads.lines.push_back({false, (k + 0.5) * map.region_size_m()});
+  }
+  return roads;
+}
+
 SceneSpec SceneBuilder::Build(const SceneLayout& layout) const {
   const world::GridMap& map = layout.map;
   if (map.size_m <= 0.0 || map.regions_per_side <= 0) {
@@ -147,279 +464,18 @@ SceneSpec SceneBuilder::Build(const SceneLayout& layout) const {
   spec.towers = layout.towers;
   spec.effects = catalog_.effects;
   spec.ground_macro = catalog_.ground_macro;
-  const double cell = map.region_size_m();
-  const int side = map.regions_per_side;
-
   // Land use: districts scattered over the map, each region taking its nearest district's use,
   // so towns, fields and forests come in patches larger than a region.
-  Rng district_rng(layout.layout_seed, kDistrictStream);
-  const int districts = std::max(3, map.region_count() / 6);
-  std::vector<std::pair<Eigen::Vector2d, LandUse>> centres;
-  for (int d = 0; d < districts; ++d) {
-    const Eigen::Vector2d at(district_rng.Uniform() * map.size_m,
-                             district_rng.Uniform() * map.size_m);
-    const double u = district_rng.Uniform();
-    const LandUse use = u < 0.15   ? LandUse::kUrban
-                        : u < 0.45 ? LandUse::kSuburban
-                        : u < 0.70 ? LandUse::kFarmland
-                        : u < 0.90 ? LandUse::kForest
-                                   : LandUse::kScrub;
-    centres.emplace_back(at, use);
-  }
-  const auto ground_for = [&](LandUse use, Rng& rng) {
-    std::vector<std::string> wanted;
-    switch (use) {
-      case LandUse::kUrban:
-        wanted = {"ground_concrete"};
-        break;
-      case LandUse::kSuburban:
-        wanted = {"ground_grass"};
-        break;
-      case LandUse::kFarmland:
-        wanted = {rng.Uniform() < 0.6 ? "ground_field" : "ground_dry_grass", "ground_grass"};
-        break;
-      case LandUse::kForest:
-        wanted = {"ground_forest_floor", "ground_grass"};
-        break;
-      case LandUse::kScrub:
-        wanted = {rng.Uniform() < 0.5 ? "ground_dirt" : "ground_dry_grass", "ground_grass"};
-        break;
-    }
-    for (const std::string& w : wanted) {
-      if (std::binary_search(catalog_.ground_materials.begin(), catalog_.ground_materials.end(), w))
-        return w;
-    }
-    return catalog_.ground_materials.front();
-  };
-
-  // Roads: straight lines along every third row and column of regions, through the centres.
-  std::vector<RoadLine> roads;
-  double road_length_m = 0.0, road_half_width_m = 0.0;
-  bool road_long_x = true;
-  if (!catalog_.roads.empty()) {
-    const Footprint f = FootprintOf(catalog_.roads.front());
-    road_long_x = f.half_x_m >= f.half_y_m;
-    road_length_m = 2.0 * std::max(f.half_x_m, f.half_y_m);
-    road_half_width_m = std::min(f.half_x_m, f.half_y_m);
-    for (int k = 1; k < side; k += kRoadEvery) {
-      roads.push_back({true, (k + 0.5) * cell});
-      roads.push_back({false, (k + 0.5) * cell});
-    }
-  }
-
+  const auto districts = PlaceDistricts(layout);
+  const Roads roads = LayOutRoads(map);
   spec.regions.resize(map.region_count());
   for (int r = 0; r < map.region_count(); ++r) {
-    const Eigen::Vector2d centre = map.RegionCentre(r);
-    const Eigen::Vector2d lo = centre - Eigen::Vector2d::Constant(0.5 * cell);
-    const Eigen::Vector2d hi = centre + Eigen::Vector2d::Constant(0.5 * cell);
     Rng rng(layout.layout_seed, kRegionLayoutStream + static_cast<std::uint64_t>(r));
-    LandUse use = centres.front().second;
-    double best = std::numeric_limits<double>::max();
-    for (const auto& [at, u] : centres) {
-      if ((at - centre).squaredNorm() < best) {
-        best = (at - centre).squaredNorm();
-        use = u;
-      }
-    }
-    spec.regions[r].ground_material = ground_for(use, rng);
+    const LandUse use = NearestUse(districts, map.RegionCentre(r));
+    spec.regions[r].ground_material = GroundFor(catalog_, use, rng);
     spec.regions[r].state = layout.states[r];
-
-    // Only a tower within kTowerClearanceM of the region can keep a prop off its foot, and one
-    // within that and a lane of a road at its edge a vehicle: the others are left out of the
-    // checks, which give the same answers without them. Each of a city's 100 towers checked
-    // against every prop of its 10,000 regions was a fifth of building its scene.
-    std::vector<Taken> taken;
-    std::vector<Eigen::Vector2d> near_towers;
-    for (const TowerPlacement& t : layout.towers) {
-      const Eigen::Vector2d nearest = t.base_xy_m.cwiseMax(lo).cwiseMin(hi);
-      if ((t.base_xy_m - nearest).norm() < kTowerClearanceM + road_half_width_m) {
-        near_towers.push_back(t.base_xy_m);
-        taken.push_back({t.base_xy_m, kTowerClearanceM});
-      }
-    }
-    std::vector<RoadLine> region_roads;
-    for (const RoadLine& line : roads) {
-      const double c = line.along_x ? centre.y() : centre.x();
-      if (std::abs(line.offset_m - c) < 0.5 * cell) region_roads.push_back(line);
-    }
-    const auto clear_of_roads = [&](const Eigen::Vector2d& p, double radius) {
-      for (const RoadLine& line : region_roads) {
-        const double across = line.along_x ? p.y() : p.x();
-        if (std::abs(across - line.offset_m) < road_half_width_m + kRoadMarginM + radius)
-          return false;
-      }
-      return true;
-    };
-    // Places `model` if its footprint circle (shrunk by `overlap`, 1 for none) is inside the
-    // region, off the roads and clear of what is there.
-    const auto place = [&](const std::string& model, const Eigen::Vector2d& p, double yaw,
-                           double scale, double overlap = 1.0) {
-      const Footprint f = FootprintOf(model);
-      const double radius = std::hypot(f.half_x_m, f.half_y_m) * scale * overlap;
-      if (p.x() - radius < lo.x() || p.y() - radius < lo.y() || p.x() + radius > hi.x() ||
-          p.y() + radius > hi.y() || !clear_of_roads(p, radius)) {
-        return false;
-      }
-      for (const Taken& t : taken) {
-        if ((t.centre - p).norm() < t.radius_m + radius) return false;
-      }
-      taken.push_back({p, radius});
-      spec.props.push_back(
-          {model, Eigen::Vector3d(p.x(), p.y(), 0.0), yaw, Eigen::Vector3d::Constant(scale)});
-      return true;
-    };
-    const auto random_point = [&]() {
-      return Eigen::Vector2d(Between(rng, lo.x(), hi.x()), Between(rng, lo.y(), hi.y()));
-    };
-
-    // Road segments end to end, stretched a little so whole segments fill the region.
-    for (const RoadLine& line : region_roads) {
-      const int segments = std::max(1, static_cast<int>(std::lround(cell / road_length_m)));
-      const double stretch = cell / (segments * road_length_m);
-      for (int s = 0; s < segments; ++s) {
-        const double along = (line.along_x ? lo.x() : lo.y()) + (s + 0.5) * cell / segments;
-        const Eigen::Vector3d p = line.along_x ? Eigen::Vector3d(along, line.offset_m, 0.0)
-                                               : Eigen::Vector3d(line.offset_m, along, 0.0);
-        const double yaw = (line.along_x == road_long_x) ? 0.0 : 0.5 * kPi;
-        const Eigen::Vector3d scale =
-            road_long_x ? Eigen::Vector3d(stretch, 1.0, 1.0) : Eigen::Vector3d(1.0, stretch, 1.0);
-        spec.props.push_back({Pick(rng, catalog_.roads), p, yaw, scale});
-      }
-    }
-    // A crossing square where an east-west and a north-south road meet in this region.
-    if (!catalog_.crossings.empty()) {
-      for (const RoadLine& a : region_roads) {
-        for (const RoadLine& b : region_roads) {
-          if (!a.along_x || b.along_x) continue;
-          spec.props.push_back({Pick(rng, catalog_.crossings),
-                                Eigen::Vector3d(b.offset_m, a.offset_m, 0.0), 0.0,
-                                Eigen::Vector3d::Ones()});
-        }
-      }
-    }
-    // Vehicles on the roads, in either lane, facing along it.
-    const auto road_traffic = [&](int count) {
-      if (catalog_.vehicles.empty()) return;
-      for (const RoadLine& line : region_roads) {
-        for (int k = 0; k < count; ++k) {
-          const double along =
-              Between(rng, line.along_x ? lo.x() : lo.y(), line.along_x ? hi.x() : hi.y());
-          const bool forward = rng.Uniform() < 0.5;
-          const double lane = (forward ? -0.5 : 0.5) * road_half_width_m;
-          const Eigen::Vector3d p = line.along_x
-                                        ? Eigen::Vector3d(along, line.offset_m + lane, 0.0)
-                                        : Eigen::Vector3d(line.offset_m + lane, along, 0.0);
-          const double yaw = (line.along_x ? 0.0 : 0.5 * kPi) + (forward ? 0.0 : kPi);
-          const std::string& model = Pick(rng, catalog_.vehicles);
-          const bool by_tower =
-              std::any_of(near_towers.begin(), near_towers.end(), [&](const Eigen::Vector2d& t) {
-                return (t - p.head<2>()).norm() < kTowerClearanceM;
-              });
-          if (!by_tower) spec.props.push_back({model, p, yaw, Eigen::Vector3d::Ones()});
-        }
-      }
-    };
-    const auto scatter = [&](const std::vector<std::string>& models, int count, double scale_lo,
-                             double scale_hi, double overlap) {
-      if (models.empty()) return;
-      for (int k = 0; k < count; ++k) {
-        place(Pick(rng, models), random_point(), Between(rng, 0.0, 2.0 * kPi),
-              Between(rng, scale_lo, scale_hi), overlap);
-      }
-    };
-    // Houses in rows facing the roads, both sides.
-    const auto street_houses = [&](double fill) {
-      if (catalog_.houses.empty()) return;
-      for (const RoadLine& line : region_roads) {
-        for (double side_sign : {-1.0, 1.0}) {
-          double along = (line.along_x ? lo.x() : lo.y()) + Between(rng, 4.0, 12.0);
-          const double end = line.along_x ? hi.x() : hi.y();
-          while (along < end) {
-            const std::string& model = Pick(rng, catalog_.houses);
-            const Footprint f = FootprintOf(model);
-            const double setback = road_half_width_m + kRoadMarginM + 5.0 + f.half_y_m;
-            const double across = line.offset_m + side_sign * setback;
-            const Eigen::Vector2d p =
-                line.along_x ? Eigen::Vector2d(along, across) : Eigen::Vector2d(across, along);
-            // The model's +y side faces the road.
-            const double yaw = (line.along_x ? 0.0 : -0.5 * kPi) + (side_sign > 0 ? kPi : 0.0);
-            if (rng.Uniform() < fill)
-              place(model, p, yaw + Between(rng, -0.05, 0.05), Between(rng, 0.9, 1.1));
-            along += 2.0 * f.half_x_m + Between(rng, 6.0, 14.0);
-          }
-        }
-      }
-    };
-
-    switch (use) {
-      case LandUse::kUrban: {
-        const std::vector<std::string>& buildings =
-            catalog_.blocks.empty() ? catalog_.houses : catalog_.blocks;
-        const int grid = 4;
-        for (int i = 0; i < grid * grid; ++i) {
-          const Eigen::Vector2d p =
-              lo + cell * Eigen::Vector2d((i % grid + 0.5) / grid, (i / grid + 0.5) / grid);
-          if (!buildings.empty() && rng.Uniform() < 0.8) {
-            place(Pick(rng, buildings), p, 0.5 * kPi * static_cast<double>(rng.Below(4)),
-                  Between(rng, 0.85, 1.1));
-          }
-        }
-        scatter(catalog_.trees, 6, 0.7, 1.0, 0.6);
-        scatter(catalog_.bushes, 8, 0.8, 1.2, 0.8);
-        scatter(catalog_.vehicles, 6, 1.0, 1.0, 1.0);
-        road_traffic(static_cast<int>(3 + rng.Below(6)));
-        break;
-      }
-      case LandUse::kSuburban:
-        street_houses(0.85);
-        scatter(catalog_.houses, region_roads.empty() ? 14 : 6, 0.9, 1.1, 1.0);
-        scatter(catalog_.trees, static_cast<int>(25 + rng.Below(20)), 0.7, 1.3, 0.7);
-        scatter(catalog_.bushes, static_cast<int>(15 + rng.Below(20)), 0.7, 1.4, 0.8);
-        scatter(catalog_.vehicles, static_cast<int>(2 + rng.Below(4)), 1.0, 1.0, 1.0);
-        road_traffic(static_cast<int>(2 + rng.Below(4)));
-        break;
-      case LandUse::kFarmland: {
-        // A farmstead of a house or two, and a line of trees along one field edge.
-        const Eigen::Vector2d yard = random_point();
-        const int buildings = static_cast<int>(rng.Below(3));
-        for (int k = 0; k < buildings && !catalog_.houses.empty(); ++k) {
-          place(Pick(rng, catalog_.houses),
-                yard + Eigen::Vector2d(Between(rng, -15, 15), Between(rng, -15, 15)),
-                Between(rng, 0.0, 2.0 * kPi), 1.0);
-        }
-        if (!catalog_.vehicles.empty() && rng.Uniform() < 0.5) {
-          place(Pick(rng, catalog_.vehicles),
-                yard + Eigen::Vector2d(Between(rng, -20, 20), Between(rng, -20, 20)),
-                Between(rng, 0.0, 2.0 * kPi), 1.0);
-        }
-        if (!catalog_.trees.empty()) {
-          const bool along_x = rng.Uniform() < 0.5;
-          const double at = Between(rng, 8.0, cell - 8.0);
-          for (double s = 5.0; s < cell - 5.0; s += Between(rng, 5.0, 8.0)) {
-            const Eigen::Vector2d p =
-                lo + (along_x ? Eigen::Vector2d(s, at) : Eigen::Vector2d(at, s));
-            place(Pick(rng, catalog_.trees), p, Between(rng, 0.0, 2.0 * kPi),
-                  Between(rng, 0.8, 1.2), 0.4);
-          }
-        }
-        road_traffic(static_cast<int>(rng.Below(3)));
-        break;
-      }
-      case LandUse::kForest:
-        scatter(catalog_.trees, static_cast<int>(90 + rng.Below(50)), 0.7, 1.4, 0.45);
-        scatter(catalog_.bushes, static_cast<int>(10 + rng.Below(15)), 0.8, 1.5, 0.6);
-        road_traffic(static_cast<int>(rng.Below(2)));
-        break;
-      case LandUse::kScrub:
-        scatter(catalog_.trees, static_cast<int>(8 + rng.Below(18)), 0.6, 1.1, 0.6);
-        scatter(catalog_.bushes, static_cast<int>(20 + rng.Below(30)), 0.6, 1.5, 0.8);
-        scatter(catalog_.houses, static_cast<int>(rng.Below(2)), 0.9, 1.0, 1.0);
-        scatter(catalog_.vehicles, static_cast<int>(rng.Below(2)), 1.0, 1.0, 1.0);
-        road_traffic(static_cast<int>(rng.Below(3)));
-        break;
-    }
+    Furnisher(*this, layout, roads, r, rng, &spec.props).Furnish(use);
   }
-
   AddFiresAndSmoke(layout, &spec);
   return spec;
 }

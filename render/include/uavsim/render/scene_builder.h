@@ -61,6 +61,11 @@ class SceneBuilder {
   };
 
   Footprint FootprintOf(const std::string& model) const;
+  /// The road network over the map, and its segments' size (scene_builder.cpp).
+  struct Roads;
+  Roads LayOutRoads(const world::GridMap& map) const;
+  /// Lays out one region's props (scene_builder.cpp).
+  class Furnisher;
   /// Fires and smoke where the states say, placed by the event seed.
   void AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene) const;
 
