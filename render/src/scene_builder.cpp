@@ -480,132 +480,166 @@ SceneSpec SceneBuilder::Build(const SceneLayout& layout) const {
   return spec;
 }
 
+/// The wind of one epoch's scene: which way plumes drift, and how far per metre of rise.
+struct SceneBuilder::Wind {
+  Eigen::Vector2d downwind;
+  double lean;  ///< horizontal drift per metre of rise
+};
+
+/// One burning or smoking region's fires and plumes, drawn from its own stream of the event seed.
+class SceneBuilder::RegionEffects {
+ public:
+  RegionEffects(const SceneBuilder& builder, const SceneLayout& layout, const Wind& wind, int region,
+                SceneSpec* spec)
+      : catalog_(builder.catalog_),
+        wind_(wind),
+        cell_(layout.map.region_size_m()),
+        lo_(layout.map.RegionCentre(region) - Eigen::Vector2d::Constant(0.5 * cell_)),
+        rng_(layout.event_seed, kRegionEventStream + static_cast<std::uint64_t>(region)),
+        spec_(*spec) {}
+
+  void Fires() {
+    const double u = rng_.Uniform();
+    const int clusters = u < 0.45 ? 1 : u < 0.75 ? 2 : u < 0.92 ? 3 : 4;
+    for (int c = 0; c < clusters; ++c) {
+      FireSpec fire;
+      // From spot fires to fronts: radius 5 m to 25 m, more often small. Under 5 m a fire is a
+      // couple of pixels of a 64 px frame from 100 m and can no longer be told from a red roof.
+      fire.radius_m = 5.0 + 20.0 * std::pow(rng_.Uniform(), 1.3);
+      const Eigen::Vector2d at = Spot(fire.radius_m);
+      fire.centre_m = Eigen::Vector3d(at.x(), at.y(), 0.0);
+      fire.glow = Between(rng_, 1.0, 1.5);
+      // A flame per 3 m^2 of burning ground, within limits that keep a fire's cost bounded.
+      const int flames =
+          std::clamp(static_cast<int>(kPi * fire.radius_m * fire.radius_m / 3.0), 8, 160);
+      double mean_height = 0.0;
+      for (int k = 0; k < flames; ++k) {
+        Flame flame;
+        const double a = Between(rng_, 0.0, 2.0 * kPi),
+                     d = 0.9 * fire.radius_m * std::sqrt(rng_.Uniform());
+        flame.base_m = fire.centre_m + Eigen::Vector3d(d * std::cos(a), d * std::sin(a), 0.0);
+        // Bigger fires burn taller: about 3.5 m for a 5 m fire, 6.5 m for a 25 m one.
+        flame.height_m = (1.5 + 0.5 * std::pow(fire.radius_m, 0.7)) * Between(rng_, 0.7, 1.4);
+        flame.width_m = flame.height_m * Between(rng_, 0.5, 0.8);
+        flame.phase = rng_.Uniform();
+        mean_height += flame.height_m / flames;
+        fire.flames.push_back(flame);
+      }
+      // Smoke over most fires, thin where it leaves the flames and carried off wind_.downwind, so a
+      // camera above still sees the fire.
+      if (rng_.Uniform() < 0.85) {
+        Plume(fire.centre_m + Eigen::Vector3d(0, 0, 1.5 * mean_height),
+              std::max(2.0, 0.5 * fire.radius_m), Between(rng_, 20.0, 45.0),
+              SmokeTexture({"smoke_dark", "smoke_brown", "smoke_grey"}), Between(rng_, 0.6, 0.9),
+              wind_.lean + 0.3, 0.35);
+      }
+      spec_.fires.push_back(std::move(fire));
+    }
+  }
+
+  void Smoke() {
+    // Columns of smoke from smouldering spots, and low trails of it drifting over the ground.
+    const int columns = 2 + static_cast<int>(rng_.Below(3));
+    const int trails = static_cast<int>(rng_.Below(3));
+    for (int k = 0; k < columns + trails; ++k) {
+      const bool trail = k >= columns;
+      const double base_radius = Between(rng_, 6.0, 14.0);
+      const Eigen::Vector2d at = Spot(base_radius);
+      // Smouldering ground under some columns: scorched, no flames, no glow.
+      if (!trail && rng_.Uniform() < 0.5) {
+        FireSpec embers;
+        embers.centre_m = Eigen::Vector3d(at.x(), at.y(), 0.0);
+        embers.radius_m = base_radius;
+        embers.glow = 0.0;
+        spec_.fires.push_back(embers);
+      }
+      const int texture =
+          SmokeTexture({"smoke_white", "smoke_grey", "smoke_brown", "smoke_dark"});
+      if (trail) {
+        // A trail rises 6 to 15 m while it drifts 4 to 8 times as far.
+        Plume(Eigen::Vector3d(at.x(), at.y(), 0.5), base_radius, Between(rng_, 6.0, 15.0), texture,
+              Between(rng_, 0.75, 1.0), Between(rng_, 4.0, 8.0), 0.1);
+      } else {
+        Plume(Eigen::Vector3d(at.x(), at.y(), 0.5), base_radius, Between(rng_, 20.0, 50.0),
+              texture, Between(rng_, 0.85, 1.0), wind_.lean, 0.08);
+      }
+    }
+  }
+
+ private:
+  // A spot in the region `margin` in from its sides; now and then hard against one side, so
+  // some fires and plumes sit at the edge of a frame centred on the region.
+  Eigen::Vector2d Spot(double margin) {
+    Eigen::Vector2d p(Between(rng_, margin, cell_ - margin), Between(rng_, margin, cell_ - margin));
+    if (rng_.Uniform() < 0.3) {
+      const int axis = static_cast<int>(rng_.Below(2));
+      p[axis] = rng_.Uniform() < 0.5 ? Between(rng_, 0.0, 6.0) : cell_ - Between(rng_, 0.0, 6.0);
+    }
+    return Eigen::Vector2d(lo_ + p);
+  }
+
+  // A puff texture among those whose material is one of `wanted` (any, if none is).
+  int SmokeTexture(std::initializer_list<std::string_view> wanted) {
+    std::vector<int> choices;
+    for (std::size_t k = 0; k < catalog_.smoke_materials.size(); ++k) {
+      for (std::string_view w : wanted) {
+        if (catalog_.smoke_materials[k] == w) choices.push_back(static_cast<int>(k));
+      }
+    }
+    if (choices.empty()) {
+      return catalog_.smoke_materials.empty()
+                 ? 0
+                 : static_cast<int>(rng_.Below(catalog_.smoke_materials.size()));
+    }
+    return Pick(rng_, choices);
+  }
+
+  void Plume(const Eigen::Vector3d& source, double base_radius, double height, int texture, double opacity,
+             double drift_per_m, double fade_in) {
+    SmokePlume p;
+    p.fade_in = fade_in;
+    p.source_m = source;
+    p.base_radius_m = base_radius;
+    p.top_radius_m = 2.0 * base_radius + Between(rng_, 6.0, 14.0);
+    p.height_m = height;
+    p.drift_m = wind_.downwind * (drift_per_m * height);
+    p.texture = texture;
+    // Tinted within 8% of the texture's colour, so no two plumes are quite the same grey.
+    p.tint = Eigen::Vector3f(static_cast<float>(Between(rng_, 0.92, 1.08)),
+                             static_cast<float>(Between(rng_, 0.92, 1.08)),
+                             static_cast<float>(Between(rng_, 0.92, 1.08)));
+    p.opacity = opacity;
+    // Enough puffs that they overlap into one dense plume (a lone puff of the white texture
+    // covers at most 55 %); every puff costs its area in fill.
+    p.puffs = static_cast<int>(14 + std::min(16.0, base_radius));
+    p.rise_mps = Between(rng_, 1.0, 3.0);
+    p.phase = rng_.Uniform();
+    spec_.smoke.push_back(p);
+  }
+
+  const PropCatalog& catalog_;
+  const Wind& wind_;
+  const double cell_;
+  const Eigen::Vector2d lo_;
+  Rng rng_;
+  SceneSpec& spec_;
+};
+
 void SceneBuilder::AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene) const {
-  SceneSpec& spec = *scene;
-  const world::GridMap& map = layout.map;
-  const double cell = map.region_size_m();
   Rng wind_rng(layout.event_seed, kWindStream);
   const double wind_dir = Between(wind_rng, 0.0, 2.0 * kPi);
   // Horizontal drift of a plume per metre of rise: a light breeze bends it by 15 deg, a fresh one
   // by 45 deg.
   const double lean = std::tan(Between(wind_rng, 15.0, 45.0) * kPi / 180.0);
-  const Eigen::Vector2d downwind(std::cos(wind_dir), std::sin(wind_dir));
-  for (int r = 0; r < map.region_count(); ++r) {
+  const Wind wind{Eigen::Vector2d(std::cos(wind_dir), std::sin(wind_dir)), lean};
+  for (int r = 0; r < layout.map.region_count(); ++r) {
     const RegionState state = layout.states[r];
     if (state == RegionState::kDefault) continue;
-    Rng rng(layout.event_seed, kRegionEventStream + static_cast<std::uint64_t>(r));
-    const Eigen::Vector2d lo = map.RegionCentre(r) - Eigen::Vector2d::Constant(0.5 * cell);
-    // A spot in the region `margin` in from its sides; now and then hard against one side, so
-    // some fires and plumes sit at the edge of a frame centred on the region.
-    const auto spot = [&](double margin) {
-      Eigen::Vector2d p(Between(rng, margin, cell - margin), Between(rng, margin, cell - margin));
-      if (rng.Uniform() < 0.3) {
-        const int axis = static_cast<int>(rng.Below(2));
-        p[axis] = rng.Uniform() < 0.5 ? Between(rng, 0.0, 6.0) : cell - Between(rng, 0.0, 6.0);
-      }
-      return Eigen::Vector2d(lo + p);
-    };
-    // A puff texture among those whose material is one of `wanted` (any, if none is).
-    const auto smoke_texture = [&](std::initializer_list<std::string_view> wanted) {
-      std::vector<int> choices;
-      for (std::size_t k = 0; k < catalog_.smoke_materials.size(); ++k) {
-        for (std::string_view w : wanted) {
-          if (catalog_.smoke_materials[k] == w) choices.push_back(static_cast<int>(k));
-        }
-      }
-      if (choices.empty()) {
-        return catalog_.smoke_materials.empty()
-                   ? 0
-                   : static_cast<int>(rng.Below(catalog_.smoke_materials.size()));
-      }
-      return Pick(rng, choices);
-    };
-    const auto plume = [&](const Eigen::Vector3d& source, double base_radius, double height,
-                           int texture, double opacity, double drift_per_m, double fade_in) {
-      SmokePlume p;
-      p.fade_in = fade_in;
-      p.source_m = source;
-      p.base_radius_m = base_radius;
-      p.top_radius_m = 2.0 * base_radius + Between(rng, 6.0, 14.0);
-      p.height_m = height;
-      p.drift_m = downwind * (drift_per_m * height);
-      p.texture = texture;
-      // Tinted within 8% of the texture's colour, so no two plumes are quite the same grey.
-      p.tint = Eigen::Vector3f(static_cast<float>(Between(rng, 0.92, 1.08)),
-                               static_cast<float>(Between(rng, 0.92, 1.08)),
-                               static_cast<float>(Between(rng, 0.92, 1.08)));
-      p.opacity = opacity;
-      // Enough puffs that they overlap into one dense plume (a lone puff of the white texture
-      // covers at most 55 %); every puff costs its area in fill.
-      p.puffs = static_cast<int>(14 + std::min(16.0, base_radius));
-      p.rise_mps = Between(rng, 1.0, 3.0);
-      p.phase = rng.Uniform();
-      spec.smoke.push_back(p);
-    };
+    RegionEffects effects(*this, layout, wind, r, scene);
     if (state == RegionState::kFire) {
-      const double u = rng.Uniform();
-      const int clusters = u < 0.45 ? 1 : u < 0.75 ? 2 : u < 0.92 ? 3 : 4;
-      for (int c = 0; c < clusters; ++c) {
-        FireSpec fire;
-        // From spot fires to fronts: radius 5 m to 25 m, more often small. Under 5 m a fire is a
-        // couple of pixels of a 64 px frame from 100 m and can no longer be told from a red roof.
-        fire.radius_m = 5.0 + 20.0 * std::pow(rng.Uniform(), 1.3);
-        const Eigen::Vector2d at = spot(fire.radius_m);
-        fire.centre_m = Eigen::Vector3d(at.x(), at.y(), 0.0);
-        fire.glow = Between(rng, 1.0, 1.5);
-        // A flame per 3 m^2 of burning ground, within limits that keep a fire's cost bounded.
-        const int flames =
-            std::clamp(static_cast<int>(kPi * fire.radius_m * fire.radius_m / 3.0), 8, 160);
-        double mean_height = 0.0;
-        for (int k = 0; k < flames; ++k) {
-          Flame flame;
-          const double a = Between(rng, 0.0, 2.0 * kPi),
-                       d = 0.9 * fire.radius_m * std::sqrt(rng.Uniform());
-          flame.base_m = fire.centre_m + Eigen::Vector3d(d * std::cos(a), d * std::sin(a), 0.0);
-          // Bigger fires burn taller: about 3.5 m for a 5 m fire, 6.5 m for a 25 m one.
-          flame.height_m = (1.5 + 0.5 * std::pow(fire.radius_m, 0.7)) * Between(rng, 0.7, 1.4);
-          flame.width_m = flame.height_m * Between(rng, 0.5, 0.8);
-          flame.phase = rng.Uniform();
-          mean_height += flame.height_m / flames;
-          fire.flames.push_back(flame);
-        }
-        // Smoke over most fires, thin where it leaves the flames and carried off downwind, so a
-        // camera above still sees the fire.
-        if (rng.Uniform() < 0.85) {
-          plume(fire.centre_m + Eigen::Vector3d(0, 0, 1.5 * mean_height),
-                std::max(2.0, 0.5 * fire.radius_m), Between(rng, 20.0, 45.0),
-                smoke_texture({"smoke_dark", "smoke_brown", "smoke_grey"}), Between(rng, 0.6, 0.9),
-                lean + 0.3, 0.35);
-        }
-        spec.fires.push_back(std::move(fire));
-      }
+      effects.Fires();
     } else {
-      // Columns of smoke from smouldering spots, and low trails of it drifting over the ground.
-      const int columns = 2 + static_cast<int>(rng.Below(3));
-      const int trails = static_cast<int>(rng.Below(3));
-      for (int k = 0; k < columns + trails; ++k) {
-        const bool trail = k >= columns;
-        const double base_radius = Between(rng, 6.0, 14.0);
-        const Eigen::Vector2d at = spot(base_radius);
-        // Smouldering ground under some columns: scorched, no flames, no glow.
-        if (!trail && rng.Uniform() < 0.5) {
-          FireSpec embers;
-          embers.centre_m = Eigen::Vector3d(at.x(), at.y(), 0.0);
-          embers.radius_m = base_radius;
-          embers.glow = 0.0;
-          spec.fires.push_back(embers);
-        }
-        const int texture =
-            smoke_texture({"smoke_white", "smoke_grey", "smoke_brown", "smoke_dark"});
-        if (trail) {
-          // A trail rises 6 to 15 m while it drifts 4 to 8 times as far.
-          plume(Eigen::Vector3d(at.x(), at.y(), 0.5), base_radius, Between(rng, 6.0, 15.0), texture,
-                Between(rng, 0.75, 1.0), Between(rng, 4.0, 8.0), 0.1);
-        } else {
-          plume(Eigen::Vector3d(at.x(), at.y(), 0.5), base_radius, Between(rng, 20.0, 50.0),
-                texture, Between(rng, 0.85, 1.0), lean, 0.08);
-        }
-      }
+      effects.Smoke();
     }
   }
 }

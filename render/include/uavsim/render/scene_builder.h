@@ -66,6 +66,9 @@ class SceneBuilder {
   Roads LayOutRoads(const world::GridMap& map) const;
   /// Lays out one region's props (scene_builder.cpp).
   class Furnisher;
+  /// One epoch's wind, and one region's fires and smoke (scene_builder.cpp).
+  struct Wind;
+  class RegionEffects;
   /// Fires and smoke where the states say, placed by the event seed.
   void AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene) const;
 
