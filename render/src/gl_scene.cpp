@@ -657,7 +657,32 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int st
   StreamBuffers& buffers = Stream(stream);
   const Eigen::Matrix4d view_proj = ProjectionMatrix(view.spec) * ViewMatrix(view.pose);
   const Frustum frustum(view_proj);
+  CullInstances(view, frustum, stats);
+  CullUavs(snapshot, view, frustum, stats);
+  StageInstances();
+  Upload(buffers.instances, instance_staging_, kInstanceFloats, scene_instances_,
+         &buffers.instance_capacity);
+  SetMeshUniforms(snapshot, view, view_proj);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  // The assets wind counter-clockwise seen from outside and close their volumes.
+  glEnable(GL_CULL_FACE);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, macro_texture_);
+  glBindVertexArray(mesh_vao_);
+  const float macro_level = macro_texture_ == white_texture_ ? -1.0f
+                            : view.spec.coarse_ground        ? kCoarseMacroLevel
+                                                             : kMacroLevel;
+  DrawMeshes(mesh_uniforms_, false, macro_level, stats);
+  DrawMeshes(cutout_uniforms_, true, macro_level, stats);
+  glDisable(GL_CULL_FACE);
+  DrawSprites(snapshot, view, view_proj, buffers, stats);
+  glBindVertexArray(0);
+}
 
+void GlScene::CullInstances(const CameraView& view, const Frustum& frustum, FrameStats* stats) {
   // Cull: whole regions first, then each instance's bounding sphere; pick each visible
   // instance's level of detail from its size on screen.
   for (std::vector<int>& v : visible_) v.clear();
@@ -687,6 +712,10 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int st
       }
     }
   }
+}
+
+void GlScene::CullUavs(const SceneSnapshot& snapshot, const CameraView& view, const Frustum& frustum,
+                       FrameStats* stats) {
   uav_instances_.clear();
   if (!snapshot.uavs.empty() && uav_mesh_ < 0) {
     throw std::invalid_argument("snapshot has UAVs but the assets have no UAV model");
@@ -703,7 +732,9 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int st
   }
   stats->instances_drawn = static_cast<int>(uav_instances_.size());
   for (const std::vector<int>& v : visible_) stats->instances_drawn += static_cast<int>(v.size());
+}
 
+void GlScene::StageInstances() {
   // Stage the visible instances, grouped by mesh, in one upload.
   instance_staging_.clear();
   std::size_t staged = 0;
@@ -721,9 +752,10 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int st
       staged += uav_instances_.size();
     }
   }
-  Upload(buffers.instances, instance_staging_, kInstanceFloats, scene_instances_,
-         &buffers.instance_capacity);
+}
 
+void GlScene::SetMeshUniforms(const SceneSnapshot& snapshot, const CameraView& view,
+                              const Eigen::Matrix4d& view_proj) {
   const SunLight sun = SunAt(snapshot.atmosphere.hour);
   const Eigen::Vector3f haze = HazeColour(snapshot.atmosphere, sun);
   const Eigen::Matrix4f vp = view_proj.cast<float>();
@@ -739,23 +771,6 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int st
     SetVec3(u->haze_rgb, haze);
     glUniform1f(u->haze_density, static_cast<float>(snapshot.atmosphere.haze_density_per_m));
   }
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_BLEND);
-  // The assets wind counter-clockwise seen from outside and close their volumes.
-  glEnable(GL_CULL_FACE);
-  glActiveTexture(GL_TEXTURE2);
-  glBindTexture(GL_TEXTURE_2D, macro_texture_);
-  glBindVertexArray(mesh_vao_);
-  const float macro_level = macro_texture_ == white_texture_ ? -1.0f
-                            : view.spec.coarse_ground        ? kCoarseMacroLevel
-                                                             : kMacroLevel;
-  DrawMeshes(mesh_uniforms_, false, macro_level, stats);
-  DrawMeshes(cutout_uniforms_, true, macro_level, stats);
-  glDisable(GL_CULL_FACE);
-  DrawSprites(snapshot, view, view_proj, buffers, stats);
-  glBindVertexArray(0);
 }
 
 void GlScene::DrawMeshes(const MeshUniforms& u, bool cutout, float macro_level, FrameStats* stats) {

@@ -126,6 +126,13 @@ class GlScene {
   void BuildEffects(const EffectTextures& effects);
   void AddInstance(int mesh, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q,
                    const Eigen::Vector3d& scale, std::vector<Instance>* out) const;
+  // Draw's steps: the CPU stage (culling, levels of detail, the staged instances), then GL.
+  void CullInstances(const CameraView& view, const Frustum& frustum, FrameStats* stats);
+  void CullUavs(const SceneSnapshot& snapshot, const CameraView& view, const Frustum& frustum,
+                FrameStats* stats);
+  void StageInstances();
+  void SetMeshUniforms(const SceneSnapshot& snapshot, const CameraView& view,
+                       const Eigen::Matrix4d& view_proj);
   /// `macro_level`: the ground's macro mipmap level (u_macro_level), or -1 for none.
   void DrawMeshes(const MeshUniforms& u, bool cutout, float macro_level, FrameStats* stats);
   void DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
