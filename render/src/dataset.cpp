@@ -8,11 +8,9 @@
 #include <deque>
 #include <exception>
 #include <fstream>
-#include <map>
 #include <mutex>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
