@@ -86,6 +86,66 @@ std::string OnboardCaption(int uav, const render::UavPose& pose, FlightMode mode
   return text;
 }
 
+/// The onboard camera: the gimbal camera's defaults at the onboard video's size.
+render::CameraSpec OnboardSpec() {
+  render::CameraSpec spec;
+  spec.width = kOnboardWidth;
+  spec.height = kOnboardHeight;
+  return spec;
+}
+
+/// Points `view` from `uav`'s gimbal, hiding its own body. A dead UAV's camera stays where it
+/// last was alive: its body may have been removed.
+void AimOnboard(const render::UavPose& self, int uav, const std::vector<int>& live, render::CameraView* view) {
+  const auto hidden = std::find(live.begin(), live.end(), uav);
+  if (hidden != live.end()) {
+    view->pose = render::GimbalCameraPose(self.p_W, self.q_WB, view->spec.gimbal_pitch_rad);
+    view->hidden_uav = static_cast<int>(hidden - live.begin());
+  } else {
+    view->hidden_uav = -1;
+  }
+}
+
+/// The UAVs still alive, by id, with their poses in `poses` in the same order.
+std::vector<int> LiveUavs(const std::vector<render::UavPose>& uavs, const std::vector<FlightMode>& modes,
+                          std::vector<render::UavPose>* poses) {
+  std::vector<int> live;
+  poses->clear();
+  for (std::size_t id = 0; id < uavs.size(); ++id) {
+    if (modes[id] == FlightMode::kDead) continue;
+    poses->push_back(uavs[id]);
+    live.push_back(static_cast<int>(id));
+  }
+  return live;
+}
+
+/// From a kilometre away a UAV is under a pixel: a marker shows where each live one is (each one
+/// over the district, when the camera follows one). `poses[j]` is UAV `live[j]`'s.
+std::vector<render::UavMarker> Markers(const std::vector<render::UavPose>& poses, const std::vector<int>& live,
+                                       const std::vector<FlightMode>& modes, const District* district,
+                                       const render::CameraView& view) {
+  std::vector<render::UavMarker> markers;
+  for (std::size_t j = 0; j < live.size(); ++j) {
+    if (district != nullptr && !district->Contains(poses[j].p_W)) continue;
+    const auto pixel = render::ProjectToPixel(view.spec, view.pose, poses[j].p_W);
+    if (pixel) markers.push_back({pixel->x(), pixel->y(), live[j], MarkerStateOf(modes[live[j]])});
+  }
+  return markers;
+}
+
+/// The district's outline on the ground in pixels, or none while a corner is behind the camera.
+std::vector<render::ImagePoint> DistrictOutline(const District& district, const render::CameraView& view) {
+  std::vector<render::ImagePoint> outline;
+  for (const auto& [x, y] : {std::pair{0.0, 0.0}, std::pair{1.0, 0.0}, std::pair{1.0, 1.0}, std::pair{0.0, 1.0}}) {
+    const auto pixel = render::ProjectToPixel(
+        view.spec, view.pose,
+        Eigen::Vector3d(district.x0_m + x * district.side_m, district.y0_m + y * district.side_m, 0.0));
+    if (!pixel) return {};
+    outline.push_back({pixel->x(), pixel->y()});
+  }
+  return outline;
+}
+
 }  // namespace
 
 bool District::Contains(const Eigen::Vector3d& p_W) const {
@@ -243,12 +303,7 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
   const Scenario& scenario = sim.scenario();
   const bool onboard = onboard_uav >= 0;
   render::CameraView view;
-  if (onboard) {
-    view.spec.width = kOnboardWidth;
-    view.spec.height = kOnboardHeight;
-  } else {
-    view.spec = OverviewCamera::Spec();
-  }
+  view.spec = onboard ? OnboardSpec() : OverviewCamera::Spec();
   render::VideoWriter video(file, view.spec.width, view.spec.height, kFps);
   // Every tower's data bar on one scale: the most any tower holds by the end.
   double max_frames = 1.0;
@@ -293,57 +348,23 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
       scene_epoch = s.epoch;
     }
     snapshot.t_s = s.t_s;
-    snapshot.uavs.clear();
-    live.clear();
-    for (std::size_t id = 0; id < s.uavs.size(); ++id) {
-      if (s.modes[id] == FlightMode::kDead) continue;
-      snapshot.uavs.push_back(s.uavs[id]);
-      live.push_back(static_cast<int>(id));
-    }
+    live = LiveUavs(s.uavs, s.modes, &snapshot.uavs);
     Overlay overlay;
     overlay.t_s = s.t_s;
     if (onboard) {
-      // A dead UAV's camera stays where it last was alive: its body may have been removed.
       const render::UavPose& self = s.uavs[onboard_uav];
-      const auto hidden = std::find(live.begin(), live.end(), onboard_uav);
-      if (hidden != live.end()) {
-        view.pose = render::GimbalCameraPose(self.p_W, self.q_WB, view.spec.gimbal_pitch_rad);
-        view.hidden_uav = static_cast<int>(hidden - live.begin());
-      } else {
-        view.hidden_uav = -1;
-      }
+      AimOnboard(self, onboard_uav, live, &view);
       overlay.caption =
           OnboardCaption(onboard_uav, self, s.modes[onboard_uav], s.hud.uav_soc[onboard_uav]);
     } else {
       overview.Follow(snapshot.uavs, &view);
       const District* district = overview.district();
-      // From a kilometre away a UAV is under a pixel: a marker shows where each one is (each one
-      // over the district, when the camera follows one).
-      for (std::size_t j = 0; j < live.size(); ++j) {
-        if (district != nullptr && !district->Contains(snapshot.uavs[j].p_W)) continue;
-        const auto pixel = render::ProjectToPixel(view.spec, view.pose, snapshot.uavs[j].p_W);
-        if (pixel) {
-          overlay.markers.push_back(
-              {pixel->x(), pixel->y(), live[j], MarkerStateOf(s.modes[live[j]])});
-        }
-      }
+      overlay.markers = Markers(snapshot.uavs, live, s.modes, district, view);
       overlay.hud = s.hud;
       overlay.hud.max_tower_frames = max_frames;
       if (district != nullptr) {
         overlay.hud.view = district->Caption(static_cast<int>(live.size()));
-        // Its outline on the ground, while every corner is in front of the camera.
-        for (const auto& [x, y] :
-             {std::pair{0.0, 0.0}, std::pair{1.0, 0.0}, std::pair{1.0, 1.0}, std::pair{0.0, 1.0}}) {
-          const auto pixel =
-              render::ProjectToPixel(view.spec, view.pose,
-                                     Eigen::Vector3d(district->x0_m + x * district->side_m,
-                                                     district->y0_m + y * district->side_m, 0.0));
-          if (!pixel) {
-            overlay.outline.clear();
-            break;
-          }
-          overlay.outline.push_back({pixel->x(), pixel->y()});
-        }
+        overlay.outline = DistrictOutline(*district, view);
       }
     }
     if (backend.RenderNext(snapshot, view, {}, &frame)) paint_and_encode(in_flight);
