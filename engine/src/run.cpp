@@ -100,6 +100,37 @@ double Mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
 }
 
+/// summary.json's "power_model": the figures the run's power model derived.
+nlohmann::ordered_json PowerModelJson(const Simulation& sim) {
+  const Scenario& s = sim.scenario();
+  const vehicles::RotorPowerModel& pm = sim.power_model();
+  return {{"preset", s.power.preset},
+          {"thrust_coupled", s.thrust_coupled_power},
+          {"weight_n", pm.weight_n()},
+          {"induced_velocity_mps", pm.induced_velocity_mps()},
+          {"hover_w", pm.HoverPower()},
+          {"cruise_w", pm.Power(s.cruise_speed_mps)},
+          {"minimum_power_speed_mps", pm.MinimumPowerSpeed()}};
+}
+
+/// summary.json's "uavs": each UAV at the end.
+nlohmann::ordered_json UavsJson(const Simulation& sim) {
+  using nlohmann::ordered_json;
+  ordered_json uavs = ordered_json::array();
+  for (const UavState& u : sim.uavs()) {
+    uavs.push_back({{"id", u.id},
+                    {"mode", ModeName(u.mode)},
+                    {"energy_j", u.battery.energy_j},
+                    {"soc", u.battery.state_of_charge()},
+                    {"distance_m", u.distance_m},
+                    {"charging_sessions", u.charging_sessions},
+                    {"charged_j", u.charged_j},
+                    {"buffer_frames", u.buffer_frames},
+                    {"death_time_s", u.death_time_s >= 0.0 ? ordered_json(u.death_time_s) : ordered_json(nullptr)}});
+  }
+  return uavs;
+}
+
 nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
   using nlohmann::ordered_json;
   const Scenario& s = sim.scenario();
@@ -159,27 +190,8 @@ nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
     faults.push_back({{"t_s", f.t_s}, {"uav", f.uav}, {"what", f.what}});
   }
   j["numerical_faults"] = faults;
-  const vehicles::RotorPowerModel& pm = sim.power_model();
-  j["power_model"] = {{"preset", s.power.preset},
-                      {"thrust_coupled", s.thrust_coupled_power},
-                      {"weight_n", pm.weight_n()},
-                      {"induced_velocity_mps", pm.induced_velocity_mps()},
-                      {"hover_w", pm.HoverPower()},
-                      {"cruise_w", pm.Power(s.cruise_speed_mps)},
-                      {"minimum_power_speed_mps", pm.MinimumPowerSpeed()}};
-  ordered_json uavs = ordered_json::array();
-  for (const UavState& u : sim.uavs()) {
-    uavs.push_back({{"id", u.id},
-                    {"mode", ModeName(u.mode)},
-                    {"energy_j", u.battery.energy_j},
-                    {"soc", u.battery.state_of_charge()},
-                    {"distance_m", u.distance_m},
-                    {"charging_sessions", u.charging_sessions},
-                    {"charged_j", u.charged_j},
-                    {"buffer_frames", u.buffer_frames},
-                    {"death_time_s", u.death_time_s >= 0.0 ? ordered_json(u.death_time_s) : ordered_json(nullptr)}});
-  }
-  j["uavs"] = uavs;
+  j["power_model"] = PowerModelJson(sim);
+  j["uavs"] = UavsJson(sim);
   return j;
 }
 
