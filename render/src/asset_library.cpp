@@ -33,6 +33,32 @@ std::filesystem::path TexturePath(const aiMaterial& m, aiTextureType type,
   return model_dir / path.C_Str();
 }
 
+/// `mesh`'s vertices and triangles appended to `model` as one submesh (none if it has no
+/// triangles), growing the bounds `lo`, `hi` by its vertices.
+void AppendTriangles(const aiMesh& mesh, Model* model, Eigen::Vector3f* lo, Eigen::Vector3f* hi) {
+  const auto base = static_cast<std::uint32_t>(model->vertices.size());
+  for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+    Vertex vertex;
+    const aiVector3D& p = mesh.mVertices[v];
+    vertex.position_m = {p.x, p.y, p.z};
+    if (mesh.HasNormals()) vertex.normal = {mesh.mNormals[v].x, mesh.mNormals[v].y, mesh.mNormals[v].z};
+    if (mesh.HasTextureCoords(0)) vertex.uv = {mesh.mTextureCoords[0][v].x, mesh.mTextureCoords[0][v].y};
+    *lo = lo->cwiseMin(Eigen::Vector3f(p.x, p.y, p.z));
+    *hi = hi->cwiseMax(Eigen::Vector3f(p.x, p.y, p.z));
+    model->vertices.push_back(vertex);
+  }
+  Submesh submesh;
+  submesh.material = static_cast<int>(mesh.mMaterialIndex);
+  submesh.first_index = static_cast<std::uint32_t>(model->indices.size());
+  for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+    const aiFace& face = mesh.mFaces[f];
+    if (face.mNumIndices != 3) continue;
+    for (int k = 0; k < 3; ++k) model->indices.push_back(base + face.mIndices[k]);
+  }
+  submesh.index_count = static_cast<std::uint32_t>(model->indices.size()) - submesh.first_index;
+  if (submesh.index_count > 0) model->submeshes.push_back(submesh);
+}
+
 }  // namespace
 
 SegClass Model::MainClass() const {
@@ -127,30 +153,7 @@ const Model& AssetLibrary::LoadModel(std::string_view name) {
   Eigen::Vector3f hi = -lo;
   for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
     const aiMesh& mesh = *scene->mMeshes[i];
-    if (!(mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
-    const auto base = static_cast<std::uint32_t>(model->vertices.size());
-    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
-      Vertex vertex;
-      const aiVector3D& p = mesh.mVertices[v];
-      vertex.position_m = {p.x, p.y, p.z};
-      if (mesh.HasNormals())
-        vertex.normal = {mesh.mNormals[v].x, mesh.mNormals[v].y, mesh.mNormals[v].z};
-      if (mesh.HasTextureCoords(0))
-        vertex.uv = {mesh.mTextureCoords[0][v].x, mesh.mTextureCoords[0][v].y};
-      lo = lo.cwiseMin(Eigen::Vector3f(p.x, p.y, p.z));
-      hi = hi.cwiseMax(Eigen::Vector3f(p.x, p.y, p.z));
-      model->vertices.push_back(vertex);
-    }
-    Submesh submesh;
-    submesh.material = static_cast<int>(mesh.mMaterialIndex);
-    submesh.first_index = static_cast<std::uint32_t>(model->indices.size());
-    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-      const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      for (int k = 0; k < 3; ++k) model->indices.push_back(base + face.mIndices[k]);
-    }
-    submesh.index_count = static_cast<std::uint32_t>(model->indices.size()) - submesh.first_index;
-    if (submesh.index_count > 0) model->submeshes.push_back(submesh);
+    if (mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) AppendTriangles(mesh, model.get(), &lo, &hi);
   }
   if (model->submeshes.empty()) {
     throw std::runtime_error("cannot load model " + file.string() + ": no triangles");
