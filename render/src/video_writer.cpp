@@ -150,6 +150,8 @@ struct VideoWriter::Encoder {
   }
 
   void Open();
+  void OpenCodec();       // Open's steps: the encoder,
+  void AllocateFrames();  // and the frame and scaler that feed it
   void Encode(const std::vector<std::uint8_t>& rgb);  // on the encoding thread
   void Run() noexcept;                                // the encoding thread's loop
   void Enqueue(const RgbImage& frame);
@@ -236,6 +238,27 @@ void VideoWriter::Encoder::Open() {
   format.reset(raw_format);
   format->flags |= AVFMT_FLAG_BITEXACT;  // no "Lavf" version string, no creation time
 
+  OpenCodec();
+  stream = avformat_new_stream(format.get(), nullptr);
+  if (stream == nullptr) Check(AVERROR(ENOMEM), "avformat_new_stream", file);
+  stream->time_base = codec->time_base;  // a hint; the muxer may pick a finer one
+  stream->avg_frame_rate = codec->framerate;
+  Check(avcodec_parameters_from_context(stream->codecpar, codec.get()),
+        "avcodec_parameters_from_context", file);
+
+  AllocateFrames();
+  Check(avio_open(&format->pb, tmp_file.c_str(), AVIO_FLAG_WRITE), "avio_open", file);
+  Options muxer_options;
+  // moov before mdat, so a browser plays the README's video before it has all of it.
+  muxer_options.Set("movflags", "+faststart");
+  Check(avformat_write_header(format.get(), muxer_options.get()), "avformat_write_header", file);
+  if (const std::string unused = muxer_options.Unused(); !unused.empty()) {
+    throw std::logic_error("VideoWriter: the mp4 muxer ignored the options " + unused);
+  }
+}
+
+// libx264 at the settings the header states, bit-exact and tagged BT.709.
+void VideoWriter::Encoder::OpenCodec() {
   const AVCodec* x264 = avcodec_find_encoder_by_name("libx264");
   if (x264 == nullptr) {
     throw std::runtime_error("VideoWriter: this libavcodec has no libx264 encoder (writing " +
@@ -270,14 +293,10 @@ void VideoWriter::Encoder::Open() {
   if (const std::string unused = encoder_options.Unused(); !unused.empty()) {
     throw std::logic_error("VideoWriter: libx264 ignored the options " + unused);
   }
+}
 
-  stream = avformat_new_stream(format.get(), nullptr);
-  if (stream == nullptr) Check(AVERROR(ENOMEM), "avformat_new_stream", file);
-  stream->time_base = codec->time_base;  // a hint; the muxer may pick a finer one
-  stream->avg_frame_rate = codec->framerate;
-  Check(avcodec_parameters_from_context(stream->codecpar, codec.get()),
-        "avcodec_parameters_from_context", file);
-
+// The YUV frame x264 is given and the scaler that fills it from RGB.
+void VideoWriter::Encoder::AllocateFrames() {
   yuv.reset(av_frame_alloc());
   packet.reset(av_packet_alloc());
   if (yuv == nullptr || packet == nullptr) Check(AVERROR(ENOMEM), "av_frame_alloc", file);
@@ -301,15 +320,6 @@ void VideoWriter::Encoder::Open() {
                                sws_getCoefficients(SWS_CS_ITU709), 0, 0, 1 << 16, 1 << 16) < 0) {
     throw std::runtime_error("VideoWriter: swscale cannot convert RGB24 to BT.709 YUV 4:2:0 for " +
                              file.string());
-  }
-
-  Check(avio_open(&format->pb, tmp_file.c_str(), AVIO_FLAG_WRITE), "avio_open", file);
-  Options muxer_options;
-  // moov before mdat, so a browser plays the README's video before it has all of it.
-  muxer_options.Set("movflags", "+faststart");
-  Check(avformat_write_header(format.get(), muxer_options.get()), "avformat_write_header", file);
-  if (const std::string unused = muxer_options.Unused(); !unused.empty()) {
-    throw std::logic_error("VideoWriter: the mp4 muxer ignored the options " + unused);
   }
 }
 
