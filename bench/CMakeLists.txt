@@ -4,5 +4,5 @@ add_library(uavsim_bench src/physics_bench.cpp src/render_bench.cpp src/schedule
 add_library(uavsim::bench ALIAS uavsim_bench)
 target_include_directories(uavsim_bench PUBLIC include)
 target_link_libraries(uavsim_bench
-  PRIVATE uavsim::engine uavsim::learning uavsim::render uavsim::scheduler PkgConfig::BULLET
+  PRIVATE uavsim::pipeline PkgConfig::BULLET
           nlohmann_json::nlohmann_json uavsim_options)

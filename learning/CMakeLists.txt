@@ -9,5 +9,5 @@ add_library(uavsim_learning
 add_library(uavsim::learning ALIAS uavsim_learning)
 target_include_directories(uavsim_learning PUBLIC include PRIVATE src)
 target_link_libraries(uavsim_learning
-  PUBLIC uavsim::world
+  PUBLIC uavsim::records uavsim::world
   PRIVATE uavsim::render ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json uavsim_options)

@@ -28,5 +28,3 @@ target_link_libraries(uavsim_render
   PUBLIC uavsim::records uavsim::world Eigen3::Eigen
   PRIVATE PkgConfig::OSMESA assimp::assimp PNG::PNG PkgConfig::LIBAV Freetype::Freetype nlohmann_json::nlohmann_json
           uavsim_options)
-# The source tree's assets, for the engine and tests to hand to an AssetLibrary.
-target_compile_definitions(uavsim_render PUBLIC UAVSIM_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -6,6 +6,8 @@ function(uavsim_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main uavsim_options)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/
+  # The source tree's assets, for tests that render with the authored models.
+  target_compile_definitions(${name} PRIVATE UAVSIM_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
   # The executable's name prefixes its tests, so `ctest -R engine` selects one module.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
     PROPERTIES ENVIRONMENT "UAVSIM_BIN=$<TARGET_FILE:uavsim>")
@@ -17,19 +19,23 @@ uavsim_add_test(vehicles_test
 
 uavsim_add_test(physics_test
   SOURCES engine/physics_regression_test.cpp engine/parallel_step_test.cpp
-  LIBS uavsim::engine)
+  LIBS uavsim::core)
 
 uavsim_add_test(engine_test
   SOURCES engine/scenario_test.cpp
           engine/scenario_schema_test.cpp
           engine/airspace_test.cpp
           engine/charging_test.cpp
+          engine/run_recorder_test.cpp
           engine/cli_test.cpp
-          engine/run_video_test.cpp
           engine/generated_scenario_test.cpp
           engine/separation_test.cpp
-  LIBS uavsim::engine nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::LIBAV)  # support/video.h decodes
+  LIBS uavsim::core nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
+
+uavsim_add_test(pipeline_test
+  SOURCES pipeline/run_video_test.cpp
+  LIBS uavsim::pipeline PkgConfig::LIBAV)  # support/video.h decodes
 
 uavsim_add_test(records_test
   SOURCES records/run_folder_test.cpp

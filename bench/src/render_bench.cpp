@@ -9,11 +9,12 @@
 
 #include "statistics.h"
 #include "temp_folder.h"
-#include "uavsim/engine/dataset_run.h"
+#include "uavsim/engine/data_dir.h"
 #include "uavsim/engine/run.h"
-#include "uavsim/engine/run_video.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
+#include "uavsim/pipeline/dataset_run.h"
+#include "uavsim/pipeline/run_video.h"
 #include "uavsim/render/dataset.h"
 #include "uavsim/render/raw_gl_loop.h"
 #include "uavsim/render/render_backend.h"
@@ -100,7 +101,7 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   const engine::Scenario s = engine::LoadPaperScenario({{"simulation.physics_hz", "240", "bench render"},
                                                         {"simulation.control_hz", "48", "bench render"},
                                                         {"scheduler.policy", "none", "bench render"}});
-  render::AssetLibrary assets(UAVSIM_ASSETS_DIR);
+  render::AssetLibrary assets(engine::AssetsDir());
   render::SceneLayout layout;
   layout.map = s.map;
   // The first epoch's states, which the simulation draws too; a vision run past the epoch keeps
@@ -168,7 +169,7 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
     engine::RunToFolder(
         engine::LoadPaperScenario({{"scheduler.policy", "proposed", "bench render"}}), flight);
   }
-  engine::DatasetOptions dataset;  // 224 x 224, as the run's
+  pipeline::DatasetOptions dataset;  // 224 x 224, as the run's
   dataset.test_frames_per_class = options.dataset_test_frames;
   dataset.out_dir = scratch.path() / "written";
   r.dataset_seconds = options.dataset_seconds;
@@ -183,7 +184,7 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
 
   // (c) The samples `uavsim run --video` takes, 2 s of flight apart; simulated once, untimed.
   engine::Simulation video_sim(s);
-  engine::RunVideo video(s);
+  pipeline::RunVideo video(s);
   video.Sample(video_sim);
   for (int sampled = 1; sampled < options.video_frames;) {
     video_sim.Step();
@@ -204,7 +205,7 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
     raw_fps.push_back(render::RawOsMesaFps(std::lround(r.triangles_per_frame), view.spec.width,
                                            view.spec.height, options.frames));
     start = Clock::now();
-    const render::DatasetSummary written = engine::RenderRunDataset(run_dir, dataset);
+    const render::DatasetSummary written = pipeline::RenderRunDataset(run_dir, dataset);
     dataset_fps.push_back((written.frames + written.test_frames) / SecondsSince(start));
     r.dataset_frames = written.frames;
     r.dataset_test_frames = written.test_frames;

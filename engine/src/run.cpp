@@ -11,7 +11,6 @@
 #include <nlohmann/json.hpp>
 
 #include "uavsim/engine/atomic_file.h"
-#include "uavsim/engine/run_video.h"
 #include "uavsim/records/run_folder.h"
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state_json.h"
@@ -197,12 +196,7 @@ nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
 
 }  // namespace
 
-void CheckRunOptions(const Scenario& scenario, const RunOptions& options) {
-  if (options.onboard_video_uav) RunVideo::CheckOnboardUav(scenario, *options.onboard_video_uav);
-}
-
 RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const ProgressFn& progress) {
-  CheckRunOptions(scenario, options);
   fs::create_directories(options.out_dir);
   const auto wall_start = std::chrono::steady_clock::now();
 
@@ -217,15 +211,10 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
   const SimulationSpec& spec = scenario.simulation;
   const std::int64_t end_tick = static_cast<std::int64_t>(std::floor(duration * spec.physics_hz + 1e-9));
   const std::int64_t towers_every = std::max<std::int64_t>(1, std::llround(scenario.tower_record_period_s * spec.physics_hz));
-  // One set of samples serves every video, so they all show the same instants.
-  std::optional<RunVideo> video;
-  if (options.video || options.onboard_video_uav) {
-    video.emplace(scenario);
-    video->Sample(sim);
-  }
+  for (RunRecorder* recorder : options.recorders) recorder->Observe(sim);
   while (sim.tick() < end_tick) {
     sim.Step();
-    if (video && video->Due(sim)) video->Sample(sim);
+    for (RunRecorder* recorder : options.recorders) recorder->Observe(sim);
     if (sim.TelemetryDue()) WriteTelemetryRows(telemetry.get(), sim);
     if (sim.tick() % towers_every == 0) WriteTowerRows(towers.get(), sim);
     if (progress && sim.tick() % spec.physics_hz == 0) progress(sim);
@@ -233,21 +222,15 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
   telemetry.Commit();
   towers.Commit();
   WriteRecords(sim, options.out_dir, options.dump_states);
-  const int video_frames = options.video ? video->Write(options.out_dir / "video.mp4", sim) : 0;
-  const int onboard_frames =
-      options.onboard_video_uav
-          ? video->WriteOnboard(options.out_dir / ("onboard_" + std::to_string(*options.onboard_video_uav) + ".mp4"),
-                                sim, *options.onboard_video_uav)
-          : 0;
+  RunRecorder::SummaryEntries recorded;
+  for (RunRecorder* recorder : options.recorders) {
+    for (auto& entry : recorder->Finish(sim, options.out_dir)) recorded.push_back(std::move(entry));
+  }
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   WriteTextAtomically(options.out_dir / "scenario.toml", scenario.resolved_toml);
   nlohmann::ordered_json summary = Summary(sim, wall_s);
-  if (options.video) summary["video_frames"] = video_frames;
-  if (options.onboard_video_uav) {
-    summary["onboard_video_uav"] = *options.onboard_video_uav;
-    summary["onboard_video_frames"] = onboard_frames;
-  }
+  for (const auto& [name, value] : recorded) summary[name] = value;
   WriteTextAtomically(options.out_dir / records::kSummaryJson, summary.dump(2) + "\n");
   return {sim.time_s(), wall_s, sim.uavs_alive()};
 }

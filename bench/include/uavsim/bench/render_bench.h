@@ -54,7 +54,7 @@ struct RenderBenchResult {
 /// the dataset needs. The frames run once untimed (llvmpipe compiles its shader variants on first
 /// use), then the renderer and the raw loop alternate `repeats` times.
 /// Written: the paper scenario with policy proposed is run for `dataset_seconds` into a temporary
-/// run folder, once, untimed; each timed write is engine::RenderRunDataset on it, what `uavsim
+/// run folder, once, untimed; each timed write is pipeline::RenderRunDataset on it, what `uavsim
 /// run` and `uavsim render` call: the content frames and `dataset_test_frames` held-out frames
 /// per class rendered at 224 x 224, labelled from their segmentation, written as PNGs with the
 /// manifest, set-up included (assets, renderer, scenes), as a run pays it. The figure counts the
@@ -66,7 +66,7 @@ struct RenderBenchResult {
 /// hidden. The simulation runs `vision_seconds` with cameras and without, alternating; each wall
 /// time includes building the simulation, as in `bench physics`.
 ///
-/// (c) The video `uavsim run --video` writes: engine::RunVideo's overview camera and HUD at
+/// (c) The video `uavsim run --video` writes: pipeline::RunVideo's overview camera and HUD at
 /// 1280 x 720, H.264, over the first `video_frames` frames of the same simulation (2 s apart), to
 /// a temporary file removed afterwards. Each timed video includes the renderer's, scenes' and
 /// encoder's set-up, as a run pays it.

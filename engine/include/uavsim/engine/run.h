@@ -5,23 +5,39 @@
 // failed run never leaves a half-written file behind.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
 
 namespace uavsim::engine {
 
+/// Something that records a run beside its records, as the videos do: it sees the simulation at
+/// the start and after every tick, and writes its files into the run folder at the end.
+class RunRecorder {
+ public:
+  /// Entries a recorder adds to summary.json, in order: name and integer value.
+  using SummaryEntries = std::vector<std::pair<std::string, std::int64_t>>;
+
+  virtual ~RunRecorder() = default;
+  /// The simulation before its first tick and after each.
+  virtual void Observe(const Simulation& sim) = 0;
+  /// The run is over: writes what it recorded into `out_dir` (atomically, as every file of a run
+  /// folder) and says what summary.json should add.
+  virtual SummaryEntries Finish(const Simulation& sim, const std::filesystem::path& out_dir) = 0;
+};
+
 struct RunOptions {
   std::filesystem::path out_dir;  ///< created if missing
   double duration_s = 0.0;        ///< stop early; 0 runs every epoch of the plan
   bool dump_states = false;       ///< write states/epoch_<k>.json, the scheduler's input
-  bool video = false;             ///< write video.mp4 (see run_video.h)
-  /// Also write onboard_<uav>.mp4 from this UAV's own camera (see run_video.h).
-  std::optional<int> onboard_video_uav = std::nullopt;
+  /// Recorders of the run, not owned; each finishes, in order, after the records are written.
+  std::vector<RunRecorder*> recorders = {};
 };
 
 /// Called once per simulated second with the running simulation (progress display).
@@ -33,13 +49,8 @@ struct RunResult {
   int uavs_alive = 0;
 };
 
-/// Checks what `options` ask of `scenario` (an onboard video's UAV must be in the fleet):
-/// std::invalid_argument saying what is allowed otherwise.
-void CheckRunOptions(const Scenario& scenario, const RunOptions& options);
-
-/// Runs `scenario` and writes the run folder. Options are checked by CheckRunOptions before the
-/// folder is created. Throws std::runtime_error if a file cannot be written (the folder then
-/// holds only files from complete earlier runs).
+/// Runs `scenario` and writes the run folder. Throws std::runtime_error if a file cannot be
+/// written (the folder then holds only files from complete earlier runs).
 RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const ProgressFn& progress = {});
 
 }  // namespace uavsim::engine

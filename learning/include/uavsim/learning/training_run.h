@@ -11,14 +11,13 @@
 #include <vector>
 
 #include "uavsim/learning/classifier.h"
+#include "uavsim/records/run_folder.h"
 
 namespace uavsim::learning {
 
-/// A run folder that cannot be trained: missing, without its summary or without a dataset. The
-/// message names the path and what to do.
-struct RunFolderError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// A run folder that cannot be trained (missing, without its summary or without a dataset) is a
+/// records::RunFolderError.
+using records::RunFolderError;
 
 struct TowerTraining {
   int tower = 0;

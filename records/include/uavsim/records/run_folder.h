@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,6 +15,13 @@
 #include "uavsim/world/region_events.h"
 
 namespace uavsim::records {
+
+/// A run folder that cannot be read for what is asked of it: missing, a file missing or
+/// malformed. The message names the path and what to do.
+class RunFolderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// The files of a run folder.
 inline constexpr const char* kScenarioToml = "scenario.toml";

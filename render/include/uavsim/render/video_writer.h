@@ -21,7 +21,7 @@ namespace uavsim::render {
 /// Writes an MP4 file frame by frame. The video is written to `<file>.tmp` and renamed to `file`
 /// by Finish, so a run that stops half-way leaves no half-written video under the final name.
 /// Not thread-safe: calls must not overlap (threads may take turns under a lock, as the frames
-/// of engine::RunVideo's render threads do). A moved-from writer may only be destroyed
+/// of pipeline::RunVideo's render threads do). A moved-from writer may only be destroyed
 /// or assigned to.
 class VideoWriter {
  public:

@@ -5,18 +5,11 @@
 #pragma once
 
 #include <filesystem>
-#include <stdexcept>
 #include <vector>
 
 #include "uavsim/render/dataset.h"
 
-namespace uavsim::engine {
-
-/// A run folder that cannot be rendered: a missing or malformed file, named in the message.
-class RunFolderError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace uavsim::pipeline {
 
 struct DatasetOptions {
   int width = 224;                   ///< [pixels]
@@ -27,7 +20,7 @@ struct DatasetOptions {
 };
 
 /// Renders the dataset of the run in `run_dir` (scenario.toml, contents.csv, events.csv,
-/// telemetry.csv).
+/// telemetry.csv). Throws records::RunFolderError naming a file missing or malformed.
 render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, const DatasetOptions& options);
 
-}  // namespace uavsim::engine
+}  // namespace uavsim::pipeline

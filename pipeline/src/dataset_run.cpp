@@ -1,19 +1,20 @@
-#include "uavsim/engine/dataset_run.h"
+#include "uavsim/pipeline/dataset_run.h"
 
+#include "uavsim/engine/data_dir.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/render_backend.h"
 #include "uavsim/render/scene_builder.h"
 
-namespace uavsim::engine {
+namespace uavsim::pipeline {
 
 render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, const DatasetOptions& options) {
   for (const char* file : {records::kScenarioToml, records::kContentsCsv, records::kEventsCsv, records::kTelemetryCsv}) {
     if (!std::filesystem::is_regular_file(run_dir / file)) {
-      throw RunFolderError((run_dir / file).string() + ": missing; a run folder written by `uavsim run` holds it");
+      throw records::RunFolderError((run_dir / file).string() + ": missing; a run folder written by `uavsim run` holds it");
     }
   }
-  const Scenario scenario = LoadScenarioFile(run_dir / records::kScenarioToml);
+  const engine::Scenario scenario = engine::LoadScenarioFile(run_dir / records::kScenarioToml);
   render::DatasetRequest request;
   request.map = scenario.map;
   for (const world::TowerSpec& t : scenario.towers) request.towers.push_back({t.base_xy_m, t.height_m});
@@ -29,12 +30,12 @@ render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, co
     request.region_history = records::ReadRegionHistory(run_dir / records::kEventsCsv);
     request.fleet = records::ReadFleetTrack(run_dir / records::kTelemetryCsv);
   } catch (const std::runtime_error& e) {
-    throw RunFolderError(e.what());
+    throw records::RunFolderError(e.what());
   }
-  render::AssetLibrary assets(UAVSIM_ASSETS_DIR);
+  render::AssetLibrary assets(engine::AssetsDir());
   render::OsMesaBackend backend(assets);
   const render::SceneBuilder builder(assets);
   return render::WriteDataset(request, backend, builder);
 }
 
-}  // namespace uavsim::engine
+}  // namespace uavsim::pipeline

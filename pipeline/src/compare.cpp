@@ -1,4 +1,4 @@
-#include "uavsim/engine/compare.h"
+#include "uavsim/pipeline/compare.h"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -11,25 +11,28 @@
 #include <nlohmann/json.hpp>
 
 #include "uavsim/engine/atomic_file.h"
-#include "uavsim/engine/dataset_run.h"
+#include "uavsim/engine/data_dir.h"
+#include "uavsim/pipeline/dataset_run.h"
 
 extern char** environ;
 
-namespace uavsim::engine {
+namespace uavsim::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
+using engine::Scenario;
+using engine::ScenarioOverride;
 
 Scenario LoadFor(const CompareRequest& request, const std::string& policy, std::int64_t seed) {
   std::vector<ScenarioOverride> overrides = request.overrides;
   overrides.push_back({"scheduler.policy", policy, "--policies " + policy});
   if (seed >= 0) overrides.push_back({"scenario.seed", std::to_string(seed), "seed " + std::to_string(seed)});
-  return LoadScenarioArgument(request.scenario_file, overrides);
+  return engine::LoadScenarioArgument(request.scenario_file, overrides);
 }
 
 /// Runs scripts/report with `args`; its own messages go to stderr, its confirmation is dropped.
 void RunReportScript(const std::vector<std::string>& args) {
-  const std::string script = std::string(UAVSIM_SCRIPTS_DIR) + "/report";
+  const std::string script = engine::ReportScript().string();
   // The script colours and sorts policies by the registry it is given.
   const std::string policies = RunPoliciesJson();
   std::vector<char*> argv;
@@ -100,10 +103,10 @@ CompareResult RunComparison(const CompareRequest& request, const CompareProgress
     const std::string name = "[" + std::to_string(result.runs + 1) + "/" + std::to_string(total) + "] " + policy +
                              " seed " + std::to_string(scenario.seed);
     if (progress.stage) progress.stage(name + ": flying");
-    RunOptions options;
+    engine::RunOptions options;
     options.out_dir = dir;
     options.duration_s = request.duration_s;
-    RunToFolder(scenario, options, progress.run);
+    engine::RunToFolder(scenario, options, progress.run);
     if (request.train) {
       if (progress.stage) progress.stage(name + ": rendering the dataset");
       DatasetOptions dataset;
@@ -111,7 +114,7 @@ CompareResult RunComparison(const CompareRequest& request, const CompareProgress
       RenderRunDataset(dir, dataset);
       if (progress.stage) progress.stage(name + ": training the towers");
       const learning::TrainingReport report = learning::TrainRunFolder(dir, request.training, progress.training);
-      WriteTextAtomically(dir / "training.json", learning::TrainingJson(report));
+      engine::WriteTextAtomically(dir / "training.json", learning::TrainingJson(report));
     }
     WriteRunReport(dir);
     runs.push_back({{"policy", policy}, {"seed", scenario.seed}, {"dir", relative.string()}});
@@ -120,11 +123,11 @@ CompareResult RunComparison(const CompareRequest& request, const CompareProgress
   manifest["runs"] = runs;
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   manifest["wall_s"] = result.wall_s;
-  WriteTextAtomically(request.out_dir / "compare.json", manifest.dump(2) + "\n");
+  engine::WriteTextAtomically(request.out_dir / "compare.json", manifest.dump(2) + "\n");
   if (progress.stage) progress.stage("writing the report");
   RunReportScript({"--compare", request.out_dir.string()});
   result.report = request.out_dir / "report.html";
   return result;
 }
 
-}  // namespace uavsim::engine
+}  // namespace uavsim::pipeline

@@ -11,8 +11,8 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "uavsim/engine/compare.h"
 #include "uavsim/learning/training_run.h"
+#include "uavsim/pipeline/compare.h"
 #include "uavsim/scheduler/policy.h"
 
 namespace uavsim::app {
@@ -35,7 +35,7 @@ struct CompareArgs {
 
 /// `uavsim compare`: the policies over the same seeds, trained, into one report.
 void Compare(const CompareArgs& a) {
-  engine::CompareRequest request;
+  pipeline::CompareRequest request;
   request.scenario_file = a.scenario;
   for (const std::string& s : a.sets) request.overrides.push_back(engine::ParseOverride(s));
   request.policies.clear();
@@ -63,7 +63,7 @@ void Compare(const CompareArgs& a) {
 
   std::optional<ProgressLine> line;
   TrainingBar bar(!a.quiet);
-  engine::CompareProgress progress;
+  pipeline::CompareProgress progress;
   progress.stage = [&](const std::string& stage) {
     line.reset();
     bar.Clear();
@@ -79,7 +79,7 @@ void Compare(const CompareArgs& a) {
   if (!a.no_train && a.model != "cnn" && !a.quiet) {
     std::fprintf(stderr, "note: %s on a CPU takes long; cnn is the CPU default\n", a.model.c_str());
   }
-  const engine::CompareResult result = engine::RunComparison(request, progress);
+  const pipeline::CompareResult result = pipeline::RunComparison(request, progress);
   line.reset();
   bar.Clear();
   if (!a.quiet) {

@@ -13,14 +13,14 @@
 
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
-#include "uavsim/scheduler/policy.h"
 #include "uavsim/learning/training_run.h"
+#include "uavsim/scheduler/policy.h"
 
-namespace uavsim::engine {
+namespace uavsim::pipeline {
 
 struct CompareRequest {
   std::string scenario_file;                   ///< laid over the paper's; empty: the paper's
-  std::vector<ScenarioOverride> overrides;     ///< --set, applied to every run
+  std::vector<engine::ScenarioOverride> overrides;     ///< --set, applied to every run
   std::vector<std::string> policies = scheduler::PaperPolicyNames();
   int seeds = 1;                               ///< seeds scenario.seed, scenario.seed + 1, ...
   double duration_s = 0.0;                     ///< 0: every epoch
@@ -34,7 +34,7 @@ struct CompareRequest {
 /// running simulation and training.
 struct CompareProgress {
   std::function<void(const std::string& stage)> stage;
-  ProgressFn run;
+  engine::ProgressFn run;
   learning::TowerProgress training;
 };
 
@@ -60,4 +60,4 @@ std::string RunPoliciesJson();
 /// with the script's exit status if it fails.
 void WriteRunReport(const std::filesystem::path& run_dir);
 
-}  // namespace uavsim::engine
+}  // namespace uavsim::pipeline

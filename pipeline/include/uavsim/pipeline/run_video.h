@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "uavsim/engine/run.h"
 #include "uavsim/engine/simulation.h"
 #include "uavsim/render/camera.h"
 #include "uavsim/render/hud.h"
@@ -25,7 +26,7 @@
 #include "uavsim/render/scene.h"
 #include "uavsim/world/grid_map.h"
 
-namespace uavsim::engine {
+namespace uavsim::pipeline {
 
 /// A square window of the map, which the overview follows when the fleet does not fit its frame.
 struct District {
@@ -111,39 +112,56 @@ class RunVideo {
   static constexpr int kFps = 30;
   static constexpr double kSpeedup = 60.0;  ///< simulated seconds per video second
 
-  explicit RunVideo(const Scenario& scenario);
+  explicit RunVideo(const engine::Scenario& scenario);
 
   /// Whether `uav` is a UAV of `scenario`, as an onboard video's must be: std::invalid_argument
   /// naming the allowed ids otherwise.
-  static void CheckOnboardUav(const Scenario& scenario, int uav);
+  static void CheckOnboardUav(const engine::Scenario& scenario, int uav);
 
   /// Whether the tick just stepped is a video frame's time (every kSpeedup / kFps = 2 s).
-  bool Due(const Simulation& sim) const { return sim.tick() % every_ == 0; }
+  bool Due(const engine::Simulation& sim) const { return sim.tick() % every_ == 0; }
   /// Records the fleet and towers as they are now.
-  void Sample(const Simulation& sim);
+  void Sample(const engine::Simulation& sim);
 
   /// Renders and encodes every sample to `file` from the overview camera; returns the number of
   /// frames. Frames are drawn on the calling thread and encoded on the encoder's.
-  int Write(const std::filesystem::path& file, const Simulation& sim) const;
+  int Write(const std::filesystem::path& file, const engine::Simulation& sim) const;
   /// Renders and encodes every sample to `file` from UAV `uav`'s own camera (held at its last
   /// live pose once it is dead); returns the number of frames. `uav` is checked by CheckOnboardUav
   /// before anything is written.
-  int WriteOnboard(const std::filesystem::path& file, const Simulation& sim, int uav) const;
+  int WriteOnboard(const std::filesystem::path& file, const engine::Simulation& sim, int uav) const;
 
  private:
   struct VideoSample {
     int epoch = 0;
     double t_s = 0.0;
     std::vector<render::UavPose> uavs;  ///< every UAV, dead ones included, by id
-    std::vector<FlightMode> modes;      ///< by id
+    std::vector<engine::FlightMode> modes;  ///< by id
     render::HudState hud;
   };
   /// The one path both videos take: scenes per epoch, camera, rendering, HUD, encoding.
   /// `onboard_uav` -1 films the overview.
-  int Encode(const std::filesystem::path& file, const Simulation& sim, int onboard_uav) const;
+  int Encode(const std::filesystem::path& file, const engine::Simulation& sim, int onboard_uav) const;
 
   std::int64_t every_ = 1;
   std::vector<VideoSample> samples_;
 };
 
-}  // namespace uavsim::engine
+/// The videos `uavsim run` is asked for, recorded while the run flies: video.mp4 (the overview)
+/// and onboard_<uav>.mp4, from one set of samples so that they show the same instants. Each adds
+/// its frame count to summary.json (video_frames; onboard_video_uav and onboard_video_frames).
+class RunVideoRecorder : public engine::RunRecorder {
+ public:
+  /// Throws std::invalid_argument if `onboard_uav` is not a UAV of `scenario` (CheckOnboardUav).
+  RunVideoRecorder(const engine::Scenario& scenario, bool overview, std::optional<int> onboard_uav);
+
+  void Observe(const engine::Simulation& sim) override;
+  SummaryEntries Finish(const engine::Simulation& sim, const std::filesystem::path& out_dir) override;
+
+ private:
+  RunVideo video_;
+  bool overview_ = false;
+  std::optional<int> onboard_uav_;
+};
+
+}  // namespace uavsim::pipeline

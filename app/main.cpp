@@ -6,8 +6,8 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "uavsim/engine/dataset_run.h"
 #include "uavsim/engine/scenario.h"
+#include "uavsim/pipeline/dataset_run.h"
 
 namespace {
 
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   } catch (const uavsim::engine::ScenarioError& e) {
     std::cerr << "uavsim: " << e.what() << "\n";
     return kBadInput;
-  } catch (const uavsim::engine::RunFolderError& e) {
+  } catch (const uavsim::records::RunFolderError& e) {
     std::cerr << "uavsim: " << e.what() << "\n";
     return kBadInput;
   } catch (const uavsim::app::UsageError& e) {

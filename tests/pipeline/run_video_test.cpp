@@ -2,7 +2,7 @@
 // and a UAV's video shows what the renderer draws from its camera; the overview keeps a small
 // fleet in view and follows the busiest district of one too large for a frame, chosen with
 // hysteresis.
-#include "uavsim/engine/run_video.h"
+#include "uavsim/pipeline/run_video.h"
 
 #include <gtest/gtest.h>
 
@@ -25,8 +25,16 @@
 #include "uavsim/render/scene_builder.h"
 #include "uavsim/render/video_writer.h"
 
-namespace uavsim::engine {
+namespace uavsim::pipeline {
 namespace {
+
+using engine::FlightMode;
+using engine::LoadBuiltinScenario;
+using engine::LoadPaperScenario;
+using engine::Scenario;
+using engine::ParseOverride;
+using engine::Simulation;
+using engine::UavState;
 
 using testing::DecodedVideo;
 using testing::DecodeVideo;
@@ -371,4 +379,4 @@ TEST(RunVideo, AnOverviewOfALargeFleetIsWritten) {
 }
 
 }  // namespace
-}  // namespace uavsim::engine
+}  // namespace uavsim::pipeline

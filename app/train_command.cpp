@@ -12,9 +12,9 @@
 #include "cli.h"
 #include "commands.h"
 #include "uavsim/engine/atomic_file.h"
-#include "uavsim/engine/compare.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/learning/training_run.h"
+#include "uavsim/pipeline/compare.h"
 
 namespace uavsim::app {
 namespace {
@@ -78,7 +78,7 @@ void Train(TrainArgs a) {
                                      });
       engine::WriteTextAtomically(run_dir / "learning_curve.json",
                                   learning::LearningCurveJson(points, a.options, test_frames));
-      engine::WriteRunReport(run_dir);
+      pipeline::WriteRunReport(run_dir);
       bar.Clear();
       if (a.quiet) return;
       std::printf("learning curve (%s, %d epochs, test set %d frames), written to %s\n",
@@ -97,14 +97,12 @@ void Train(TrainArgs a) {
                      a.options.epochs, done, total, running);
         });
     engine::WriteTextAtomically(run_dir / "training.json", learning::TrainingJson(report));
-    engine::WriteRunReport(run_dir);  // now with the training
+    pipeline::WriteRunReport(run_dir);  // now with the training
     bar.Clear();
     if (a.quiet) return;
     std::printf("%s", learning::TrainingTable(report).c_str());
     std::printf("written to %s in %.1f s; report: %s\n", (run_dir / "training.json").c_str(),
                 report.wall_s, (run_dir / "report.html").c_str());
-  } catch (const learning::RunFolderError& e) {
-    throw UsageError(e.what());
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }

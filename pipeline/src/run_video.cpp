@@ -1,4 +1,4 @@
-#include "uavsim/engine/run_video.h"
+#include "uavsim/pipeline/run_video.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "uavsim/engine/data_dir.h"
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/camera.h"
 #include "uavsim/render/dataset.h"
@@ -18,7 +19,14 @@
 #include "uavsim/render/scene_builder.h"
 #include "uavsim/render/video_writer.h"
 
-namespace uavsim::engine {
+namespace uavsim::pipeline {
+
+using engine::FlightMode;
+using engine::Scenario;
+using engine::Simulation;
+using engine::TowerState;
+using engine::UavState;
+
 namespace {
 
 constexpr int kOverviewWidth = 1280;
@@ -298,6 +306,28 @@ int RunVideo::WriteOnboard(const std::filesystem::path& file, const Simulation& 
   return Encode(file, sim, uav);
 }
 
+RunVideoRecorder::RunVideoRecorder(const Scenario& scenario, bool overview, std::optional<int> onboard_uav)
+    : video_(scenario), overview_(overview), onboard_uav_(onboard_uav) {
+  if (onboard_uav) RunVideo::CheckOnboardUav(scenario, *onboard_uav);
+}
+
+void RunVideoRecorder::Observe(const Simulation& sim) {
+  if (video_.Due(sim)) video_.Sample(sim);
+}
+
+engine::RunRecorder::SummaryEntries RunVideoRecorder::Finish(const Simulation& sim,
+                                                             const std::filesystem::path& out_dir) {
+  SummaryEntries entries;
+  if (overview_) entries.emplace_back("video_frames", video_.Write(out_dir / "video.mp4", sim));
+  if (onboard_uav_) {
+    const int uav = *onboard_uav_;
+    entries.emplace_back("onboard_video_uav", uav);
+    entries.emplace_back("onboard_video_frames",
+                         video_.WriteOnboard(out_dir / ("onboard_" + std::to_string(uav) + ".mp4"), sim, uav));
+  }
+  return entries;
+}
+
 int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
                      int onboard_uav) const {
   const Scenario& scenario = sim.scenario();
@@ -309,7 +339,7 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
   double max_frames = 1.0;
   for (const TowerState& t : sim.towers()) max_frames = std::max(max_frames, static_cast<double>(t.frames));
 
-  render::AssetLibrary assets(UAVSIM_ASSETS_DIR);
+  render::AssetLibrary assets(engine::AssetsDir());
   const render::SceneBuilder builder(assets);
   render::OsMesaBackend backend(assets);
   render::Hud hud;
@@ -375,4 +405,4 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
   return video.frames_written();
 }
 
-}  // namespace uavsim::engine
+}  // namespace uavsim::pipeline

@@ -2,14 +2,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli.h"
 #include "commands.h"
-#include "uavsim/engine/compare.h"
-#include "uavsim/engine/dataset_run.h"
 #include "uavsim/engine/run.h"
+#include "uavsim/pipeline/compare.h"
+#include "uavsim/pipeline/dataset_run.h"
+#include "uavsim/pipeline/run_video.h"
 #include "uavsim/render/detection_labels.h"
 #include "uavsim/render/video_writer.h"
 #include "uavsim/scheduler/policy.h"
@@ -47,10 +49,10 @@ std::vector<uavsim::render::DatasetFormat> DatasetFormats(const std::string& lis
 }
 
 /// Renders a run's dataset and reports it (unless quiet).
-void RenderDataset(const std::filesystem::path& run_dir, const engine::DatasetOptions& options,
+void RenderDataset(const std::filesystem::path& run_dir, const pipeline::DatasetOptions& options,
                    bool quiet) {
   if (!quiet) std::fprintf(stderr, "rendering the dataset of %s ...\n", run_dir.c_str());
-  const uavsim::render::DatasetSummary d = engine::RenderRunDataset(run_dir, options);
+  const uavsim::render::DatasetSummary d = pipeline::RenderRunDataset(run_dir, options);
   if (quiet) return;
   const std::filesystem::path out =
       (options.out_dir.empty() ? run_dir : options.out_dir) / "dataset";
@@ -70,20 +72,22 @@ void Run(const RunArgs& a) {
     flags.push_back({"scheduler.epsilon", a.epsilon, "--epsilon " + a.epsilon});
   if (!a.reward.empty()) flags.push_back({"scheduler.reward", a.reward, "--reward " + a.reward});
   const engine::Scenario scenario = LoadScenario(a.scenario, a.sets, ParseSeed(a.seed_text), flags);
-  engine::DatasetOptions dataset;
+  pipeline::DatasetOptions dataset;
   dataset.test_frames_per_class = a.test_frames;
   dataset.formats = DatasetFormats(a.dataset_format);
   engine::RunOptions options;
   options.duration_s = a.duration_s;
   options.dump_states = a.dump_states;
-  options.video = a.video;
-  options.onboard_video_uav = a.onboard_video;
-  try {
-    engine::CheckRunOptions(scenario, options);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError("--onboard-video " + std::to_string(*a.onboard_video) + ": " + e.what());
+  std::optional<pipeline::RunVideoRecorder> videos;
+  if (a.video || a.onboard_video) {
+    try {
+      videos.emplace(scenario, a.video, a.onboard_video);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError("--onboard-video " + std::to_string(*a.onboard_video) + ": " + e.what());
+    }
+    options.recorders.push_back(&*videos);
+    uavsim::render::VideoWriter::QuietLibraryLogs();
   }
-  if (a.video || a.onboard_video) uavsim::render::VideoWriter::QuietLibraryLogs();
   options.out_dir = a.out.empty() ? std::filesystem::path("runs") /
                                         (scenario.name + "-" + scenario.scheduling.policy +
                                          "-seed" + std::to_string(scenario.seed))
@@ -102,7 +106,7 @@ void Run(const RunArgs& a) {
         result.sim_time_s / result.wall_time_s, result.uavs_alive, scenario.uav_count());
   }
   if (!a.no_render) RenderDataset(options.out_dir, dataset, a.quiet);
-  if (!a.no_report) engine::WriteRunReport(options.out_dir);
+  if (!a.no_report) pipeline::WriteRunReport(options.out_dir);
   if (a.quiet) return;
   // Where to look, last, so that it is what a terminal shows when the run ends.
   const auto show = [&](const char* what, const std::filesystem::path& path) {
@@ -119,7 +123,7 @@ void Run(const RunArgs& a) {
 
 struct RenderArgs {
   std::string dir;
-  engine::DatasetOptions options;
+  pipeline::DatasetOptions options;
   bool quiet = false;
   std::string formats = "imagefolder";
 };

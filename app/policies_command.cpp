@@ -6,7 +6,7 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "uavsim/engine/compare.h"
+#include "uavsim/pipeline/compare.h"
 
 namespace uavsim::app {
 
@@ -19,10 +19,10 @@ void AddPoliciesCommand(CLI::App& app) {
                 "scripts/report reads)");
   cmd->callback([json] {
     if (*json) {
-      std::printf("%s\n", engine::RunPoliciesJson().c_str());
+      std::printf("%s\n", pipeline::RunPoliciesJson().c_str());
       return;
     }
-    const auto policies = engine::RunPolicies();
+    const auto policies = pipeline::RunPolicies();
     size_t width = 0;
     for (const auto& p : policies) width = std::max(width, p.name.size());
     for (const auto& p : policies) {

@@ -1,0 +1,14 @@
+# The `uavsim` program: one file a subcommand, registered in main.cpp's table.
+add_executable(uavsim
+  main.cpp
+  cli.cpp
+  bench_command.cpp
+  compare_command.cpp
+  policies_command.cpp
+  power_command.cpp
+  run_command.cpp
+  scenario_command.cpp
+  schedule_command.cpp
+  train_command.cpp)
+set_target_properties(uavsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(uavsim PRIVATE uavsim::pipeline uavsim::bench CLI11::CLI11 uavsim_options)
