@@ -31,6 +31,8 @@ find_package(Torch REQUIRED)
 
 # Project-wide compile settings carried by an interface target instead of global flags.
 add_library(uavsim_options INTERFACE)
+include(cmake/UavsimInstall.cmake)
+uavsim_export_library(uavsim_options)
 target_compile_options(uavsim_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
   # No fused multiply-add contraction: the same source gives the same bits on every x86-64,
@@ -48,6 +50,7 @@ add_subdirectory(engine)
 add_subdirectory(pipeline)
 add_subdirectory(bench)
 add_subdirectory(app)
+uavsim_install_package()
 
 if(UAVSIM_BUILD_TESTS)
   enable_testing()

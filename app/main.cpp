@@ -6,8 +6,9 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "uavsim/engine/data_dir.h"
 #include "uavsim/engine/scenario.h"
-#include "uavsim/pipeline/dataset_run.h"
+#include "uavsim/records/run_folder.h"
 
 namespace {
 
@@ -28,6 +29,10 @@ int main(int argc, char** argv) {
       "uavsim: physics-backed simulator of infrastructure-assisted multi-UAV surveillance "
       "networks"};
   app.require_subcommand(1);
+  // The version, and the data (assets, report script) this program uses: an installed program's
+  // own share/uavsim, or the source tree it was built from.
+  app.set_version_flag("--version", std::string("uavsim " UAVSIM_VERSION "\ndata: ") + uavsim::engine::DataDir().string(),
+                       "The version and where the data is (assets, the report script)");
   app.set_help_all_flag("--help-all", "Help for every command");
   for (const AddCommand add : kCommands) add(app);
   try {
@@ -35,6 +40,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

@@ -9,5 +9,5 @@ configure_file(embedded_scenarios.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_sc
 
 add_library(uavsim_assets ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cpp)
 add_library(uavsim::assets ALIAS uavsim_assets)
-target_include_directories(uavsim_assets PUBLIC include)
+uavsim_export_library(uavsim_assets)
 target_link_libraries(uavsim_assets PRIVATE uavsim_options)

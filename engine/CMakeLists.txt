@@ -2,8 +2,7 @@
 # paper scenario without the simulator.
 add_library(uavsim_scenario_schema src/scenario_schema.cpp)
 add_library(uavsim::scenario_schema ALIAS uavsim_scenario_schema)
-target_include_directories(uavsim_scenario_schema PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+uavsim_export_library(uavsim_scenario_schema)
 target_link_libraries(uavsim_scenario_schema PRIVATE uavsim::scheduler uavsim::vehicles uavsim::world uavsim_options)
 
 # The core: scenario loading, Bullet world ownership and stepping, run recording, and where the
@@ -18,9 +17,7 @@ add_library(uavsim_core
   src/separation.cpp
   src/simulation.cpp)
 add_library(uavsim::core ALIAS uavsim_core)
-set_target_properties(uavsim_core PROPERTIES EXPORT_NAME core)
-target_include_directories(uavsim_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+uavsim_export_library(uavsim_core)
 # The source tree is where a program not installed finds its data (engine/src/data_dir.cpp).
 target_compile_definitions(uavsim_core PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(uavsim_core

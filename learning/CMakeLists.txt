@@ -7,7 +7,8 @@ add_library(uavsim_learning
   src/models.cpp
   src/training_run.cpp)
 add_library(uavsim::learning ALIAS uavsim_learning)
-target_include_directories(uavsim_learning PUBLIC include PRIVATE src)
+uavsim_export_library(uavsim_learning)
+target_include_directories(uavsim_learning PRIVATE src)
 target_link_libraries(uavsim_learning
   PUBLIC uavsim::records uavsim::world
   PRIVATE uavsim::render ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json uavsim_options)

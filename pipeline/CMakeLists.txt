@@ -2,9 +2,7 @@
 # run folder, and comparisons of policies with their towers trained and their report.
 add_library(uavsim_pipeline src/compare.cpp src/dataset_run.cpp src/run_video.cpp)
 add_library(uavsim::pipeline ALIAS uavsim_pipeline)
-set_target_properties(uavsim_pipeline PROPERTIES EXPORT_NAME pipeline)
-target_include_directories(uavsim_pipeline PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+uavsim_export_library(uavsim_pipeline)
 target_link_libraries(uavsim_pipeline
   PUBLIC uavsim::core uavsim::learning uavsim::render
   PRIVATE nlohmann_json::nlohmann_json uavsim_options)

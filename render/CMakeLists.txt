@@ -23,7 +23,8 @@ add_library(uavsim_render
   src/video_writer.cpp
   src/detection_labels.cpp)
 add_library(uavsim::render ALIAS uavsim_render)
-target_include_directories(uavsim_render PUBLIC include PRIVATE src)
+uavsim_export_library(uavsim_render)
+target_include_directories(uavsim_render PRIVATE src)
 target_link_libraries(uavsim_render
   PUBLIC uavsim::records uavsim::world Eigen3::Eigen
   PRIVATE PkgConfig::OSMESA assimp::assimp PNG::PNG PkgConfig::LIBAV Freetype::Freetype nlohmann_json::nlohmann_json

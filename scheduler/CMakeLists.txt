@@ -16,7 +16,7 @@ add_library(uavsim_scheduler
   src/state.cpp
   src/state_json.cpp)
 add_library(uavsim::scheduler ALIAS uavsim_scheduler)
-target_include_directories(uavsim_scheduler PUBLIC include)
+uavsim_export_library(uavsim_scheduler)
 target_link_libraries(uavsim_scheduler
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json uavsim_options)

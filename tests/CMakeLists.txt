@@ -103,3 +103,9 @@ foreach(seed 1 2)
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/golden --check --seed ${seed} --bin $<TARGET_FILE:uavsim>)
   set_tests_properties(golden.paper_seed${seed} PROPERTIES TIMEOUT 900)
 endforeach()
+
+# The installed package: `cmake --install` into a prefix that is then moved, tests/consumer built
+# against it with find_package(uavsim) and run, and the installed program run from there.
+add_test(NAME consumer.install_and_build
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run-test ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/consumer-test)
+set_tests_properties(consumer.install_and_build PROPERTIES TIMEOUT 600)

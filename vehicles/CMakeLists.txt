@@ -5,5 +5,5 @@ add_library(uavsim_vehicles
   src/quadrotor.cpp
   src/rotor_power_model.cpp)
 add_library(uavsim::vehicles ALIAS uavsim_vehicles)
-target_include_directories(uavsim_vehicles PUBLIC include)
+uavsim_export_library(uavsim_vehicles)
 target_link_libraries(uavsim_vehicles PUBLIC Eigen3::Eigen PRIVATE uavsim_options)
