@@ -18,8 +18,12 @@ fs::path DataDir() {
   return UAVSIM_SOURCE_DIR;
 }
 
-fs::path AssetsDir() { return DataDir() / "assets"; }
+fs::path AssetsDir() {
+  return DataDir() / "assets";
+}
 
-fs::path ReportScript() { return DataDir() / "scripts" / "report"; }
+fs::path ReportScript() {
+  return DataDir() / "scripts" / "report";
+}
 
 }  // namespace uavsim::engine

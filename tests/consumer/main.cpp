@@ -23,20 +23,23 @@ void RenderMap(const uavsim::engine::Scenario& scenario, const std::filesystem::
   uavsim::render::SceneLayout layout;
   layout.map = scenario.map;
   layout.states.assign(scenario.map.region_count(), {});
-  for (const uavsim::world::TowerSpec& t : scenario.towers) layout.towers.push_back({t.base_xy_m, t.height_m});
+  for (const uavsim::world::TowerSpec& t : scenario.towers)
+    layout.towers.push_back({t.base_xy_m, t.height_m});
   backend.SetScene(builder.Build(layout));
 
   uavsim::render::CameraView view;
   view.spec.width = 320;
   view.spec.height = 240;
   const Eigen::Vector3d centre(0.5 * scenario.map.size_m, 0.5 * scenario.map.size_m, 0.0);
-  view.pose = uavsim::render::LookAtCameraPose(centre + Eigen::Vector3d(0.0, -900.0, 700.0), centre);
+  view.pose =
+      uavsim::render::LookAtCameraPose(centre + Eigen::Vector3d(0.0, -900.0, 700.0), centre);
   uavsim::render::Frame frame;
   backend.Render({}, view, {}, &frame);
   uavsim::render::WritePng(file, frame.rgb);
   // A frame of one colour is a scene that did not draw (no assets, no context).
   bool varied = false;
-  for (std::size_t i = 3; i < frame.rgb.rgb.size() && !varied; ++i) varied = frame.rgb.rgb[i] != frame.rgb.rgb[i % 3];
+  for (std::size_t i = 3; i < frame.rgb.rgb.size() && !varied; ++i)
+    varied = frame.rgb.rgb[i] != frame.rgb.rgb[i % 3];
   if (!varied) throw std::runtime_error(file.string() + ": every pixel is the same colour");
   std::printf("rendered %s (%d x %d) with %s\n", file.c_str(), frame.rgb.width, frame.rgb.height,
               backend.Describe().c_str());
@@ -56,8 +59,8 @@ int main(int argc, char** argv) {
     options.out_dir = out / "run";
     options.duration_s = scenario.plan.epoch_s;
     const uavsim::engine::RunResult result = uavsim::engine::RunToFolder(scenario, options);
-    std::printf("flew %.0f s of %s: %d of %d UAVs alive\n", result.sim_time_s, scenario.name.c_str(),
-                result.uavs_alive, scenario.uav_count());
+    std::printf("flew %.0f s of %s: %d of %d UAVs alive\n", result.sim_time_s,
+                scenario.name.c_str(), result.uavs_alive, scenario.uav_count());
     RenderMap(scenario, out / "frame.png");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "consumer: %s\n", e.what());

@@ -1,11 +1,11 @@
 // RunToFolder's recorders (engine/run.h): what the videos and any other recorder of a run rely on.
+#include <gtest/gtest.h>
+
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "support/files.h"
 #include "uavsim/engine/run.h"
@@ -26,7 +26,8 @@ class TickLog : public RunRecorder {
     finish_tick = sim.tick();
     telemetry_there = std::filesystem::is_regular_file(out_dir / records::kTelemetryCsv);
     decisions_there = std::filesystem::is_regular_file(out_dir / records::kDecisionsCsv);
-    return {{name_ + "_ticks", static_cast<std::int64_t>(ticks.size())}, {name_ + "_last", ticks.back()}};
+    return {{name_ + "_ticks", static_cast<std::int64_t>(ticks.size())},
+            {name_ + "_last", ticks.back()}};
   }
 
   std::vector<std::int64_t> ticks;
@@ -48,7 +49,8 @@ TEST(RunRecorder, SeesTheStartAndEveryTickThenFinishesOnceAfterTheRecords) {
 
   const std::int64_t end_tick = static_cast<std::int64_t>(duration_s * s.simulation.physics_hz);
   ASSERT_EQ(log.ticks.size(), static_cast<std::size_t>(end_tick + 1));
-  for (std::size_t k = 0; k < log.ticks.size(); ++k) EXPECT_EQ(log.ticks[k], static_cast<std::int64_t>(k));
+  for (std::size_t k = 0; k < log.ticks.size(); ++k)
+    EXPECT_EQ(log.ticks[k], static_cast<std::int64_t>(k));
   EXPECT_EQ(log.finished, 1);
   EXPECT_EQ(log.finish_tick, end_tick);
   EXPECT_TRUE(log.telemetry_there);
@@ -62,13 +64,16 @@ TEST(RunRecorder, ItsEntriesCloseTheSummaryInTheOrderTheRecordersWereGiven) {
   TickLog second("second");
   RunToFolder(s, {dir.path(), 1.0, false, {&first, &second}});
 
-  const auto summary = nlohmann::ordered_json::parse(testing::ReadFile(dir / records::kSummaryJson));
+  const auto summary =
+      nlohmann::ordered_json::parse(testing::ReadFile(dir / records::kSummaryJson));
   std::vector<std::string> keys;
   for (const auto& item : summary.items()) keys.push_back(item.key());
   ASSERT_GE(keys.size(), 4u);
   const std::vector<std::string> last(keys.end() - 4, keys.end());
-  EXPECT_EQ(last, (std::vector<std::string>{"first_ticks", "first_last", "second_ticks", "second_last"}));
-  EXPECT_EQ(summary.at("first_ticks").get<std::int64_t>(), static_cast<std::int64_t>(first.ticks.size()));
+  EXPECT_EQ(last,
+            (std::vector<std::string>{"first_ticks", "first_last", "second_ticks", "second_last"}));
+  EXPECT_EQ(summary.at("first_ticks").get<std::int64_t>(),
+            static_cast<std::int64_t>(first.ticks.size()));
   EXPECT_EQ(summary.at("second_last").get<std::int64_t>(), second.ticks.back());
 }
 
@@ -78,8 +83,10 @@ TEST(RunRecorder, ARunWithoutRecordersWritesTheSameRecordsAsOneWithThem) {
   TickLog log("log");
   RunToFolder(s, {dir / "plain", 2.0});
   RunToFolder(s, {dir / "recorded", 2.0, false, {&log}});
-  for (const char* file : {records::kTelemetryCsv, records::kTowersCsv, records::kEventsCsv, records::kContentsCsv}) {
-    EXPECT_EQ(testing::ReadFile(dir / "plain" / file), testing::ReadFile(dir / "recorded" / file)) << file;
+  for (const char* file :
+       {records::kTelemetryCsv, records::kTowersCsv, records::kEventsCsv, records::kContentsCsv}) {
+    EXPECT_EQ(testing::ReadFile(dir / "plain" / file), testing::ReadFile(dir / "recorded" / file))
+        << file;
   }
 }
 
