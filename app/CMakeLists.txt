@@ -4,6 +4,7 @@ add_executable(uavsim
   cli.cpp
   bench_command.cpp
   compare_command.cpp
+  export_command.cpp
   policies_command.cpp
   power_command.cpp
   run_command.cpp
@@ -12,5 +13,5 @@ add_executable(uavsim
   train_command.cpp)
 set_target_properties(uavsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(uavsim PRIVATE UAVSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(uavsim PRIVATE uavsim::pipeline uavsim::bench CLI11::CLI11 uavsim_options)
+target_link_libraries(uavsim PRIVATE uavsim::pipeline uavsim::bench CLI11::CLI11 nlohmann_json::nlohmann_json uavsim_options)
 install(TARGETS uavsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,4 +1,4 @@
-// The subcommands of the uavsim program, one file each (engine/app/<name>_command.cpp). Each
+// The subcommands of the uavsim program, one file each (app/<name>_command.cpp). Each
 // registers its options on the application and runs from CLI11's callback once they are parsed;
 // main.cpp's table lists them in the order `uavsim --help` shows them.
 #pragma once
@@ -16,5 +16,6 @@ void AddBenchCommand(CLI::App& app);
 void AddTrainCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddPoliciesCommand(CLI::App& app);
+void AddExportCommand(CLI::App& app);
 
 }  // namespace uavsim::app

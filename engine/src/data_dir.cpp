@@ -7,23 +7,25 @@ namespace uavsim::engine {
 
 namespace fs = std::filesystem;
 
-fs::path DataDir() {
-  if (const char* env = std::getenv("UAVSIM_DATA_DIR"); env != nullptr && *env != '\0') return env;
+fs::path RunningProgram() {
   std::error_code error;
   const fs::path program = fs::read_symlink("/proc/self/exe", error);
-  if (!error) {
+  return error ? fs::path() : program;
+}
+
+fs::path DataDir() {
+  if (const char* env = std::getenv("UAVSIM_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  const fs::path program = RunningProgram();
+  if (!program.empty()) {
     const fs::path installed = program.parent_path().parent_path() / "share" / "uavsim";
+    std::error_code error;
     if (fs::is_directory(installed / "assets", error)) return installed;
   }
   return UAVSIM_SOURCE_DIR;
 }
 
-fs::path AssetsDir() {
-  return DataDir() / "assets";
-}
+fs::path AssetsDir() { return DataDir() / "assets"; }
 
-fs::path ReportScript() {
-  return DataDir() / "scripts" / "report";
-}
+fs::path ReportScript() { return DataDir() / "scripts" / "report"; }
 
 }  // namespace uavsim::engine

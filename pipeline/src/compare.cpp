@@ -33,13 +33,17 @@ Scenario LoadFor(const CompareRequest& request, const std::string& policy, std::
 /// Runs scripts/report with `args`; its own messages go to stderr, its confirmation is dropped.
 void RunReportScript(const std::vector<std::string>& args) {
   const std::string script = engine::ReportScript().string();
-  // The script colours and sorts policies by the registry it is given.
-  const std::string policies = RunPoliciesJson();
+  // The script reads the runs and the policy registry through this program when it is uavsim;
+  // from another (a test, a program of the user's) it finds uavsim itself.
+  const fs::path running = engine::RunningProgram();
+  const std::string program = running.filename() == "uavsim" ? running.string() : std::string();
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(script.c_str()));
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(const_cast<char*>("--policies"));
-  argv.push_back(const_cast<char*>(policies.c_str()));
+  if (!program.empty()) {
+    argv.push_back(const_cast<char*>("--uavsim"));
+    argv.push_back(const_cast<char*>(program.c_str()));
+  }
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -86,7 +87,7 @@ struct Csv {
   }
   size_t Column(const char* name) {
     const auto it = columns.find(name);
-    if (it == columns.end()) Fail(file, 1, std::string("no column '") + name + "'");
+    if (it == columns.end()) Fail(file, 1, std::string("missing column '") + name + "'");
     return it->second;
   }
   // The next non-empty row, or false at the end.
@@ -201,6 +202,153 @@ std::vector<std::vector<RegionState>> ReadRegionHistory(const fs::path& events_c
                                " does not list every region");
   }
   return history;
+}
+
+namespace {
+
+/// Rows of one quantity by time and member (a UAV, a tower): each time's row of every member.
+class ByTime {
+ public:
+  ByTime(const fs::path& file, const char* member) : file_(file), member_(member) {}
+
+  void Add(double t_s, long id, double value, int line) {
+    auto [it, fresh] = index_.try_emplace(t_s, rows_.size());
+    if (fresh) rows_.emplace_back();
+    std::vector<double>& row = rows_[it->second];
+    const auto at = static_cast<std::size_t>(id);
+    if (at >= row.size()) row.resize(at + 1, kAbsent);
+    if (!std::isnan(row[at]))
+      Fail(file_, line,
+           "a second row for " + member_ + " " + std::to_string(id) + " at t_s=" + Format(t_s));
+    row[at] = value;
+    members_ = std::max(members_, at + 1);
+  }
+
+  /// Every time in order with a value of each of `members`; throws naming the first gap.
+  std::vector<std::pair<double, std::vector<double>>> Complete(std::size_t members) const {
+    std::vector<std::pair<double, std::vector<double>>> out;
+    for (const auto& [t, k] : index_) {
+      std::vector<double> row = rows_[k];
+      row.resize(members, kAbsent);
+      for (std::size_t m = 0; m < members; ++m) {
+        if (std::isnan(row[m])) {
+          throw RunFolderError(file_.string() + ": no row for " + member_ + " " +
+                               std::to_string(m) + " at t_s=" + Format(t));
+        }
+      }
+      out.emplace_back(t, std::move(row));
+    }
+    return out;
+  }
+
+  /// One more than the highest id seen: a gap in the ids is a member with no row at any time.
+  std::size_t members() const { return members_; }
+
+ private:
+  static constexpr double kAbsent = std::numeric_limits<double>::quiet_NaN();
+  static std::string Format(double t_s) {
+    std::ostringstream out;
+    out << t_s;
+    return out.str();
+  }
+
+  fs::path file_;
+  std::string member_;
+  std::map<double, std::size_t> index_;
+  std::vector<std::vector<double>> rows_;
+  std::size_t members_ = 0;
+};
+
+/// The mean, summed in extended precision so that equal values average to themselves.
+double Mean(const std::vector<double>& values) {
+  long double sum = 0.0L;
+  for (double v : values) sum += v;
+  return static_cast<double>(sum / static_cast<long double>(values.size()));
+}
+
+/// The csv reader's errors as the run folder's.
+template <typename Read>
+auto AsRunFolderError(Read read) {
+  try {
+    return read();
+  } catch (const RunFolderError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw RunFolderError(e.what());
+  }
+}
+
+}  // namespace
+
+FleetEnergy ReadFleetEnergy(const fs::path& telemetry_csv) {
+  return AsRunFolderError([&] {
+    Csv csv(telemetry_csv);
+    const size_t c_t = csv.Column("t_s"), c_uav = csv.Column("uav"),
+                 c_energy = csv.Column("energy_j"), c_soc = csv.Column("soc");
+    ByTime energy(telemetry_csv, "UAV");
+    std::vector<std::pair<double, double>>
+        fullest;  // per UAV, (soc, energy_j) where soc was highest
+    std::vector<std::string> row;
+    while (csv.Next(&row)) {
+      const int n = csv.line_no;
+      const long uav = ToInt(row[c_uav], csv.file, n, "uav");
+      if (uav < 0 || uav > 1000000) Fail(csv.file, n, "uav out of range");
+      const double e = ToDouble(row[c_energy], csv.file, n, "energy_j");
+      const double soc = ToDouble(row[c_soc], csv.file, n, "soc");
+      energy.Add(ToDouble(row[c_t], csv.file, n, "t_s"), uav, e, n);
+      if (static_cast<size_t>(uav) >= fullest.size()) fullest.resize(static_cast<size_t>(uav) + 1);
+      fullest[static_cast<size_t>(uav)] = std::max(fullest[static_cast<size_t>(uav)], {soc, e});
+    }
+    if (energy.members() == 0) Fail(csv.file, csv.line_no, "no data rows");
+    FleetEnergy out;
+    out.uavs = static_cast<int>(energy.members());
+    for (const auto& [t, values] : energy.Complete(energy.members())) {
+      out.t_s.push_back(t);
+      out.mean_j.push_back(Mean(values));
+      out.min_j.push_back(*std::min_element(values.begin(), values.end()));
+      out.max_j.push_back(*std::max_element(values.begin(), values.end()));
+    }
+    std::vector<double> capacities;
+    for (const auto& [soc, e] : fullest) {
+      if (soc > 0.05) capacities.push_back(e / soc);
+    }
+    if (!capacities.empty()) {
+      const auto [lo, hi] = std::minmax_element(capacities.begin(), capacities.end());
+      if (*hi <= 1.001 * *lo) {
+        out.capacity_j = 10.0 * std::nearbyint(Mean(capacities) / 10.0);
+      }
+    }
+    return out;
+  });
+}
+
+TowerFrames ReadTowerFrames(const fs::path& towers_csv, int towers) {
+  return AsRunFolderError([&] {
+    Csv csv(towers_csv);
+    const size_t c_t = csv.Column("t_s"), c_tower = csv.Column("tower"),
+                 c_frames = csv.Column("frames");
+    ByTime frames(towers_csv, "tower");
+    std::vector<std::string> row;
+    while (csv.Next(&row)) {
+      const int n = csv.line_no;
+      const long tower = ToInt(row[c_tower], csv.file, n, "tower");
+      if (tower < 0 || tower >= towers) {
+        Fail(csv.file, n,
+             "tower " + std::to_string(tower) + ", but the run has " + std::to_string(towers) +
+                 " towers");
+      }
+      frames.Add(ToDouble(row[c_t], csv.file, n, "t_s"), tower,
+                 ToDouble(row[c_frames], csv.file, n, "frames"), n);
+    }
+    if (frames.members() == 0) Fail(csv.file, csv.line_no, "no data rows");
+    TowerFrames out;
+    out.frames.resize(static_cast<size_t>(towers));
+    for (const auto& [t, values] : frames.Complete(static_cast<size_t>(towers))) {
+      out.t_s.push_back(t);
+      for (size_t i = 0; i < values.size(); ++i) out.frames[i].push_back(values[i]);
+    }
+    return out;
+  });
 }
 
 }  // namespace uavsim::records

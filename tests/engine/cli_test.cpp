@@ -700,6 +700,44 @@ TEST_F(CliTest, ScenarioRejectsBadInputWithStatus2) {
       << missing.output;
 }
 
+TEST_F(CliTest, ExportReadsARunFolderBackAsTheReportsRead) {
+  ASSERT_EQ(Uavsim({"run", "--duration", "30", "--out", "r", "--quiet", "--no-render", "--no-report"}).status, 0);
+  const Result r = Uavsim({"export", "r", "--json"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json run = nlohmann::json::parse(r.output);
+  EXPECT_EQ(run.at("summary"), nlohmann::json::parse(ReadFile(dir_ / "r" / "summary.json")));
+  const nlohmann::json& energy = run.at("fleet_energy");
+  EXPECT_EQ(energy.at("uavs").get<int>(), 10);
+  // telemetry.csv has a row of each UAV every telemetry period: one time per row of UAV 0.
+  int uav0_rows = 0;
+  for (const std::string& line : Lines(ReadFile(dir_ / "r" / "telemetry.csv"))) uav0_rows += Fields(line).at(1) == "0";
+  EXPECT_EQ(energy.at("t_s").size(), static_cast<std::size_t>(uav0_rows));
+  for (std::size_t k = 0; k < energy.at("t_s").size(); ++k) {
+    EXPECT_LE(energy.at("min_j")[k].get<double>(), energy.at("mean_j")[k].get<double>());
+    EXPECT_LE(energy.at("mean_j")[k].get<double>(), energy.at("max_j")[k].get<double>());
+  }
+  EXPECT_EQ(run.at("tower_frames").at("frames").size(), run.at("summary").at("tower_frames").size());
+
+  const Result overview = Uavsim({"export", "r"});
+  ASSERT_EQ(overview.status, 0) << overview.output;
+  EXPECT_TRUE(Mentions(overview.output, "10 UAVs")) << overview.output;
+
+  fs::remove(dir_ / "r" / "towers.csv");
+  const Result incomplete = Uavsim({"export", "r", "--json"});
+  EXPECT_EQ(incomplete.status, kBadInput) << incomplete.output;
+  EXPECT_TRUE(Mentions(incomplete.output, "towers.csv: no such file")) << incomplete.output;
+  const Result missing = Uavsim({"export", "nowhere"});
+  EXPECT_EQ(missing.status, kBadInput) << missing.output;
+  EXPECT_TRUE(Mentions(missing.output, "nowhere: no such folder")) << missing.output;
+}
+
+TEST_F(CliTest, VersionSaysWhereTheDataIs) {
+  const Result r = Uavsim({"--version"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Mentions(r.output, "uavsim 0.")) << r.output;
+  EXPECT_TRUE(Mentions(r.output, "data: ")) << r.output;
+}
+
 TEST_F(CliTest, NoSubcommandIsBadInput) {
   const Result r = Uavsim({});
   EXPECT_EQ(r.status, kBadInput) << r.output;

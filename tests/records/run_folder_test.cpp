@@ -97,5 +97,75 @@ TEST(RunFolder, CsvFilesWrittenUnderTheirHeadersAreReadBackAndBadRowsNamed) {
   }
 }
 
+/// The message of the RunFolderError `read` throws, or "" if it throws none.
+template <typename Read>
+std::string RunFolderErrorOf(Read read) {
+  try {
+    read();
+  } catch (const RunFolderError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RunFolder, TheFleetsEnergyIsTheMeanLowestAndHighestAtEachTime) {
+  const uavsim::testing::ScratchDir scratch("fleet_energy");
+  const fs::path telemetry = scratch.path() / kTelemetryCsv;
+  // Two UAVs of one 360 kJ battery: energy_j = soc * 360000 where each is fullest.
+  const auto write = [&](const std::string& extra) {
+    std::ofstream out(telemetry);
+    out << kTelemetryHeader << "\n"
+        << "0.000,0,0,0,0,0,0,0,0,0,0,360000.000,1.000000,survey\n"
+        << "0.000,1,0,0,0,0,0,0,0,0,0,324000.000,0.900000,survey\n"
+        << "1.000,0,0,0,0,0,0,0,0,0,0,300000.000,0.833333,survey\n"
+        << "1.000,1,0,0,0,0,0,0,0,0,0,100000.000,0.277778,survey\n"
+        << extra;
+  };
+  write("");
+  const FleetEnergy energy = ReadFleetEnergy(telemetry);
+  EXPECT_EQ(energy.uavs, 2);
+  EXPECT_EQ(energy.t_s, (std::vector<double>{0.0, 1.0}));
+  EXPECT_EQ(energy.mean_j, (std::vector<double>{342000.0, 200000.0}));
+  EXPECT_EQ(energy.min_j, (std::vector<double>{324000.0, 100000.0}));
+  EXPECT_EQ(energy.max_j, (std::vector<double>{360000.0, 300000.0}));
+  ASSERT_TRUE(energy.capacity_j.has_value());
+  EXPECT_EQ(*energy.capacity_j, 360000.0);
+
+  // Batteries 1 % apart (UAV 1 at 91 % of 363.6 kJ) share no size.
+  write("2.000,1,0,0,0,0,0,0,0,0,0,330876.000,0.910000,survey\n"
+        "2.000,0,0,0,0,0,0,0,0,0,0,250000.000,0.700000,survey\n");
+  EXPECT_FALSE(ReadFleetEnergy(telemetry).capacity_j.has_value());
+
+  write("2.000,1,0,0,0,0,0,0,0,0,0,1.000,0.100000,survey\n");
+  EXPECT_NE(RunFolderErrorOf([&] { ReadFleetEnergy(telemetry); }).find("no row for UAV 0 at t_s=2"),
+            std::string::npos);
+  write("1.000,1,0,0,0,0,0,0,0,0,0,1.000,0.100000,survey\n");
+  EXPECT_NE(RunFolderErrorOf([&] { ReadFleetEnergy(telemetry); })
+                .find("telemetry.csv:6: a second row for UAV 1 at t_s=1"),
+            std::string::npos);
+}
+
+TEST(RunFolder, TowerFramesAreEveryTowersSeriesAndATowerOutOfRangeIsNamed) {
+  const uavsim::testing::ScratchDir scratch("tower_frames");
+  const fs::path towers = scratch.path() / kTowersCsv;
+  const auto write = [&](const std::string& extra) {
+    std::ofstream out(towers);
+    out << kTowersHeader << "\n0.000,0,0,0\n0.000,1,0,0\n30.000,0,4,1\n30.000,1,7,2\n" << extra;
+  };
+  write("");
+  const TowerFrames frames = ReadTowerFrames(towers, 2);
+  EXPECT_EQ(frames.t_s, (std::vector<double>{0.0, 30.0}));
+  ASSERT_EQ(frames.frames.size(), 2u);
+  EXPECT_EQ(frames.frames[0], (std::vector<double>{0.0, 4.0}));
+  EXPECT_EQ(frames.frames[1], (std::vector<double>{0.0, 7.0}));
+  // A tower with no rows at all is missing at every time.
+  EXPECT_NE(RunFolderErrorOf([&] { ReadTowerFrames(towers, 3); }).find("no row for tower 2 at t_s=0"),
+            std::string::npos);
+  write("60.000,2,1,1\n");
+  EXPECT_NE(RunFolderErrorOf([&] { ReadTowerFrames(towers, 2); })
+                .find("towers.csv:6: tower 2, but the run has 2 towers"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace uavsim::records

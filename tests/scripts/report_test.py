@@ -394,7 +394,8 @@ class BadInputTest(ReportTestCase):
         before, folders = self.snapshot(self.tmp), self.folders(self.tmp)
         result = self.report(*args)
         self.assertEqual(result.returncode, 2, msg=result.stderr)
-        self.assertIn(f"report: {path}: ", result.stderr)
+        # The path, with the line where a CSV's row is at fault.
+        self.assertRegex(result.stderr, "report: " + re.escape(path) + r"(:\d+)?: ")
         self.assertIn(what, result.stderr)
         self.assertEqual(result.stdout, "")
         self.assertEqual(self.snapshot(self.tmp), before, "nothing may be written")
@@ -434,6 +435,18 @@ class BadInputTest(ReportTestCase):
         with open(telemetry, "w") as f:
             f.write("\n".join([lines[0].replace("energy_j", "energy")] + lines[1:]) + "\n")
         self.assert_refused([run], telemetry, "missing column 'energy_j'")
+
+        shutil.rmtree(run)
+        make_run(run, "proposed", 1, 0.7, [1, 2])
+        towers = os.path.join(run, "towers.csv")
+        with open(towers) as f:
+            lines = f.read().splitlines()
+        with open(towers, "w") as f:
+            f.write("\n".join(lines[:4] + lines[5:]) + "\n")  # t_s=300 without tower 1
+        self.assert_refused([run], towers, "no row for tower 1 at t_s=300")
+        with open(towers, "a") as f:
+            f.write("300.000,2,5,1\n")
+        self.assert_refused([run], towers, "tower 2, but the run has 2 towers")
 
         shutil.rmtree(run)
         make_run(run, "proposed", 1, 0.7, [1, 2], accuracies=[0.9, 0.8])

@@ -13,6 +13,9 @@ namespace uavsim::engine {
 /// tree this was built from.
 std::filesystem::path DataDir();
 
+/// The running program's own file (/proc/self/exe), or empty if it cannot be told.
+std::filesystem::path RunningProgram();
+
 /// DataDir()/assets: models/, textures/, scenarios/.
 std::filesystem::path AssetsDir();
 

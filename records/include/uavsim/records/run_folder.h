@@ -71,6 +71,26 @@ struct FleetTrack {
   std::optional<Eigen::Vector3d> PositionAt(int uav, double t_s) const;
 };
 
+/// The fleet's energy through a run, from telemetry.csv: at each time the file has, the mean,
+/// lowest and highest energy_j over the UAVs.
+struct FleetEnergy {
+  std::vector<double> t_s;     ///< in time order [s]
+  std::vector<double> mean_j;  ///< [J]
+  std::vector<double> min_j;   ///< [J]
+  std::vector<double> max_j;   ///< [J]
+  int uavs = 0;
+  /// The battery size the UAVs share: energy_j / soc where each was fullest (soc above 0.05, so
+  /// that the file's rounding of soc matters least), averaged and rounded to 10 J; none where
+  /// they differ by more than 0.1 % or none was above 0.05.
+  std::optional<double> capacity_j;
+};
+
+/// The frames each tower held through a run, from towers.csv.
+struct TowerFrames {
+  std::vector<double> t_s;                  ///< in time order [s]
+  std::vector<std::vector<double>> frames;  ///< frames[tower][k], at t_s[k]
+};
+
 /// Reads a run folder's contents.csv (columns by header name). Throws std::runtime_error naming
 /// `file:line` on a malformed row or a missing column.
 std::vector<Capture> ReadCaptures(const std::filesystem::path& contents_csv);
@@ -79,6 +99,16 @@ std::vector<Capture> ReadCaptures(const std::filesystem::path& contents_csv);
 /// Throws std::runtime_error naming `file:line` on a malformed row, a missing column, a negative
 /// UAV id or a UAV's rows out of time order.
 FleetTrack ReadFleetTrack(const std::filesystem::path& telemetry_csv);
+
+/// Reads a run folder's telemetry.csv (columns t_s, uav, energy_j, soc) into the fleet's energy.
+/// Throws RunFolderError naming `file:line` on a malformed row or a missing column, and the time
+/// where a UAV of the file has no row or two.
+FleetEnergy ReadFleetEnergy(const std::filesystem::path& telemetry_csv);
+
+/// Reads a run folder's towers.csv (columns t_s, tower, frames) for `towers` towers. Throws
+/// RunFolderError naming `file:line` on a malformed row, a missing column or a tower out of
+/// range, and the time where a tower has no row or two.
+TowerFrames ReadTowerFrames(const std::filesystem::path& towers_csv, int towers);
 
 /// Reads a run folder's events.csv (epoch 1-based, one row per region) into per-epoch states.
 /// Throws std::runtime_error naming `file:line` on a malformed row.
