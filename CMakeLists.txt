@@ -40,6 +40,7 @@ target_compile_options(uavsim_options INTERFACE
   -ffp-contract=off)
 
 add_subdirectory(assets)
+add_subdirectory(sensors)
 add_subdirectory(vehicles)
 add_subdirectory(world)
 add_subdirectory(scheduler)

@@ -26,6 +26,6 @@ add_library(uavsim::render ALIAS uavsim_render)
 uavsim_export_library(uavsim_render)
 target_include_directories(uavsim_render PRIVATE src)
 target_link_libraries(uavsim_render
-  PUBLIC uavsim::records uavsim::world Eigen3::Eigen
+  PUBLIC uavsim::records uavsim::sensors uavsim::world Eigen3::Eigen
   PRIVATE PkgConfig::OSMESA assimp::assimp PNG::PNG PkgConfig::LIBAV Freetype::Freetype nlohmann_json::nlohmann_json
           uavsim_options)

@@ -67,7 +67,7 @@ class FleetCameras {
       view.pose = render::GimbalCameraPose(u.p_W, u.q_WB, view.spec.gimbal_pitch_rad);
       view.hidden_uav = static_cast<int>(j);
     }
-    backend_.RenderViews(snapshot_, views_, {true, true}, frames_);
+    backend_.RenderViews(snapshot_, views_, {render::Channel::kRgb, render::Channel::kDepth, render::Channel::kSegmentation}, frames_);
   }
 
  private:
@@ -142,7 +142,7 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
       snapshot.uavs[shot.uav] = {shot.p_W, shot.q_WB};
       view.pose = render::GimbalCameraPose(shot.p_W, shot.q_WB, view.spec.gimbal_pitch_rad);
       view.hidden_uav = shot.uav;
-      backend.Render(snapshot, view, {false, true}, &frame);
+      backend.Render(snapshot, view, {render::Channel::kRgb, render::Channel::kSegmentation}, &frame);
       if (count) {
         triangles += static_cast<double>(frame.stats.triangles);
         draw_calls += frame.stats.draw_calls;

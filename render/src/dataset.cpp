@@ -315,7 +315,7 @@ DatasetWriter::Drawn DatasetWriter::Draw(const Eigen::Vector3d& p, const Eigen::
   d.snap.t_s = t_s;
   d.snap.uavs = std::move(uavs);
   d.snap.atmosphere.hour = r_.hour;
-  backend_.Render(d.snap, d.view, FrameOutputs{false, true}, &frame_);
+  backend_.Render(d.snap, d.view, {Channel::kRgb, Channel::kSegmentation}, &frame_);
   d.counts = Count(frame_.segmentation);
   d.label = LabelOfCounts(d.counts, pixels_);
   return d;

@@ -4,7 +4,7 @@ namespace uavsim::render {
 
 void NullBackend::SetScene(const SceneSpec&) {}
 
-void NullBackend::Render(const SceneSnapshot&, const CameraView&, const FrameOutputs&,
+void NullBackend::Render(const SceneSnapshot&, const CameraView&, const Channels&,
                          Frame* frame) {
   frame->rgb = RgbImage{};
   frame->depth = DepthImage{};

@@ -38,7 +38,7 @@ struct OsMesaBackend::Impl {
   /// The frame RenderNext began last, until the next call hands it back.
   struct InFlight {
     CameraView view;
-    FrameOutputs outputs;
+    Channels channels;
     FrameStats stats;
     Fence drawn;
     int slot = 0;  ///< in `ring`
@@ -48,14 +48,14 @@ struct OsMesaBackend::Impl {
 
   /// Reads the frame drawn from `view` in `area` of `framebuffer` back into `frame`.
   void Read(Framebuffer& framebuffer, const PixelRect& area, const CameraView& view,
-            const FrameOutputs& outputs, Frame* frame) {
-    framebuffer.ReadColour(area, &frame->rgb, outputs.segmentation ? &smoke_coverage : nullptr);
-    if (outputs.depth) {
+            const Channels& channels, Frame* frame) {
+    framebuffer.ReadColour(area, &frame->rgb, channels.Has(Channel::kSegmentation) ? &smoke_coverage : nullptr);
+    if (channels.Has(Channel::kDepth)) {
       framebuffer.ReadDepth(area, view.spec.near_m, view.spec.far_m, &frame->depth);
     } else {
       frame->depth = DepthImage{};
     }
-    if (outputs.segmentation) {
+    if (channels.Has(Channel::kSegmentation)) {
       framebuffer.ReadSegmentation(area, &frame->segmentation);
       GlScene::LabelSmoke(smoke_coverage, &frame->segmentation);
     } else {
@@ -66,7 +66,7 @@ struct OsMesaBackend::Impl {
   /// Reads the frame in flight, drawn by now (its fence waited for), back into `frame`.
   void ReadInFlight(Frame* frame) {
     const InFlight& f = *in_flight;
-    Read(ring[f.slot], PixelRect{0, 0, f.view.spec.width, f.view.spec.height}, f.view, f.outputs,
+    Read(ring[f.slot], PixelRect{0, 0, f.view.spec.width, f.view.spec.height}, f.view, f.channels,
          frame);
     frame->stats = f.stats;
     in_flight.reset();
@@ -91,12 +91,12 @@ void OsMesaBackend::SetScene(const SceneSpec& scene) {
 }
 
 void OsMesaBackend::Render(const SceneSnapshot& snapshot, const CameraView& view,
-                           const FrameOutputs& outputs, Frame* frame) {
-  RenderViews(snapshot, {&view, 1}, outputs, {frame, 1});
+                           const Channels& channels, Frame* frame) {
+  RenderViews(snapshot, {&view, 1}, channels, {frame, 1});
 }
 
 void OsMesaBackend::RenderViews(const SceneSnapshot& snapshot, std::span<const CameraView> views,
-                                const FrameOutputs& outputs, std::span<Frame> frames) {
+                                const Channels& channels, std::span<Frame> frames) {
   CheckOneFrameEach(views.size(), frames.size());
   if (!impl_->has_scene) throw std::logic_error("OsMesaBackend::Render before SetScene");
   if (views.empty()) return;
@@ -133,21 +133,21 @@ void OsMesaBackend::RenderViews(const SceneSnapshot& snapshot, std::span<const C
     for (int p = 0, k = 0; p < 2 && parts[p] > 0; ++p) {
       Framebuffer& fb = impl_->framebuffers[p];
       fb.Resize(columns[p] * slot_w, (parts[p] + columns[p] - 1) / columns[p] * slot_h);
-      fb.Bind(outputs.segmentation);
+      fb.Bind(channels.Has(Channel::kSegmentation));
       for (const int end = k + parts[p]; k < end; ++k) {
-        fb.Clear(area(k), background, outputs.segmentation);
+        fb.Clear(area(k), background, channels.Has(Channel::kSegmentation));
         impl_->scene.Draw(snapshot, views[first + k], k, &frames[first + k].stats);
       }
     }
     for (int k = 0; k < count; ++k) {
-      impl_->Read(impl_->framebuffers[part(k)], area(k), views[first + k], outputs,
+      impl_->Read(impl_->framebuffers[part(k)], area(k), views[first + k], channels,
                   &frames[first + k]);
     }
   }
 }
 
 bool OsMesaBackend::RenderNext(const SceneSnapshot& snapshot, const CameraView& view,
-                               const FrameOutputs& outputs, Frame* previous) {
+                               const Channels& channels, Frame* previous) {
   if (!impl_->has_scene) throw std::logic_error("OsMesaBackend::RenderNext before SetScene");
   const GlTurn turn(impl_->context);
   Impl& m = *impl_;
@@ -155,8 +155,8 @@ bool OsMesaBackend::RenderNext(const SceneSnapshot& snapshot, const CameraView& 
   const PixelRect area{0, 0, view.spec.width, view.spec.height};
   const std::array<float, 3> background = m.scene.Background(snapshot);
   m.ring[slot].Resize(area.width, area.height);
-  m.ring[slot].Bind(outputs.segmentation);
-  m.ring[slot].Clear(area, background, outputs.segmentation);
+  m.ring[slot].Bind(channels.Has(Channel::kSegmentation));
+  m.ring[slot].Clear(area, background, channels.Has(Channel::kSegmentation));
   FrameStats stats;
   m.scene.Draw(snapshot, view, slot, &stats);
   Fence drawn;  // the rasteriser threads start on this frame
@@ -170,11 +170,11 @@ bool OsMesaBackend::RenderNext(const SceneSnapshot& snapshot, const CameraView& 
     m.in_flight->drawn.Wait();
     Framebuffer& following = m.ring[m.next_slot];
     following.Resize(area.width, area.height);
-    following.Bind(outputs.segmentation);
-    following.Clear(area, background, outputs.segmentation);
+    following.Bind(channels.Has(Channel::kSegmentation));
+    following.Clear(area, background, channels.Has(Channel::kSegmentation));
     m.ReadInFlight(previous);
   }
-  m.in_flight = Impl::InFlight{view, outputs, stats, std::move(drawn), slot};
+  m.in_flight = Impl::InFlight{view, channels, stats, std::move(drawn), slot};
   return handed_back;
 }
 

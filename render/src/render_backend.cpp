@@ -13,9 +13,9 @@ void RenderBackend::CheckOneFrameEach(std::size_t views, std::size_t frames) {
 }
 
 void RenderBackend::RenderViews(const SceneSnapshot& snapshot, std::span<const CameraView> views,
-                                const FrameOutputs& outputs, std::span<Frame> frames) {
+                                const Channels& channels, std::span<Frame> frames) {
   CheckOneFrameEach(views.size(), frames.size());
-  for (std::size_t i = 0; i < views.size(); ++i) Render(snapshot, views[i], outputs, &frames[i]);
+  for (std::size_t i = 0; i < views.size(); ++i) Render(snapshot, views[i], channels, &frames[i]);
 }
 
 }  // namespace uavsim::render

@@ -263,7 +263,7 @@ TEST(LabelOfTest, FireFromTwoTenthsOfAPercentThenSmokeFromTwoPercent) {
     scene.props = cases[k].patches;
     backend.SetScene(scene);
     Frame frame;
-    backend.Render(SceneSnapshot{}, view, {false, true}, &frame);
+    backend.Render(SceneSnapshot{}, view, {Channel::kRgb, Channel::kSegmentation}, &frame);
     ASSERT_EQ(frame.segmentation.class_id.size(), 50000u);
     // The construction holds: exactly the patches' pixels are fire and smoke.
     const auto count = [&](SegClass c) {
@@ -286,7 +286,7 @@ class ScriptedBackend final : public RenderBackend {
   };
   explicit ScriptedBackend(std::vector<Pixels> script) : script_(std::move(script)) {}
   void SetScene(const SceneSpec&) override {}
-  void Render(const SceneSnapshot&, const CameraView& view, const FrameOutputs&,
+  void Render(const SceneSnapshot&, const CameraView& view, const Channels&,
               Frame* frame) override {
     const Pixels p = script_[calls_++ % script_.size()];
     const int w = view.spec.width, h = view.spec.height;

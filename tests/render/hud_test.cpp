@@ -912,7 +912,7 @@ TEST(HudTest, AMarkerIsDrawnWhereTheRendererDrawsTheUav) {
   view.spec.near_m = 2.0;
   view.pose = LookAtCameraPose(p_W + Eigen::Vector3d(-10.0, -30.0, 25.0), p_W + Eigen::Vector3d(3.0, 0.0, -2.0));
   Frame frame;
-  backend.Render(snapshot, view, {false, true}, &frame);
+  backend.Render(snapshot, view, {Channel::kRgb, Channel::kSegmentation}, &frame);
   const auto pixel = ProjectToPixel(view.spec, view.pose, p_W);
   ASSERT_TRUE(pixel.has_value());
   const Centroid uav = CentroidOf(frame.segmentation.width, frame.segmentation.height, pixel->x(), pixel->y(),

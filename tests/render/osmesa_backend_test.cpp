@@ -86,7 +86,7 @@ class OsMesaBackendTest : public ::testing::Test {
   OsMesaBackendTest() : assets_("osmesa_backend"), library_(assets_.dir()), backend_(library_) {}
 
   Frame Render(const SceneSpec& scene, const SceneSnapshot& snapshot, const CameraView& view,
-               FrameOutputs outputs = {true, true}) {
+               Channels outputs = {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}) {
     backend_.SetScene(scene);
     Frame frame;
     backend_.Render(snapshot, view, outputs, &frame);
@@ -214,7 +214,7 @@ TEST_F(OsMesaBackendTest, SegmentationFollowsTheMaterials) {
 
   // The camera's own UAV is not drawn.
   view.hidden_uav = 0;
-  backend_.Render(snapshot, view, {false, true}, &f);
+  backend_.Render(snapshot, view, {Channel::kRgb, Channel::kSegmentation}, &f);
   EXPECT_EQ(class_at({66.0, 64.0, 110.0}), SegClass::kBackground);
 }
 
@@ -266,7 +266,7 @@ TEST_F(OsMesaBackendTest, DepthIsTheDistanceAlongTheOpticalAxis) {
   for (float d : nadir.depth.depth_m) ASSERT_NEAR(d, 100.0, 0.01);
 
   const CameraView oblique = Gimbal({62.5, -37.5, 100.0}, kPi / 2, -kPi / 4);
-  const Frame f = Render(scene, ClearNoon(), oblique, {true, false});
+  const Frame f = Render(scene, ClearNoon(), oblique, {Channel::kRgb, Channel::kDepth});
   EXPECT_TRUE(f.segmentation.class_id.empty());
   // Pixel (111, 111)'s ray, half a pixel up and left of the axis, meets the ground at a planar
   // depth of about 100 sqrt(2) m; 24-bit depth resolves 2.4 mm at 141 m.
@@ -291,7 +291,7 @@ TEST_F(OsMesaBackendTest, TheSameSceneAndSeedGiveByteIdenticalFrames) {
     l.event_seed = seed;
     backend.SetScene(SceneBuilder(library).Build(l));
     Frame f;
-    backend.Render(snapshot, view, {true, true}, &f);
+    backend.Render(snapshot, view, {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}, &f);
     return f;
   };
   const Frame a = frame(12), b = frame(12), c = frame(13);
@@ -332,7 +332,7 @@ TEST_F(OsMesaBackendTest, FramesFollowTheCamerasSize) {
     CameraView view = Gimbal({62.5, 62.5, 100.0});
     view.spec.width = w;
     view.spec.height = h;
-    backend_.Render(ClearNoon(), view, {true, true}, &f);
+    backend_.Render(ClearNoon(), view, {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}, &f);
     EXPECT_EQ(f.rgb.rgb.size(), static_cast<std::size_t>(w * h * 3));
     EXPECT_EQ(f.depth.depth_m.size(), static_cast<std::size_t>(w * h));
     EXPECT_EQ(f.segmentation.class_id.size(), static_cast<std::size_t>(w * h));
@@ -360,10 +360,10 @@ TEST_F(OsMesaBackendTest, ViewsRenderedTogetherAreTheFramesRenderedOneByOne) {
     views.push_back(view);
   }
   std::vector<Frame> together(views.size());
-  backend_.RenderViews(snapshot, views, {true, true}, together);
+  backend_.RenderViews(snapshot, views, {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}, together);
   for (std::size_t j = 0; j < views.size(); ++j) {
     Frame alone;
-    backend_.Render(snapshot, views[j], {true, true}, &alone);
+    backend_.Render(snapshot, views[j], {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}, &alone);
     EXPECT_EQ(together[j].rgb.width, views[j].spec.width);
     EXPECT_EQ(together[j].rgb.height, views[j].spec.height);
     // Drawn elsewhere in the framebuffer, a vertex lands on another float: now and then an edge
@@ -418,7 +418,7 @@ TEST_F(OsMesaBackendTest, FramesInFlightComeBackInOrderAsRenderDrawsThem) {
   Frame handed;
   EXPECT_FALSE(backend_.FinishFrames(&handed));  // nothing in flight yet
   for (std::size_t k = 0; k < views.size(); ++k) {
-    const bool back = backend_.RenderNext(snapshots[k], views[k], {true, true}, &handed);
+    const bool back = backend_.RenderNext(snapshots[k], views[k], {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}, &handed);
     EXPECT_EQ(back, k > 0) << "call " << k;
     if (back) streamed.push_back(handed);
   }
@@ -428,7 +428,7 @@ TEST_F(OsMesaBackendTest, FramesInFlightComeBackInOrderAsRenderDrawsThem) {
   ASSERT_EQ(streamed.size(), views.size());
   for (std::size_t k = 0; k < views.size(); ++k) {
     Frame alone;
-    backend_.Render(snapshots[k], views[k], {true, true}, &alone);
+    backend_.Render(snapshots[k], views[k], {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}, &alone);
     EXPECT_EQ(streamed[k].rgb.width, views[k].spec.width) << "frame " << k;
     EXPECT_EQ(streamed[k].rgb.rgb, alone.rgb.rgb) << "frame " << k;
     EXPECT_EQ(streamed[k].depth.depth_m, alone.depth.depth_m) << "frame " << k;
@@ -477,7 +477,7 @@ TEST(OsMesaBackendAuthored, FireAndSmokeRegionsSeenFromAboveShowAndAreLabelled) 
       layout.event_seed = seed + 100;
       backend.SetScene(builder.Build(layout));
       Frame f;
-      backend.Render(SceneSnapshot{}, Gimbal({187.5, 187.5, 100.0}), {false, true}, &f);
+      backend.Render(SceneSnapshot{}, Gimbal({187.5, 187.5, 100.0}), {Channel::kRgb, Channel::kSegmentation}, &f);
       int fire = 0, fire_coloured = 0, smoke = 0;
       for (int i = 0; i < f.rgb.width * f.rgb.height; ++i) {
         const int c = f.segmentation.class_id[i];
@@ -553,7 +553,7 @@ TEST(OsMesaBackendAuthored, BackendsOnSeveralThreadsDrawTheBytesOfOne) {
     OsMesaBackend backend(library);
     backend.SetScene(SceneBuilder(library).Build(layout));
     for (int k = first; k < kFrames; k += step)
-      backend.Render(snapshot, views[k], {true, true}, &(*frames)[k]);
+      backend.Render(snapshot, views[k], {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}, &(*frames)[k]);
   };
   std::vector<Frame> alone(kFrames), together(kFrames);
   draw(0, 1, &alone);
@@ -597,11 +597,11 @@ TEST(NullBackend, DrawsNothingAndCostsNothing) {
     EXPECT_EQ(f.stats.triangles, 0);
   };
   Frame f = used();
-  backend.Render(ClearNoon(), Gimbal({62.5, 62.5, 100.0}), {true, true}, &f);
+  backend.Render(ClearNoon(), Gimbal({62.5, 62.5, 100.0}), {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}, &f);
   expect_empty(f);
   const std::vector<CameraView> views = {Gimbal({10, 10, 50}), Gimbal({100, 100, 80})};
   std::vector<Frame> frames = {used(), used()};
-  backend.RenderViews(ClearNoon(), views, {true, true}, frames);
+  backend.RenderViews(ClearNoon(), views, {Channel::kRgb, Channel::kDepth, Channel::kSegmentation}, frames);
   for (const Frame& frame : frames) expect_empty(frame);
   std::vector<Frame> too_few(1);
   EXPECT_THROW(backend.RenderViews(ClearNoon(), views, {}, too_few), std::invalid_argument);

@@ -2,14 +2,17 @@
 // pixels (Mesa's llvmpipe, no display, no GPU) and a null backend for runs that need none.
 #pragma once
 
+#include <initializer_list>
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/camera.h"
 #include "uavsim/render/image.h"
 #include "uavsim/render/scene.h"
+#include "uavsim/sensors/camera.h"
 
 namespace uavsim::render {
 
@@ -20,10 +23,26 @@ struct CameraView {
   int hidden_uav = -1;  ///< a UAV not drawn (the camera's own carrier), or -1
 };
 
-/// What a frame holds besides RGB.
-struct FrameOutputs {
-  bool depth = false;
-  bool segmentation = false;
+using sensors::Channel;
+
+/// The channels asked of a frame, as a list: `{Channel::kRgb, Channel::kDepth}`; by default RGB
+/// alone. The colour image is drawn and read back whatever the list (the segmentation's smoke is
+/// read from its alpha); depth and segmentation are read only when listed.
+class Channels {
+ public:
+  Channels() : Channels({Channel::kRgb}) {}
+  Channels(std::initializer_list<Channel> channels) {
+    for (Channel c : channels) Add(c);
+  }
+  explicit Channels(const std::vector<Channel>& channels) {
+    for (Channel c : channels) Add(c);
+  }
+  bool Has(Channel channel) const { return (bits_ >> static_cast<unsigned>(channel)) & 1u; }
+
+ private:
+  void Add(Channel channel) { bits_ |= 1u << static_cast<unsigned>(channel); }
+
+  unsigned bits_ = 0;
 };
 
 /// What a frame cost: how much of the scene was drawn after culling.
@@ -51,14 +70,14 @@ class RenderBackend {
   virtual void SetScene(const SceneSpec& scene) = 0;
   /// Renders one frame into `frame`, reusing its buffers.
   virtual void Render(const SceneSnapshot& snapshot, const CameraView& view,
-                      const FrameOutputs& outputs, Frame* frame) = 0;
+                      const Channels& channels, Frame* frame) = 0;
   /// Renders `frames[i]` from `views[i]`, all of one instant: a fleet's cameras at a camera tick.
   /// The frames are those Render gives, but that a backend may draw them together, for less than
   /// their cost one by one, and then round differently here and there: a pixel whose centre a
   /// triangle's edge grazes, depth in its last bits. Throws std::invalid_argument unless there
   /// are as many frames as views.
   virtual void RenderViews(const SceneSnapshot& snapshot, std::span<const CameraView> views,
-                           const FrameOutputs& outputs, std::span<Frame> frames);
+                           const Channels& channels, std::span<Frame> frames);
   /// What draws: the GL version and renderer, or "null".
   virtual std::string Describe() const = 0;
 
@@ -71,7 +90,7 @@ class RenderBackend {
 class NullBackend final : public RenderBackend {
  public:
   void SetScene(const SceneSpec& scene) override;
-  void Render(const SceneSnapshot& snapshot, const CameraView& view, const FrameOutputs& outputs,
+  void Render(const SceneSnapshot& snapshot, const CameraView& view, const Channels& channels,
               Frame* frame) override;
   std::string Describe() const override;
 };
@@ -89,21 +108,21 @@ class OsMesaBackend final : public RenderBackend {
   OsMesaBackend& operator=(const OsMesaBackend&) = delete;
 
   void SetScene(const SceneSpec& scene) override;
-  void Render(const SceneSnapshot& snapshot, const CameraView& view, const FrameOutputs& outputs,
+  void Render(const SceneSnapshot& snapshot, const CameraView& view, const Channels& channels,
               Frame* frame) override;
   /// Draws the views side by side in two framebuffers, half in each, as many as they hold at a
   /// time, and reads them back once they are all drawn: llvmpipe hands a frame to its rasteriser
   /// threads and waits for them once per read-back, which costs more than a 64 x 48 frame's
   /// drawing; its threads rasterise the first half while the second half is drawn.
   void RenderViews(const SceneSnapshot& snapshot, std::span<const CameraView> views,
-                   const FrameOutputs& outputs, std::span<Frame> frames) override;
+                   const Channels& channels, std::span<Frame> frames) override;
   /// A stream of frames with one in flight, such as a video's: draws `view` and returns while
   /// llvmpipe's rasteriser threads are still at it, handing back in `previous` the frame the call
   /// before began (true), or nothing on the first call since the last FinishFrames (false). The
   /// caller paints and encodes each frame while the next one is rasterised. The frames are those
   /// Render gives, in order.
   bool RenderNext(const SceneSnapshot& snapshot, const CameraView& view,
-                  const FrameOutputs& outputs, Frame* previous);
+                  const Channels& channels, Frame* previous);
   /// Hands back the frame still in flight (true), or nothing if there is none (false).
   bool FinishFrames(Frame* last);
   std::string Describe() const override;
