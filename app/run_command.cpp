@@ -194,12 +194,13 @@ void AddRenderCommand(CLI::App& app) {
   render_cmd->add_option("run_dir", a.dir, "Run folder written by uavsim run")
       ->required()
       ->check(CLI::ExistingDirectory);
-  render_cmd->add_option("--width", a.options.width, "Frame width in pixels")
-      ->check(CLI::Range(8, 4096))
-      ->capture_default_str();
-  render_cmd->add_option("--height", a.options.height, "Frame height in pixels")
-      ->check(CLI::Range(8, 4096))
-      ->capture_default_str();
+  render_cmd->add_option("--width", a.options.width,
+                         "Frame width in pixels, of every camera (default: each camera's, [[sensors]] of "
+                         "the run's scenario)")
+      ->check(CLI::Range(8, 4096));
+  render_cmd->add_option("--height", a.options.height,
+                         "Frame height in pixels, of every camera (default: each camera's)")
+      ->check(CLI::Range(8, 4096));
   render_cmd->add_option("--out", a.options.out_dir,
                          "Folder for dataset/ (default: the run folder)");
   render_cmd

@@ -3,7 +3,7 @@
 add_library(uavsim_scenario_schema src/scenario_schema.cpp)
 add_library(uavsim::scenario_schema ALIAS uavsim_scenario_schema)
 uavsim_export_library(uavsim_scenario_schema)
-target_link_libraries(uavsim_scenario_schema PRIVATE uavsim::scheduler uavsim::vehicles uavsim::world uavsim_options)
+target_link_libraries(uavsim_scenario_schema PRIVATE uavsim::scheduler uavsim::sensors uavsim::vehicles uavsim::world uavsim_options)
 
 # The core: scenario loading, Bullet world ownership and stepping, run recording, and where the
 # program's data is. It links neither the renderer nor libtorch (docs/architecture.md).
@@ -21,6 +21,6 @@ uavsim_export_library(uavsim_core)
 # The source tree is where a program not installed finds its data (engine/src/data_dir.cpp).
 target_compile_definitions(uavsim_core PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(uavsim_core
-  PUBLIC uavsim::records uavsim::scenario_schema uavsim::scheduler uavsim::vehicles uavsim::world
+  PUBLIC uavsim::records uavsim::scenario_schema uavsim::scheduler uavsim::sensors uavsim::vehicles uavsim::world
   PRIVATE uavsim::assets PkgConfig::BULLET tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
           uavsim_options)

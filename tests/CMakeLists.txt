@@ -28,6 +28,7 @@ uavsim_add_test(engine_test
           engine/charging_test.cpp
           engine/run_recorder_test.cpp
           engine/data_dir_test.cpp
+          engine/sensors_scenario_test.cpp
           engine/cli_test.cpp
           engine/generated_scenario_test.cpp
           engine/separation_test.cpp

@@ -95,6 +95,11 @@ void ApplyOverride(toml::table& root, const ScenarioOverride& o) {
   toml::table* table = &root;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* next = table->get(parts[i]);
+    if (next && next->is_array_of_tables()) {
+      throw ScenarioError(source + ": '" + parts[i] + "' is a list of tables ([[" + parts[i] +
+                          "]]) whose entries --set cannot reach; list them in a scenario file, or set the "
+                          "whole list: --set '" + parts[i] + "=[{name = \"a\", ...}]'");
+    }
     if (!next || !next->is_table()) {
       throw ScenarioError(source + ": unknown key '" + o.key + "'");
     }
@@ -132,6 +137,7 @@ class Reader {
   explicit Reader(const toml::table& root) : root_(root) {
     for (const ScenarioTable& table : ScenarioSchema()) {
       for (const ScenarioKey& key : table.keys) known_.insert(std::string(key.name));
+      if (table.list) lists_.insert(std::string(table.name));
     }
   }
 
@@ -216,6 +222,29 @@ class Reader {
     return Numbers(Require(key), std::string(key), static_cast<size_t>(declared.length), declared.range);
   }
 
+  /// The array of strings a kStrings key declares: each one of its choices, each once.
+  std::vector<std::string> Strings(std::string_view key) {
+    const toml::node& node = Require(key);
+    const toml::array* array = node.as_array();
+    const ScenarioKey& declared = Declared(key);
+    const std::string name(key);
+    if (!array || array->empty()) Fail(node, "key '" + name + "' must be a non-empty array of strings");
+    const std::vector<std::string> allowed = declared.choices();
+    std::vector<std::string> values;
+    for (const toml::node& element : *array) {
+      if (!element.is_string()) Fail(element, "key '" + name + "' must hold strings, not " + TypeName(element));
+      const std::string v = element.as_string()->get();
+      if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+        Fail(element, "key '" + name + "' holds '" + v + "', which is not allowed; allowed: " + declared.ChoiceList());
+      }
+      if (std::find(values.begin(), values.end(), v) != values.end()) {
+        Fail(element, "key '" + name + "' holds '" + v + "' twice");
+      }
+      values.push_back(v);
+    }
+    return values;
+  }
+
   /// Three probabilities (default, smoke, fire) that sum to 1.
   world::StateDistribution Distribution(const toml::node& node, const std::string& key) {
     const std::vector<double> p = Numbers(node, key, world::kRegionStateCount, Range::Closed(0.0, 1.0));
@@ -284,8 +313,13 @@ class Reader {
           std::any_of(known_.begin(), known_.end(), [&](const std::string& k) { return k.starts_with(path + "."); });
       if (node.is_table() && known_table) {
         RejectUnknownIn(*node.as_table(), path + ".");
+      } else if (lists_.contains(path) && node.is_array_of_tables()) {
+        for (const toml::node& entry : *node.as_array()) RejectUnknownIn(*entry.as_table(), path + ".");
       } else if (!known_leaf) {
-        const std::string where = prefix.empty() ? "at the top level" : "in [" + prefix.substr(0, prefix.size() - 1) + "]";
+        const std::string table = prefix.substr(0, prefix.empty() ? 0 : prefix.size() - 1);
+        const std::string where = prefix.empty()          ? "at the top level"
+                                  : lists_.contains(table) ? "in [[" + table + "]]"
+                                                           : "in [" + table + "]";
         Fail(node, "unknown key '" + path + "'; allowed " + where + ": " + KnownKeysUnder(prefix));
       }
     }
@@ -293,6 +327,7 @@ class Reader {
 
   const toml::table& root_;
   std::set<std::string> known_;
+  std::set<std::string> lists_;  ///< tables that are lists ([[name]])
 };
 
 /// The power parameters, and the node a failed consistency check should point at: the last
@@ -364,17 +399,22 @@ void WriteValue(std::ostream& out, const toml::node& node) {
 
 void WriteTable(std::ostream& out, const toml::table& table, const std::string& prefix) {
   for (auto&& [key, node] : table) {
-    if (!node.is_table()) {
+    if (!node.is_table() && !(node.is_array_of_tables() && !node.as_array()->empty())) {
       out << key.str() << " = ";
       WriteValue(out, node);
       out << '\n';
     }
   }
   for (auto&& [key, node] : table) {
+    const std::string name = prefix + std::string(key.str());
     if (node.is_table()) {
-      const std::string name = prefix + std::string(key.str());
       out << "\n[" << name << "]\n";
       WriteTable(out, *node.as_table(), name + ".");
+    } else if (node.is_array_of_tables() && !node.as_array()->empty()) {
+      for (const toml::node& entry : *node.as_array()) {
+        out << "\n[[" << name << "]]\n";
+        WriteTable(out, *entry.as_table(), name + ".");
+      }
     }
   }
 }
@@ -638,6 +678,90 @@ void ReadCharging(Reader& r, Scenario& s) {
   s.battery.avionics_w = r.Number("battery.avionics_w");
 }
 
+/// The UAVs a camera's `uavs` names: "all" (none listed) or ids of the fleet, each once.
+std::vector<int> ReadSensorUavs(const toml::node& node, int fleet) {
+  const std::string allowed = "allowed: \"all\", or an array of UAV ids 0 to " + std::to_string(fleet - 1);
+  if (node.is_string()) {
+    if (node.as_string()->get() != "all") Fail(node, "key 'sensors.uavs' = '" + node.as_string()->get() + "'; " + allowed);
+    return {};
+  }
+  const toml::array* ids = node.as_array();
+  if (!ids || ids->empty()) Fail(node, "key 'sensors.uavs' must be \"all\" or a non-empty array; " + allowed);
+  std::vector<int> uavs;
+  for (const toml::node& id : *ids) {
+    const std::optional<std::int64_t> v = id.value_exact<std::int64_t>();
+    if (!v || *v < 0 || *v >= fleet) {
+      std::ostringstream text;
+      WriteValue(text, id);
+      Fail(id, "key 'sensors.uavs' holds " + text.str() + ", not a UAV of the fleet; " + allowed);
+    }
+    if (std::find(uavs.begin(), uavs.end(), *v) != uavs.end()) Fail(id, "key 'sensors.uavs' holds UAV " + std::to_string(*v) + " twice");
+    uavs.push_back(static_cast<int>(*v));
+  }
+  return uavs;
+}
+
+/// One [[sensors]] entry, `wrapper` holding it as its "sensors" table.
+sensors::Camera ReadCamera(const toml::table& wrapper, int fleet) {
+  Reader r(wrapper);
+  sensors::Camera c;
+  c.name = r.String("sensors.name");
+  if (c.name.empty() || c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+                            std::string::npos) {
+    Fail(r.Require("sensors.name"),
+         "key 'sensors.name' = '" + c.name + "' is not allowed; allowed: letters, digits, '_', '-'");
+  }
+  c.uavs = ReadSensorUavs(r.Require("sensors.uavs"), fleet);
+  // deg * pi / 180 gives -pi/2 exactly for -90 and CameraSpec's own 84 deg for 84.
+  c.pitch_rad = r.Number("sensors.pitch_deg") * std::numbers::pi / 180;
+  c.yaw_rad = r.Number("sensors.yaw_deg") * std::numbers::pi / 180;
+  c.vertical_fov_rad = r.Number("sensors.fov_deg") * std::numbers::pi / 180;
+  c.width = static_cast<int>(r.Integer("sensors.width"));
+  c.height = static_cast<int>(r.Integer("sensors.height"));
+  c.channels.clear();
+  for (const std::string& name : r.Strings("sensors.outputs")) c.channels.push_back(*sensors::ChannelFromName(name));
+  if (!c.Records(sensors::Channel::kRgb)) {
+    Fail(r.Require("sensors.outputs"), "key 'sensors.outputs' of camera '" + c.name +
+                                           "' must hold \"rgb\": the towers train on it and the dataset's files are it");
+  }
+  return c;
+}
+
+/// [[sensors]]: a list of cameras, each entry's missing keys filled from the schema's defaults
+/// (the entry is left holding them all, so that the resolved scenario lists every key of every
+/// camera); names unique.
+void ReadSensors(toml::table& root, Scenario& s) {
+  toml::node& node = *root.get("sensors");  // the base lists the paper's camera
+  toml::array* list = node.as_array();
+  if (list && list->empty()) Fail(node, "key 'sensors' lists no camera; allowed: one [[sensors]] table or more");
+  if (!list || !list->is_array_of_tables()) {
+    Fail(node, "key 'sensors' must be a list of tables ([[sensors]]), not " + TypeName(node));
+  }
+  const ScenarioTable& table = *std::find_if(ScenarioSchema().begin(), ScenarioSchema().end(),
+                                             [](const ScenarioTable& t) { return t.name == "sensors"; });
+  std::string defaults;
+  for (const ScenarioKey& key : table.keys) {
+    defaults += std::string(key.name.substr(table.name.size() + 1)) + " = " + std::string(key.default_toml) + "\n";
+  }
+  for (toml::node& element : *list) {
+    // Nodes are moved, never copied, so that they keep their place in the file for messages.
+    const toml::source_region header = element.source();
+    toml::table entry = ParseToml(defaults, std::string(kBaseName));
+    Merge(entry, std::move(*element.as_table()), "sensors.");
+    toml::table wrapper;
+    wrapper.insert("sensors", std::move(entry));
+    sensors::Camera camera = ReadCamera(wrapper, s.uav_count());
+    *element.as_table() = std::move(*wrapper.get("sensors")->as_table());
+    for (const sensors::Camera& other : s.sensors) {
+      if (other.name == camera.name) {
+        throw ScenarioError(Where(header) + "two cameras are named '" + camera.name +
+                            "'; each [[sensors]] needs a name of its own");
+      }
+    }
+    s.sensors.push_back(std::move(camera));
+  }
+}
+
 Scenario Build(toml::table& root) {
   Reader r(root);
   Scenario s;
@@ -647,6 +771,7 @@ Scenario Build(toml::table& root) {
   ReadVehicle(r, s);
   ReadEvents(r, s);
   ReadCharging(r, s);
+  ReadSensors(root, s);
   r.RejectUnknown();
 
   std::ostringstream resolved;

@@ -8,6 +8,7 @@
 #include "uavsim/scheduler/policy.h"
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state.h"
+#include "uavsim/sensors/camera.h"
 #include "uavsim/vehicles/rotor_power_model.h"
 #include "uavsim/world/generators.h"
 
@@ -84,6 +85,12 @@ ScenarioKey Other(std::string_view name, KeyKind kind, std::string_view unit, st
 /// `key` with what else the loader checks, in words.
 ScenarioKey Also(ScenarioKey key, std::string_view also) {
   key.also = also;
+  return key;
+}
+
+/// A kOther `key` whose value is `type`, in words.
+ScenarioKey Typed(ScenarioKey key, std::string_view type) {
+  key.other_type = type;
   return key;
 }
 
@@ -345,6 +352,42 @@ ScenarioTable TableContent() {
       }};
 }
 
+ScenarioKey Strings(std::string_view name, std::function<std::vector<std::string>()> choices,
+                    std::string_view also, std::string_view default_toml, std::string_view doc) {
+  return {.name = name,
+          .kind = KeyKind::kStrings,
+          .unit = "",
+          .default_toml = default_toml,
+          .doc = doc,
+          .choices = std::move(choices),
+          .also = also};
+}
+
+ScenarioTable TableSensors() {
+  return {"sensors",
+          "The cameras the UAVs carry, one [[sensors]] table each (docs/rendering.md, \"Sensors\"):\n"
+          "every capture is rendered by each camera its UAV carries, and a UAV that carries none\n"
+          "captures nothing. The paper's UAVs carry one: a nadir RGB camera.",
+          {
+              Other("sensors.name", KeyKind::kString, "", "letters, digits, '_' and '-'; unique", R"("nadir")",
+                    "names the camera's frames (when there are several) and its manifest lines"),
+              Typed(Other("sensors.uavs", KeyKind::kOther, "", "\"all\", or an array of UAV ids of the fleet",
+                          R"("all")", "the UAVs that carry it"),
+                    "string or array"),
+              Number("sensors.pitch_deg", Range::Closed(-90.0, 90.0), "deg", "-90.0",
+                     "gimbal pitch from the horizontal, negative down: -90 looks straight down"),
+              Number("sensors.yaw_deg", Range::Closed(-180.0, 180.0), "deg", "0.0",
+                     "gimbal yaw from the UAV's heading, positive to the left"),
+              Number("sensors.fov_deg", Range{0.0, 170.0, false, true}, "deg", "84.0",
+                     "vertical field of view (the Phantom 4 Pro's 84 deg)"),
+              Integer("sensors.width", 8, 4096, "px", "224", "image width"),
+              Integer("sensors.height", 8, 4096, "px", "224", "image height"),
+              Strings("sensors.outputs", sensors::ChannelNames, "must hold rgb", R"(["rgb"])",
+                      "the channels its frames hold: rgb, and depth and segmentation beside them"),
+          },
+          true};
+}
+
 ScenarioTable TableCharging() {
   return {"charging",
           "",
@@ -382,7 +425,7 @@ ScenarioTable TableScheduler() {
 std::vector<ScenarioTable> Declare() {
   return {TableScenario(), TableSimulation(), TableMap(),      TableTowers(),  TableFleet(),
           TableVehicle(),  TableController(), TablePower(),    TableBattery(), TableEvents(),
-          TableContent(),  TableCharging(),   TableScheduler()};
+          TableContent(),  TableSensors(),    TableCharging(), TableScheduler()};
 }
 
 /// `text` on one line, for a table.
@@ -419,8 +462,10 @@ std::string TypeText(const ScenarioKey& key) {
       return "string";
     case KeyKind::kNumbers:
       return std::to_string(key.length) + " numbers";
+    case KeyKind::kStrings:
+      return "array of strings";
     case KeyKind::kOther:
-      return "array";
+      return std::string(key.other_type);
   }
   return "";
 }
@@ -484,6 +529,7 @@ std::string ScenarioKey::Allowed() const {
       text = "true, false";
       break;
     case KeyKind::kString:
+    case KeyKind::kStrings:
       text = ChoiceList();
       break;
     case KeyKind::kOther:
@@ -522,7 +568,7 @@ std::string PaperScenarioToml() {
          "docs/model.md\n"
          "# explains every value that the paper does not give.\n";
   for (const ScenarioTable& table : ScenarioSchema()) {
-    out << "\n[" << table.name << "]\n";
+    out << (table.list ? "\n[[" : "\n[") << table.name << (table.list ? "]]\n" : "]\n");
     std::istringstream doc{std::string(table.doc)};
     for (std::string line; std::getline(doc, line);) out << "# " << line << '\n';
     for (const ScenarioKey& key : table.keys) {
@@ -552,7 +598,7 @@ std::string ScenarioKeysMarkdown() {
          "`uavsim scenario --base`); an optional key has none. docs/model.md explains the "
          "values.\n";
   for (const ScenarioTable& table : ScenarioSchema()) {
-    out << "\n## [" << table.name << "]\n\n";
+    out << (table.list ? "\n## [[" : "\n## [") << table.name << (table.list ? "]]\n\n" : "]\n\n");
     if (!table.doc.empty()) out << MarkdownCell(table.doc) << "\n\n";
     out << "| key | type | unit | default | allowed | what it sets |\n|---|---|---|---|---|---|\n";
     for (const ScenarioKey& key : table.keys) {

@@ -110,6 +110,7 @@ Simulation::Simulation(const Scenario& scenario, int threads)
     // UAVs start airborne at their first waypoint, rotors at hover speed, charged to initial_soc.
     UavState uav;
     uav.id = j;
+    uav.films = !sensors::CamerasOf(scenario.sensors, j).empty();
     uav.body.p_W = scenario.plan.Waypoint(0, j);
     uav.battery = vehicles::Battery::Full(scenario.battery);
     uav.battery.energy_j *= scenario.initial_soc;
@@ -147,6 +148,8 @@ double Simulation::first_death_s() const {
 double Simulation::ExpectedFrames(int uav, int epoch, int now_epoch, const Eigen::Vector3d& from) const {
   // Over its waypoint a UAV makes one content on arrival and one every period until the epoch
   // ends; each has the frames of the region's state, whose distribution the event chain forecasts.
+  // A UAV without a camera makes none.
+  if (!uavs_[static_cast<size_t>(uav)].films) return 0.0;
   const Eigen::Vector3d w = scenario_.plan.Waypoint(epoch, uav);
   const int region = scenario_.map.RegionAt(w.head<2>());
   if (region < 0) return 0.0;
@@ -382,7 +385,7 @@ void Simulation::Survey(UavState& uav) {
   const int region = SurveyedRegion(uav);
   const bool entered = region != uav.region;
   uav.region = region;
-  if (region < 0) return;
+  if (region < 0 || !uav.films) return;
   if (!entered && t - uav.last_content_s < scenario_.content.period_s - 1e-9) return;
   world::Content c;
   c.id = static_cast<int>(contents_.size());

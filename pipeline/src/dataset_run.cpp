@@ -20,8 +20,11 @@ render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, co
   for (const world::TowerSpec& t : scenario.towers) request.towers.push_back({t.base_xy_m, t.height_m});
   request.epoch_s = scenario.plan.epoch_s;
   request.seed = scenario.seed;
-  request.camera.width = options.width;
-  request.camera.height = options.height;
+  request.cameras = scenario.sensors;
+  for (sensors::Camera& camera : request.cameras) {
+    camera.width = options.width.value_or(camera.width);
+    camera.height = options.height.value_or(camera.height);
+  }
   request.test_frames_per_class = options.test_frames_per_class;
   request.out_dir = options.out_dir.empty() ? run_dir : options.out_dir;
   request.formats = options.formats;

@@ -94,9 +94,10 @@ std::string OnboardCaption(int uav, const render::UavPose& pose, FlightMode mode
   return text;
 }
 
-/// The onboard camera: the gimbal camera's defaults at the onboard video's size.
-render::CameraSpec OnboardSpec() {
-  render::CameraSpec spec;
+/// The onboard camera: the first camera `uav` carries (its gimbal and field of view) at the
+/// onboard video's size.
+render::CameraSpec OnboardSpec(const Scenario& scenario, int uav) {
+  render::CameraSpec spec = render::SpecOf(*sensors::CamerasOf(scenario.sensors, uav).front());
   spec.width = kOnboardWidth;
   spec.height = kOnboardHeight;
   return spec;
@@ -107,7 +108,7 @@ render::CameraSpec OnboardSpec() {
 void AimOnboard(const render::UavPose& self, int uav, const std::vector<int>& live, render::CameraView* view) {
   const auto hidden = std::find(live.begin(), live.end(), uav);
   if (hidden != live.end()) {
-    view->pose = render::GimbalCameraPose(self.p_W, self.q_WB, view->spec.gimbal_pitch_rad);
+    view->pose = render::GimbalCameraPose(self.p_W, self.q_WB, view->spec.gimbal_pitch_rad, view->spec.gimbal_yaw_rad);
     view->hidden_uav = static_cast<int>(hidden - live.begin());
   } else {
     view->hidden_uav = -1;
@@ -298,6 +299,10 @@ void RunVideo::CheckOnboardUav(const Scenario& scenario, int uav) {
     throw std::invalid_argument("no UAV " + std::to_string(uav) + " in a fleet of " + std::to_string(uavs) +
                                 "; allowed: 0 to " + std::to_string(uavs - 1) + " (the uav ids of telemetry.csv)");
   }
+  if (sensors::CamerasOf(scenario.sensors, uav).empty()) {
+    throw std::invalid_argument("UAV " + std::to_string(uav) +
+                                " carries no camera; allowed: a UAV that [[sensors]] gives one");
+  }
 }
 
 int RunVideo::WriteOnboard(const std::filesystem::path& file, const Simulation& sim,
@@ -333,7 +338,7 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
   const Scenario& scenario = sim.scenario();
   const bool onboard = onboard_uav >= 0;
   render::CameraView view;
-  view.spec = onboard ? OnboardSpec() : OverviewCamera::Spec();
+  view.spec = onboard ? OnboardSpec(scenario, onboard_uav) : OverviewCamera::Spec();
   render::VideoWriter video(file, view.spec.width, view.spec.height, kFps);
   // Every tower's data bar on one scale: the most any tower holds by the end.
   double max_frames = 1.0;

@@ -20,12 +20,25 @@ CameraPose PoseFromAxes(const Eigen::Vector3d& p_WC, const Eigen::Vector3d& forw
 
 }  // namespace
 
+CameraSpec SpecOf(const sensors::Camera& camera) {
+  CameraSpec spec;
+  spec.width = camera.width;
+  spec.height = camera.height;
+  spec.vertical_fov_rad = camera.vertical_fov_rad;
+  spec.gimbal_pitch_rad = camera.pitch_rad;
+  spec.gimbal_yaw_rad = camera.yaw_rad;
+  return spec;
+}
+
 CameraPose GimbalCameraPose(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB,
-                            double gimbal_pitch_rad) {
+                            double gimbal_pitch_rad, double gimbal_yaw_rad) {
   const Eigen::Vector3d x_B = q_WB * Eigen::Vector3d::UnitX();
   // Heading: the body x axis on the horizontal. A body pointing straight up or down (never in
   // flight) has none; east is taken then.
-  const double yaw_rad = std::hypot(x_B.x(), x_B.y()) > 1e-9 ? std::atan2(x_B.y(), x_B.x()) : 0.0;
+  double yaw_rad = std::hypot(x_B.x(), x_B.y()) > 1e-9 ? std::atan2(x_B.y(), x_B.x()) : 0.0;
+  // Only a turned gimbal adds its yaw: adding 0 would turn a heading of -0 into +0, a sign that
+  // reaches the camera's quaternion.
+  if (gimbal_yaw_rad != 0.0) yaw_rad += gimbal_yaw_rad;
   const Eigen::Vector3d heading(std::cos(yaw_rad), std::sin(yaw_rad), 0.0);
   const Eigen::Vector3d forward =
       std::cos(gimbal_pitch_rad) * heading + std::sin(gimbal_pitch_rad) * Eigen::Vector3d::UnitZ();

@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 #include <utility>
+#include <variant>
 
 #include "uavsim/render/detection_labels.h"
 #include "uavsim/render/image.h"
@@ -95,19 +96,21 @@ std::string Box(const std::optional<std::array<int, 4>>& b) {
 
 double Round(double x, double unit) { return std::round(x / unit) * unit + 0.0; }
 
-std::string ManifestLine(const std::string& file, RegionState label, int tower, int uav, int content,
-                         int region, RegionState region_state, double t_s, const CameraSpec& spec,
-                         const CameraPose& pose, const Counts& c) {
+/// A frame's manifest line. `extras` (the camera's name and its other channels' files, when there
+/// are) follows the file, as `,"key":value` pairs.
+std::string ManifestLine(const std::string& file, const std::string& extras, RegionState label, int tower,
+                         int uav, int content, int region, RegionState region_state, double t_s,
+                         const CameraSpec& spec, const CameraPose& pose, const Counts& c) {
   const double fx = spec.focal_px(), fy = fx;
-  char buf[1024];
+  char buf[1536];
   std::snprintf(
       buf, sizeof buf,
-      "{\"file\":\"%s\",\"class\":\"%s\",\"tower\":%d,\"uav\":%d,\"content\":%d,\"region\":%d,"
+      "{\"file\":\"%s\"%s,\"class\":\"%s\",\"tower\":%d,\"uav\":%d,\"content\":%d,\"region\":%d,"
       "\"region_state\":\"%s\",\"t_s\":%.3f,\"camera\":{\"p_W\":[%.3f,%.3f,%.3f],"
       "\"q_WC\":[%.9f,%.9f,%.9f,%.9f],\"width\":%d,\"height\":%d,\"fov_deg\":%.6f,\"fx\":%.6f,"
       "\"fy\":%.6f,\"cx\":%.6f,\"cy\":%.6f},\"fire_pixels\":%ld,\"smoke_pixels\":%ld,"
       "\"fire_box\":%s,\"smoke_box\":%s}\n",
-      file.c_str(), ClassName(label).c_str(), tower, uav, content, region,
+      file.c_str(), extras.c_str(), ClassName(label).c_str(), tower, uav, content, region,
       ClassName(region_state).c_str(), Round(t_s, 1e-3), Round(pose.p_WC.x(), 1e-3),
       Round(pose.p_WC.y(), 1e-3), Round(pose.p_WC.z(), 1e-3), Round(pose.q_WC.w(), 1e-9),
       Round(pose.q_WC.x(), 1e-9), Round(pose.q_WC.y(), 1e-9), Round(pose.q_WC.z(), 1e-9),
@@ -117,10 +120,15 @@ std::string ManifestLine(const std::string& file, RegionState label, int tower, 
   return buf;
 }
 
-void WritePngAtomic(const fs::path& file, const RgbImage& image) {
+/// A frame's image of one channel, as its file holds it.
+using ChannelImage = std::variant<RgbImage, DepthImage, SegmentationImage>;
+
+void WritePngAtomic(const fs::path& file, const ChannelImage& image) {
   fs::path tmp = file;
   tmp += ".tmp";
-  WritePng(tmp, image);
+  if (const auto* rgb = std::get_if<RgbImage>(&image)) WritePng(tmp, *rgb);
+  if (const auto* depth = std::get_if<DepthImage>(&image)) WriteDepthPng(tmp, *depth, kDatasetDepthUnitM);
+  if (const auto* seg = std::get_if<SegmentationImage>(&image)) WriteSegmentationPng(tmp, *seg);
   fs::rename(tmp, file);
 }
 
@@ -148,7 +156,7 @@ class PngWriters {
   PngWriters& operator=(const PngWriters&) = delete;
 
   /// Queues `image` for `file`, waiting while kQueued images wait already.
-  void Write(fs::path file, RgbImage image) {
+  void Write(fs::path file, ChannelImage image) {
     std::unique_lock lock(mutex_);
     changed_.wait(lock, [&] { return queued_.size() < kQueued || failure_; });
     if (failure_) std::rethrow_exception(failure_);
@@ -168,7 +176,7 @@ class PngWriters {
 
   struct Job {
     fs::path file;
-    RgbImage image;
+    ChannelImage image;
   };
 
   void Run() noexcept {
@@ -253,7 +261,6 @@ class DatasetWriter {
         backend_(backend),
         builder_(builder),
         layout_seed_(RunLayoutSeed(r.seed)),
-        pixels_(static_cast<long>(r.camera.width) * r.camera.height),
         final_dir_(r.out_dir / "dataset"),
         dir_(r.out_dir / "dataset.partial"),
         detection_(std::find_if(r.formats.begin(), r.formats.end(), [](DatasetFormat f) {
@@ -262,6 +269,8 @@ class DatasetWriter {
         // One compressing thread a core: they share the cores with llvmpipe's rasteriser threads
         // and take up what drawing leaves idle.
         pngs_(std::thread::hardware_concurrency()) {
+    if (r.cameras.empty()) throw std::invalid_argument("WriteDataset: no camera");
+    for (const sensors::Camera& c : r.cameras) specs_.push_back(SpecOf(c));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -272,6 +281,7 @@ class DatasetWriter {
 
  private:
   struct Drawn {
+    int camera = 0;  ///< in the request's cameras
     CameraView view;
     SceneSnapshot snap;
     Counts counts;
@@ -282,8 +292,9 @@ class DatasetWriter {
     const int last_epoch = static_cast<int>(r_.region_history.size()) - 1;
     return std::clamp(static_cast<int>(std::floor(c.t_s / r_.epoch_s)), 0, last_epoch);
   }
-  /// Draws the camera at p, q at time t_s with `uavs` in view, and labels the frame.
-  Drawn Draw(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, double t_s, std::vector<UavPose> uavs);
+  /// Draws camera `camera` carried at p, q at time t_s with `uavs` in view, and labels the frame.
+  Drawn Draw(int camera, const Eigen::Vector3d& p, const Eigen::Quaterniond& q, double t_s,
+             std::vector<UavPose> uavs);
   void WriteCapture(const Capture& c);
   /// Queues the drawn frame as `rel` with its manifest line and, where asked, its instances.
   void Keep(const std::string& rel, const Drawn& d, int tower, int uav, int content, int region,
@@ -294,7 +305,7 @@ class DatasetWriter {
   RenderBackend& backend_;
   const SceneBuilder& builder_;
   const std::uint64_t layout_seed_;
-  const long pixels_;
+  std::vector<CameraSpec> specs_;  ///< by camera
   const fs::path final_dir_;
   const fs::path dir_;
   const bool detection_;  // a detection format is asked for: instances are found
@@ -307,27 +318,47 @@ class DatasetWriter {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-DatasetWriter::Drawn DatasetWriter::Draw(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, double t_s,
-                                         std::vector<UavPose> uavs) {
+DatasetWriter::Drawn DatasetWriter::Draw(int camera, const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
+                                         double t_s, std::vector<UavPose> uavs) {
   Drawn d;
-  d.view.spec = r_.camera;
-  d.view.pose = GimbalCameraPose(p, q, r_.camera.gimbal_pitch_rad);
+  d.camera = camera;
+  d.view.spec = specs_[static_cast<size_t>(camera)];
+  d.view.pose = GimbalCameraPose(p, q, d.view.spec.gimbal_pitch_rad, d.view.spec.gimbal_yaw_rad);
   d.snap.t_s = t_s;
   d.snap.uavs = std::move(uavs);
   d.snap.atmosphere.hour = r_.hour;
-  backend_.Render(d.snap, d.view, {Channel::kRgb, Channel::kSegmentation}, &frame_);
+  // The segmentation labels every frame; depth is read only for a camera that records it.
+  const bool depth = r_.cameras[static_cast<size_t>(camera)].Records(Channel::kDepth);
+  backend_.Render(d.snap, d.view,
+                  depth ? Channels{Channel::kRgb, Channel::kDepth, Channel::kSegmentation}
+                        : Channels{Channel::kRgb, Channel::kSegmentation},
+                  &frame_);
   d.counts = Count(frame_.segmentation);
-  d.label = LabelOfCounts(d.counts, pixels_);
+  d.label = LabelOfCounts(d.counts, static_cast<long>(d.view.spec.width) * d.view.spec.height);
   return d;
 }
 
 void DatasetWriter::Keep(const std::string& rel, const Drawn& d, int tower, int uav, int content, int region,
                          RegionState region_state, const char* split) {
-  if (detection_) {
-    labelled_.push_back({rel, split, tower, r_.camera.width, r_.camera.height, FindInstances(frame_.segmentation)});
+  const sensors::Camera& camera = r_.cameras[static_cast<size_t>(d.camera)];
+  const CameraSpec& spec = d.view.spec;
+  if (detection_) labelled_.push_back({rel, split, tower, spec.width, spec.height, FindInstances(frame_.segmentation)});
+  std::string extras;
+  if (r_.cameras.size() > 1) extras += ",\"sensor\":\"" + camera.name + "\"";
+  if (camera.Records(Channel::kDepth)) {
+    const std::string file = "depth/" + rel;
+    fs::create_directories((dir_ / file).parent_path());
+    extras += ",\"depth\":\"" + file + "\"";
+    pngs_.Write(dir_ / file, std::move(frame_.depth));
+  }
+  if (camera.Records(Channel::kSegmentation)) {
+    const std::string file = "segmentation/" + rel;
+    fs::create_directories((dir_ / file).parent_path());
+    extras += ",\"segmentation\":\"" + file + "\"";
+    pngs_.Write(dir_ / file, frame_.segmentation);  // a copy: the next frame reuses the buffer
   }
   pngs_.Write(dir_ / rel, std::move(frame_.rgb));
-  manifest_ += ManifestLine(rel, d.label, tower, uav, content, region, region_state, d.snap.t_s, r_.camera,
+  manifest_ += ManifestLine(rel, extras, d.label, tower, uav, content, region, region_state, d.snap.t_s, spec,
                             d.view.pose, d.counts);
 }
 
@@ -353,6 +384,10 @@ void DatasetWriter::WriteContentFrames() {
 
 void DatasetWriter::WriteCapture(const Capture& c) {
   const std::string tower_dir = c.tower >= 0 ? "tower_" + std::to_string(c.tower) : std::string("undelivered");
+  std::vector<int> cameras;  // the capturing UAV's, in the request's order
+  for (size_t i = 0; i < r_.cameras.size(); ++i) {
+    if (r_.cameras[i].CarriedBy(c.uav)) cameras.push_back(static_cast<int>(i));
+  }
   const std::optional<Eigen::Vector3d> track_at_capture = r_.fleet.PositionAt(c.uav, c.t_s);
   for (int k = 0; k < c.frames; ++k) {
     const double t_s = c.t_s + k * kFrameSpacingS;
@@ -368,13 +403,17 @@ void DatasetWriter::WriteCapture(const Capture& c) {
       p += Eigen::Vector3d(rng.Uniform(-kJitterXyM, kJitterXyM), rng.Uniform(-kJitterXyM, kJitterXyM),
                            rng.Uniform(-kJitterZM, kJitterZM));
     }
-    const Drawn d = Draw(p, q, t_s, FleetAt(r_.fleet, t_s, c.uav));
-    const std::string rel = tower_dir + "/" + ClassName(d.label) + "/c" + std::to_string(c.content) + "_f" +
-                            std::to_string(k) + ".png";
-    fs::create_directories((dir_ / rel).parent_path());
-    Keep(rel, d, c.tower, c.uav, c.content, c.region, c.state, "train");
-    ++summary_.frames;
-    ++summary_.per_class[static_cast<int>(d.label)];
+    // Each camera films the same instant from the same carrier; with several, names say which.
+    for (const int camera : cameras) {
+      const Drawn d = Draw(camera, p, q, t_s, FleetAt(r_.fleet, t_s, c.uav));
+      const std::string suffix = r_.cameras.size() > 1 ? "_" + r_.cameras[static_cast<size_t>(camera)].name : "";
+      const std::string rel = tower_dir + "/" + ClassName(d.label) + "/c" + std::to_string(c.content) + "_f" +
+                              std::to_string(k) + suffix + ".png";
+      fs::create_directories((dir_ / rel).parent_path());
+      Keep(rel, d, c.tower, c.uav, c.content, c.region, c.state, "train");
+      ++summary_.frames;
+      ++summary_.per_class[static_cast<int>(d.label)];
+    }
   }
 }
 
@@ -437,11 +476,12 @@ void DatasetWriter::WriteTestFrames() {
     const Eigen::Vector3d p(centre.x() + rng.Uniform(-0.4, 0.4) * region_m,
                             centre.y() + rng.Uniform(-0.4, 0.4) * region_m, rng.Uniform(low_m, high_m));
     const Eigen::Quaterniond q = Yaw(rng.Uniform(-std::numbers::pi, std::numbers::pi));
-    const Drawn d = Draw(p, q, rng.Uniform(0.0, 600.0), {});
+    const Drawn d = Draw(0, p, q, rng.Uniform(0.0, 600.0), {});
     ++since_draw;
+    const long pixels = static_cast<long>(d.view.spec.width) * d.view.spec.height;
     const bool clear = d.label == RegionState::kFire ||
                        (d.counts.fire == 0 &&
-                        (d.label == RegionState::kSmoke || d.counts.smoke < kClearSmokeFraction * pixels_));
+                        (d.label == RegionState::kSmoke || d.counts.smoke < kClearSmokeFraction * pixels));
     int& have = summary_.test_per_class[static_cast<int>(d.label)];
     if (have >= want || !clear) continue;
     char name[32];

@@ -84,14 +84,14 @@ void WritePng(const std::filesystem::path& file, const RgbaImage& image) {
         image.rgba.size());
 }
 
-void WriteDepthPng(const std::filesystem::path& file, const DepthImage& image) {
-  std::vector<std::uint16_t> mm(image.depth_m.size());
-  for (std::size_t i = 0; i < mm.size(); ++i) {
-    const double d_mm = std::round(static_cast<double>(image.depth_m[i]) * 1000.0);
-    mm[i] = d_mm >= 65535.0 ? 65535 : d_mm <= 0.0 ? 0 : static_cast<std::uint16_t>(d_mm);
+void WriteDepthPng(const std::filesystem::path& file, const DepthImage& image, double unit_m) {
+  std::vector<std::uint16_t> counts(image.depth_m.size());
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    const double d = std::round(static_cast<double>(image.depth_m[i]) / unit_m);
+    counts[i] = d >= 65535.0 ? 65535 : d <= 0.0 ? 0 : static_cast<std::uint16_t>(d);
   }
-  Write(file, image.width, image.height, 16, PNG_COLOR_TYPE_GRAY, 1, mm.data(),
-        mm.size() * sizeof(std::uint16_t));
+  Write(file, image.width, image.height, 16, PNG_COLOR_TYPE_GRAY, 1, counts.data(),
+        counts.size() * sizeof(std::uint16_t));
 }
 
 void WriteSegmentationPng(const std::filesystem::path& file, const SegmentationImage& image) {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,8 +21,26 @@ namespace {
 using testing::ErrorOf;
 using testing::ExpectMentions;
 
-std::string SetError(const std::string& key, const std::string& value) {
-  return ErrorOf([&] { LoadPaperScenario({{key, value}}); });
+/// The table that declares `key`.
+const ScenarioTable& TableOf(const ScenarioKey& key) {
+  for (const ScenarioTable& table : ScenarioSchema()) {
+    for (const ScenarioKey& k : table.keys) {
+      if (&k == &key) return table;
+    }
+  }
+  throw std::logic_error("undeclared key");
+}
+
+/// The message of loading the paper scenario with `key` = `value`: by --set, or for a key of a
+/// list of tables (which --set cannot reach) by a file listing one entry with it.
+std::string KeyError(const ScenarioKey& key, const std::string& value) {
+  const ScenarioTable& table = TableOf(key);
+  if (table.list) {
+    const std::string leaf(key.name.substr(table.name.size() + 1));
+    const std::string text = "[[" + std::string(table.name) + "]]\n" + leaf + " = " + value + "\n";
+    return ErrorOf([&] { LoadScenarioText(text, "entry.toml"); });
+  }
+  return ErrorOf([&] { LoadPaperScenario({{std::string(key.name), value}}); });
 }
 
 std::vector<const ScenarioKey*> AllKeys() {
@@ -55,7 +74,7 @@ TEST(ScenarioSchema, EveryDeclaredKeyIsReadAndItsTypeChecked) {
   // A key the loader never read would be accepted and do nothing: each one, given a value of the
   // wrong type, must fail loading with a message that names it.
   for (const ScenarioKey* key : AllKeys()) {
-    const std::string message = SetError(std::string(key->name), WrongType(*key));
+    const std::string message = KeyError(*key, WrongType(*key));
     EXPECT_NE(message.find("'" + std::string(key->name) + "'"), std::string::npos)
         << key->name << ": " << message;
   }
@@ -88,7 +107,7 @@ TEST(ScenarioSchema, TheLoaderEnforcesTheRangesTheReferenceStates) {
           key->kind == KeyKind::kInteger
               ? "[" + std::to_string(key->int_lo) + ", " + std::to_string(key->int_hi) + "]"
               : key->range.str();
-      ExpectMentions(SetError(name, value), {"'" + name + "'", "out of range", allowed});
+      ExpectMentions(KeyError(*key, value), {"'" + name + "'", "out of range", allowed});
       EXPECT_NE(key->Allowed().find(allowed), std::string::npos)
           << name << ": the reference says " << key->Allowed();
     }
@@ -99,8 +118,8 @@ TEST(ScenarioSchema, ChoicesInTheReferenceAreTheOnesTheLoaderAccepts) {
   for (const ScenarioKey* key : AllKeys()) {
     if (!key->choices) continue;
     const std::string name(key->name);
-    ExpectMentions(SetError(name, "no-such-name"),
-                   {"'" + name + "'", "not allowed", key->ChoiceList()});
+    const std::string value = key->kind == KeyKind::kStrings ? "['no-such-name']" : "'no-such-name'";
+    ExpectMentions(KeyError(*key, value), {"'" + name + "'", "not allowed", key->ChoiceList()});
   }
   // A choice the reference lists is one the loader takes.
   EXPECT_EQ(LoadPaperScenario({{"charging.departure", "when_full"}}).charging.departure,
@@ -110,9 +129,16 @@ TEST(ScenarioSchema, ChoicesInTheReferenceAreTheOnesTheLoaderAccepts) {
 TEST(ScenarioSchema, ThePaperScenarioHoldsEveryDefaultAndNothingElse) {
   const toml::table base = toml::parse(PaperScenarioToml());
   std::set<std::string> leaves;
-  for (auto&& [table_name, table] : base) {
-    for (auto&& [key, node] : *table.as_table())
-      leaves.insert(std::string(table_name.str()) + "." + std::string(key.str()));
+  const auto add = [&](const std::string& table_name, const toml::table& table) {
+    for (auto&& [key, node] : table) leaves.insert(table_name + "." + std::string(key.str()));
+  };
+  for (auto&& [table_name, node] : base) {
+    if (const toml::array* list = node.as_array()) {  // a list of tables: its one entry
+      ASSERT_EQ(list->size(), 1u) << table_name;
+      add(std::string(table_name.str()), *list->front().as_table());
+    } else {
+      add(std::string(table_name.str()), *node.as_table());
+    }
   }
   for (const ScenarioKey* key : AllKeys()) {
     const bool has_default = !key->default_toml.empty();

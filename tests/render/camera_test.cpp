@@ -28,6 +28,16 @@ TEST(Camera, NadirLooksStraightDownWithTheHeadingUpTheImage) {
       kExact);
 }
 
+TEST(Camera, AYawedGimbalLooksToTheLeftOfTheHeading) {
+  // Heading east, gimbal level and turned a quarter to the left: it looks north, image right east.
+  const CameraPose left = GimbalCameraPose({0, 0, 50}, Yaw(0.0), 0.0, kPi / 2);
+  EXPECT_LT((left.q_WC * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, 1, 0)).norm(), kExact);
+  EXPECT_LT((left.q_WC * Eigen::Vector3d::UnitX() - Eigen::Vector3d(1, 0, 0)).norm(), kExact);
+  // Turned a quarter to the right of a heading north: east.
+  const CameraPose right = GimbalCameraPose({0, 0, 50}, Yaw(kPi / 2), 0.0, -kPi / 2);
+  EXPECT_LT((right.q_WC * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(1, 0, 0)).norm(), kExact);
+}
+
 TEST(Camera, GimbalIgnoresRollAndPitchOfTheBody) {
   const Eigen::Quaterniond tilted =
       Yaw(1.0) * Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY())) *

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <string>
@@ -23,6 +24,7 @@
 
 #include "render/tiny_assets.h"
 #include "support/files.h"
+#include "support/png_grey16.h"
 
 namespace uavsim::render {
 namespace {
@@ -52,8 +54,8 @@ DatasetRequest Request(const fs::path& out) {
   };
   r.captures = {C(5, 1, 10.0, 0), C(1, 0, 20.0, -1), C(2, 2, 30.0, 0),
                 C(3, 0, 150.0, 1), C(4, 4, 160.0, -1), C(0, 5, 40.0, 1)};
-  r.camera.width = 64;
-  r.camera.height = 64;
+  r.cameras[0].width = 64;
+  r.cameras[0].height = 64;
   r.seed = 7;
   r.test_frames_per_class = 3;
   r.out_dir = out;
@@ -109,7 +111,7 @@ TEST_F(DatasetTest, LayoutAndManifestAgree) {
   const DatasetSummary s = WriteDataset(r, backend_, builder_);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("dataset: %d content frames in %.3f s (%.1f frames/s at %dx%d); %d test renders; total %.3f s\n",
-              s.frames, s.render_s, s.frames / s.render_s, r.camera.width, r.camera.height,
+              s.frames, s.render_s, s.frames / s.render_s, r.cameras[0].width, r.cameras[0].height,
               s.test_renders, wall);
   EXPECT_EQ(s.frames, 12);
   EXPECT_EQ(s.per_class[0] + s.per_class[1] + s.per_class[2], 12);
@@ -452,7 +454,7 @@ TEST_F(DatasetTest, AnotherUavBelowTheCameraIsInTheFrame) {
   const Eigen::Vector2d c = r.map.RegionCentre(3);
   r.captures = {Capture{0, 1, 3, RegionState::kDefault, 10.0, 1, Eigen::Vector3d(c.x(), c.y(), 50.0),
                         Eigen::Quaterniond::Identity(), 0}};
-  r.camera.width = r.camera.height = 96;
+  r.cameras[0].width = r.cameras[0].height = 96;
   r.test_frames_per_class = 0;
   WriteDataset(r, backend_, builder_);
   const RgbaImage without = ReadPng(r.out_dir / "dataset" / "tower_0" / "default" / "c0_f0.png");
@@ -489,6 +491,67 @@ TEST_F(DatasetTest, AnotherUavBelowTheCameraIsInTheFrame) {
   r.out_dir = root_ / "again";
   WriteDataset(r, backend_, builder_);
   EXPECT_TRUE(Files(root_ / "with" / "dataset") == Files(root_ / "again" / "dataset"));
+}
+
+TEST_F(DatasetTest, EachCameraAUavCarriesFilmsItsCapturesWithItsOwnChannels) {
+  DatasetRequest r = Request(root_ / "cameras");
+  // Every UAV has the nadir RGB camera; UAV 1 also a camera 30 deg below the horizon, turned a
+  // quarter to the left of its heading, at 48 x 32, with depth and segmentation.
+  sensors::Camera side;
+  side.name = "side";
+  side.uavs = {1};
+  side.pitch_rad = -std::numbers::pi / 6;
+  side.yaw_rad = std::numbers::pi / 2;
+  side.width = 48;
+  side.height = 32;
+  side.channels = {Channel::kRgb, Channel::kDepth, Channel::kSegmentation};
+  r.cameras.push_back(side);
+  const DatasetSummary summary = WriteDataset(r, backend_, builder_);
+  const fs::path dir = r.out_dir / "dataset";
+
+  // Contents 1, 3 and 5 are UAV 1's (uav = id % 2), two frames each.
+  EXPECT_EQ(summary.frames, 6 * 2 + 3 * 2);
+  std::istringstream manifest(Slurp(dir / "manifest.jsonl"));
+  int nadir = 0, sides = 0;
+  for (std::string line; std::getline(manifest, line);) {
+    const std::string file = Field(line, "file");
+    if (Field(line, "sensor") == "nadir") {
+      ++nadir;
+      EXPECT_TRUE(file.ends_with("_nadir.png") || file.starts_with("test/")) << line;
+      EXPECT_EQ(Field(line, "depth"), "") << line;
+      continue;
+    }
+    ASSERT_EQ(Field(line, "sensor"), "side") << line;
+    ++sides;
+    EXPECT_EQ(Field(line, "uav"), "1") << line;
+    EXPECT_TRUE(file.ends_with("_side.png")) << line;
+    EXPECT_EQ(Field(line, "width"), "48");
+    EXPECT_EQ(Field(line, "height"), "32");
+    const RgbaImage rgb = ReadPng(dir / file);
+    EXPECT_EQ(rgb.width, 48);
+    EXPECT_EQ(rgb.height, 32);
+    ASSERT_EQ(Field(line, "depth"), "depth/" + file);
+    ASSERT_EQ(Field(line, "segmentation"), "segmentation/" + file);
+    // Planar depth from 50 m up, 30 deg down: 100 m at the centre over flat ground, in
+    // centimetres; buildings and trees only bring it closer.
+    std::vector<std::uint16_t> depth = uavsim::testing::ReadGrey16(dir / "depth" / file);
+    ASSERT_EQ(depth.size(), 48u * 32u);
+    std::nth_element(depth.begin(), depth.begin() + depth.size() / 2, depth.end());
+    EXPECT_GT(depth[depth.size() / 2], 40.0 / kDatasetDepthUnitM) << file;
+    EXPECT_LT(depth[depth.size() / 2], 110.0 / kDatasetDepthUnitM) << file;
+    const RgbaImage seg = ReadPng(dir / "segmentation" / file);
+    EXPECT_EQ(seg.width, 48);
+    if (file.find("_f0_") != std::string::npos) {
+      // The first frame is the recorded pose: heading east, so the camera looks north and down.
+      const std::string q = line.substr(line.find("\"q_WC\":[") + 8);
+      double w = 0, x = 0, y = 0, z = 0;
+      ASSERT_EQ(std::sscanf(q.c_str(), "%lf,%lf,%lf,%lf", &w, &x, &y, &z), 4);
+      const Eigen::Vector3d axis = Eigen::Quaterniond(w, x, y, z) * Eigen::Vector3d::UnitZ();
+      EXPECT_LT((axis - Eigen::Vector3d(0.0, std::cos(std::numbers::pi / 6), -0.5)).norm(), 1e-6) << line;
+    }
+  }
+  EXPECT_EQ(sides, 3 * 2);
+  EXPECT_EQ(nadir, 6 * 2 + summary.test_frames);  // the held-out set is the first camera's
 }
 
 }  // namespace

@@ -160,8 +160,8 @@ TEST(DetectionDataset, InstancesAgreeWithTheManifestOfARenderedDataset) {
                                  Eigen::Vector3d(c.x(), c.y(), 60.0),
                                  Eigen::Quaterniond::Identity(), 0});
   }
-  r.camera.width = 96;
-  r.camera.height = 96;
+  r.cameras[0].width = 96;
+  r.cameras[0].height = 96;
   r.test_frames_per_class = 2;
   r.out_dir = scratch.path();
   r.formats = {DatasetFormat::kImageFolder, DatasetFormat::kCoco, DatasetFormat::kYolo};

@@ -8,12 +8,14 @@
 #include <stdexcept>
 
 #include "support/files.h"
+#include "support/png_grey16.h"
 #include "uavsim/render/image.h"
 
 namespace uavsim::render {
 namespace {
 
 using uavsim::testing::ReadFile;
+using uavsim::testing::ReadGrey16;
 using uavsim::testing::ScratchDir;
 
 RgbImage Gradient(int w, int h) {
@@ -25,17 +27,6 @@ RgbImage Gradient(int w, int h) {
     }
   }
   return image;
-}
-
-/// 16-bit grey samples of a PNG, read with libpng's simplified API.
-std::vector<std::uint16_t> ReadGrey16(const std::filesystem::path& file) {
-  png_image png{};
-  png.version = PNG_IMAGE_VERSION;
-  EXPECT_TRUE(png_image_begin_read_from_file(&png, file.c_str())) << png.message;
-  png.format = PNG_FORMAT_LINEAR_Y;
-  std::vector<std::uint16_t> samples(PNG_IMAGE_SIZE(png) / 2);
-  EXPECT_TRUE(png_image_finish_read(&png, nullptr, samples.data(), 0, nullptr)) << png.message;
-  return samples;
 }
 
 TEST(PngIo, RgbReadsBackAsWritten) {
@@ -75,6 +66,13 @@ TEST(PngIo, DepthIsMillimetresRoundedAndClipped) {
   EXPECT_EQ(mm[2], 0);
   EXPECT_EQ(mm[3], 65535);
   EXPECT_EQ(mm[4], 65535);
+  // In centimetres, as the dataset writes depth: 70 m fits.
+  WriteDepthPng(dir / "cm.png", depth, 0.01);
+  const std::vector<std::uint16_t> cm = ReadGrey16(dir / "cm.png");
+  ASSERT_EQ(cm.size(), 5u);
+  EXPECT_EQ(cm[0], 123);
+  EXPECT_EQ(cm[3], 7000);
+  EXPECT_EQ(cm[4], 65535);
 }
 
 TEST(PngIo, SegmentationIsOneByteAPixel) {

@@ -15,6 +15,7 @@
 
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state.h"
+#include "uavsim/sensors/camera.h"
 #include "uavsim/vehicles/battery.h"
 #include "uavsim/vehicles/flight_controller.h"
 #include "uavsim/vehicles/quadrotor.h"
@@ -88,6 +89,8 @@ struct Scenario {
   vehicles::BatterySpec battery;
   world::RegionEventSpec events;
   world::ContentSpec content;
+  /// The cameras the UAVs carry ([[sensors]]); every UAV carries the first of the paper's.
+  std::vector<sensors::Camera> sensors;
   ChargingSpec charging;
   SchedulingSpec scheduling;
   double tower_record_period_s = 0.0;  ///< towers.csv sample period [s]

@@ -48,6 +48,7 @@ enum class KeyKind {
   kBoolean,
   kString,   ///< one of `choices()`, or any string the loader checks itself (no choices)
   kNumbers,  ///< an array of `length` numbers, each in `range`
+  kStrings,  ///< an array of strings, each one of `choices()` and each once
   kOther,    ///< a structure the loader reads itself (tables of points, of probabilities)
 };
 
@@ -63,6 +64,7 @@ struct ScenarioKey {
   int length = 0;                                          ///< kNumbers
   std::function<std::vector<std::string>()> choices = {};  ///< kString: the names allowed
   std::string_view also = {};  ///< what else the loader checks, in words ("must divide physics_hz")
+  std::string_view other_type = "array";  ///< kOther: what the value is, in a word or two
 
   /// What the key allows, in words: "[10, 100000]", "(0, 1]", "table, random, ...".
   std::string Allowed() const;
@@ -74,6 +76,9 @@ struct ScenarioTable {
   std::string_view name;  ///< "simulation"
   std::string_view doc;   ///< what the table holds; may span lines
   std::vector<ScenarioKey> keys;
+  /// A list of tables (`[[sensors]]`), each of these keys; the keys an entry leaves out take their
+  /// defaults, and a scenario that lists entries replaces the base's list whole.
+  bool list = false;
 };
 
 /// Every scenario table and key, in the order the paper scenario lists them.

@@ -84,6 +84,7 @@ struct UavState {
   double death_time_s = -1.0;  ///< when it became dead, or -1
   double charged_j = 0.0;      ///< energy received from panels [J]
   int charging_sessions = 0;   ///< landings on a panel
+  bool films = true;           ///< carries a camera ([[sensors]]): only then it captures contents
   int region = -1;             ///< region being surveyed, -1 when none
   double last_content_s = 0.0; ///< time of its last content [s]
   std::vector<int> buffer;     ///< ids of the contents on board

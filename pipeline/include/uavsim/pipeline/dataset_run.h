@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "uavsim/render/dataset.h"
@@ -12,8 +13,9 @@
 namespace uavsim::pipeline {
 
 struct DatasetOptions {
-  int width = 224;                   ///< [pixels]
-  int height = 224;                  ///< [pixels]
+  /// Every camera's frame size instead of the scenario's ([[sensors]] width and height) [pixels].
+  std::optional<int> width;
+  std::optional<int> height;
   int test_frames_per_class = 300;   ///< held-out frames of each class
   std::filesystem::path out_dir;     ///< where dataset/ goes; empty: the run folder
   std::vector<render::DatasetFormat> formats = {render::DatasetFormat::kImageFolder};

@@ -6,9 +6,9 @@
 //     charging) and every tower's data; a fleet too large for one frame gets the busiest district
 //     of the map, its outline and markers on the UAVs over it, and past 20 UAVs or 10 towers the
 //     HUD summarises them (docs/rendering.md, "At city scale");
-//   - a UAV's own camera (`--onboard-video UAV`): its gimbal camera (CameraSpec's FoV and pitch,
-//     nadir by default) at its simulated pose with its own body hidden, 640 x 480, the clock and
-//     the UAV's height, battery and mode.
+//   - a UAV's own camera (`--onboard-video UAV`): the first camera it carries ([[sensors]]: its
+//     gimbal and field of view, the paper's nadir camera by default) at its simulated pose with
+//     its own body hidden, 640 x 480, the clock and the UAV's height, battery and mode.
 #pragma once
 
 #include <filesystem>
@@ -114,8 +114,8 @@ class RunVideo {
 
   explicit RunVideo(const engine::Scenario& scenario);
 
-  /// Whether `uav` is a UAV of `scenario`, as an onboard video's must be: std::invalid_argument
-  /// naming the allowed ids otherwise.
+  /// Whether `uav` is a UAV of `scenario` that carries a camera, as an onboard video's must be:
+  /// std::invalid_argument naming what is allowed otherwise.
   static void CheckOnboardUav(const engine::Scenario& scenario, int uav);
 
   /// Whether the tick just stepped is a video frame's time (every kSpeedup / kFps = 2 s).

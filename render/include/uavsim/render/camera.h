@@ -12,6 +12,8 @@
 #include <numbers>
 #include <optional>
 
+#include "uavsim/sensors/camera.h"
+
 namespace uavsim::render {
 
 /// Intrinsics and mounting of a camera; constant through a run.
@@ -23,6 +25,8 @@ struct CameraSpec {
   double far_m = 4000.0;  ///< far clip plane; a 1250 m map seen across its diagonal
   /// Gimbal pitch from the horizontal, negative down: -pi/2 is nadir.
   double gimbal_pitch_rad = -std::numbers::pi / 2;
+  /// Gimbal yaw from the body's heading, positive to the left.
+  double gimbal_yaw_rad = 0.0;
   /// Smoke's level of detail: a plume's puffs closer together than this on screen [pixels] are
   /// drawn in runs, each as one puff. 2 merges none in a dataset frame from survey altitude.
   double smoke_merge_px = 2.0;
@@ -42,11 +46,16 @@ struct CameraPose {
   Eigen::Quaterniond q_WC = Eigen::Quaterniond::Identity();
 };
 
+/// What `camera` films with: its resolution, field of view and gimbal, the rest as CameraSpec's
+/// defaults.
+CameraSpec SpecOf(const sensors::Camera& camera);
+
 /// A stabilised gimbal camera at the UAV's body origin: it follows the body's heading (the
-/// horizontal direction of its x axis), ignores its roll and pitch, and tilts by
-/// `gimbal_pitch_rad`. At nadir the top of the image points along the heading.
+/// horizontal direction of its x axis) turned by `gimbal_yaw_rad` (positive to the left), ignores
+/// the body's roll and pitch, and tilts by `gimbal_pitch_rad`. At nadir the top of the image
+/// points along the heading so turned.
 CameraPose GimbalCameraPose(const Eigen::Vector3d& p_WB, const Eigen::Quaterniond& q_WB,
-                            double gimbal_pitch_rad);
+                            double gimbal_pitch_rad, double gimbal_yaw_rad = 0.0);
 
 /// A camera at `eye_W` looking at `target_W`, the top of the image towards `up_W` (overview
 /// cameras). `up_W` must not be parallel to the line of sight.

@@ -7,7 +7,11 @@
 //   tower_<i>/<class>/c<content>_f<k>.png   frames delivered to tower i
 //   undelivered/<class>/c<content>_f<k>.png frames still on a UAV at the end (tower -1)
 //   test/<class>/t<n>.png                   held-out set, test_frames_per_class per class
+//   depth/<as above>                        depth of the frames of cameras that record it
+//   segmentation/<as above>                 and their classes, where cameras record them
 //   manifest.jsonl                          one JSON object a frame, in the order written
+// Every capture is rendered by each camera its UAV carries; with more than one camera in the
+// request a frame's name ends in its camera's (c<content>_f<k>_<camera>.png).
 // Classes are `default`, `fire` and `smoke`, labelled from the frame's segmentation: `fire` if fire
 // pixels are at least kFireFraction of the frame, else `smoke` if smoke pixels are at least
 // kSmokeFraction, else `default`; the held-out set keeps clear cases only (kClearSmokeFraction).
@@ -40,6 +44,9 @@ inline constexpr double kSmokeFraction = 0.02;  ///< smoke pixels for class `smo
 /// a thin veil of smoke is a fair training frame but a coin toss to judge a model by.
 inline constexpr double kClearSmokeFraction = 0.005;
 
+/// Depth files count in centimetres (16 bits: to 655.34 m; 65535 is farther, or sky).
+inline constexpr double kDatasetDepthUnitM = 0.01;
+
 /// Every UAV of `track` but `except_uav` at `t_s` (records::FleetTrack::PositionAt), for the scene: level
 /// and heading east, as the flight controller holds yaw 0. A UAV dead by then is left out.
 std::vector<UavPose> FleetAt(const records::FleetTrack& track, double t_s, int except_uav);
@@ -53,7 +60,8 @@ struct DatasetRequest {
   std::vector<records::Capture> captures;
   /// The other UAVs drawn in a content frame, where they were at its time; empty: none.
   records::FleetTrack fleet;
-  CameraSpec camera;
+  /// The cameras (the run's [[sensors]]); the held-out set is rendered by the first.
+  std::vector<sensors::Camera> cameras = {sensors::Camera{}};
   std::uint64_t seed = 0;  ///< the town, the fires, the jitter and the test set
   double hour = 12.0;      ///< local solar time of the light
   int test_frames_per_class = 300;

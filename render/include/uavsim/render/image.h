@@ -41,8 +41,9 @@ struct SegmentationImage {
 void WritePng(const std::filesystem::path& file, const RgbImage& image);
 /// Writes 8-bit RGBA (textures, overlays).
 void WritePng(const std::filesystem::path& file, const RgbaImage& image);
-/// Writes 16-bit grey in millimetres, rounded, clipped to [0, 65535] (65.535 m; sky is 65535).
-void WriteDepthPng(const std::filesystem::path& file, const DepthImage& image);
+/// Writes 16-bit grey in counts of `unit_m` metres (millimetres by default), rounded, clipped to
+/// [0, 65535]; sky is 65535.
+void WriteDepthPng(const std::filesystem::path& file, const DepthImage& image, double unit_m = 0.001);
 /// Writes 8-bit grey class ids.
 void WriteSegmentationPng(const std::filesystem::path& file, const SegmentationImage& image);
 
