@@ -7,6 +7,7 @@ add_library(uavsim_render
   src/dataset.cpp
   src/derived_meshes.cpp
   src/gl_program.cpp
+  src/frame_planner.cpp
   src/gl_scene.cpp
   src/null_backend.cpp
   src/render_backend.cpp

@@ -70,12 +70,15 @@ uavsim_add_test(render_test
           render/camera_test.cpp
           render/dataset_test.cpp
           render/detection_labels_test.cpp
+          render/frame_planner_test.cpp
           render/mipmaps_test.cpp
           render/osmesa_backend_test.cpp
           render/png_io_test.cpp
           render/scene_builder_test.cpp
           render/sun_test.cpp
   LIBS uavsim::render PNG::PNG nlohmann_json::nlohmann_json)
+# The renderer's CPU stage is tested on its own, through its private header (render/src).
+target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 
 # Tower learning on synthetic images (libtorch, CPU, one thread).
 uavsim_add_test(learning_test

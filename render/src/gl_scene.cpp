@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "derived_meshes.h"
-#include "frustum.h"
 #include "shaders.h"
 #include "uavsim/world/tower.h"
 #include "uavsim/world/random.h"
@@ -16,8 +15,6 @@ namespace uavsim::render {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr double kFlameFps = 12.0;  // flame frames shown per second: a flicker, not a blur
-constexpr int kUavHeadroom = 64;    // UAV instances the buffers hold before they must grow
 constexpr int kScorchSides = 24;
 // Per region side: 16 m squares for the macro modulation, from its mipmap level 4 (texels of
 // 21 m at its coarser scale); CameraSpec::coarse_ground's 31 m from level 5.
@@ -31,38 +28,18 @@ constexpr int kApronRegions = 2;     // rings of ground tiles around the map: 25
 constexpr float kFireClassOpacity = 0.5f;
 constexpr float kNoClass = 2.0f;  // an opacity no fragment reaches: the class buffer is kept
 constexpr std::uint8_t kSmokeClassCoverage = 102;  // 40% of 255
-// Sizes relative to a fire's radius, as the assets' fire models have them: embers 1.15 times the
-// burning patch, glow 1.8 times; scorched ground beyond the embers.
-constexpr double kEmberScale = 1.15;
-constexpr double kGlowScale = 1.8;
+// Scorched ground beyond a fire's embers (1.15 times its radius): 1.3 times its radius, lifted
+// clear of depth fighting with the ground as the effects are (frame_planner.cpp).
 constexpr double kScorchScale = 1.3;
-constexpr double kFlameLeap = 0.12;  // flames grow and shrink by this fraction as they flicker
-// Heights above the ground of what lies flat on it, clear of depth fighting at 100 m with a 24-bit
-// depth buffer and a 0.5 m near plane (1.2 mm a step), as the assets lay their roads (2 and 3 cm).
 constexpr double kScorchLiftM = 0.01;
-constexpr double kEmberLiftM = 0.04;
-constexpr double kGlowLiftM = 0.05;
-// A puff this faint changes no pixel by more than a few steps of 8-bit colour, yet fills as much
-// as any: it is left out.
-constexpr double kFaintestPuff = 0.04;
-// Smoke's level of detail: where a plume's neighbouring puffs are closer on screen than the
-// camera's `smoke_merge_px`, each run of smoke_merge_px / spacing of them (kMostMerged at most) is
-// drawn as one puff at the run's mean place, size and opacity, which the sprite shader lets
-// through as that many layers would, one behind the other. From 100 m a plume's puffs are 2-5
-// pixels apart, so the dataset's 2 pixels merge none; from the video's overview, a kilometre off,
-// they are 1-2.5 pixels apart and every pixel of a plume lies under 10-20 puffs, whose blended
-// fill is the dearest part of the frame (llvmpipe, ~17 ns a pixel).
-constexpr int kMostMerged = 8;
-// Level of detail: an instance whose bounding sphere projects to a radius under 8 pixels is drawn
-// from its model clustered to 3 x 3 x 3 cells (cells of 5 pixels at most, and the vertices move
-// less), which cuts trees, bushes and vehicles to a third of their triangles or less. Models
-// already this coarse are drawn as they are.
-constexpr double kCoarseBelowPx = 8.0;
+// The levels of detail the CPU stage picks (frame_planner.cpp): a prop whose bounding sphere
+// projects to a radius under 8 pixels is drawn from its model clustered to 3 x 3 x 3 cells (cells
+// of 5 pixels at most, and the vertices move less), which cuts trees, bushes and vehicles to a
+// third of their triangles or less; under 4 pixels from its model clustered to 2 x 2 x 2 cells
+// (cells of 4 pixels at most, finer than the coarse level's at its bound): from the video's
+// overview, a kilometre off, nearly every tree and bush is this small, and their coarse models
+// were three quarters of its 234k triangles. Models already this coarse are drawn as they are.
 constexpr int kCoarseCells = 3;
-// Below 4 pixels, the model clustered to 2 x 2 x 2 cells (cells of 4 pixels at most, finer than
-// the coarse level's at its bound): from the video's overview, a kilometre off, nearly every tree
-// and bush is this small, and their coarse models were three quarters of its 234k triangles.
-constexpr double kTinyBelowPx = 4.0;
 constexpr int kTinyCells = 2;
 constexpr long kCoarseFromTriangles = 48;
 
@@ -112,32 +89,6 @@ void InstanceAttributes(GLuint first_location, std::size_t first_instance, int v
         first_location + k, 4, GL_FLOAT, GL_FALSE, static_cast<GLsizei>(stride),
         reinterpret_cast<const void*>(first_instance * stride + k * 4 * sizeof(float)));
   }
-}
-
-/// Where puff `i` of plume `p` is at time `t_s`, how big, turned and opaque.
-struct PuffPlace {
-  double rise = 0.0;  ///< height fraction along the plume, in [0, 1)
-  Eigen::Vector3d centre;
-  double radius = 0.0;
-  double spin = 0.0;
-  double opacity = 0.0;
-};
-PuffPlace PlaceOf(const SmokePlume& plume, std::size_t p, int i, double t_s) {
-  const std::uint64_t key = (static_cast<std::uint64_t>(p) << 20) ^ static_cast<std::uint64_t>(i);
-  const double u =
-      static_cast<double>(i) / plume.puffs + plume.phase + t_s * plume.rise_mps / plume.height_m;
-  const double s = u - std::floor(u);  // height fraction along the plume, in [0, 1)
-  PuffPlace at;
-  at.rise = s;
-  at.radius = plume.base_radius_m + (plume.top_radius_m - plume.base_radius_m) * std::sqrt(s);
-  const Eigen::Vector3d jitter(world::Hash01(4 * key) - 0.5, world::Hash01(4 * key + 1) - 0.5, 0.0);
-  at.centre = plume.source_m +
-              Eigen::Vector3d(plume.drift_m.x() * s, plume.drift_m.y() * s, s * plume.height_m) +
-              jitter * (0.8 * at.radius) + Eigen::Vector3d(0, 0, 0.5 * at.radius);
-  // Fades in over the plume's first rise and out towards the top.
-  at.opacity = plume.opacity * std::min(1.0, s / plume.fade_in) * (1.0 - s) * (1.0 - s);
-  at.spin = kTwoPi * world::Hash01(4 * key + 2) + 0.1 * t_s * (world::Hash01(4 * key + 3) - 0.5);
-  return at;
 }
 
 }  // namespace
@@ -283,10 +234,8 @@ void GlScene::BuildEffects(const EffectTextures& effects) {
   files.push_back(effects.ember);
   files.push_back(effects.glow);
   files.insert(files.end(), effects.smoke.begin(), effects.smoke.end());
-  flame_layers_ = static_cast<int>(effects.flame_frames.size());
-  ember_layer_ = flame_layers_;
-  glow_layer_ = flame_layers_ + 1;
-  first_smoke_layer_ = flame_layers_ + 2;
+  const int flames = static_cast<int>(effects.flame_frames.size());
+  planner_.SetEffectLayers({.flames = flames, .ember = flames, .glow = flames + 1, .first_smoke = flames + 2});
   if (files == effect_files_) return;
 
   glDeleteTextures(1, &effects_array_);
@@ -344,9 +293,6 @@ int GlScene::AddMesh(const Model& model, int material_override, Layer layer, Geo
     placed = geometry->placed.emplace(&model, std::make_pair(base, first)).first;
   }
   GpuMesh mesh;
-  mesh.layer = layer;
-  mesh.sphere_centre = model.sphere_centre;
-  mesh.sphere_radius_m = model.sphere_radius_m;
   for (const Submesh& s : model.submeshes) {
     GpuSubmesh g;
     g.material =
@@ -357,23 +303,7 @@ int GlScene::AddMesh(const Model& model, int material_override, Layer layer, Geo
     mesh.submeshes.push_back(g);
   }
   meshes_.push_back(std::move(mesh));
-  return static_cast<int>(meshes_.size()) - 1;
-}
-
-void GlScene::AddInstance(int mesh, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q,
-                          const Eigen::Vector3d& scale, std::vector<Instance>* out) const {
-  const GpuMesh& m = meshes_[mesh];
-  Instance i;
-  i.mesh = mesh;
-  i.data = {static_cast<float>(p_W.x()),   static_cast<float>(p_W.y()),
-            static_cast<float>(p_W.z()),   0.0f,
-            static_cast<float>(q.x()),     static_cast<float>(q.y()),
-            static_cast<float>(q.z()),     static_cast<float>(q.w()),
-            static_cast<float>(scale.x()), static_cast<float>(scale.y()),
-            static_cast<float>(scale.z()), 0.0f};
-  i.centre_W = (p_W + q * scale.cwiseProduct(m.sphere_centre.cast<double>())).cast<float>();
-  i.radius_m = static_cast<float>(m.sphere_radius_m * scale.cwiseAbs().maxCoeff());
-  out->push_back(i);
+  return planner_.AddMesh({.layer = layer, .sphere_centre = model.sphere_centre, .sphere_radius_m = model.sphere_radius_m});
 }
 
 namespace {
@@ -400,13 +330,17 @@ void GlScene::SetScene(const SceneSpec& scene) {
   materials_.clear();
   material_index_.clear();
   meshes_.clear();
+  planner_.Clear();
   Geometry geometry;
   std::vector<Instance> instances;
   AddGround(scene, &geometry, &instances);
   AddProps(scene, &geometry, &instances);
-  SortIntoCells(scene.map, instances);
+  planner_.SetInstances(scene.map, instances);
   UploadGeometry(geometry);
-  ReserveFrameSpace(SetEffects(scene));
+  const EffectCounts counts = SetEffects(scene);
+  planner_.Reserve(counts, &list_);
+  scene_instances_ = planner_.max_instances();
+  scene_sprites_ = counts.sprites;
 }
 
 void GlScene::AddGround(const SceneSpec& scene, Geometry* geometry, std::vector<Instance>* instances) {
@@ -436,14 +370,14 @@ void GlScene::AddGround(const SceneSpec& scene, Geometry* geometry, std::vector<
       }
       const int mesh = AddMesh(ground_mesh, material, Layer::kGround, geometry);
       if (macro) {
-        meshes_[mesh].coarse_ground =
-            AddMesh(coarse_ground_grid_, material, Layer::kGround, geometry);
+        planner_.mesh(mesh).coarse_ground = AddMesh(coarse_ground_grid_, material, Layer::kGround, geometry);
       }
       it = ground_meshes.emplace(name, mesh).first;
     }
     const Eigen::Vector2d c = map.RegionCentre(r);
-    AddInstance(it->second, Eigen::Vector3d(c.x() - tile_centre.x(), c.y() - tile_centre.y(), 0.0),
-                Eigen::Quaterniond::Identity(), tile_scale, instances);
+    instances->push_back(planner_.MakeInstance(it->second,
+                                               Eigen::Vector3d(c.x() - tile_centre.x(), c.y() - tile_centre.y(), 0.0),
+                                               Eigen::Quaterniond::Identity(), tile_scale));
   }
   // An apron of bare ground around the map, continuing its edge regions, so cameras over the
   // border see land rather than sky.
@@ -453,9 +387,9 @@ void GlScene::AddGround(const SceneSpec& scene, Geometry* geometry, std::vector<
       if (ix >= 0 && iy >= 0 && ix < side && iy < side) continue;
       const int edge = std::clamp(iy, 0, side - 1) * side + std::clamp(ix, 0, side - 1);
       const Eigen::Vector2d c((ix + 0.5) * cell_m, (iy + 0.5) * cell_m);
-      AddInstance(ground_meshes.at(scene.regions[edge].ground_material),
-                  Eigen::Vector3d(c.x() - tile_centre.x(), c.y() - tile_centre.y(), 0.0),
-                  Eigen::Quaterniond::Identity(), tile_scale, instances);
+      instances->push_back(planner_.MakeInstance(ground_meshes.at(scene.regions[edge].ground_material),
+                                                 Eigen::Vector3d(c.x() - tile_centre.x(), c.y() - tile_centre.y(), 0.0),
+                                                 Eigen::Quaterniond::Identity(), tile_scale));
     }
   }
 }
@@ -474,13 +408,13 @@ void GlScene::AddProps(const SceneSpec& scene, Geometry* geometry, std::vector<I
           coarse = coarse_models_.emplace(&model, ClusterVertices(model, kCoarseCells)).first;
         }
         const int coarse_mesh = AddMesh(coarse->second, -1, Layer::kProp, geometry);
-        meshes_[mesh].coarse = coarse_mesh;
+        planner_.mesh(mesh).coarse = coarse_mesh;
         auto tiny = tiny_models_.find(&model);
         if (tiny == tiny_models_.end()) {
           tiny = tiny_models_.emplace(&model, ClusterVertices(model, kTinyCells)).first;
         }
         if (tiny->second.triangles() < coarse->second.triangles()) {
-          meshes_[mesh].tiny = AddMesh(tiny->second, -1, Layer::kProp, geometry);
+          planner_.mesh(mesh).tiny = AddMesh(tiny->second, -1, Layer::kProp, geometry);
         }
       }
       it = prop_meshes.emplace(asset, mesh).first;
@@ -488,9 +422,9 @@ void GlScene::AddProps(const SceneSpec& scene, Geometry* geometry, std::vector<I
     return it->second;
   };
   for (const PropPlacement& p : scene.props) {
-    AddInstance(prop_mesh(p.asset), p.position_m,
-                Eigen::Quaterniond(Eigen::AngleAxisd(p.yaw_rad, Eigen::Vector3d::UnitZ())), p.scale,
-                instances);
+    const int mesh = prop_mesh(p.asset);
+    instances->push_back(planner_.MakeInstance(
+        mesh, p.position_m, Eigen::Quaterniond(Eigen::AngleAxisd(p.yaw_rad, Eigen::Vector3d::UnitZ())), p.scale));
   }
   if (!scene.towers.empty()) {
     const int mesh = prop_mesh(scene.tower_asset);
@@ -498,9 +432,9 @@ void GlScene::AddProps(const SceneSpec& scene, Geometry* geometry, std::vector<I
     const double mast_m =
         assets_.LoadModel(scene.tower_asset).bounds_max.z() - world::TowerSpec::kPanelThicknessM;
     for (const TowerPlacement& t : scene.towers) {
-      AddInstance(mesh, Eigen::Vector3d(t.base_xy_m.x(), t.base_xy_m.y(), 0.0),
-                  Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.0, 1.0, t.height_m / mast_m),
-                  instances);
+      instances->push_back(planner_.MakeInstance(mesh, Eigen::Vector3d(t.base_xy_m.x(), t.base_xy_m.y(), 0.0),
+                                                 Eigen::Quaterniond::Identity(),
+                                                 Eigen::Vector3d(1.0, 1.0, t.height_m / mast_m)));
     }
   }
   if (!scene.fires.empty()) {
@@ -514,44 +448,13 @@ void GlScene::AddProps(const SceneSpec& scene, Geometry* geometry, std::vector<I
     for (std::size_t f = 0; f < scene.fires.size(); ++f) {
       const FireSpec& fire = scene.fires[f];
       const double r = kScorchScale * fire.radius_m;
-      AddInstance(
+      instances->push_back(planner_.MakeInstance(
           mesh, fire.centre_m + Eigen::Vector3d(0, 0, kScorchLiftM),
           Eigen::Quaterniond(Eigen::AngleAxisd(kTwoPi * world::Hash01(f), Eigen::Vector3d::UnitZ())),
-          Eigen::Vector3d(r, r, 1.0), instances);
+          Eigen::Vector3d(r, r, 1.0)));
     }
   }
-  uav_mesh_ = assets_.HasModel(scene.uav_asset) ? prop_mesh(scene.uav_asset) : -1;
-}
-
-void GlScene::SortIntoCells(const world::GridMap& map, const std::vector<Instance>& instances) {
-  const double cell_m = map.region_size_m();
-  const int side = map.regions_per_side;
-  // Cells: one per region; an instance belongs to the region under its origin (clamped).
-  cells_.assign(map.region_count(), Cell{});
-  std::vector<int> cell_of(instances.size());
-  for (std::size_t i = 0; i < instances.size(); ++i) {
-    const int ix =
-        std::clamp(static_cast<int>(std::floor(instances[i].data[0] / cell_m)), 0, side - 1);
-    const int iy =
-        std::clamp(static_cast<int>(std::floor(instances[i].data[1] / cell_m)), 0, side - 1);
-    cell_of[i] = iy * side + ix;
-    ++cells_[cell_of[i]].count;
-  }
-  for (std::size_t c = 1; c < cells_.size(); ++c)
-    cells_[c].first = cells_[c - 1].first + cells_[c - 1].count;
-  instances_.resize(instances.size());
-  std::vector<int> fill(cells_.size(), 0);
-  for (Cell& c : cells_) {
-    c.lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
-    c.hi = -c.lo;
-  }
-  for (std::size_t i = 0; i < instances.size(); ++i) {
-    Cell& c = cells_[cell_of[i]];
-    instances_[c.first + fill[cell_of[i]]++] = instances[i];
-    const Eigen::Vector3f r = Eigen::Vector3f::Constant(instances[i].radius_m);
-    c.lo = c.lo.cwiseMin(instances[i].centre_W - r);
-    c.hi = c.hi.cwiseMax(instances[i].centre_W + r);
-  }
+  planner_.SetUavMesh(assets_.HasModel(scene.uav_asset) ? prop_mesh(scene.uav_asset) : -1);
 }
 
 void GlScene::UploadGeometry(const Geometry& geometry) {
@@ -565,53 +468,10 @@ void GlScene::UploadGeometry(const Geometry& geometry) {
   glBindVertexArray(0);
 }
 
-GlScene::EffectCounts GlScene::SetEffects(const SceneSpec& scene) {
-  // Fire and smoke.
-  fires_ = scene.fires;
-  fire_bounds_.clear();
-  EffectCounts counts;
-  for (const FireSpec& f : fires_) {
-    double top = 0.0;
-    for (const Flame& flame : f.flames) top = std::max(top, flame.height_m);
-    const double reach = std::max(kGlowScale * f.radius_m, f.radius_m + (1.0 + kFlameLeap) * top);
-    fire_bounds_.push_back({f.centre_m.cast<float>(), static_cast<float>(reach + 1.0)});
-    counts.sprites += f.flames.size() + 2;
-  }
-  plumes_ = scene.smoke;
-  plume_bounds_.clear();
-  for (const SmokePlume& p : plumes_) {
-    if (p.texture < 0 || p.texture >= static_cast<int>(scene.effects.smoke.size())) {
-      throw std::invalid_argument("smoke plume texture " + std::to_string(p.texture) + " of " +
-                                  std::to_string(scene.effects.smoke.size()) + " smoke textures");
-    }
-    const Eigen::Vector3d mid =
-        p.source_m + 0.5 * Eigen::Vector3d(p.drift_m.x(), p.drift_m.y(), p.height_m);
-    const double reach = 0.5 * std::hypot(p.height_m, p.drift_m.norm()) + 1.5 * p.top_radius_m;
-    plume_bounds_.push_back({mid.cast<float>(), static_cast<float>(reach)});
-    counts.puffs += static_cast<std::size_t>(std::max(p.puffs, 0));
-  }
-  counts.sprites += counts.puffs;
-  if (!fires_.empty() || !plumes_.empty()) BuildEffects(scene.effects);
+EffectCounts GlScene::SetEffects(const SceneSpec& scene) {
+  const EffectCounts counts = planner_.SetEffects(scene.fires, scene.smoke, scene.effects.smoke.size());
+  if (planner_.has_effects()) BuildEffects(scene.effects);
   return counts;
-}
-
-void GlScene::ReserveFrameSpace(const EffectCounts& counts) {
-  // Per-frame work space, so frames allocate nothing.
-  visible_.assign(meshes_.size(), {});
-  std::vector<std::size_t> per_mesh(meshes_.size(), 0);
-  for (const Instance& i : instances_) {
-    ++per_mesh[i.mesh];
-    if (meshes_[i.mesh].coarse >= 0) ++per_mesh[meshes_[i.mesh].coarse];
-    if (meshes_[i.mesh].tiny >= 0) ++per_mesh[meshes_[i.mesh].tiny];
-  }
-  for (std::size_t m = 0; m < meshes_.size(); ++m) visible_[m].reserve(per_mesh[m]);
-  mesh_offsets_.assign(meshes_.size(), 0);
-  uav_instances_.reserve(kUavHeadroom);
-  scene_instances_ = instances_.size() + kUavHeadroom;
-  instance_staging_.reserve(scene_instances_ * kInstanceFloats);
-  puffs_.reserve(counts.puffs);
-  scene_sprites_ = counts.sprites;
-  sprite_staging_.reserve(scene_sprites_ * kSpriteFloats);
 }
 
 GlScene::StreamBuffers& GlScene::Stream(int index) {
@@ -655,14 +515,11 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int st
                    FrameStats* stats) {
   *stats = FrameStats{};
   StreamBuffers& buffers = Stream(stream);
-  const Eigen::Matrix4d view_proj = ProjectionMatrix(view.spec) * ViewMatrix(view.pose);
-  const Frustum frustum(view_proj);
-  CullInstances(view, frustum, stats);
-  CullUavs(snapshot, view, frustum, stats);
-  StageInstances();
-  Upload(buffers.instances, instance_staging_, kInstanceFloats, scene_instances_,
-         &buffers.instance_capacity);
-  SetMeshUniforms(snapshot, view, view_proj);
+  planner_.Plan(snapshot, view, &list_);
+  stats->instances_drawn = list_.instances_drawn;
+  stats->instances_culled = list_.instances_culled;
+  Upload(buffers.instances, list_.instances, kInstanceFloats, scene_instances_, &buffers.instance_capacity);
+  SetMeshUniforms(snapshot, view);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
@@ -678,87 +535,14 @@ void GlScene::Draw(const SceneSnapshot& snapshot, const CameraView& view, int st
   DrawMeshes(mesh_uniforms_, false, macro_level, stats);
   DrawMeshes(cutout_uniforms_, true, macro_level, stats);
   glDisable(GL_CULL_FACE);
-  DrawSprites(snapshot, view, view_proj, buffers, stats);
+  if (list_.sprite_count() > 0) DrawSprites(snapshot, view, buffers, stats);
   glBindVertexArray(0);
 }
 
-void GlScene::CullInstances(const CameraView& view, const Frustum& frustum, FrameStats* stats) {
-  // Cull: whole regions first, then each instance's bounding sphere; pick each visible
-  // instance's level of detail from its size on screen.
-  for (std::vector<int>& v : visible_) v.clear();
-  const Eigen::Vector3f eye_W = view.pose.p_WC.cast<float>();
-  const Eigen::Vector3f forward_W = (view.pose.q_WC * Eigen::Vector3d::UnitZ()).cast<float>();
-  const float focal_px = static_cast<float>(view.spec.focal_px());
-  for (const Cell& c : cells_) {
-    if (c.count == 0) continue;
-    if (!frustum.BoxVisible(c.lo, c.hi)) {
-      stats->instances_culled += c.count;
-      continue;
-    }
-    for (int i = c.first; i < c.first + c.count; ++i) {
-      const Instance& inst = instances_[i];
-      if (frustum.SphereVisible(inst.centre_W, inst.radius_m)) {
-        const GpuMesh& mesh = meshes_[inst.mesh];
-        const float depth_m = (inst.centre_W - eye_W).dot(forward_W);
-        const float radius_px_m = inst.radius_m * focal_px;  // its radius in pixels, times depth_m
-        int drawn =
-            view.spec.coarse_ground && mesh.coarse_ground >= 0 ? mesh.coarse_ground : inst.mesh;
-        if (depth_m > 0.0f && mesh.coarse >= 0 && radius_px_m < kCoarseBelowPx * depth_m) {
-          drawn = mesh.tiny >= 0 && radius_px_m < kTinyBelowPx * depth_m ? mesh.tiny : mesh.coarse;
-        }
-        visible_[drawn].push_back(i);
-      } else {
-        ++stats->instances_culled;
-      }
-    }
-  }
-}
-
-void GlScene::CullUavs(const SceneSnapshot& snapshot, const CameraView& view, const Frustum& frustum,
-                       FrameStats* stats) {
-  uav_instances_.clear();
-  if (!snapshot.uavs.empty() && uav_mesh_ < 0) {
-    throw std::invalid_argument("snapshot has UAVs but the assets have no UAV model");
-  }
-  for (std::size_t j = 0; j < snapshot.uavs.size(); ++j) {
-    if (static_cast<int>(j) == view.hidden_uav) continue;
-    const UavPose& u = snapshot.uavs[j];
-    AddInstance(uav_mesh_, u.p_W, u.q_WB.normalized(), Eigen::Vector3d::Ones(), &uav_instances_);
-    const Instance& inst = uav_instances_.back();
-    if (!frustum.SphereVisible(inst.centre_W, inst.radius_m)) {
-      uav_instances_.pop_back();
-      ++stats->instances_culled;
-    }
-  }
-  stats->instances_drawn = static_cast<int>(uav_instances_.size());
-  for (const std::vector<int>& v : visible_) stats->instances_drawn += static_cast<int>(v.size());
-}
-
-void GlScene::StageInstances() {
-  // Stage the visible instances, grouped by mesh, in one upload.
-  instance_staging_.clear();
-  std::size_t staged = 0;
-  for (std::size_t m = 0; m < meshes_.size(); ++m) {
-    mesh_offsets_[m] = staged;
-    for (int i : visible_[m]) {
-      instance_staging_.insert(instance_staging_.end(), instances_[i].data.begin(),
-                               instances_[i].data.end());
-    }
-    staged += visible_[m].size();
-    if (static_cast<int>(m) == uav_mesh_) {
-      for (const Instance& inst : uav_instances_) {
-        instance_staging_.insert(instance_staging_.end(), inst.data.begin(), inst.data.end());
-      }
-      staged += uav_instances_.size();
-    }
-  }
-}
-
-void GlScene::SetMeshUniforms(const SceneSnapshot& snapshot, const CameraView& view,
-                              const Eigen::Matrix4d& view_proj) {
+void GlScene::SetMeshUniforms(const SceneSnapshot& snapshot, const CameraView& view) {
   const SunLight sun = SunAt(snapshot.atmosphere.hour);
   const Eigen::Vector3f haze = HazeColour(snapshot.atmosphere, sun);
-  const Eigen::Matrix4f vp = view_proj.cast<float>();
+  const Eigen::Matrix4f vp = list_.view_proj.cast<float>();
   const Eigen::Vector3f eye = view.pose.p_WC.cast<float>();
   for (const auto& [program, u] : {std::pair{&mesh_program_, &mesh_uniforms_},
                                    std::pair{&cutout_program_, &cutout_uniforms_}}) {
@@ -780,17 +564,17 @@ void GlScene::DrawMeshes(const MeshUniforms& u, bool cutout, float macro_level, 
     glUniform1f(u.macro_level, layer == Layer::kGround ? macro_level : -1.0f);
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       const GpuMesh& mesh = meshes_[m];
-      if (mesh.layer != layer) continue;
+      if (planner_.meshes()[m].layer != layer) continue;
       const int count =
-          static_cast<int>(visible_[m].size()) +
-          (static_cast<int>(m) == uav_mesh_ ? static_cast<int>(uav_instances_.size()) : 0);
+          static_cast<int>(list_.visible[m].size()) +
+          (static_cast<int>(m) == planner_.uav_mesh() ? static_cast<int>(list_.uavs.size()) : 0);
       if (count == 0) continue;
       bool attributes_set = false;
       for (const GpuSubmesh& s : mesh.submeshes) {
         const GpuMaterial& material = materials_[s.material];
         if (material.cutout != cutout) continue;
         if (!attributes_set) {
-          InstanceAttributes(3, mesh_offsets_[m], 3);
+          InstanceAttributes(3, list_.mesh_offsets[m], 3);
           attributes_set = true;
         }
         if (s.material != bound_material) {
@@ -814,158 +598,14 @@ void GlScene::DrawMeshes(const MeshUniforms& u, bool cutout, float macro_level, 
   }
 }
 
-void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
-                          const Eigen::Matrix4d& view_proj, StreamBuffers& stream,
+void GlScene::DrawSprites(const SceneSnapshot& snapshot, const CameraView& view, StreamBuffers& stream,
                           FrameStats* stats) {
-  const Frustum frustum(view_proj);
-  const Eigen::Vector3d forward = view.pose.q_WC * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d cam_right = view.pose.q_WC * Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d cam_up = view.pose.q_WC * -Eigen::Vector3d::UnitY();
-  // Flames stand up: seen from the side they are upright (about the vertical), seen from above
-  // they face the camera, in between they lean.
-  const double from_above = std::abs(forward.z());
-  const Eigen::Vector3d flame_up =
-      (from_above * cam_up + (1.0 - from_above) * Eigen::Vector3d::UnitZ()).normalized();
-  sprite_staging_.clear();
-  const FireSprites n = StageFires(snapshot.t_s, frustum, flame_up);
-  StageSmoke(snapshot.t_s, view, frustum);
-  if (n.embers + n.glows + n.flames + static_cast<int>(puffs_.size()) == 0) return;
-  DrawStaged(n, snapshot, view, view_proj, cam_right, cam_up, flame_up, stream, stats);
-}
-
-void GlScene::PushSprite(const Eigen::Vector3d& centre, double half_h, double half_w, double rotation,
-                         double layer, double opacity, const Eigen::Vector3f& tint) {
-  const float v[kSpriteFloats] = {static_cast<float>(centre.x()),
-                                  static_cast<float>(centre.y()),
-                                  static_cast<float>(centre.z()),
-                                  static_cast<float>(half_h),
-                                  static_cast<float>(half_w),
-                                  static_cast<float>(rotation),
-                                  static_cast<float>(layer),
-                                  static_cast<float>(opacity),
-                                  tint.x(),
-                                  tint.y(),
-                                  tint.z(),
-                                  0.0f};
-  sprite_staging_.insert(sprite_staging_.end(), v, v + kSpriteFloats);
-}
-
-GlScene::FireSprites GlScene::StageFires(double t, const Frustum& frustum, const Eigen::Vector3d& flame_up) {
-  // Embers and glows: decals on the ground, turned a fixed way per fire.
-  FireSprites n;
-  for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t f = 0; f < fires_.size(); ++f) {
-      const FireSpec& fire = fires_[f];
-      if (fire.glow <= 0.0 ||
-          !frustum.SphereVisible(fire_bounds_[f].centre_W, fire_bounds_[f].radius_m))
-        continue;
-      const double turn = kTwoPi * world::Hash01(f + 7);
-      if (pass == 0) {
-        const double half = kEmberScale * fire.radius_m;
-        PushSprite(fire.centre_m + Eigen::Vector3d(0, 0, kEmberLiftM), half, half, turn, ember_layer_,
-             std::min(1.0, fire.glow), Eigen::Vector3f::Ones());
-        ++n.embers;
-      } else {
-        const double flicker = 0.85 + 0.15 * std::sin(kTwoPi * (1.3 * t + world::Hash01(f + 11)));
-        const double half = kGlowScale * fire.radius_m;
-        PushSprite(fire.centre_m + Eigen::Vector3d(0, 0, kGlowLiftM), half, half, turn, glow_layer_,
-             fire.glow * flicker, Eigen::Vector3f::Ones());
-        ++n.glows;
-      }
-    }
-  }
-  // Flames: a frame of the animation each, flickering in height, standing on their base.
-  for (std::size_t f = 0; f < fires_.size(); ++f) {
-    if (fires_[f].flames.empty() ||
-        !frustum.SphereVisible(fire_bounds_[f].centre_W, fire_bounds_[f].radius_m)) {
-      continue;
-    }
-    for (const Flame& flame : fires_[f].flames) {
-      const double h =
-          flame.height_m * (1.0 + kFlameLeap * std::sin(kTwoPi * (1.7 * t + flame.phase)));
-      const double frame = std::floor(t * kFlameFps + flame.phase * flame_layers_);
-      const double layer = frame - flame_layers_ * std::floor(frame / flame_layers_);
-      PushSprite(flame.base_m + 0.5 * h * flame_up, 0.5 * h, 0.5 * flame.width_m, 0.0, layer, 1.0,
-           Eigen::Vector3f::Ones());
-      ++n.flames;
-    }
-  }
-  return n;
-}
-
-void GlScene::StageSmoke(double t, const CameraView& view, const Frustum& frustum) {
-  const Eigen::Vector3d forward = view.pose.q_WC * Eigen::Vector3d::UnitZ();
-  // Smoke: puffs climb from the source to the top, widening, drifting and fading; drawn back to
-  // front.
-  puffs_.clear();
-  const double focal_px = view.spec.focal_px();
-  for (std::size_t p = 0; p < plumes_.size(); ++p) {
-    const SmokePlume& plume = plumes_[p];
-    if (plume.puffs <= 0 ||
-        !frustum.SphereVisible(plume_bounds_[p].centre_W, plume_bounds_[p].radius_m)) {
-      continue;
-    }
-    // Level of detail (smoke_merge_px): runs of `merged` puffs drawn as one.
-    const double depth_m = (plume_bounds_[p].centre_W.cast<double>() - view.pose.p_WC).dot(forward);
-    const double spacing_px =
-        std::hypot(plume.height_m, plume.drift_m.norm()) / plume.puffs * focal_px / depth_m;
-    const double merge_px = view.spec.smoke_merge_px;
-    const int merged = depth_m > 0.0 && spacing_px < merge_px
-                           ? std::clamp(static_cast<int>(merge_px / spacing_px), 1, kMostMerged)
-                           : 1;
-    for (int i = 0; i < plume.puffs;) {
-      PuffPlace at = PlaceOf(plume, p, i, t);
-      int next = i + 1;
-      // A run ends where the plume wraps round, from its top puff to its bottom one.
-      for (double rise = at.rise; next < std::min(i + merged, plume.puffs); ++next) {
-        const PuffPlace more = PlaceOf(plume, p, next, t);
-        if (more.rise < rise) break;
-        rise = more.rise;
-        at.opacity += more.opacity;
-        at.centre += more.centre;
-        at.radius += more.radius;
-      }
-      // The run as one puff of its mean place, size and opacity, standing for `run` layers.
-      const int run = next - i;
-      at.opacity /= run;
-      at.centre /= run;
-      at.radius /= run;
-      i = next;
-      if (1.0 - std::pow(1.0 - at.opacity, run) < kFaintestPuff) continue;
-      Puff puff;
-      puff.depth_m = static_cast<float>((at.centre - view.pose.p_WC).dot(forward));
-      const float v[kSpriteFloats] = {static_cast<float>(at.centre.x()),
-                                      static_cast<float>(at.centre.y()),
-                                      static_cast<float>(at.centre.z()),
-                                      static_cast<float>(at.radius),
-                                      static_cast<float>(at.radius),
-                                      static_cast<float>(at.spin),
-                                      static_cast<float>(first_smoke_layer_ + plume.texture),
-                                      static_cast<float>(at.opacity),
-                                      plume.tint.x(),
-                                      plume.tint.y(),
-                                      plume.tint.z(),
-                                      static_cast<float>(run)};
-      std::copy(v, v + kSpriteFloats, puff.data.begin());
-      puffs_.push_back(puff);
-    }
-  }
-  std::sort(puffs_.begin(), puffs_.end(),
-            [](const Puff& a, const Puff& b) { return a.depth_m > b.depth_m; });
-  for (const Puff& puff : puffs_)
-    sprite_staging_.insert(sprite_staging_.end(), puff.data.begin(), puff.data.end());
-}
-
-void GlScene::DrawStaged(const FireSprites& n, const SceneSnapshot& snapshot, const CameraView& view,
-                         const Eigen::Matrix4d& view_proj, const Eigen::Vector3d& cam_right,
-                         const Eigen::Vector3d& cam_up, const Eigen::Vector3d& flame_up, StreamBuffers& stream,
-                         FrameStats* stats) {
-  Upload(stream.sprites, sprite_staging_, kSpriteFloats, scene_sprites_, &stream.sprite_capacity);
+  Upload(stream.sprites, list_.sprites, kSpriteFloats, scene_sprites_, &stream.sprite_capacity);
 
   const SunLight sun = SunAt(snapshot.atmosphere.hour);
   const SpriteUniforms& u = sprite_uniforms_;
   glUseProgram(sprite_program_.id());
-  const Eigen::Matrix4f vp = view_proj.cast<float>();
+  const Eigen::Matrix4f vp = list_.view_proj.cast<float>();
   glUniformMatrix4fv(u.view_proj, 1, GL_FALSE, vp.data());
   SetVec3(u.eye, view.pose.p_WC.cast<float>());
   // Smoke scatters the light it sits in: sky light plus part of the sun, more from a high sun.
@@ -998,24 +638,22 @@ void GlScene::DrawStaged(const FireSprites& n, const SceneSnapshot& snapshot, co
   // One blend for both draw buffers: each output's own alpha weighs it, so the class buffer
   // (alpha 0 or 1) is kept or replaced exactly.
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  draw(n.embers, 0, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kFire,
-       kFireClassOpacity);
+  draw(list_.embers, 0, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kFire, kFireClassOpacity);
   glBlendFunc(GL_ONE, GL_ONE);
   // Glow and smoke leave the class buffer alone (smoke is labelled from its coverage): masking it
   // spares llvmpipe the blend there.
   glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  draw(n.glows, 1, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kBackground,
-       kNoClass);
+  draw(list_.glows, 1, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), SegClass::kBackground, kNoClass);
   glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  draw(n.flames, 0, cam_right, flame_up, SegClass::kFire, kFireClassOpacity);
+  draw(list_.flames, 0, list_.cam_right, list_.flame_up, SegClass::kFire, kFireClassOpacity);
   glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   // Smoke's coverage accumulates in alpha: a' = a + (1 - a) a_dst.
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  draw(static_cast<int>(puffs_.size()), 2, cam_right, cam_up, SegClass::kBackground, kNoClass);
+  draw(static_cast<int>(list_.puffs.size()), 2, list_.cam_right, list_.cam_up, SegClass::kBackground, kNoClass);
   glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  stats->sprites_drawn = n.embers + n.glows + n.flames + static_cast<int>(puffs_.size());
+  stats->sprites_drawn = list_.sprite_count();
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
 }

@@ -1,5 +1,6 @@
-// Drawing: the scene's static geometry in a few GPU buffers, culled per prop against the view
-// frustum every frame and drawn instanced, then flames, glows and smoke as sprites.
+// The renderer's GL stage (docs/rendering.md, "Two stages"): the scene's geometry, materials and
+// textures in GPU buffers, and each frame the draw lists of the CPU stage (frame_planner.h)
+// uploaded and drawn: meshes instanced, then flames, glows and smoke as sprites.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,7 +10,7 @@
 #include <vector>
 
 #include "gl.h"
-#include "frustum.h"
+#include "frame_planner.h"
 #include "gl_program.h"
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/render_backend.h"
@@ -55,41 +56,9 @@ class GlScene {
     std::size_t index_offset_bytes = 0;
     GLint base_vertex = 0;
   };
-  /// Draw order: props before the ground, so the ground they cover fails the early depth test.
-  /// Nothing is offset in depth (that would bias depth images of oblique views): what lies on
-  /// the ground is lifted a little instead.
-  enum class Layer { kProp = 0, kGround = 1 };
+  /// A mesh's draws, by the CPU stage's index of it (FramePlanner::AddMesh).
   struct GpuMesh {
     std::vector<GpuSubmesh> submeshes;
-    Layer layer = Layer::kProp;
-    int coarse = -1;  ///< the mesh drawn instead when an instance covers a few pixels, or -1
-    int tiny = -1;    ///< the mesh drawn instead when it covers fewer still, or -1
-    int coarse_ground = -1;  ///< ground: the mesh drawn instead for CameraSpec::coarse_ground
-    Eigen::Vector3f sphere_centre = Eigen::Vector3f::Zero();  ///< model frame [m]
-    float sphere_radius_m = 0.0f;
-  };
-  static constexpr int kInstanceFloats = 12;  ///< position + pad, quaternion, scale + pad
-  struct Instance {
-    std::array<float, kInstanceFloats> data{};
-    Eigen::Vector3f centre_W = Eigen::Vector3f::Zero();  ///< bounding sphere [m]
-    float radius_m = 0.0f;
-    int mesh = 0;
-  };
-  /// A region's instances, contiguous in instances_, with a box around all their spheres.
-  struct Cell {
-    Eigen::Vector3f lo = Eigen::Vector3f::Zero();
-    Eigen::Vector3f hi = Eigen::Vector3f::Zero();
-    int first = 0;
-    int count = 0;
-  };
-  struct Bounds {
-    Eigen::Vector3f centre_W = Eigen::Vector3f::Zero();
-    float radius_m = 0.0f;
-  };
-  static constexpr int kSpriteFloats = 12;  ///< centre + half height, shape, tint
-  struct Puff {
-    float depth_m = 0.0f;  ///< along the optical axis, for back-to-front order
-    std::array<float, kSpriteFloats> data{};
   };
   struct MeshUniforms {
     GLint view_proj, eye, sun_dir, sun_rgb, ambient_rgb, haze_rgb, haze_density;
@@ -108,50 +77,21 @@ class GlScene {
   };
 
   struct Geometry;
-  /// Sprites and smoke puffs a scene's effects draw at most: what the frame buffers reserve.
-  struct EffectCounts {
-    std::size_t sprites = 0;
-    std::size_t puffs = 0;
-  };
   // SetScene's steps, in their order.
   void AddGround(const SceneSpec& scene, Geometry* geometry, std::vector<Instance>* instances);
   void AddProps(const SceneSpec& scene, Geometry* geometry, std::vector<Instance>* instances);
-  void SortIntoCells(const world::GridMap& map, const std::vector<Instance>& instances);
   void UploadGeometry(const Geometry& geometry);
   EffectCounts SetEffects(const SceneSpec& scene);
-  void ReserveFrameSpace(const EffectCounts& counts);
   int AddMesh(const Model& model, int material_override, Layer layer, Geometry* geometry);
   int AddMaterial(const Material& material);
   GLuint TextureOf(const Texture* texture);
   void BuildEffects(const EffectTextures& effects);
-  void AddInstance(int mesh, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q,
-                   const Eigen::Vector3d& scale, std::vector<Instance>* out) const;
-  // Draw's steps: the CPU stage (culling, levels of detail, the staged instances), then GL.
-  void CullInstances(const CameraView& view, const Frustum& frustum, FrameStats* stats);
-  void CullUavs(const SceneSnapshot& snapshot, const CameraView& view, const Frustum& frustum,
-                FrameStats* stats);
-  void StageInstances();
-  void SetMeshUniforms(const SceneSnapshot& snapshot, const CameraView& view,
-                       const Eigen::Matrix4d& view_proj);
+  // Draw's steps, on the CPU stage's lists (list_).
+  void SetMeshUniforms(const SceneSnapshot& snapshot, const CameraView& view);
   /// `macro_level`: the ground's macro mipmap level (u_macro_level), or -1 for none.
   void DrawMeshes(const MeshUniforms& u, bool cutout, float macro_level, FrameStats* stats);
-  void DrawSprites(const SceneSnapshot& snapshot, const CameraView& view,
-                   const Eigen::Matrix4d& view_proj, StreamBuffers& stream, FrameStats* stats);
-  // DrawSprites' steps: the fires' and the smoke's sprites staged on the CPU (sprite_staging_,
-  // puffs_), then drawn.
-  struct FireSprites {
-    int embers = 0;
-    int glows = 0;
-    int flames = 0;
-  };
-  void PushSprite(const Eigen::Vector3d& centre, double half_h, double half_w, double rotation,
-                  double layer, double opacity, const Eigen::Vector3f& tint);
-  FireSprites StageFires(double t, const Frustum& frustum, const Eigen::Vector3d& flame_up);
-  void StageSmoke(double t, const CameraView& view, const Frustum& frustum);
-  void DrawStaged(const FireSprites& n, const SceneSnapshot& snapshot, const CameraView& view,
-                  const Eigen::Matrix4d& view_proj, const Eigen::Vector3d& cam_right,
-                  const Eigen::Vector3d& cam_up, const Eigen::Vector3d& flame_up,
-                  StreamBuffers& stream, FrameStats* stats);
+  void DrawSprites(const SceneSnapshot& snapshot, const CameraView& view, StreamBuffers& stream,
+                   FrameStats* stats);
   /// Stream `index`, made on first use.
   StreamBuffers& Stream(int index);
   /// Binds `buffer` as the array buffer and uploads `data`, records of `floats` floats, into it;
@@ -179,33 +119,17 @@ class GlScene {
   std::vector<StreamBuffers> streams_;
   std::size_t scene_instances_ = 0;  ///< the most instances a frame of the scene draws, UAVs aside
   std::size_t scene_sprites_ = 0;    ///< the most sprites
-  // Effects: one texture array of flame frames, ember, glow and smoke puffs, in that order.
+  // Effects: one texture array of flame frames, ember, glow and smoke puffs, in that order
+  // (EffectLayers).
   GLuint effects_array_ = 0;
   std::vector<std::string> effect_files_;
-  int flame_layers_ = 0;
-  int ember_layer_ = 0;
-  int glow_layer_ = 0;
-  int first_smoke_layer_ = 0;
   GLuint macro_texture_ = 0;
 
   std::vector<GpuMaterial> materials_;
   std::map<const Material*, int> material_index_;
   std::vector<GpuMesh> meshes_;
-  std::vector<Instance> instances_;  ///< static, sorted by cell
-  std::vector<Cell> cells_;
-  int uav_mesh_ = -1;
-  std::vector<FireSpec> fires_;
-  std::vector<Bounds> fire_bounds_;
-  std::vector<SmokePlume> plumes_;
-  std::vector<Bounds> plume_bounds_;
-
-  // Per-frame work space, sized in SetScene so frames allocate nothing.
-  std::vector<std::vector<int>> visible_;  ///< per mesh: indices into instances_
-  std::vector<Instance> uav_instances_;
-  std::vector<float> instance_staging_;
-  std::vector<float> sprite_staging_;
-  std::vector<Puff> puffs_;
-  std::vector<std::size_t> mesh_offsets_;  ///< first staged instance of each mesh
+  FramePlanner planner_;  ///< the CPU stage: instances, effects, each frame's lists
+  DrawList list_;         ///< the frame's lists, sized in SetScene so frames allocate nothing
 };
 
 }  // namespace uavsim::render
