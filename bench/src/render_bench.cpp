@@ -93,6 +93,111 @@ double TimeFlight(const engine::Scenario& s, long camera_ticks, FleetCameras* ca
   return SecondsSince(start);
 }
 
+/// The scene of the run's first epoch, the states the simulation draws too (a vision run past the
+/// epoch keeps them: a new epoch changes only where fires and smoke are), set on `backend`.
+void SetFirstEpochScene(const engine::Scenario& s, render::AssetLibrary& assets, render::OsMesaBackend& backend) {
+  render::SceneLayout layout;
+  layout.map = s.map;
+  layout.states = world::RegionEvents(s.events, s.map.region_count(), s.seed).states();
+  for (const world::TowerSpec& t : s.towers) layout.towers.push_back({t.base_xy_m, t.height_m});
+  layout.layout_seed = render::RunLayoutSeed(s.seed);  // a run's town and first fires
+  layout.event_seed = render::RunEventSeed(s.seed, 0);
+  backend.SetScene(render::SceneBuilder(assets).Build(layout));
+}
+
+/// (a)'s frames: each moves one UAV over a random spot of a random region, 100 m up.
+std::vector<Shot> RandomShots(const engine::Scenario& s, const RenderBenchOptions& options) {
+  world::Rng rng(options.seed, 0);
+  std::vector<Shot> shots;
+  const double half_region = 0.5 * s.map.region_size_m();
+  for (int i = 0; i < options.frames; ++i) {
+    Shot shot;
+    shot.uav = i % s.uav_count();
+    const Eigen::Vector2d centre = s.map.RegionCentre(static_cast<int>(rng.Below(s.map.region_count())));
+    shot.p_W = Eigen::Vector3d(centre.x() + (2 * rng.Uniform() - 1) * half_region,
+                               centre.y() + (2 * rng.Uniform() - 1) * half_region, 100.0);
+    shot.q_WB = Eigen::AngleAxisd(2 * std::numbers::pi * rng.Uniform(), Eigen::Vector3d::UnitZ());
+    shot.t_s = 0.5 * i;  // contents are captured seconds apart
+    shots.push_back(shot);
+  }
+  return shots;
+}
+
+/// (a) The dataset writer's input: a run folder as `uavsim run --no-render` writes it (policy
+/// proposed, as `uavsim run` flies by default), simulated once, untimed.
+void FlyRunFolder(const std::filesystem::path& run_dir, double seconds) {
+  engine::RunOptions flight;
+  flight.out_dir = run_dir;
+  flight.duration_s = seconds;
+  engine::RunToFolder(engine::LoadPaperScenario({{"scheduler.policy", "proposed", "bench render"}}), flight);
+}
+
+/// (c) The samples `uavsim run --video` takes, 2 s of flight apart; simulated once, untimed.
+void SampleVideo(int frames, engine::Simulation* sim, pipeline::RunVideo* video) {
+  video->Sample(*sim);
+  for (int sampled = 1; sampled < frames;) {
+    sim->Step();
+    if (video->Due(*sim)) {
+      video->Sample(*sim);
+      ++sampled;
+    }
+  }
+}
+
+/// (a) Frames drawn alone: the UAVs at their first waypoints, one moved to each shot's pose.
+class ShotLoop {
+ public:
+  ShotLoop(const engine::Scenario& s, const RenderBenchOptions& options, render::OsMesaBackend& backend)
+      : backend_(backend), shots_(RandomShots(s, options)) {
+    for (int j = 0; j < s.uav_count(); ++j)
+      snapshot_.uavs.push_back({s.plan.Waypoint(0, j), Eigen::Quaterniond::Identity()});
+  }
+
+  /// Renders every shot; with `count`, adds up their triangles and draw calls.
+  void Run(bool count) {
+    for (const Shot& shot : shots_) {
+      snapshot_.t_s = shot.t_s;
+      snapshot_.uavs[shot.uav] = {shot.p_W, shot.q_WB};
+      view_.pose = render::GimbalCameraPose(shot.p_W, shot.q_WB, view_.spec.gimbal_pitch_rad);
+      view_.hidden_uav = shot.uav;
+      backend_.Render(snapshot_, view_, {render::Channel::kRgb, render::Channel::kSegmentation}, &frame_);
+      if (count) {
+        triangles += static_cast<double>(frame_.stats.triangles);
+        draw_calls += frame_.stats.draw_calls;
+      }
+    }
+  }
+  const render::CameraSpec& spec() const { return view_.spec; }
+
+  double triangles = 0.0;
+  double draw_calls = 0.0;
+
+ private:
+  render::OsMesaBackend& backend_;
+  const std::vector<Shot> shots_;
+  render::SceneSnapshot snapshot_;
+  render::CameraView view_;  // 224 x 224, 84 deg, nadir
+  render::Frame frame_;
+};
+
+/// Each figure's timings, one a repeat.
+struct Samples {
+  std::vector<double> fps, raw_fps, dataset_fps, vision_rtf, physics_rtf, video_fps;
+};
+
+/// The medians of `samples` and their ratios into `r`.
+void Summarise(const Samples& samples, RenderBenchResult* r) {
+  r->render_fps_224 = Median(samples.fps);
+  r->raw_osmesa_fps = Median(samples.raw_fps);
+  r->ratio = r->render_fps_224 / r->raw_osmesa_fps;
+  r->dataset_fps_224 = Median(samples.dataset_fps);
+  r->dataset_ratio = r->dataset_fps_224 / r->render_fps_224;
+  r->vision_rtf = Median(samples.vision_rtf);
+  r->vision_physics_rtf = Median(samples.physics_rtf);
+  r->vision_ratio = r->vision_rtf / r->vision_physics_rtf;
+  r->video_fps = Median(samples.video_fps);
+}
+
 }  // namespace
 
 RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
@@ -102,73 +207,23 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
                                                         {"simulation.control_hz", "48", "bench render"},
                                                         {"scheduler.policy", "none", "bench render"}});
   render::AssetLibrary assets(engine::AssetsDir());
-  render::SceneLayout layout;
-  layout.map = s.map;
-  // The first epoch's states, which the simulation draws too; a vision run past the epoch keeps
-  // them (a new epoch changes only where fires and smoke are).
-  layout.states = world::RegionEvents(s.events, s.map.region_count(), s.seed).states();
-  for (const world::TowerSpec& t : s.towers) layout.towers.push_back({t.base_xy_m, t.height_m});
-  layout.layout_seed = render::RunLayoutSeed(s.seed);  // a run's town and first fires
-  layout.event_seed = render::RunEventSeed(s.seed, 0);
   render::OsMesaBackend backend(assets);
-  backend.SetScene(render::SceneBuilder(assets).Build(layout));
+  SetFirstEpochScene(s, assets, backend);
 
-  // (a) Drawn alone: the UAVs at their first waypoints; each frame moves one over a random spot of
-  // a random region.
-  render::SceneSnapshot snapshot;
-  for (int j = 0; j < s.uav_count(); ++j)
-    snapshot.uavs.push_back({s.plan.Waypoint(0, j), Eigen::Quaterniond::Identity()});
-  world::Rng rng(options.seed, 0);
-  std::vector<Shot> shots;
-  const double half_region = 0.5 * s.map.region_size_m();
-  for (int i = 0; i < options.frames; ++i) {
-    Shot shot;
-    shot.uav = i % s.uav_count();
-    const Eigen::Vector2d centre =
-        s.map.RegionCentre(static_cast<int>(rng.Below(s.map.region_count())));
-    shot.p_W = Eigen::Vector3d(centre.x() + (2 * rng.Uniform() - 1) * half_region,
-                               centre.y() + (2 * rng.Uniform() - 1) * half_region, 100.0);
-    shot.q_WB = Eigen::AngleAxisd(2 * std::numbers::pi * rng.Uniform(), Eigen::Vector3d::UnitZ());
-    shot.t_s = 0.5 * i;  // contents are captured seconds apart
-    shots.push_back(shot);
-  }
-
-  render::Frame frame;
-  render::CameraView view;  // 224 x 224, 84 deg, nadir
-  double triangles = 0.0, draw_calls = 0.0;
-  const auto run = [&](bool count) {
-    for (const Shot& shot : shots) {
-      snapshot.t_s = shot.t_s;
-      snapshot.uavs[shot.uav] = {shot.p_W, shot.q_WB};
-      view.pose = render::GimbalCameraPose(shot.p_W, shot.q_WB, view.spec.gimbal_pitch_rad);
-      view.hidden_uav = shot.uav;
-      backend.Render(snapshot, view, {render::Channel::kRgb, render::Channel::kSegmentation}, &frame);
-      if (count) {
-        triangles += static_cast<double>(frame.stats.triangles);
-        draw_calls += frame.stats.draw_calls;
-      }
-    }
-  };
-  run(true);  // untimed: llvmpipe compiles its shader variants on first use; counts the work
+  ShotLoop shots(s, options, backend);
+  shots.Run(true);  // untimed: llvmpipe compiles its shader variants on first use; counts the work
   RenderBenchResult r;
   r.frames = options.frames;
   r.repeats = options.repeats;
-  r.triangles_per_frame = triangles / options.frames;
-  r.draw_calls_per_frame = draw_calls / options.frames;
+  r.triangles_per_frame = shots.triangles / options.frames;
+  r.draw_calls_per_frame = shots.draw_calls / options.frames;
   r.renderer = backend.Describe();
 
-  // (a) The dataset writer: a run folder as `uavsim run --no-render` writes it (policy proposed,
-  // as `uavsim run` flies by default), simulated once, untimed; each timed write renders its
-  // dataset as `uavsim render` does, into a folder that the next write replaces.
+  // (a) The dataset writer: each timed write renders the run folder's dataset as `uavsim render`
+  // does, into a folder that the next write replaces.
   const TempFolder scratch("render");
   const std::filesystem::path run_dir = scratch.path() / "run";
-  {
-    engine::RunOptions flight;
-    flight.out_dir = run_dir;
-    flight.duration_s = options.dataset_seconds;
-    engine::RunToFolder(
-        engine::LoadPaperScenario({{"scheduler.policy", "proposed", "bench render"}}), flight);
-  }
+  FlyRunFolder(run_dir, options.dataset_seconds);
   pipeline::DatasetOptions dataset;  // 224 x 224, as the run's
   dataset.test_frames_per_class = options.dataset_test_frames;
   dataset.out_dir = scratch.path() / "written";
@@ -182,49 +237,34 @@ RenderBenchResult RunRenderBench(const RenderBenchOptions& options) {
   FleetCameras cameras(backend);
   cameras.Render(engine::Simulation(s));  // untimed: the shader variants of depth at 64 x 48
 
-  // (c) The samples `uavsim run --video` takes, 2 s of flight apart; simulated once, untimed.
+  // (c) The video's samples.
   engine::Simulation video_sim(s);
   pipeline::RunVideo video(s);
-  video.Sample(video_sim);
-  for (int sampled = 1; sampled < options.video_frames;) {
-    video_sim.Step();
-    if (video.Due(video_sim)) {
-      video.Sample(video_sim);
-      ++sampled;
-    }
-  }
+  SampleVideo(options.video_frames, &video_sim, &video);
   r.video_frames = options.video_frames;
   const std::filesystem::path video_file = scratch.path() / "video.mp4";  // each replaces the last
 
   // The figures' loops alternate, so a change in the machine's load falls on all of them.
-  std::vector<double> fps, raw_fps, dataset_fps, vision_rtf, physics_rtf, video_fps;
+  Samples samples;
   for (int k = 0; k < options.repeats; ++k) {
     auto start = Clock::now();
-    run(false);
-    fps.push_back(options.frames / SecondsSince(start));
-    raw_fps.push_back(render::RawOsMesaFps(std::lround(r.triangles_per_frame), view.spec.width,
-                                           view.spec.height, options.frames));
+    shots.Run(false);
+    samples.fps.push_back(options.frames / SecondsSince(start));
+    samples.raw_fps.push_back(render::RawOsMesaFps(std::lround(r.triangles_per_frame), shots.spec().width,
+                                                   shots.spec().height, options.frames));
     start = Clock::now();
     const render::DatasetSummary written = pipeline::RenderRunDataset(run_dir, dataset);
-    dataset_fps.push_back((written.frames + written.test_frames) / SecondsSince(start));
+    samples.dataset_fps.push_back((written.frames + written.test_frames) / SecondsSince(start));
     r.dataset_frames = written.frames;
     r.dataset_test_frames = written.test_frames;
     r.dataset_test_renders = written.test_renders;
-    physics_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, nullptr));
-    vision_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, &cameras));
+    samples.physics_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, nullptr));
+    samples.vision_rtf.push_back(r.vision_seconds / TimeFlight(s, camera_ticks, &cameras));
     start = Clock::now();
     const int encoded = video.Write(video_file, video_sim);
-    video_fps.push_back(encoded / SecondsSince(start));
+    samples.video_fps.push_back(encoded / SecondsSince(start));
   }
-  r.render_fps_224 = Median(fps);
-  r.raw_osmesa_fps = Median(raw_fps);
-  r.ratio = r.render_fps_224 / r.raw_osmesa_fps;
-  r.dataset_fps_224 = Median(dataset_fps);
-  r.dataset_ratio = r.dataset_fps_224 / r.render_fps_224;
-  r.vision_rtf = Median(vision_rtf);
-  r.vision_physics_rtf = Median(physics_rtf);
-  r.vision_ratio = r.vision_rtf / r.vision_physics_rtf;
-  r.video_fps = Median(video_fps);
+  Summarise(samples, &r);
   return r;
 }
 

@@ -106,6 +106,17 @@ GlScene::GlScene(AssetLibrary& assets)
       cutout_program_(shaders::kMeshVertex, shaders::kMeshFragment, "#define ALPHA_CUTOUT 1\n"),
       sprite_program_(shaders::kSpriteVertex, shaders::kSpriteFragment),
       scorch_disc_(ScorchDisc(kScorchSides)) {
+  LookUpUniforms();
+  const std::uint8_t white[4] = {255, 255, 255, 255};
+  glGenTextures(1, &white_texture_);
+  glBindTexture(GL_TEXTURE_2D, white_texture_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  MakeVertexArrays();
+}
+
+void GlScene::LookUpUniforms() {
   const auto mesh_uniforms = [](const GlProgram& p) {
     MeshUniforms u;
     u.view_proj = p.Uniform("u_view_proj");
@@ -136,14 +147,9 @@ GlScene::GlScene(AssetLibrary& assets)
                       s.Uniform("u_class"),        s.Uniform("u_class_opacity")};
   glUseProgram(s.id());
   glUniform1i(s.Uniform("u_sprites"), 0);
+}
 
-  const std::uint8_t white[4] = {255, 255, 255, 255};
-  glGenTextures(1, &white_texture_);
-  glBindTexture(GL_TEXTURE_2D, white_texture_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-
+void GlScene::MakeVertexArrays() {
   // Meshes: vertex attributes 0-2 from the mesh buffer, per-instance 3-5 from a stream's instance
   // buffer (bound, with their offsets, per draw).
   glGenVertexArrays(1, &mesh_vao_);

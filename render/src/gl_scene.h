@@ -77,6 +77,9 @@ class GlScene {
   };
 
   struct Geometry;
+  // The constructor's steps: the programs' uniforms, the meshes' and sprites' vertex arrays.
+  void LookUpUniforms();
+  void MakeVertexArrays();
   // SetScene's steps, in their order.
   void AddGround(const SceneSpec& scene, Geometry* geometry, std::vector<Instance>* instances);
   void AddProps(const SceneSpec& scene, Geometry* geometry, std::vector<Instance>* instances);
