@@ -20,24 +20,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Rounds to the printed 3 decimals first so that a tiny negative prints as 0.000, not -0.000.
-double Mm(double x) { return std::round(x * 1e3) * 1e-3 + 0.0; }
-
 void WriteTelemetryRows(std::FILE* out, const Simulation& sim) {
-  const double t = sim.time_s();
   for (const UavState& u : sim.uavs()) {
-    const auto& p = u.body.p_W;
-    const auto& v = u.body.v_W;
-    std::fprintf(out, "%.3f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.6f,%s\n", t, u.id,
-                 Mm(p.x()), Mm(p.y()), Mm(p.z()), Mm(v.x()), Mm(v.y()), Mm(v.z()), Mm(v.norm()),
-                 Mm(u.thrust_n), Mm(u.power_w), Mm(u.battery.energy_j), u.battery.state_of_charge(), ModeName(u.mode).data());
+    records::WriteRow(out, records::TelemetryRow{.t_s = sim.time_s(),
+                                                 .uav = u.id,
+                                                 .p_W = u.body.p_W,
+                                                 .v_W = u.body.v_W,
+                                                 .thrust_n = u.thrust_n,
+                                                 .power_w = u.power_w,
+                                                 .energy_j = u.battery.energy_j,
+                                                 .soc = u.battery.state_of_charge(),
+                                                 .mode = ModeName(u.mode)});
   }
 }
 
 void WriteTowerRows(std::FILE* out, const Simulation& sim) {
-  for (const TowerState& t : sim.towers()) {
-    std::fprintf(out, "%.3f,%d,%d,%d\n", sim.time_s(), t.id, t.frames, t.contents);
-  }
+  for (const TowerState& t : sim.towers()) records::WriteRow(out, records::TowerRow{sim.time_s(), t.id, t.frames, t.contents});
 }
 
 void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) {
@@ -45,19 +43,23 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   AtomicFile decisions(dir / records::kDecisionsCsv);
   std::fprintf(decisions.get(), "%s\n", records::kDecisionsHeader);
   for (const DecisionRecord& d : sim.decisions()) {
-    // An empty gap: the policy proves no bound (comp3, nearest, threshold, none).
-    char gap_text[32] = "";
-    if (std::isfinite(d.decision.gap)) std::snprintf(gap_text, sizeof(gap_text), "%.9f", d.decision.gap);
-    const std::string gap = gap_text;
     // One row per UAV: the tower it was matched to, or -1.
     for (const UavState& u : sim.uavs()) {
       int tower = -1;
       for (const scheduler::Assignment& a : d.decision.matching) {
         if (a.uav == u.id) tower = a.tower;
       }
-      std::fprintf(decisions.get(), "%d,%.3f,%d,%d,%.9f,%.9f,%.9f,%s,%lld,%s,%.6f\n", d.epoch + 1, d.t_s, u.id,
-                   tower, d.decision.reward, d.decision.r_data, d.decision.r_power, d.decision.solver.c_str(),
-                   static_cast<long long>(d.decision.nodes), gap.c_str(), d.wall_s);
+      records::WriteRow(decisions.get(), records::DecisionRow{.epoch = d.epoch + 1,
+                                                              .t_s = d.t_s,
+                                                              .uav = u.id,
+                                                              .tower = tower,
+                                                              .reward = d.decision.reward,
+                                                              .r_data = d.decision.r_data,
+                                                              .r_power = d.decision.r_power,
+                                                              .solver = d.decision.solver,
+                                                              .nodes = static_cast<long long>(d.decision.nodes),
+                                                              .gap = d.decision.gap,
+                                                              .decide_wall_s = d.wall_s});
     }
   }
   decisions.Commit();
@@ -67,9 +69,8 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   for (size_t k = 0; k < sim.region_history().size(); ++k) {
     const auto& states = sim.region_history()[k];
     for (size_t r = 0; r < states.size(); ++r) {
-      const Eigen::Vector2d c = s.map.RegionCentre(static_cast<int>(r));
-      std::fprintf(events.get(), "%zu,%.3f,%zu,%.3f,%.3f,%s\n", k + 1, k * s.plan.epoch_s, r, c.x(), c.y(),
-                   world::RegionStateName(states[r]).data());
+      records::WriteRow(events.get(), records::EventRow{static_cast<int>(k + 1), k * s.plan.epoch_s, static_cast<int>(r),
+                                                        s.map.RegionCentre(static_cast<int>(r)), states[r]});
     }
   }
   events.Commit();
@@ -77,10 +78,8 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   AtomicFile contents(dir / records::kContentsCsv);
   std::fprintf(contents.get(), "%s\n", records::kContentsHeader);
   for (const world::Content& c : sim.contents()) {
-    std::fprintf(contents.get(), "%d,%d,%d,%s,%.3f,%d,%.3f,%.3f,%.3f,%.9f,%.9f,%.9f,%.9f,%d,%.3f\n", c.id, c.uav,
-                 c.region, world::RegionStateName(c.state).data(), c.t_s, c.frames, Mm(c.p_W.x()),
-                 Mm(c.p_W.y()), Mm(c.p_W.z()), c.q_WB.w(), c.q_WB.x(), c.q_WB.y(), c.q_WB.z(), c.tower,
-                 c.delivered_t_s);
+    records::WriteRow(contents.get(), records::Capture{c.id, c.uav, c.region, c.state, c.t_s, c.frames, c.p_W, c.q_WB, c.tower},
+                      c.delivered_t_s);
   }
   contents.Commit();
 

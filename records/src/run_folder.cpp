@@ -31,6 +31,45 @@ std::optional<Eigen::Vector3d> FleetTrack::PositionAt(int uav, double t_s) const
 
 namespace {
 
+// Rounds to the printed 3 decimals first so that a tiny negative prints as 0.000, not -0.000.
+double Mm(double x) { return std::round(x * 1e3) * 1e-3 + 0.0; }
+
+}  // namespace
+
+void WriteRow(std::FILE* out, const TelemetryRow& r) {
+  std::fprintf(out, "%.3f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.6f,%.*s\n", r.t_s, r.uav,
+               Mm(r.p_W.x()), Mm(r.p_W.y()), Mm(r.p_W.z()), Mm(r.v_W.x()), Mm(r.v_W.y()), Mm(r.v_W.z()),
+               Mm(r.v_W.norm()), Mm(r.thrust_n), Mm(r.power_w), Mm(r.energy_j), r.soc, static_cast<int>(r.mode.size()),
+               r.mode.data());
+}
+
+void WriteRow(std::FILE* out, const TowerRow& r) {
+  std::fprintf(out, "%.3f,%d,%d,%d\n", r.t_s, r.tower, r.frames, r.contents);
+}
+
+void WriteRow(std::FILE* out, const DecisionRow& r) {
+  char gap[32] = "";
+  if (std::isfinite(r.gap)) std::snprintf(gap, sizeof(gap), "%.9f", r.gap);
+  std::fprintf(out, "%d,%.3f,%d,%d,%.9f,%.9f,%.9f,%.*s,%lld,%s,%.6f\n", r.epoch, r.t_s, r.uav, r.tower, r.reward,
+               r.r_data, r.r_power, static_cast<int>(r.solver.size()), r.solver.data(), r.nodes, gap,
+               r.decide_wall_s);
+}
+
+void WriteRow(std::FILE* out, const EventRow& r) {
+  const std::string_view state = world::RegionStateName(r.state);
+  std::fprintf(out, "%d,%.3f,%d,%.3f,%.3f,%.*s\n", r.epoch, r.t_s, r.region, r.centre_m.x(), r.centre_m.y(),
+               static_cast<int>(state.size()), state.data());
+}
+
+void WriteRow(std::FILE* out, const Capture& c, double delivered_t_s) {
+  const std::string_view state = world::RegionStateName(c.state);
+  std::fprintf(out, "%d,%d,%d,%.*s,%.3f,%d,%.3f,%.3f,%.3f,%.9f,%.9f,%.9f,%.9f,%d,%.3f\n", c.content, c.uav, c.region,
+               static_cast<int>(state.size()), state.data(), c.t_s, c.frames, Mm(c.p_W.x()), Mm(c.p_W.y()),
+               Mm(c.p_W.z()), c.q_WB.w(), c.q_WB.x(), c.q_WB.y(), c.q_WB.z(), c.tower, delivered_t_s);
+}
+
+namespace {
+
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> out;
   std::string cell;

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -164,6 +166,60 @@ TEST(RunFolder, TowerFramesAreEveryTowersSeriesAndATowerOutOfRangeIsNamed) {
   write("60.000,2,1,1\n");
   EXPECT_NE(RunFolderErrorOf([&] { ReadTowerFrames(towers, 2); })
                 .find("towers.csv:6: tower 2, but the run has 2 towers"),
+            std::string::npos);
+}
+
+TEST(RunFolder, RowsWrittenUnderTheirHeadersReadBackAndPrintAsTheFilesDo) {
+  const uavsim::testing::ScratchDir scratch("write_rows");
+  const auto write = [&](const char* name, const char* header, const auto& rows) {
+    const fs::path path = scratch.path() / name;
+    std::FILE* out = std::fopen(path.c_str(), "w");
+    std::fprintf(out, "%s\n", header);
+    rows(out);
+    std::fclose(out);
+    return path;
+  };
+  const fs::path telemetry = write(kTelemetryCsv, kTelemetryHeader, [](std::FILE* out) {
+    WriteRow(out, TelemetryRow{0.0, 0, {1.0, 2.0, 100.0}, {3.0, 4.0, -0.0000004}, 13.5, 128.9, 360000.0, 1.0, "survey"});
+    WriteRow(out, TelemetryRow{1.0, 0, {1.5, 2.0, 100.0}, {0, 0, 0}, 13.5, 128.9, 324000.0, 0.9, "transit"});
+  });
+  const std::string text = uavsim::testing::ReadFile(telemetry);
+  // Speed is the velocity's norm; a tiny negative prints as 0.000, never -0.000.
+  EXPECT_NE(text.find("0.000,0,1.000,2.000,100.000,3.000,4.000,0.000,5.000,13.500,128.900,360000.000,1.000000,survey\n"),
+            std::string::npos)
+      << text;
+  const FleetTrack track = ReadFleetTrack(telemetry);
+  ASSERT_EQ(track.uavs.size(), 1u);
+  EXPECT_DOUBLE_EQ(track.uavs[0][1].p_W.x(), 1.5);
+  EXPECT_EQ(ReadFleetEnergy(telemetry).max_j, (std::vector<double>{360000.0, 324000.0}));
+
+  const fs::path towers = write(kTowersCsv, kTowersHeader, [](std::FILE* out) {
+    WriteRow(out, TowerRow{0.0, 0, 0, 0});
+    WriteRow(out, TowerRow{10.0, 0, 12, 3});
+  });
+  EXPECT_EQ(ReadTowerFrames(towers, 1).frames[0], (std::vector<double>{0.0, 12.0}));
+
+  const fs::path events = write(kEventsCsv, kEventsHeader, [](std::FILE* out) {
+    WriteRow(out, EventRow{1, 0.0, 0, {62.5, 62.5}, RegionState::kDefault});
+    WriteRow(out, EventRow{1, 0.0, 1, {187.5, 62.5}, RegionState::kFire});
+  });
+  EXPECT_EQ(ReadRegionHistory(events), (std::vector<std::vector<RegionState>>{{RegionState::kDefault, RegionState::kFire}}));
+
+  Capture content{7, 2, 1, RegionState::kSmoke, 12.5, 4, {10.0, 20.0, 99.9996}, Eigen::Quaterniond::Identity(), 3};
+  const fs::path contents = write(kContentsCsv, kContentsHeader, [&](std::FILE* out) { WriteRow(out, content, 30.0); });
+  const std::vector<Capture> back = ReadCaptures(contents);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].content, 7);
+  EXPECT_EQ(back[0].state, RegionState::kSmoke);
+  EXPECT_EQ(back[0].tower, 3);
+  EXPECT_DOUBLE_EQ(back[0].p_W.z(), 100.0);  // to the millimetre
+
+  const fs::path decisions = write(kDecisionsCsv, kDecisionsHeader, [](std::FILE* out) {
+    WriteRow(out, DecisionRow{1, 0.0, 4, 2, 0.5, 0.25, 0.75, "exact", 12, 0.0, 0.001});
+    WriteRow(out, DecisionRow{2, 600.0, 4, -1, 0.5, 0.25, 0.75, "greedy", 0, std::nan(""), 0.001});
+  });
+  // A policy that proves no bound leaves the gap empty.
+  EXPECT_NE(uavsim::testing::ReadFile(decisions).find("2,600.000,4,-1,0.500000000,0.250000000,0.750000000,greedy,0,,0.001000\n"),
             std::string::npos);
 }
 

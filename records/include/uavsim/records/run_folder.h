@@ -1,12 +1,15 @@
 // The run folder's records, owned here: the name of every file `uavsim run` writes, the CSV
-// headers it writes them with, and the readers of the records that other parts read back (the
-// dataset is rendered from contents.csv, events.csv and telemetry.csv). README "The run folder"
+// headers and rows it writes them with, and the readers of the records that other parts read
+// back (the dataset is rendered from contents.csv, events.csv and telemetry.csv; the reports
+// read the fleet's energy and the towers' frames through `uavsim export`). README "The run folder"
 // and docs/model.md section 9 say what each column holds.
 #pragma once
 
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -43,6 +46,51 @@ inline constexpr const char* kDecisionsHeader =
 inline constexpr const char* kEventsHeader = "epoch,t_s,region,x_m,y_m,state";
 inline constexpr const char* kContentsHeader =
     "content,uav,region,state,t_s,frames,x_m,y_m,z_m,qw,qx,qy,qz,tower,delivered_t_s";
+
+/// One row of telemetry.csv: a UAV at one telemetry instant.
+struct TelemetryRow {
+  double t_s = 0.0;
+  int uav = 0;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< [m]
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  ///< [m/s]; speed_mps is its norm
+  double thrust_n = 0.0;
+  double power_w = 0.0;
+  double energy_j = 0.0;
+  double soc = 0.0;
+  std::string_view mode;  ///< FlightMode's name
+};
+
+/// One row of towers.csv.
+struct TowerRow {
+  double t_s = 0.0;
+  int tower = 0;
+  int frames = 0;
+  int contents = 0;
+};
+
+/// One row of decisions.csv: what one epoch's decision gave one UAV.
+struct DecisionRow {
+  int epoch = 1;  ///< from 1
+  double t_s = 0.0;
+  int uav = 0;
+  int tower = -1;  ///< matched to, or -1
+  double reward = 0.0;
+  double r_data = 0.0;
+  double r_power = 0.0;
+  std::string_view solver;
+  long long nodes = 0;
+  double gap = 0.0;  ///< printed empty when not finite: the policy proves no bound
+  double decide_wall_s = 0.0;
+};
+
+/// One row of events.csv: a region's state over one epoch.
+struct EventRow {
+  int epoch = 1;  ///< from 1
+  double t_s = 0.0;
+  int region = 0;
+  Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+  world::RegionState state = world::RegionState::kDefault;
+};
 
 /// One content of contents.csv: what a UAV captured of one region at one time.
 struct Capture {
@@ -90,6 +138,15 @@ struct TowerFrames {
   std::vector<double> t_s;                  ///< in time order [s]
   std::vector<std::vector<double>> frames;  ///< frames[tower][k], at t_s[k]
 };
+
+/// Writes one row under its file's header, in the file's number formats (positions, speeds and
+/// energies to the millimetre, a tiny negative as 0.000). A content's row adds when it was
+/// delivered (-1: still on board).
+void WriteRow(std::FILE* out, const TelemetryRow& row);
+void WriteRow(std::FILE* out, const TowerRow& row);
+void WriteRow(std::FILE* out, const DecisionRow& row);
+void WriteRow(std::FILE* out, const EventRow& row);
+void WriteRow(std::FILE* out, const Capture& content, double delivered_t_s);
 
 /// Reads a run folder's contents.csv (columns by header name). Throws std::runtime_error naming
 /// `file:line` on a malformed row or a missing column.
