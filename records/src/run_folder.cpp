@@ -36,6 +36,42 @@ double Mm(double x) { return std::round(x * 1e3) * 1e-3 + 0.0; }
 
 }  // namespace
 
+namespace {
+
+std::string BoxJson(const std::optional<PixelBox>& b) {
+  if (!b) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "[%d,%d,%d,%d]", (*b)[0], (*b)[1], (*b)[2], (*b)[3]);
+  return buf;
+}
+
+double Round(double x, double unit) { return std::round(x / unit) * unit + 0.0; }
+
+}  // namespace
+
+std::string ManifestLine(const ManifestEntry& e) {
+  std::string extras;
+  if (!e.sensor.empty()) extras += ",\"sensor\":\"" + e.sensor + "\"";
+  if (!e.depth_file.empty()) extras += ",\"depth\":\"" + e.depth_file + "\"";
+  if (!e.segmentation_file.empty()) extras += ",\"segmentation\":\"" + e.segmentation_file + "\"";
+  const std::string label(world::RegionStateName(e.label));
+  const std::string region_state(world::RegionStateName(e.region_state));
+  char buf[1536];
+  std::snprintf(
+      buf, sizeof buf,
+      "{\"file\":\"%s\"%s,\"class\":\"%s\",\"tower\":%d,\"uav\":%d,\"content\":%d,\"region\":%d,"
+      "\"region_state\":\"%s\",\"t_s\":%.3f,\"camera\":{\"p_W\":[%.3f,%.3f,%.3f],"
+      "\"q_WC\":[%.9f,%.9f,%.9f,%.9f],\"width\":%d,\"height\":%d,\"fov_deg\":%.6f,\"fx\":%.6f,"
+      "\"fy\":%.6f,\"cx\":%.6f,\"cy\":%.6f},\"fire_pixels\":%ld,\"smoke_pixels\":%ld,"
+      "\"fire_box\":%s,\"smoke_box\":%s}\n",
+      e.file.c_str(), extras.c_str(), label.c_str(), e.tower, e.uav, e.content, e.region, region_state.c_str(),
+      Round(e.t_s, 1e-3), Round(e.p_WC.x(), 1e-3), Round(e.p_WC.y(), 1e-3), Round(e.p_WC.z(), 1e-3),
+      Round(e.q_WC.w(), 1e-9), Round(e.q_WC.x(), 1e-9), Round(e.q_WC.y(), 1e-9), Round(e.q_WC.z(), 1e-9), e.width,
+      e.height, e.fov_deg, e.focal_px, e.focal_px, e.width / 2.0, e.height / 2.0, e.fire_pixels, e.smoke_pixels,
+      BoxJson(e.fire_box).c_str(), BoxJson(e.smoke_box).c_str());
+  return buf;
+}
+
 void WriteRow(std::FILE* out, const TelemetryRow& r) {
   std::fprintf(out, "%.3f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.6f,%.*s\n", r.t_s, r.uav,
                Mm(r.p_W.x()), Mm(r.p_W.y()), Mm(r.p_W.z()), Mm(r.v_W.x()), Mm(r.v_W.y()), Mm(r.v_W.z()),

@@ -51,7 +51,7 @@ std::string ClassName(RegionState s) { return std::string(world::RegionStateName
 struct Counts {
   long fire = 0;
   long smoke = 0;
-  std::optional<std::array<int, 4>> fire_box, smoke_box;  // [x0, y0, x1, y1), pixels
+  std::optional<records::PixelBox> fire_box, smoke_box;
 };
 
 Counts Count(const SegmentationImage& seg) {
@@ -85,39 +85,6 @@ RegionState LabelOfCounts(const Counts& c, long pixels) {
   if (pixels > 0 && c.fire >= kFireFraction * pixels) return RegionState::kFire;
   if (pixels > 0 && c.smoke >= kSmokeFraction * pixels) return RegionState::kSmoke;
   return RegionState::kDefault;
-}
-
-std::string Box(const std::optional<std::array<int, 4>>& b) {
-  if (!b) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "[%d,%d,%d,%d]", (*b)[0], (*b)[1], (*b)[2], (*b)[3]);
-  return buf;
-}
-
-double Round(double x, double unit) { return std::round(x / unit) * unit + 0.0; }
-
-/// A frame's manifest line. `extras` (the camera's name and its other channels' files, when there
-/// are) follows the file, as `,"key":value` pairs.
-std::string ManifestLine(const std::string& file, const std::string& extras, RegionState label, int tower,
-                         int uav, int content, int region, RegionState region_state, double t_s,
-                         const CameraSpec& spec, const CameraPose& pose, const Counts& c) {
-  const double fx = spec.focal_px(), fy = fx;
-  char buf[1536];
-  std::snprintf(
-      buf, sizeof buf,
-      "{\"file\":\"%s\"%s,\"class\":\"%s\",\"tower\":%d,\"uav\":%d,\"content\":%d,\"region\":%d,"
-      "\"region_state\":\"%s\",\"t_s\":%.3f,\"camera\":{\"p_W\":[%.3f,%.3f,%.3f],"
-      "\"q_WC\":[%.9f,%.9f,%.9f,%.9f],\"width\":%d,\"height\":%d,\"fov_deg\":%.6f,\"fx\":%.6f,"
-      "\"fy\":%.6f,\"cx\":%.6f,\"cy\":%.6f},\"fire_pixels\":%ld,\"smoke_pixels\":%ld,"
-      "\"fire_box\":%s,\"smoke_box\":%s}\n",
-      file.c_str(), extras.c_str(), ClassName(label).c_str(), tower, uav, content, region,
-      ClassName(region_state).c_str(), Round(t_s, 1e-3), Round(pose.p_WC.x(), 1e-3),
-      Round(pose.p_WC.y(), 1e-3), Round(pose.p_WC.z(), 1e-3), Round(pose.q_WC.w(), 1e-9),
-      Round(pose.q_WC.x(), 1e-9), Round(pose.q_WC.y(), 1e-9), Round(pose.q_WC.z(), 1e-9),
-      spec.width, spec.height, spec.vertical_fov_rad * 180.0 / std::numbers::pi, fx, fy,
-      spec.width / 2.0, spec.height / 2.0, c.fire, c.smoke, Box(c.fire_box).c_str(),
-      Box(c.smoke_box).c_str());
-  return buf;
 }
 
 /// A frame's image of one channel, as its file holds it.
@@ -343,23 +310,38 @@ void DatasetWriter::Keep(const std::string& rel, const Drawn& d, int tower, int 
   const sensors::Camera& camera = r_.cameras[static_cast<size_t>(d.camera)];
   const CameraSpec& spec = d.view.spec;
   if (detection_) labelled_.push_back({rel, split, tower, spec.width, spec.height, FindInstances(frame_.segmentation)});
-  std::string extras;
-  if (r_.cameras.size() > 1) extras += ",\"sensor\":\"" + camera.name + "\"";
-  if (camera.Records(Channel::kDepth)) {
-    const std::string file = "depth/" + rel;
-    fs::create_directories((dir_ / file).parent_path());
-    extras += ",\"depth\":\"" + file + "\"";
-    pngs_.Write(dir_ / file, std::move(frame_.depth));
+  const records::ManifestEntry entry{
+      .file = rel,
+      .sensor = r_.cameras.size() > 1 ? camera.name : std::string(),
+      .depth_file = camera.Records(Channel::kDepth) ? "depth/" + rel : std::string(),
+      .segmentation_file = camera.Records(Channel::kSegmentation) ? "segmentation/" + rel : std::string(),
+      .label = d.label,
+      .tower = tower,
+      .uav = uav,
+      .content = content,
+      .region = region,
+      .region_state = region_state,
+      .t_s = d.snap.t_s,
+      .p_WC = d.view.pose.p_WC,
+      .q_WC = d.view.pose.q_WC,
+      .width = spec.width,
+      .height = spec.height,
+      .fov_deg = spec.vertical_fov_rad * 180.0 / std::numbers::pi,
+      .focal_px = spec.focal_px(),
+      .fire_pixels = d.counts.fire,
+      .smoke_pixels = d.counts.smoke,
+      .fire_box = d.counts.fire_box,
+      .smoke_box = d.counts.smoke_box};
+  if (!entry.depth_file.empty()) {
+    fs::create_directories((dir_ / entry.depth_file).parent_path());
+    pngs_.Write(dir_ / entry.depth_file, std::move(frame_.depth));
   }
-  if (camera.Records(Channel::kSegmentation)) {
-    const std::string file = "segmentation/" + rel;
-    fs::create_directories((dir_ / file).parent_path());
-    extras += ",\"segmentation\":\"" + file + "\"";
-    pngs_.Write(dir_ / file, frame_.segmentation);  // a copy: the next frame reuses the buffer
+  if (!entry.segmentation_file.empty()) {
+    fs::create_directories((dir_ / entry.segmentation_file).parent_path());
+    pngs_.Write(dir_ / entry.segmentation_file, frame_.segmentation);  // a copy: the next frame reuses the buffer
   }
   pngs_.Write(dir_ / rel, std::move(frame_.rgb));
-  manifest_ += ManifestLine(rel, extras, d.label, tower, uav, content, region, region_state, d.snap.t_s, spec,
-                            d.view.pose, d.counts);
+  manifest_ += records::ManifestLine(entry);
 }
 
 void DatasetWriter::WriteContentFrames() {
@@ -494,12 +476,12 @@ void DatasetWriter::WriteTestFrames() {
 }
 
 void DatasetWriter::WriteManifest() const {
-  const fs::path tmp = dir_ / "manifest.jsonl.tmp";
+  const fs::path tmp = dir_ / (std::string(records::kManifestJsonl) + ".tmp");
   std::ofstream out(tmp, std::ios::binary);
   out << manifest_;
   out.close();
   if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  fs::rename(tmp, dir_ / "manifest.jsonl");
+  fs::rename(tmp, dir_ / records::kManifestJsonl);
 }
 
 DatasetSummary DatasetWriter::Finish() {

@@ -6,9 +6,11 @@
 #pragma once
 
 #include <cstdio>
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -34,6 +36,7 @@ inline constexpr const char* kDecisionsCsv = "decisions.csv";
 inline constexpr const char* kEventsCsv = "events.csv";
 inline constexpr const char* kContentsCsv = "contents.csv";
 inline constexpr const char* kSummaryJson = "summary.json";
+inline constexpr const char* kManifestJsonl = "manifest.jsonl";  ///< in dataset/
 
 /// The CSV headers, exactly as written.
 inline constexpr const char* kTelemetryHeader =
@@ -138,6 +141,37 @@ struct TowerFrames {
   std::vector<double> t_s;                  ///< in time order [s]
   std::vector<std::vector<double>> frames;  ///< frames[tower][k], at t_s[k]
 };
+
+/// A pixel box [x0, y0, x1) x [y0, y1), from the image's top-left corner.
+using PixelBox = std::array<int, 4>;
+
+/// One line of dataset/manifest.jsonl: a frame of the dataset, with its camera.
+struct ManifestEntry {
+  std::string file;    ///< the RGB frame, under dataset/
+  std::string sensor;  ///< its camera's name, written when the dataset has several; else empty
+  std::string depth_file;         ///< written when the camera records depth; else empty
+  std::string segmentation_file;  ///< written when it records segmentation; else empty
+  world::RegionState label = world::RegionState::kDefault;  ///< the class its pixels give
+  int tower = -1;    ///< the tower that received it; -1 undelivered or held out
+  int uav = -1;      ///< -1 for a held-out frame
+  int content = -1;  ///< -1 for a held-out frame
+  int region = 0;
+  world::RegionState region_state = world::RegionState::kDefault;
+  double t_s = 0.0;
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  ///< camera position [m]
+  Eigen::Quaterniond q_WC = Eigen::Quaterniond::Identity();
+  int width = 0;  ///< [pixels]
+  int height = 0;
+  double fov_deg = 0.0;  ///< vertical
+  double focal_px = 0.0;
+  long fire_pixels = 0;
+  long smoke_pixels = 0;
+  std::optional<PixelBox> fire_box;  ///< null when it shows none
+  std::optional<PixelBox> smoke_box;
+};
+
+/// The manifest line of `entry`, newline included (docs/rendering.md lists its keys).
+std::string ManifestLine(const ManifestEntry& entry);
 
 /// Writes one row under its file's header, in the file's number formats (positions, speeds and
 /// energies to the millimetre, a tiny negative as 0.000). A content's row adds when it was
