@@ -12,6 +12,7 @@
 #include "uavsim/pipeline/compare.h"
 #include "uavsim/pipeline/dataset_run.h"
 #include "uavsim/pipeline/run_video.h"
+#include "uavsim/records/run_folder.h"
 #include "uavsim/render/detection_labels.h"
 #include "uavsim/render/video_writer.h"
 #include "uavsim/scheduler/policy.h"
@@ -55,7 +56,7 @@ void RenderDataset(const std::filesystem::path& run_dir, const pipeline::Dataset
   const uavsim::render::DatasetSummary d = pipeline::RenderRunDataset(run_dir, options);
   if (quiet) return;
   const std::filesystem::path out =
-      (options.out_dir.empty() ? run_dir : options.out_dir) / "dataset";
+      (options.out_dir.empty() ? run_dir : options.out_dir) / records::kDatasetDir;
   std::printf(
       "dataset written to %s: %d frames (default %d, smoke %d, fire %d) and %d held-out test "
       "frames "
@@ -114,7 +115,7 @@ void Run(const RunArgs& a) {
   };
   std::printf("run folder %s\n", options.out_dir.c_str());
   show("report", options.out_dir / "report.html");
-  show("dataset", options.out_dir / "dataset");
+  show("dataset", options.out_dir / records::kDatasetDir);
   show("video", options.out_dir / "video.mp4");
   if (a.onboard_video)
     show("onboard", options.out_dir / ("onboard_" + std::to_string(*a.onboard_video) + ".mp4"));

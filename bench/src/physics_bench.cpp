@@ -16,6 +16,7 @@
 #include "temp_folder.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
+#include "uavsim/records/run_folder.h"
 
 namespace uavsim::bench {
 namespace {
@@ -95,7 +96,7 @@ struct RunCounts {
 };
 
 RunCounts ReadRunCounts(const std::filesystem::path& run_dir) {
-  std::ifstream summary_file(run_dir / "summary.json");
+  std::ifstream summary_file(run_dir / records::kSummaryJson);
   const nlohmann::json summary = nlohmann::json::parse(summary_file);
   RunCounts c;
   for (const nlohmann::json& u : summary.at("uavs"))

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "uavsim/records/run_folder.h"
 #include "uavsim/world/random.h"
 
 namespace uavsim::learning {
@@ -19,7 +20,7 @@ using nlohmann::ordered_json;
 
 /// The number of towers of a run, from its summary.json.
 int TowerCount(const fs::path& run_dir) {
-  const fs::path summary = run_dir / "summary.json";
+  const fs::path summary = run_dir / records::kSummaryJson;
   std::ifstream in(summary);
   if (!in) throw RunFolderError(run_dir.string() + ": not a run folder (no summary.json); make one with uavsim run");
   try {
@@ -62,7 +63,7 @@ ImageSet Subset(const ImageSet& set, const std::vector<std::int64_t>& index) {
 /// The run's dataset folder, checked to be there.
 fs::path DatasetOf(const fs::path& run_dir) {
   if (!fs::is_directory(run_dir)) throw RunFolderError(run_dir.string() + ": no such run folder");
-  const fs::path dataset = run_dir / "dataset";
+  const fs::path dataset = run_dir / records::kDatasetDir;
   if (!fs::is_directory(dataset)) {
     throw RunFolderError(dataset.string() + ": missing (the run was made with --no-render); render it with "
                          "uavsim render " + run_dir.string());

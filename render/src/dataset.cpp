@@ -228,8 +228,8 @@ class DatasetWriter {
         backend_(backend),
         builder_(builder),
         layout_seed_(RunLayoutSeed(r.seed)),
-        final_dir_(r.out_dir / "dataset"),
-        dir_(r.out_dir / "dataset.partial"),
+        final_dir_(r.out_dir / records::kDatasetDir),
+        dir_(r.out_dir / (std::string(records::kDatasetDir) + ".partial")),
         detection_(std::find_if(r.formats.begin(), r.formats.end(), [](DatasetFormat f) {
                      return f != DatasetFormat::kImageFolder;
                    }) != r.formats.end()),

@@ -36,6 +36,7 @@ inline constexpr const char* kDecisionsCsv = "decisions.csv";
 inline constexpr const char* kEventsCsv = "events.csv";
 inline constexpr const char* kContentsCsv = "contents.csv";
 inline constexpr const char* kSummaryJson = "summary.json";
+inline constexpr const char* kDatasetDir = "dataset";  ///< the rendered dataset (docs/rendering.md)
 inline constexpr const char* kManifestJsonl = "manifest.jsonl";  ///< in dataset/
 
 /// The CSV headers, exactly as written.
