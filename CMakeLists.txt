@@ -51,6 +51,7 @@ add_subdirectory(engine)
 add_subdirectory(pipeline)
 add_subdirectory(bench)
 add_subdirectory(app)
+add_subdirectory(python)
 uavsim_install_package()
 
 if(UAVSIM_BUILD_TESTS)

@@ -129,7 +129,7 @@ nlohmann::ordered_json UavsJson(const Simulation& sim) {
   return uavs;
 }
 
-nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
+nlohmann::ordered_json SummaryOf(const Simulation& sim, double wall_s) {
   using nlohmann::ordered_json;
   const Scenario& s = sim.scenario();
   ordered_json j;
@@ -195,6 +195,8 @@ nlohmann::ordered_json Summary(const Simulation& sim, double wall_s) {
 
 }  // namespace
 
+std::string SummaryJson(const Simulation& sim, double wall_s) { return SummaryOf(sim, wall_s).dump(2) + "\n"; }
+
 RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const ProgressFn& progress) {
   fs::create_directories(options.out_dir);
   const auto wall_start = std::chrono::steady_clock::now();
@@ -228,7 +230,7 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   WriteTextAtomically(options.out_dir / "scenario.toml", scenario.resolved_toml);
-  nlohmann::ordered_json summary = Summary(sim, wall_s);
+  nlohmann::ordered_json summary = SummaryOf(sim, wall_s);
   for (const auto& [name, value] : recorded) summary[name] = value;
   WriteTextAtomically(options.out_dir / records::kSummaryJson, summary.dump(2) + "\n");
   return {sim.time_s(), wall_s, sim.uavs_alive()};

@@ -316,10 +316,10 @@ class Reader {
       } else if (lists_.contains(path) && node.is_array_of_tables()) {
         for (const toml::node& entry : *node.as_array()) RejectUnknownIn(*entry.as_table(), path + ".");
       } else if (!known_leaf) {
-        const std::string table = prefix.substr(0, prefix.empty() ? 0 : prefix.size() - 1);
-        const std::string where = prefix.empty()          ? "at the top level"
-                                  : lists_.contains(table) ? "in [[" + table + "]]"
-                                                           : "in [" + table + "]";
+        const std::string parent = prefix.substr(0, prefix.empty() ? 0 : prefix.size() - 1);
+        const std::string where = prefix.empty()           ? "at the top level"
+                                  : lists_.contains(parent) ? "in [[" + parent + "]]"
+                                                            : "in [" + parent + "]";
         Fail(node, "unknown key '" + path + "'; allowed " + where + ": " + KnownKeysUnder(prefix));
       }
     }

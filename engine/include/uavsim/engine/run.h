@@ -49,6 +49,10 @@ struct RunResult {
   int uavs_alive = 0;
 };
 
+/// summary.json of `sim` as it stands, `wall_s` its wall time so far (what RunToFolder writes,
+/// less what the recorders add).
+std::string SummaryJson(const Simulation& sim, double wall_s);
+
 /// Runs `scenario` and writes the run folder. Throws std::runtime_error if a file cannot be
 /// written (the folder then holds only files from complete earlier runs).
 RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const ProgressFn& progress = {});

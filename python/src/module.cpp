@@ -1,0 +1,227 @@
+// The Python module `uavsim` (docs/python.md): the core simulator stepped from Python, its fleet
+// and towers as numpy arrays, the scheduler's state and decisions as the dicts of their JSON
+// formats. The GIL is released while the simulation steps.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uavsim/engine/run.h"
+#include "uavsim/engine/scenario.h"
+#include "uavsim/engine/simulation.h"
+#include "uavsim/scheduler/policy.h"
+#include "uavsim/scheduler/reward.h"
+#include "uavsim/scheduler/state_json.h"
+
+namespace py = pybind11;
+
+namespace uavsim::python {
+namespace {
+
+/// A Python value as the TOML text of a `--set` value: numbers, booleans, strings and lists.
+std::string TomlText(const py::handle& value) {
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::int_>(value)) return std::to_string(value.cast<long long>());
+  if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();
+  if (py::isinstance<py::str>(value)) {
+    // A TOML basic string is a JSON string.
+    return py::module_::import("json").attr("dumps")(value).cast<std::string>();
+  }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    std::string text = "[";
+    for (const py::handle& item : value) text += (text.size() > 1 ? ", " : "") + TomlText(item);
+    return text + "]";
+  }
+  if (py::isinstance<py::dict>(value)) {  // an inline table: an entry of [[sensors]]
+    std::string text = "{";
+    for (const auto& [key, item] : value.cast<py::dict>()) {
+      text += (text.size() > 1 ? ", " : "") + py::str(key).cast<std::string>() + " = " + TomlText(item);
+    }
+    return text + "}";
+  }
+  throw py::value_error("overrides: " + py::repr(value).cast<std::string>() +
+                        " is not a number, boolean, string, list or dict");
+}
+
+/// json.loads(text): a Python dict of one of the documented JSON formats.
+py::object FromJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+
+std::string ToJson(const py::object& value) {
+  return py::module_::import("json").attr("dumps")(value).cast<std::string>();
+}
+
+/// A float64 array of `rows` x `cols` (cols 0: a vector), filled by `at(row, col)`.
+template <typename At>
+py::array_t<double> Doubles(std::size_t rows, std::size_t cols, At at) {
+  const auto n_rows = static_cast<py::ssize_t>(rows), n_cols = static_cast<py::ssize_t>(cols);
+  py::array_t<double> a = cols == 0 ? py::array_t<double>({n_rows}) : py::array_t<double>({n_rows, n_cols});
+  double* data = a.mutable_data();
+  const std::size_t width = cols == 0 ? 1 : cols;
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < width; ++c) data[r * width + c] = at(r, c);
+  }
+  return a;
+}
+
+template <typename T, typename At>
+py::array_t<T> Column(std::size_t rows, At at) {
+  py::array_t<T> a({static_cast<py::ssize_t>(rows)});
+  T* data = a.mutable_data();
+  for (std::size_t r = 0; r < rows; ++r) data[r] = at(r);
+  return a;
+}
+
+/// One simulation of a scenario, stepped from Python.
+class Simulation {
+ public:
+  Simulation(const std::string& scenario, const py::dict& overrides, std::optional<std::int64_t> seed,
+             std::optional<std::string> policy, int threads) {
+    std::vector<engine::ScenarioOverride> sets;
+    for (const auto& [key, value] : overrides) {
+      const std::string name = py::str(key);
+      sets.push_back({name, TomlText(value), "overrides[\"" + name + "\"]"});
+    }
+    if (seed) sets.push_back({"scenario.seed", std::to_string(*seed), "seed=" + std::to_string(*seed)});
+    if (policy) sets.push_back({"scheduler.policy", *policy, "policy=\"" + *policy + "\""});
+    try {
+      scenario_ = engine::LoadScenarioArgument(scenario, sets);
+    } catch (const engine::ScenarioError& e) {
+      throw py::value_error(e.what());
+    }
+    sim_ = std::make_unique<engine::Simulation>(scenario_, threads);
+    start_ = std::chrono::steady_clock::now();
+  }
+
+  void Step(int n) {
+    if (n < 0) throw py::value_error("step: n = " + std::to_string(n) + "; allowed: 0 or more");
+    py::gil_scoped_release release;
+    for (int k = 0; k < n; ++k) sim_->Step();
+  }
+  void RunUntil(double t_s) {
+    py::gil_scoped_release release;
+    sim_->RunUntil(t_s);
+  }
+  /// Steps to the end of the epoch under way (or, at an epoch's start, to the end of that one).
+  void RunEpoch() {
+    const double epoch_s = scenario_.plan.epoch_s;
+    const double end = (std::floor(sim_->time_s() / epoch_s + 1e-9) + 1.0) * epoch_s;
+    RunUntil(std::min(end, scenario_.plan.duration_s()));
+  }
+  double time_s() const { return sim_->time_s(); }
+  int epoch() const { return std::min(scenario_.plan.EpochAt(sim_->time_s()), scenario_.plan.epochs() - 1); }
+  bool done() const { return sim_->time_s() >= scenario_.plan.duration_s() - 1e-9; }
+
+  py::dict Uavs() const {
+    const std::vector<engine::UavState>& u = sim_->uavs();
+    const std::size_t m = u.size();
+    py::dict out;
+    out["id"] = Column<std::int32_t>(m, [&](std::size_t j) { return u[j].id; });
+    out["xyz"] = Doubles(m, 3, [&](std::size_t j, std::size_t c) { return u[j].body.p_W[static_cast<int>(c)]; });
+    out["velocity"] = Doubles(m, 3, [&](std::size_t j, std::size_t c) { return u[j].body.v_W[static_cast<int>(c)]; });
+    out["energy_j"] = Doubles(m, 0, [&](std::size_t j, std::size_t) { return u[j].battery.energy_j; });
+    out["soc"] = Doubles(m, 0, [&](std::size_t j, std::size_t) { return u[j].battery.state_of_charge(); });
+    out["power_w"] = Doubles(m, 0, [&](std::size_t j, std::size_t) { return u[j].power_w; });
+    py::list modes;
+    for (const engine::UavState& s : u) modes.append(std::string(engine::ModeName(s.mode)));
+    out["mode"] = py::module_::import("numpy").attr("array")(modes);
+    out["alive"] = Column<bool>(m, [&](std::size_t j) {
+      return u[j].mode != engine::FlightMode::kDead && u[j].mode != engine::FlightMode::kFalling;
+    });
+    out["buffer_frames"] = Column<std::int32_t>(m, [&](std::size_t j) { return u[j].buffer_frames; });
+    return out;
+  }
+
+  py::dict Towers() const {
+    const std::vector<engine::TowerState>& t = sim_->towers();
+    const std::vector<world::TowerSpec>& spec = scenario_.towers;
+    const std::size_t n = t.size();
+    py::dict out;
+    out["id"] = Column<std::int32_t>(n, [&](std::size_t i) { return t[i].id; });
+    out["xyz"] = Doubles(n, 3, [&](std::size_t i, std::size_t c) { return spec[i].PanelTop(0)[static_cast<int>(c)]; });
+    out["frames"] = Column<std::int32_t>(n, [&](std::size_t i) { return t[i].frames; });
+    out["contents"] = Column<std::int32_t>(n, [&](std::size_t i) { return t[i].contents; });
+    out["panels"] = Column<std::int32_t>(n, [&](std::size_t i) { return static_cast<int>(t[i].panel_uav.size()); });
+    out["free_panels"] = Column<std::int32_t>(n, [&](std::size_t i) {
+      int free = 0;
+      for (int uav : t[i].panel_uav) free += uav < 0;
+      return free;
+    });
+    return out;
+  }
+
+  /// The scheduler's state for the epoch under way, as docs/scheduler.md's JSON.
+  py::object State() const { return FromJson(scheduler::StateToJson(sim_->Snapshot(epoch()))); }
+  py::object Summary() const {
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return FromJson(engine::SummaryJson(*sim_, wall_s));
+  }
+  const engine::Scenario& scenario() const { return scenario_; }
+
+ private:
+  engine::Scenario scenario_;
+  std::unique_ptr<engine::Simulation> sim_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+/// `uavsim schedule`'s decision for `state` (a dict of the state format).
+py::object Decide(const py::object& state, const std::string& policy, std::optional<double> epsilon,
+                  const std::string& reward, std::uint64_t seed, double time_budget_s) {
+  if (epsilon && !(*epsilon >= 0.0 && *epsilon <= 1.0)) {
+    throw py::value_error("epsilon = " + std::to_string(*epsilon) + "; allowed: [0, 1]");
+  }
+  std::unique_ptr<scheduler::Policy> p;
+  scheduler::State s;
+  try {
+    p = scheduler::MakePolicy(policy, epsilon.value_or(scheduler::kPolicyDefaultEpsilon),
+                              scheduler::RewardFromName(reward), seed, time_budget_s);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("policy ") + policy + ": " + e.what());
+  }
+  try {
+    s = scheduler::StateFromJson(ToJson(state));
+  } catch (const scheduler::StateError& e) {
+    throw py::value_error(std::string("state: ") + e.what());
+  }
+  scheduler::Decision decision;
+  double wall_s = 0.0;
+  {
+    py::gil_scoped_release release;
+    const auto start = std::chrono::steady_clock::now();
+    decision = p->Decide(s);
+    wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return FromJson(scheduler::DecisionToJson(decision, wall_s));
+}
+
+}  // namespace
+}  // namespace uavsim::python
+
+PYBIND11_MODULE(_uavsim, m) {
+  using uavsim::python::Simulation;
+  m.doc() = "uavsim: the simulator of infrastructure-assisted multi-UAV surveillance networks (docs/python.md)";
+  py::class_<Simulation>(m, "Simulation",
+                         "One simulation of a scenario: a built-in name (paper, city) or a TOML file, "
+                         "its keys changed by `overrides` as `--set` changes them")
+      .def(py::init<const std::string&, const py::dict&, std::optional<std::int64_t>, std::optional<std::string>, int>(),
+           py::arg("scenario") = "paper", py::arg("overrides") = py::dict(), py::arg("seed") = py::none(),
+           py::arg("policy") = py::none(), py::arg("threads") = 0)
+      .def("step", &Simulation::Step, py::arg("n") = 1, "Advances n physics ticks")
+      .def("run_until", &Simulation::RunUntil, py::arg("t_s"), "Steps until the clock reaches t_s")
+      .def("run_epoch", &Simulation::RunEpoch, "Steps to the end of the epoch under way")
+      .def_property_readonly("time_s", &Simulation::time_s)
+      .def_property_readonly("epoch", &Simulation::epoch, "The epoch under way, from 0")
+      .def_property_readonly("done", &Simulation::done, "Whether every epoch of the plan is flown")
+      .def("uavs", &Simulation::Uavs, "The fleet now: a dict of numpy arrays, one row a UAV")
+      .def("towers", &Simulation::Towers, "The towers now: a dict of numpy arrays, one row a tower")
+      .def("state", &Simulation::State, "The scheduler's state for the epoch under way (docs/scheduler.md)")
+      .def("summary", &Simulation::Summary, "summary.json of the run so far");
+  m.def("decide", &uavsim::python::Decide, py::arg("state"), py::arg("policy") = "proposed",
+        py::arg("epsilon") = py::none(), py::arg("reward") = "normalized", py::arg("seed") = 1,
+        py::arg("time_budget_s") = 1.0, "One decision for a state, as `uavsim schedule` prints it");
+}

@@ -1,0 +1,126 @@
+"""The Python module against the program: the same scenario loading and messages, the fleet and
+towers as arrays of the documented shapes and types, the scheduler's state and decisions as the
+documented dicts, and a run stepped from Python that ends where `uavsim run` ends, to the byte.
+
+Runs under ctest with PYTHONPATH=build/python and UAVSIM_BIN (Debian's python3, with numpy)."""
+import json
+import os
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import uavsim
+
+BIN = os.environ["UAVSIM_BIN"]
+
+
+def wall_clock_free(summary):
+    """summary.json less the fields that differ between two runs of one scenario."""
+    return {k: v for k, v in summary.items() if k not in ("wall_time_s", "realtime_factor")}
+
+
+class SimulationTest(unittest.TestCase):
+    def test_arrays_have_the_documented_shapes_and_types(self):
+        sim = uavsim.Simulation()
+        uavs = sim.uavs()
+        self.assertEqual(uavs["xyz"].shape, (10, 3))
+        self.assertEqual(uavs["velocity"].shape, (10, 3))
+        for key in ("energy_j", "soc", "power_w"):
+            self.assertEqual(uavs[key].shape, (10,), key)
+            self.assertEqual(uavs[key].dtype, np.float64, key)
+        self.assertEqual(uavs["alive"].dtype, np.bool_)
+        self.assertEqual(uavs["buffer_frames"].dtype, np.int32)
+        self.assertEqual(list(uavs["id"]), list(range(10)))
+        self.assertEqual(set(uavs["mode"]), {"survey"})
+        towers = sim.towers()
+        self.assertEqual(towers["xyz"].shape, (5, 3))
+        self.assertEqual(list(towers["panels"]), [1] * 5)
+        self.assertEqual(list(towers["free_panels"]), [1] * 5)
+        # The paper's first waypoints, at the first altitude layer and above.
+        self.assertAlmostEqual(uavs["xyz"][0][0], 125.0)
+        self.assertAlmostEqual(uavs["xyz"][0][1], 1075.0)
+
+    def test_stepping_moves_the_clock_and_drains_the_batteries(self):
+        sim = uavsim.Simulation()
+        full = sim.uavs()["energy_j"].copy()
+        sim.step(240)
+        self.assertAlmostEqual(sim.time_s, 1.0)
+        sim.run_until(30.0)
+        self.assertAlmostEqual(sim.time_s, 30.0)
+        self.assertTrue(np.all(sim.uavs()["energy_j"] < full))
+        self.assertEqual(sim.epoch, 0)
+        sim.run_epoch()
+        self.assertAlmostEqual(sim.time_s, 600.0)
+        self.assertFalse(sim.done)
+        with self.assertRaises(ValueError):
+            sim.step(-1)
+
+    def test_bad_input_raises_the_messages_the_program_prints(self):
+        with self.assertRaises(ValueError) as bad_key:
+            uavsim.Simulation(overrides={"fleet.altitud_m": 120.0})
+        self.assertIn("unknown key 'fleet.altitud_m'", str(bad_key.exception))
+        with self.assertRaises(ValueError) as out_of_range:
+            uavsim.Simulation(overrides={"fleet.altitude_m": -5.0})
+        program = subprocess.run([BIN, "scenario", "--set", "fleet.altitude_m=-5.0"], capture_output=True,
+                                 text=True)
+        self.assertEqual(program.returncode, 2)
+        # The same words; only where the value came from is named differently.
+        self.assertIn("key 'fleet.altitude_m' = -5 is out of range; allowed: (0, 10000]", str(out_of_range.exception))
+        self.assertIn("key 'fleet.altitude_m' = -5 is out of range; allowed: (0, 10000]", program.stderr)
+        with self.assertRaises(ValueError) as policy:
+            uavsim.Simulation(policy="greedy")
+        self.assertIn("allowed: none, proposed", str(policy.exception))
+        with self.assertRaises(ValueError):
+            uavsim.Simulation(overrides={"fleet.altitude_m": object()})
+
+    def test_overrides_take_python_values(self):
+        sim = uavsim.Simulation("city", overrides={"fleet.uavs": 20, "towers.count": 4, "map.size_m": 2000.0,
+                                                   "map.regions_per_side": 16, "charging.departure": "in_time"},
+                                seed=3)
+        self.assertEqual(sim.uavs()["xyz"].shape, (20, 3))
+        self.assertEqual(sim.towers()["xyz"].shape, (4, 3))
+        self.assertEqual(sim.summary()["seed"], 3)
+        # A list of tables from a list of dicts: only UAV 0 carries a camera, so only it captures.
+        cameras = uavsim.Simulation(overrides={"sensors": [{"name": "low", "uavs": [0], "pitch_deg": -45.0}]})
+        cameras.run_until(120.0)
+        self.assertTrue(np.all(cameras.uavs()["buffer_frames"][1:] == 0))
+        self.assertGreater(cameras.uavs()["buffer_frames"][0], 0)
+
+
+class RunTest(unittest.TestCase):
+    def test_a_run_stepped_from_python_ends_as_the_programs(self):
+        with tempfile.TemporaryDirectory() as out:
+            subprocess.run([BIN, "run", "--duration", "1200", "--no-render", "--no-report", "--quiet",
+                            "--out", out], check=True)
+            with open(os.path.join(out, "summary.json")) as f:
+                program = json.load(f)
+        sim = uavsim.Simulation()
+        sim.run_until(1200.0)
+        self.assertEqual(wall_clock_free(sim.summary()), wall_clock_free(program))
+
+    def test_the_state_is_the_schedulers_and_decide_is_uavsim_schedule(self):
+        sim = uavsim.Simulation()
+        sim.run_until(10.0)
+        state = sim.state()
+        self.assertEqual(len(state["uavs"]), 10)
+        self.assertEqual(len(state["towers"]), 5)
+        decision = uavsim.decide(state, "proposed")
+        with tempfile.TemporaryDirectory() as out:
+            path = os.path.join(out, "state.json")
+            with open(path, "w") as f:
+                json.dump(state, f)
+            program = json.loads(subprocess.run([BIN, "schedule", "--state", path, "--policy", "proposed"],
+                                                capture_output=True, text=True, check=True).stdout)
+        for key in ("matching", "reward", "r_data", "r_power", "solver"):
+            self.assertEqual(decision[key], program[key], key)
+        with self.assertRaises(ValueError) as bad:
+            uavsim.decide({"uavs": []}, "proposed")
+        self.assertIn("state", str(bad.exception))
+        with self.assertRaises(ValueError):
+            uavsim.decide(state, "greedy")
+
+
+if __name__ == "__main__":
+    unittest.main()
