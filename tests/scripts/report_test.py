@@ -43,6 +43,15 @@ def jain(frames):
     return total * total / (len(frames) * sum(f * f for f in frames)) if total else 0.0
 
 
+def edit_lines(path, change):
+    """Rewrites the text file at `path` as change(its lines); returns the path."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    with open(path, "w") as f:
+        f.write("\n".join(change(lines)) + "\n")
+    return path
+
+
 def edit_json(path, change):
     """Rewrites the JSON file at `path` after `change` has modified its parsed content in place."""
     with open(path) as f:
@@ -429,20 +438,14 @@ class BadInputTest(ReportTestCase):
 
         shutil.rmtree(run)
         make_run(run, "proposed", 1, 0.7, [1, 2])
-        telemetry = os.path.join(run, "telemetry.csv")
-        with open(telemetry) as f:
-            lines = f.read().splitlines()
-        with open(telemetry, "w") as f:
-            f.write("\n".join([lines[0].replace("energy_j", "energy")] + lines[1:]) + "\n")
+        telemetry = edit_lines(os.path.join(run, "telemetry.csv"),
+                               lambda lines: [lines[0].replace("energy_j", "energy")] + lines[1:])
         self.assert_refused([run], telemetry, "missing column 'energy_j'")
 
         shutil.rmtree(run)
         make_run(run, "proposed", 1, 0.7, [1, 2])
-        towers = os.path.join(run, "towers.csv")
-        with open(towers) as f:
-            lines = f.read().splitlines()
-        with open(towers, "w") as f:
-            f.write("\n".join(lines[:4] + lines[5:]) + "\n")  # t_s=300 without tower 1
+        towers = edit_lines(os.path.join(run, "towers.csv"),
+                            lambda lines: lines[:4] + lines[5:])  # t_s=300 without tower 1
         self.assert_refused([run], towers, "no row for tower 1 at t_s=300")
         with open(towers, "a") as f:
             f.write("300.000,2,5,1\n")
