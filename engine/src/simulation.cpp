@@ -90,6 +90,9 @@ std::string_view ModeName(FlightMode mode) {
 }
 
 Simulation::Simulation(const Scenario& scenario, int threads)
+    : Simulation(scenario, MakeRunPolicy(scenario), threads) {}
+
+Simulation::Simulation(const Scenario& scenario, std::unique_ptr<scheduler::Policy> policy, int threads)
     : scenario_(scenario),
       power_model_(scenario.power, scenario.airframe.mass_kg * scenario.simulation.gravity_mps2),
       controller_(scenario.controller, scenario.airframe, scenario.simulation.gravity_mps2,
@@ -98,7 +101,7 @@ Simulation::Simulation(const Scenario& scenario, int threads)
       physics_(std::make_unique<PhysicsWorld>(scenario.simulation.gravity_mps2,
                                               scenario.simulation.physics_dt_s(), scenario.map,
                                               scenario.towers, parallel_.get())),
-      policy_(MakeRunPolicy(scenario)),
+      policy_(std::move(policy)),
       events_(scenario.events, scenario.map.region_count(), scenario.seed) {
   const SimulationSpec& sim = scenario.simulation;
   control_every_ = sim.physics_hz / sim.control_hz;

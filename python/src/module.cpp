@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -15,7 +16,9 @@
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
+#include "uavsim/scheduler/matching.h"
 #include "uavsim/scheduler/policy.h"
+#include "uavsim/scheduler/prediction.h"
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state_json.h"
 
@@ -77,24 +80,99 @@ py::array_t<T> Column(std::size_t rows, At at) {
   return a;
 }
 
+/// A policy written in Python: `decide(state) -> matching`, the state the dict of its JSON format,
+/// the matching a list of {"uav": id, "tower": id}. Its matching is checked like any other's, and
+/// its reward terms are the one-step reward of `epsilon` and `reward`, as the scheduler's own
+/// policies report theirs.
+class CallablePolicy : public scheduler::Policy {
+ public:
+  CallablePolicy(py::object decide, double epsilon, scheduler::RewardKind reward)
+      : decide_(std::move(decide)), epsilon_(epsilon), reward_(reward) {}
+  ~CallablePolicy() override {
+    py::gil_scoped_acquire gil;
+    decide_ = py::object();
+  }
+
+  scheduler::Decision Decide(const scheduler::State& state) override {
+    py::gil_scoped_acquire gil;  // the simulation steps with the GIL released
+    ++epoch_;
+    const py::object result = decide_(FromJson(scheduler::StateToJson(state)));
+    scheduler::Decision decision;
+    decision.matching = MatchingOf(result);
+    try {
+      scheduler::CheckMatching(state, decision.matching);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error("epoch " + std::to_string(epoch_) + ": the policy's matching: " + e.what());
+    }
+    const scheduler::RewardTerms r =
+        scheduler::Reward(state, scheduler::Predict(state, decision.matching), epsilon_, reward_);
+    decision.reward = r.reward;
+    decision.r_data = r.r_data;
+    decision.r_power = r.r_power;
+    decision.solver = "python";
+    return decision;
+  }
+  std::string name() const override { return "python"; }
+
+ private:
+  /// The matching a Python policy returned, sorted by UAV as a Decision's is.
+  std::vector<scheduler::Assignment> MatchingOf(const py::object& result) const {
+    std::vector<scheduler::Assignment> matching;
+    try {
+      for (const py::handle& pair : result) {
+        matching.push_back({pair["uav"].cast<int>(), pair["tower"].cast<int>()});
+      }
+    } catch (const py::error_already_set&) {
+      throw py::value_error("epoch " + std::to_string(epoch_) + ": the policy returned " +
+                            py::repr(result).cast<std::string>() +
+                            "; expected a list of {\"uav\": id, \"tower\": id}");
+    } catch (const py::cast_error&) {
+      throw py::value_error("epoch " + std::to_string(epoch_) + ": the policy returned " +
+                            py::repr(result).cast<std::string>() + "; ids must be integers");
+    }
+    std::sort(matching.begin(), matching.end(),
+              [](const scheduler::Assignment& a, const scheduler::Assignment& b) { return a.uav < b.uav; });
+    return matching;
+  }
+
+  py::object decide_;
+  double epsilon_;
+  scheduler::RewardKind reward_;
+  int epoch_ = 0;  ///< decisions asked so far: the epoch, from 1
+};
+
 /// One simulation of a scenario, stepped from Python.
 class Simulation {
  public:
+  /// `policy`: None (the scenario's), a policy's name, or a callable decide(state) -> matching.
   Simulation(const std::string& scenario, const py::dict& overrides, std::optional<std::int64_t> seed,
-             std::optional<std::string> policy, int threads) {
+             const py::object& policy, int threads) {
     std::vector<engine::ScenarioOverride> sets;
     for (const auto& [key, value] : overrides) {
       const std::string name = py::str(key);
       sets.push_back({name, TomlText(value), "overrides[\"" + name + "\"]"});
     }
     if (seed) sets.push_back({"scenario.seed", std::to_string(*seed), "seed=" + std::to_string(*seed)});
-    if (policy) sets.push_back({"scheduler.policy", *policy, "policy=\"" + *policy + "\""});
+    if (py::isinstance<py::str>(policy)) {
+      const std::string name = policy.cast<std::string>();
+      sets.push_back({"scheduler.policy", name, "policy=\"" + name + "\""});
+    } else if (!policy.is_none() && !PyCallable_Check(policy.ptr())) {
+      throw py::value_error("policy=" + py::repr(policy).cast<std::string>() +
+                            "; allowed: None, a policy's name, or a callable decide(state) -> matching");
+    }
     try {
       scenario_ = engine::LoadScenarioArgument(scenario, sets);
     } catch (const engine::ScenarioError& e) {
       throw py::value_error(e.what());
     }
-    sim_ = std::make_unique<engine::Simulation>(scenario_, threads);
+    if (!policy.is_none() && !py::isinstance<py::str>(policy)) {
+      const double epsilon = scenario_.scheduling.epsilon.value_or(0.5);
+      scenario_.scheduling.policy = "python";  // what summary.json names
+      sim_ = std::make_unique<engine::Simulation>(
+          scenario_, std::make_unique<CallablePolicy>(policy, epsilon, scenario_.scheduling.reward), threads);
+    } else {
+      sim_ = std::make_unique<engine::Simulation>(scenario_, threads);
+    }
     start_ = std::chrono::steady_clock::now();
   }
 
@@ -208,7 +286,7 @@ PYBIND11_MODULE(_uavsim, m) {
   py::class_<Simulation>(m, "Simulation",
                          "One simulation of a scenario: a built-in name (paper, city) or a TOML file, "
                          "its keys changed by `overrides` as `--set` changes them")
-      .def(py::init<const std::string&, const py::dict&, std::optional<std::int64_t>, std::optional<std::string>, int>(),
+      .def(py::init<const std::string&, const py::dict&, std::optional<std::int64_t>, const py::object&, int>(),
            py::arg("scenario") = "paper", py::arg("overrides") = py::dict(), py::arg("seed") = py::none(),
            py::arg("policy") = py::none(), py::arg("threads") = 0)
       .def("step", &Simulation::Step, py::arg("n") = 1, "Advances n physics ticks")

@@ -122,5 +122,50 @@ class RunTest(unittest.TestCase):
             uavsim.decide(state, "greedy")
 
 
+class PythonPolicyTest(unittest.TestCase):
+    def test_a_python_policy_deciding_as_proposed_flies_the_run_proposed_flies(self):
+        with tempfile.TemporaryDirectory() as out:
+            subprocess.run([BIN, "run", "--duration", "1800", "--policy", "proposed", "--no-render",
+                            "--no-report", "--quiet", "--out", out], check=True)
+            with open(os.path.join(out, "summary.json")) as f:
+                program = json.load(f)
+        asked = []
+
+        def decide(state):
+            asked.append(len(state["uavs"]))
+            return uavsim.decide(state, "proposed")["matching"]
+
+        sim = uavsim.Simulation(policy=decide)
+        sim.run_until(1800.0)
+        summary = sim.summary()
+        self.assertEqual(asked, [10, 10, 10])  # one decision an epoch
+        self.assertEqual(summary.pop("policy"), "python")
+        program.pop("policy")
+        self.assertEqual(wall_clock_free(summary), wall_clock_free(program))
+
+    def test_a_bad_matching_is_refused_naming_the_epoch_and_the_pair(self):
+        sim = uavsim.Simulation(policy=lambda state: [{"uav": 0, "tower": 99}])
+        with self.assertRaises(ValueError) as bad:
+            sim.run_epoch()
+        self.assertIn("epoch 1", str(bad.exception))
+        self.assertIn("99", str(bad.exception))
+        twice = uavsim.Simulation(policy=lambda state: [{"uav": 0, "tower": 0}, {"uav": 0, "tower": 1}])
+        with self.assertRaises(ValueError) as again:
+            twice.run_epoch()
+        self.assertIn("epoch 1", str(again.exception))
+        with self.assertRaises(ValueError) as shape:
+            uavsim.Simulation(policy=lambda state: 42).run_epoch()
+        self.assertIn("expected a list", str(shape.exception))
+
+    def test_an_error_in_the_policy_reaches_its_caller(self):
+        def broken(state):
+            raise KeyError("no such tower")
+
+        with self.assertRaises(KeyError):
+            uavsim.Simulation(policy=broken).run_epoch()
+        with self.assertRaises(ValueError):
+            uavsim.Simulation(policy=3)
+
+
 if __name__ == "__main__":
     unittest.main()

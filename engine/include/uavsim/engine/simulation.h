@@ -129,6 +129,9 @@ class Simulation {
   /// 7, "Cost at scale"); 0 picks one for small fleets, and for large ones the cores, used while
   /// sharing makes the run faster. Every count gives the same bits.
   explicit Simulation(const Scenario& scenario, int threads = 0);
+  /// The same, deciding every epoch with `policy` instead of the scenario's (null: no charging, as
+  /// "none"): a policy from outside the scheduler, such as one written in Python (docs/python.md).
+  Simulation(const Scenario& scenario, std::unique_ptr<scheduler::Policy> policy, int threads = 0);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
