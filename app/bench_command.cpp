@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "uavsim/bench/physics_bench.h"
+#include "uavsim/bench/python_bench.h"
 #include "uavsim/bench/render_bench.h"
 #include "uavsim/bench/scheduler_bench.h"
 #include "uavsim/bench/train_bench.h"
@@ -338,6 +339,33 @@ void AddTrainBench(CLI::App& bench) {
   bench_train->callback([args] { BenchTrain(args->json, args->options); });
 }
 
+void AddPythonBench(CLI::App& bench) {
+  auto json = std::make_shared<bool>(false);
+  auto options = std::make_shared<uavsim::bench::PythonBenchOptions>();
+  CLI::App* bench_python = bench.add_subcommand(
+      "python", "The paper scenario stepped from the Python module against the same flight in the program");
+  bench_python->add_flag("--json", *json, "Print one JSON object: cli_s, python_s, ratio, simulated_s, repeats");
+  bench_python->add_option("--seconds", options->seconds, "Simulated seconds of each flight")
+      ->check(CLI::Range(60.0, 6000.0))
+      ->capture_default_str();
+  bench_python->add_option("--repeats", options->repeats, "Timed flights of each (medians are reported)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  bench_python->callback([json, options] {
+    if (!*json) std::fprintf(stderr, "bench python: %d flights of %.0f s each way...\n", options->repeats, options->seconds);
+    const uavsim::bench::PythonBenchResult r = uavsim::bench::RunPythonBench(*options);
+    if (*json) {
+      std::printf("{\"cli_s\": %.4f, \"python_s\": %.4f, \"ratio\": %.4f, \"simulated_s\": %.1f, \"repeats\": %d}\n",
+                  r.cli_s, r.python_s, r.ratio, r.simulated_s, r.repeats);
+      return;
+    }
+    std::printf("python benchmark: %.0f s of the paper scenario, medians of %d flights\n", r.simulated_s, r.repeats);
+    std::printf("  uavsim run --no-render  %8.3f s\n", r.cli_s);
+    std::printf("  Python run_until        %8.3f s   (module from %s)\n", r.python_s, r.module_dir.c_str());
+    std::printf("  ratio                   %8.3f\n", r.ratio);
+  });
+}
+
 }  // namespace
 
 void AddBenchCommand(CLI::App& app) {
@@ -348,6 +376,7 @@ void AddBenchCommand(CLI::App& app) {
   AddSchedulerBench(*bench);
   AddRenderBench(*bench);
   AddTrainBench(*bench);
+  AddPythonBench(*bench);
 }
 
 }  // namespace uavsim::app

@@ -739,6 +739,16 @@ TEST_F(CliTest, ExportReadsARunFolderBackAsTheReportsRead) {
   EXPECT_TRUE(Mentions(missing.output, "nowhere: no such folder")) << missing.output;
 }
 
+TEST_F(CliTest, BenchPythonTimesBothFlightsAndTheirRatio) {
+  const Result r = Uavsim({"bench", "python", "--seconds", "60", "--repeats", "1", "--json"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  EXPECT_EQ(j.at("simulated_s").get<double>(), 60.0);
+  EXPECT_GT(j.at("cli_s").get<double>(), 0.0);
+  EXPECT_GT(j.at("python_s").get<double>(), 0.0);
+  EXPECT_NEAR(j.at("ratio").get<double>(), j.at("python_s").get<double>() / j.at("cli_s").get<double>(), 1e-3);
+}
+
 TEST_F(CliTest, VersionSaysWhereTheDataIs) {
   const Result r = Uavsim({"--version"});
   ASSERT_EQ(r.status, 0) << r.output;
