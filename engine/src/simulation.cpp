@@ -66,7 +66,6 @@ bool Finite(const vehicles::BodyState& s) {
 }
 
 bool MotorsRunning(FlightMode mode) { return mode == FlightMode::kSurvey || mode == FlightMode::kTransit; }
-bool Alive(FlightMode mode) { return mode != FlightMode::kDead && mode != FlightMode::kFalling; }
 
 std::unique_ptr<scheduler::Policy> MakeRunPolicy(const Scenario& s) {
   if (s.scheduling.policy == "none") return nullptr;
@@ -76,6 +75,8 @@ std::unique_ptr<scheduler::Policy> MakeRunPolicy(const Scenario& s) {
 }
 
 }  // namespace
+
+bool Alive(FlightMode mode) { return mode != FlightMode::kDead && mode != FlightMode::kFalling; }
 
 std::string_view ModeName(FlightMode mode) {
   switch (mode) {

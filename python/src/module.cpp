@@ -208,9 +208,7 @@ class Simulation {
     py::list modes;
     for (const engine::UavState& s : u) modes.append(std::string(engine::ModeName(s.mode)));
     out["mode"] = py::module_::import("numpy").attr("array")(modes);
-    out["alive"] = Column<bool>(m, [&](std::size_t j) {
-      return u[j].mode != engine::FlightMode::kDead && u[j].mode != engine::FlightMode::kFalling;
-    });
+    out["alive"] = Column<bool>(m, [&](std::size_t j) { return engine::Alive(u[j].mode); });
     out["buffer_frames"] = Column<std::int32_t>(m, [&](std::size_t j) { return u[j].buffer_frames; });
     return out;
   }

@@ -49,6 +49,8 @@ enum class FlightMode {
   kDead,      ///< on the ground after a fall, or removed after a numerical fault
 };
 std::string_view ModeName(FlightMode mode);
+/// Whether a UAV in `mode` is alive: neither falling nor dead.
+bool Alive(FlightMode mode);
 
 /// Where a UAV is in its charging trip.
 enum class TripPhase {
