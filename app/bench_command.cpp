@@ -355,7 +355,7 @@ void AddPythonBench(CLI::App& bench) {
     if (!*json) std::fprintf(stderr, "bench python: %d flights of %.0f s each way...\n", options->repeats, options->seconds);
     const uavsim::bench::PythonBenchResult r = uavsim::bench::RunPythonBench(*options);
     if (*json) {
-      std::printf("{\"cli_s\": %.4f, \"python_s\": %.4f, \"ratio\": %.4f, \"simulated_s\": %.1f, \"repeats\": %d}\n",
+      std::printf("{\"cli_s\": %.6f, \"python_s\": %.6f, \"ratio\": %.6f, \"simulated_s\": %.1f, \"repeats\": %d}\n",
                   r.cli_s, r.python_s, r.ratio, r.simulated_s, r.repeats);
       return;
     }
