@@ -105,7 +105,8 @@ void AddCompareCommand(CLI::App& app) {
           "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city")
       ->check(ScenarioFileOrName());
   compare_cmd->add_option("--policies", compare.policies,
-                          "Policies, comma-separated, of " + CommaList(scheduler::PolicyNames()) + " and none (uavsim policies)")
+                          "Policies, comma-separated, of " + CommaList(scheduler::PolicyNames()) +
+                              ", none and py:FILE.py (uavsim policies; docs/python.md)")
       ->capture_default_str();
   compare_cmd
       ->add_option("--seeds", compare.seeds,

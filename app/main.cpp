@@ -7,8 +7,10 @@
 #include "cli.h"
 #include "commands.h"
 #include "uavsim/engine/data_dir.h"
+#include "uavsim/engine/python_policy.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/records/run_folder.h"
+#include "uavsim/scheduler/policy.h"
 
 namespace {
 
@@ -54,6 +56,12 @@ int main(int argc, char** argv) {
     std::cerr << "uavsim: " << e.what() << "\n";
     return kBadInput;
   } catch (const uavsim::app::UsageError& e) {
+    std::cerr << "uavsim: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const uavsim::scheduler::MatchingError& e) {
+    std::cerr << "uavsim: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const uavsim::engine::PythonPolicyError& e) {
     std::cerr << "uavsim: " << e.what() << "\n";
     return kBadInput;
   } catch (const std::exception& e) {

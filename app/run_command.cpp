@@ -144,7 +144,8 @@ void AddRunCommand(CLI::App& app) {
       ->check(ScenarioFileOrName());
   run_cmd->add_option(
       "--policy", run.policy,
-      "Scheduling policy: " + NameList("none (no charging)", scheduler::PolicyNames()));
+      "Scheduling policy: " + NameList("none (no charging)", scheduler::PolicyNames()) +
+          ", or py:FILE.py, a Python file defining decide(state) (docs/python.md)");
   run_cmd->add_option("--epsilon", run.epsilon,
                       "Weight on R_data in [0, 1] (default: the policy's own)");
   run_cmd->add_option("--reward", run.reward,

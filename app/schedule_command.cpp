@@ -10,6 +10,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "uavsim/engine/python_policy.h"
 #include "uavsim/scheduler/policy.h"
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state_json.h"
@@ -55,7 +56,9 @@ void Schedule(const ScheduleArgs& a) {
   }
   std::unique_ptr<scheduler::Policy> policy;
   try {
-    policy = scheduler::MakePolicy(a.policy, epsilon, kind, a.seed, time_budget_s);
+    policy = engine::MakeAnyPolicy(a.policy, epsilon, kind, a.seed, time_budget_s);
+  } catch (const engine::PythonPolicyError&) {
+    throw;
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--policy ") + a.policy + ": " + e.what());
   }
@@ -85,7 +88,7 @@ void AddScheduleCommand(CLI::App& app) {
                    "State JSON (the format of states/epoch_<k>.json)")
       ->required();
   schedule_cmd->add_option("--policy", schedule.policy,
-                           "Policy: " + NameList("", scheduler::PolicyNames()));
+                           "Policy: " + NameList("", scheduler::PolicyNames()) + ", or py:FILE.py (docs/python.md)");
   schedule_cmd->add_option("--epsilon", schedule.epsilon,
                            "Weight on R_data in [0, 1] (default: the policy's own)");
   schedule_cmd->add_option("--reward", schedule.reward,

@@ -12,6 +12,7 @@ add_library(uavsim_core
   src/data_dir.cpp
   src/fork_join.cpp
   src/physics_world.cpp
+  src/python_policy.cpp
   src/run.cpp
   src/scenario.cpp
   src/separation.cpp
@@ -19,7 +20,10 @@ add_library(uavsim_core
 add_library(uavsim::core ALIAS uavsim_core)
 uavsim_export_library(uavsim_core)
 # The source tree is where a program not installed finds its data (engine/src/data_dir.cpp).
-target_compile_definitions(uavsim_core PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# and its build tree where a Python policy's process finds the `uavsim` package
+# (engine/src/python_policy.cpp).
+target_compile_definitions(uavsim_core PRIVATE UAVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               UAVSIM_BUILD_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
 target_link_libraries(uavsim_core
   PUBLIC uavsim::records uavsim::scenario_schema uavsim::scheduler uavsim::sensors uavsim::vehicles uavsim::world
   PRIVATE uavsim::assets PkgConfig::BULLET tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json

@@ -8,7 +8,7 @@
 
 #include "statistics.h"
 #include "temp_folder.h"
-#include "uavsim/engine/data_dir.h"
+#include "uavsim/engine/python_policy.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 
@@ -17,28 +17,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The folder holding the `uavsim` package for this program: build/python beside a program in
-/// its build tree, <prefix>/lib/python3/dist-packages for an installed one.
-fs::path ModuleDir() {
-  const fs::path bin = engine::RunningProgram().parent_path();
-  for (const fs::path& dir : {bin / "python", bin.parent_path() / "lib" / "python3" / "dist-packages"}) {
-    if (fs::is_regular_file(dir / "uavsim" / "__init__.py")) return dir;
-  }
-  throw std::runtime_error("no uavsim Python module beside " + bin.string() +
-                           " (build/python, or an installed lib/python3/dist-packages); build it with scripts/build");
-}
-
-/// One flight of `seconds` in Python, timed inside the interpreter: Debian's python3 (numpy).
+/// One flight of `seconds` in Python, timed inside the interpreter (engine::PythonProgram).
 double PythonFlight(const fs::path& module_dir, double seconds) {
   const std::string command = "PYTHONPATH='" + module_dir.string() +
-                              "' /usr/bin/python3 -c 'import sys, time, uavsim\n"
+                              "' " + engine::PythonProgram() + " -c 'import sys, time, uavsim\n"
                               "sim = uavsim.Simulation()\n"
                               "start = time.perf_counter()\n"
                               "sim.run_until(float(sys.argv[1]))\n"
                               "print(time.perf_counter() - start)' " +
                               std::to_string(seconds);
   std::FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("cannot start /usr/bin/python3");
+  if (pipe == nullptr) throw std::runtime_error("cannot start " + engine::PythonProgram());
   double wall_s = -1.0;
   const int read = std::fscanf(pipe, "%lf", &wall_s);
   if (pclose(pipe) != 0 || read != 1 || !(wall_s >= 0.0)) {
@@ -53,7 +42,7 @@ PythonBenchResult RunPythonBench(const PythonBenchOptions& options) {
   PythonBenchResult r;
   r.simulated_s = options.seconds;
   r.repeats = options.repeats;
-  r.module_dir = ModuleDir();
+  r.module_dir = engine::PythonModuleDir();
   const engine::Scenario paper = engine::LoadPaperScenario();
   const TempFolder scratch("python");
   std::vector<double> cli, python;

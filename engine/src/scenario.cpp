@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "uavsim/assets/embedded_scenarios.h"
+#include "uavsim/engine/python_policy.h"
 #include "uavsim/engine/scenario_schema.h"
 #include "uavsim/scheduler/policy.h"
 #include "uavsim/world/generators.h"
@@ -195,7 +196,7 @@ class Reader {
     if (!node.is_string()) Fail(node, "key '" + std::string(key) + "' must be a string, not " + TypeName(node));
     std::string v = node.as_string()->get();
     const ScenarioKey& declared = Declared(key);
-    if (declared.choices) {
+    if (declared.choices && !declared.OpenChoice(v)) {
       const std::vector<std::string> allowed = declared.choices();
       if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
         Fail(node, "key '" + std::string(key) + "' = '" + v + "' is not allowed; allowed: " + declared.ChoiceList());
@@ -659,6 +660,11 @@ void ReadCharging(Reader& r, Scenario& s) {
   s.charging.departure = scheduler::DepartureFromName(r.String("charging.departure"));
 
   s.scheduling.policy = r.String("scheduler.policy");
+  if (IsPythonPolicy(s.scheduling.policy)) {
+    if (const std::string problem = PythonPolicyFileProblem(s.scheduling.policy); !problem.empty()) {
+      Fail(r.Require("scheduler.policy"), "key 'scheduler.policy' = '" + s.scheduling.policy + "': " + problem);
+    }
+  }
   s.scheduling.epsilon = r.OptionalNumber("scheduler.epsilon");
   s.scheduling.reward = scheduler::RewardFromName(r.String("scheduler.reward"));
   if (s.scheduling.policy == "exact" && !s.scheduling.epsilon) {

@@ -94,6 +94,12 @@ ScenarioKey Typed(ScenarioKey key, std::string_view type) {
   return key;
 }
 
+/// A policy `key` that also takes a Python file (docs/python.md, "Python policies").
+ScenarioKey PythonPolicies(ScenarioKey key) {
+  key.open_choice = "py:FILE.py";
+  return key;
+}
+
 std::vector<std::string> SchedulerPolicies() {
   std::vector<std::string> names = scheduler::PolicyNames();
   names.insert(names.begin(), "none");
@@ -410,9 +416,9 @@ ScenarioTable TableScheduler() {
   return {"scheduler",
           "",
           {
-              Also(Choice("scheduler.policy", SchedulerPolicies, R"("proposed")",
-                          "who decides the charging trips (docs/scheduler.md)"),
-                   "'exact' needs epsilon"),
+              PythonPolicies(Also(Choice("scheduler.policy", SchedulerPolicies, R"("proposed")",
+                                         "who decides the charging trips (docs/scheduler.md)"),
+                                  "'exact' needs epsilon; FILE.py must define decide(state)")),
               Choice("scheduler.reward", scheduler::RewardNames, R"("normalized")",
                      "the reward the policy optimizes (docs/scheduler.md section 4)"),
               Number("scheduler.time_budget_s", Range::Positive(3600.0), "s", "1.0",
@@ -512,7 +518,13 @@ std::string ShortestText(double x) {
 }
 
 std::string ScenarioKey::ChoiceList() const {
-  return choices ? JoinNames(choices()) : "";
+  if (!choices) return "";
+  return JoinNames(choices()) + (open_choice.empty() ? "" : ", " + std::string(open_choice));
+}
+
+bool ScenarioKey::OpenChoice(std::string_view value) const {
+  const std::size_t colon = open_choice.find(':');
+  return colon != std::string_view::npos && value.substr(0, colon + 1) == open_choice.substr(0, colon + 1);
 }
 
 std::string ScenarioKey::Allowed() const {

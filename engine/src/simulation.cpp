@@ -7,6 +7,7 @@
 
 #include "uavsim/engine/fork_join.h"
 #include "uavsim/engine/physics_world.h"
+#include "uavsim/engine/python_policy.h"
 #include "uavsim/scheduler/prediction.h"
 #include "uavsim/scheduler/reward.h"
 
@@ -69,9 +70,8 @@ bool MotorsRunning(FlightMode mode) { return mode == FlightMode::kSurvey || mode
 
 std::unique_ptr<scheduler::Policy> MakeRunPolicy(const Scenario& s) {
   if (s.scheduling.policy == "none") return nullptr;
-  return scheduler::MakePolicy(s.scheduling.policy,
-                               s.scheduling.epsilon.value_or(scheduler::kPolicyDefaultEpsilon),
-                               s.scheduling.reward, s.seed, s.scheduling.time_budget_s);
+  return MakeAnyPolicy(s.scheduling.policy, s.scheduling.epsilon.value_or(scheduler::kPolicyDefaultEpsilon),
+                       s.scheduling.reward, s.seed, s.scheduling.time_budget_s);
 }
 
 }  // namespace
@@ -205,7 +205,17 @@ scheduler::State Simulation::Snapshot(int epoch) const {
   return state;
 }
 
-void Simulation::BeginEpoch(int epoch) {
+bool Simulation::EpochDue() const {
+  return tick_ % epoch_every_ == 0 && tick_ / epoch_every_ < scenario_.plan.epochs();
+}
+
+const scheduler::State& Simulation::BeginDueEpoch() {
+  if (!EpochDue()) throw std::logic_error("BeginDueEpoch: no epoch begins at the next step");
+  if (!pending_) OpenEpoch(static_cast<int>(tick_ / epoch_every_));
+  return pending_->state;
+}
+
+void Simulation::OpenEpoch(int epoch) {
   if (epoch > 0) events_.Advance();
   region_history_.push_back(events_.states());
   // Every panel is free for the new decision. Trips should end within their epoch; one that is
@@ -221,10 +231,16 @@ void Simulation::BeginEpoch(int epoch) {
     }
   }
 
-  DecisionRecord record;
-  record.epoch = epoch;
-  record.t_s = time_s();
-  record.state = Snapshot(epoch);
+  pending_.emplace();
+  pending_->epoch = epoch;
+  pending_->t_s = time_s();
+  pending_->state = Snapshot(epoch);
+}
+
+void Simulation::DecideEpoch() {
+  DecisionRecord record = std::move(*pending_);
+  pending_.reset();
+  const int epoch = record.epoch;
   if (policy_) {
     // Timed for the record only: the decision itself depends on the state alone.
     const auto start = std::chrono::steady_clock::now();
@@ -442,8 +458,9 @@ void Simulation::ControlTick() {
 // --- Physics step ----------------------------------------------------------------------------
 
 void Simulation::Step() {
-  if (tick_ % epoch_every_ == 0 && tick_ / epoch_every_ < scenario_.plan.epochs()) {
-    BeginEpoch(static_cast<int>(tick_ / epoch_every_));
+  if (EpochDue()) {
+    BeginDueEpoch();
+    DecideEpoch();
   }
   if (tick_ % control_every_ == 0) ControlTick();
   // A UAV's rotors and wrench touch its own rotor set and body only.
@@ -480,14 +497,8 @@ void Simulation::ScoreEpoch(int epoch) {
   // The common objective of the realized state at the epoch's end: what the prediction would
   // have been, had it been perfect. Dead UAVs count 0 and their storage is lost.
   const scheduler::State state = Snapshot(epoch);
-  scheduler::Prediction realized;
-  for (const scheduler::UavSnapshot& u : state.uavs) {
-    realized.energy_j.push_back(u.alive ? u.energy_j : 0.0);
-    realized.buffer_frames.push_back(u.alive ? u.buffer_frames : 0.0);
-  }
-  for (const scheduler::TowerSnapshot& t : state.towers) realized.tower_frames.push_back(t.data_frames);
   epoch_objectives_.push_back(
-      scheduler::Reward(state, realized, kObjectiveEpsilon, scheduler::RewardKind::kNormalized).reward);
+      scheduler::Reward(state, scheduler::Realized(state), kObjectiveEpsilon, scheduler::RewardKind::kNormalized).reward);
 }
 
 Simulation::Settlement Simulation::AfterStep(UavState& uav) {

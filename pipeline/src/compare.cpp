@@ -4,6 +4,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 
 #include "uavsim/engine/atomic_file.h"
 #include "uavsim/engine/data_dir.h"
+#include "uavsim/engine/python_policy.h"
 #include "uavsim/pipeline/dataset_run.h"
 
 extern char** environ;
@@ -90,7 +92,17 @@ CompareResult RunComparison(const CompareRequest& request, const CompareProgress
 
   nlohmann::ordered_json manifest;
   manifest["scenario"] = scenarios.front().name;
-  manifest["policies"] = request.policies;
+  // A py:FILE policy goes by its label (py-<stem>) in folders and plots; labels must differ.
+  std::vector<std::string> labels;
+  for (const std::string& policy : request.policies) {
+    const std::string label = engine::PolicyLabel(policy);
+    if (std::find(labels.begin(), labels.end(), label) != labels.end()) {
+      throw engine::ScenarioError("--policies: '" + policy + "' goes by the name '" + label +
+                                  "' of another policy; name the files apart");
+    }
+    labels.push_back(label);
+  }
+  manifest["policies"] = labels;
   nlohmann::ordered_json seeds = nlohmann::ordered_json::array();
   for (int k = 0; k < request.seeds; ++k) seeds.push_back(first_seed + k);
   manifest["seeds"] = seeds;
@@ -101,7 +113,7 @@ CompareResult RunComparison(const CompareRequest& request, const CompareProgress
   CompareResult result;
   const int total = static_cast<int>(scenarios.size());
   for (const Scenario& scenario : scenarios) {
-    const std::string policy = scenario.scheduling.policy;
+    const std::string policy = engine::PolicyLabel(scenario.scheduling.policy);
     const fs::path relative = fs::path(policy) / ("seed" + std::to_string(scenario.seed));
     const fs::path dir = request.out_dir / relative;
     const std::string name = "[" + std::to_string(result.runs + 1) + "/" + std::to_string(total) + "] " + policy +

@@ -81,64 +81,37 @@ py::array_t<T> Column(std::size_t rows, At at) {
 }
 
 /// A policy written in Python: `decide(state) -> matching`, the state the dict of its JSON format,
-/// the matching a list of {"uav": id, "tower": id}. Its matching is checked like any other's, and
-/// its reward terms are the one-step reward of `epsilon` and `reward`, as the scheduler's own
-/// policies report theirs.
-class CallablePolicy : public scheduler::Policy {
+/// the matching a list of {"uav": id, "tower": id}, checked and scored as ExternalPolicy says.
+class CallablePolicy : public scheduler::ExternalPolicy {
  public:
   CallablePolicy(py::object decide, double epsilon, scheduler::RewardKind reward)
-      : decide_(std::move(decide)), epsilon_(epsilon), reward_(reward) {}
+      : ExternalPolicy("python", epsilon, reward), decide_(std::move(decide)) {}
   ~CallablePolicy() override {
     py::gil_scoped_acquire gil;
     decide_ = py::object();
   }
 
-  scheduler::Decision Decide(const scheduler::State& state) override {
-    py::gil_scoped_acquire gil;  // the simulation steps with the GIL released
-    ++epoch_;
-    const py::object result = decide_(FromJson(scheduler::StateToJson(state)));
-    scheduler::Decision decision;
-    decision.matching = MatchingOf(result);
-    try {
-      scheduler::CheckMatching(state, decision.matching);
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error("epoch " + std::to_string(epoch_) + ": the policy's matching: " + e.what());
-    }
-    const scheduler::RewardTerms r =
-        scheduler::Reward(state, scheduler::Predict(state, decision.matching), epsilon_, reward_);
-    decision.reward = r.reward;
-    decision.r_data = r.r_data;
-    decision.r_power = r.r_power;
-    decision.solver = "python";
-    return decision;
-  }
-  std::string name() const override { return "python"; }
-
  private:
-  /// The matching a Python policy returned, sorted by UAV as a Decision's is.
-  std::vector<scheduler::Assignment> MatchingOf(const py::object& result) const {
+  std::vector<scheduler::Assignment> Match(const scheduler::State& state, int epoch) override {
+    py::gil_scoped_acquire gil;  // the simulation steps with the GIL released
+    const py::object result = decide_(FromJson(scheduler::StateToJson(state)));
     std::vector<scheduler::Assignment> matching;
     try {
       for (const py::handle& pair : result) {
         matching.push_back({pair["uav"].cast<int>(), pair["tower"].cast<int>()});
       }
     } catch (const py::error_already_set&) {
-      throw py::value_error("epoch " + std::to_string(epoch_) + ": the policy returned " +
+      throw py::value_error("epoch " + std::to_string(epoch) + ": the policy returned " +
                             py::repr(result).cast<std::string>() +
                             "; expected a list of {\"uav\": id, \"tower\": id}");
     } catch (const py::cast_error&) {
-      throw py::value_error("epoch " + std::to_string(epoch_) + ": the policy returned " +
+      throw py::value_error("epoch " + std::to_string(epoch) + ": the policy returned " +
                             py::repr(result).cast<std::string>() + "; ids must be integers");
     }
-    std::sort(matching.begin(), matching.end(),
-              [](const scheduler::Assignment& a, const scheduler::Assignment& b) { return a.uav < b.uav; });
     return matching;
   }
 
   py::object decide_;
-  double epsilon_;
-  scheduler::RewardKind reward_;
-  int epoch_ = 0;  ///< decisions asked so far: the epoch, from 1
 };
 
 /// One simulation of a scenario, stepped from Python.
@@ -166,7 +139,7 @@ class Simulation {
       throw py::value_error(e.what());
     }
     if (!policy.is_none() && !py::isinstance<py::str>(policy)) {
-      const double epsilon = scenario_.scheduling.epsilon.value_or(0.5);
+      const double epsilon = scenario_.scheduling.epsilon.value_or(scheduler::kReportEpsilon);
       scenario_.scheduling.policy = "python";  // what summary.json names
       sim_ = std::make_unique<engine::Simulation>(
           scenario_, std::make_unique<CallablePolicy>(policy, epsilon, scenario_.scheduling.reward), threads);

@@ -19,10 +19,25 @@ namespace uavsim::scheduler {
 
 Policy::~Policy() = default;
 
+ExternalPolicy::ExternalPolicy(std::string name, double epsilon, RewardKind reward)
+    : name_(std::move(name)), epsilon_(epsilon), reward_(reward) {}
+
+Decision ExternalPolicy::Decide(const State& state) {
+  ValidateState(state);
+  const int epoch = ++epoch_;
+  std::vector<Assignment> matching = Match(state, epoch);
+  try {
+    CheckMatching(state, matching);
+  } catch (const std::invalid_argument& e) {
+    throw MatchingError("epoch " + std::to_string(epoch) + ": the " + name_ + " policy's matching: " + e.what());
+  }
+  Decision decision = DecisionFor(state, std::move(matching), epsilon_, reward_);
+  decision.solver = "external";
+  return decision;
+}
+
 namespace {
 
-// Epsilon the reward-free policies report their decisions with when none is given.
-constexpr double kReportEpsilon = 0.5;
 // The threshold policy's state of charge below which a UAV goes to charge.
 constexpr double kThresholdSoc = 0.5;
 

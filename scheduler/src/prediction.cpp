@@ -89,6 +89,17 @@ Prediction Predict(const State& state, const std::vector<Assignment>& matching) 
   return p;
 }
 
+Prediction Realized(const State& state) {
+  Prediction realized;
+  for (const UavSnapshot& u : state.uavs) {
+    realized.energy_j.push_back(u.alive ? u.energy_j : 0.0);
+    realized.buffer_frames.push_back(u.alive ? u.buffer_frames : 0.0);
+    realized.xyz.push_back(u.xyz);
+  }
+  for (const TowerSnapshot& t : state.towers) realized.tower_frames.push_back(t.data_frames);
+  return realized;
+}
+
 State AdvanceEpoch(const State& state, const Prediction& prediction) {
   if (prediction.energy_j.size() != state.uavs.size() ||
       prediction.buffer_frames.size() != state.uavs.size() || prediction.xyz.size() != state.uavs.size() ||

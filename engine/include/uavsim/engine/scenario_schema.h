@@ -63,13 +63,18 @@ struct ScenarioKey {
   std::int64_t int_hi = 0;
   int length = 0;                                          ///< kNumbers
   std::function<std::vector<std::string>()> choices = {};  ///< kString: the names allowed
+  /// kString with choices: the form of the values allowed besides them ("py:FILE.py"); a value
+  /// that starts as it does, up to and including its first ':', is the loader's to check.
+  std::string_view open_choice = {};
   std::string_view also = {};  ///< what else the loader checks, in words ("must divide physics_hz")
   std::string_view other_type = "array";  ///< kOther: what the value is, in a word or two
 
   /// What the key allows, in words: "[10, 100000]", "(0, 1]", "table, random, ...".
   std::string Allowed() const;
-  /// The choices of a kString key, comma-separated; "" when the key has none.
+  /// The choices of a kString key, comma-separated, its open_choice last; "" when it has none.
   std::string ChoiceList() const;
+  /// Whether `value` is of the open_choice's form.
+  bool OpenChoice(std::string_view value) const;
 };
 
 struct ScenarioTable {

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -172,8 +173,19 @@ class Simulation {
   /// The scheduler's snapshot for 0-based epoch `epoch`, taken now.
   scheduler::State Snapshot(int epoch) const;
 
+  /// Whether the next Step begins an epoch, whose decision the policy then takes.
+  bool EpochDue() const;
+  /// Begins the epoch that is due (EpochDue must hold), as the next Step would: its regions
+  /// change and every panel is freed. Returns the state its decision is taken in, which the next
+  /// Step gives the policy: so a caller sees the state before the policy decides (the Python
+  /// scheduling environment, docs/python.md). Calling it again before that Step returns the same.
+  const scheduler::State& BeginDueEpoch();
+
  private:
-  void BeginEpoch(int epoch);
+  /// The due epoch's start up to its decision: regions, panels and the state, into pending_.
+  void OpenEpoch(int epoch);
+  /// The pending epoch's decision by the policy, and the trips it starts.
+  void DecideEpoch();
   void ScoreEpoch(int epoch);
   void ControlTick();
   /// This control tick's steering of each UAV, or null when UAVs do not share layers.
@@ -217,6 +229,7 @@ class Simulation {
   std::vector<TowerState> towers_;
   std::vector<world::Content> contents_;
   std::vector<DecisionRecord> decisions_;
+  std::optional<DecisionRecord> pending_;  ///< the begun epoch's, until its decision is taken
   std::vector<std::vector<world::RegionState>> region_history_;
   std::vector<double> epoch_objectives_;
   std::vector<NumericalFault> faults_;

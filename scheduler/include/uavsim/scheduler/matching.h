@@ -31,7 +31,8 @@ struct Decision {
   double r_power = 0;
   /// Who decided: "exact" (proven optimal), "anytime" (the branch and bound's work limit stopped
   /// it: its best matching so far), "heuristic" (SolveLargeFleet), "random" (comp3), "rule"
-  /// (nearest, threshold), "lookahead".
+  /// (nearest, threshold), "lookahead", "external" (a policy decided outside the scheduler, such as
+  /// one written in Python: ExternalPolicy in policy.h).
   std::string solver;
   /// A proven upper bound on the best one-step reward of any feasible matching: equal to `reward`
   /// when exact, NaN when nothing is proven.

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ namespace uavsim::scheduler {
 
 /// Pass as MakePolicy's epsilon to get the policy's own default.
 inline constexpr double kPolicyDefaultEpsilon = -1.0;
+
+/// The epsilon that policies optimizing no reward (comp3, nearest, threshold, and policies from
+/// outside the scheduler) report their decisions' reward with when none is given.
+inline constexpr double kReportEpsilon = 0.5;
 
 /// MakePolicy's default time budget per decision [s] (docs/scheduler.md section 11).
 inline constexpr double kPolicyDefaultTimeBudgetS = 1.0;
@@ -29,6 +34,35 @@ class Policy {
   virtual Decision Decide(const State& state) = 0;
   /// The name MakePolicy knows it by.
   virtual std::string name() const = 0;
+};
+
+/// A matching from outside the scheduler that is not a feasible action, or not a matching at
+/// all: bad input, which the program reports with exit status 2.
+class MatchingError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// A policy decided outside the scheduler (a Python callable, a `py:` file; docs/python.md): it
+/// supplies the matching, and this checks the matching like any policy's and reports its one-step
+/// reward with `epsilon` and `reward`, so every consumer of decisions sees what it sees from the
+/// scheduler's own policies. Decide throws MatchingError naming the epoch (counted from
+/// 1 over the calls to Decide) and the offending pair when the matching is not a feasible action.
+class ExternalPolicy : public Policy {
+ public:
+  ExternalPolicy(std::string name, double epsilon, RewardKind reward);
+  Decision Decide(const State& state) final;
+  std::string name() const final { return name_; }
+
+ protected:
+  /// The matching of the epoch numbered `epoch` (from 1) for `state`, in any order.
+  virtual std::vector<Assignment> Match(const State& state, int epoch) = 0;
+
+ private:
+  std::string name_;
+  double epsilon_;
+  RewardKind reward_;
+  int epoch_ = 0;
 };
 
 /// Makes a policy by name:

@@ -60,6 +60,11 @@ struct Prediction {
 /// matching is not feasible (see CheckMatching).
 Prediction Predict(const State& state, const std::vector<Assignment>& matching);
 
+/// The outcome `state` is, as what a perfect prediction of the epoch that ended in it would have
+/// been: alive UAVs' energies and buffers (0 for dead ones, whose storage is lost) and the
+/// towers' frames. Scoring it with Reward gives the reward an epoch realised.
+Prediction Realized(const State& state);
+
 /// The state at the start of the next epoch when the epoch goes as `prediction` says: every UAV
 /// sits where the prediction ends it, and its next waypoint is the first of `later_waypoints_xyz`
 /// (a UAV without later waypoints keeps its waypoint); energies and tower frames are the predicted ones; buffers
