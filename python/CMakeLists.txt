@@ -17,14 +17,14 @@ foreach(lib uavsim_core uavsim_records uavsim_scenario_schema uavsim_scheduler u
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
 
-pybind11_add_module(uavsim_python MODULE src/module.cpp)
+pybind11_add_module(uavsim_python MODULE src/module.cpp src/scheduling_core.cpp)
 set_target_properties(uavsim_python PROPERTIES
   OUTPUT_NAME _uavsim
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/uavsim)
 target_link_libraries(uavsim_python PRIVATE uavsim::core uavsim_options)
 
 # The package's Python files beside the extension, in the build tree and installed.
-set(UAVSIM_PYTHON_FILES uavsim/__init__.py uavsim/policy_host.py)
+set(UAVSIM_PYTHON_FILES uavsim/__init__.py uavsim/env.py uavsim/policy_host.py)
 foreach(file ${UAVSIM_PYTHON_FILES})
   configure_file(${file} ${CMAKE_BINARY_DIR}/python/${file} COPYONLY)
 endforeach()

@@ -92,12 +92,15 @@ add_test(NAME scripts.report
 set_tests_properties(scripts.report PROPERTIES
   ENVIRONMENT "UAVSIM_REPORT=${PROJECT_SOURCE_DIR}/scripts/report;UAVSIM_BIN=$<TARGET_FILE:uavsim>" TIMEOUT 600)
 
-# The Python module (tests/python), with Debian's python3 (numpy) and the module from the build tree.
-add_test(NAME python.module
-  COMMAND /usr/bin/python3 -m unittest -v test_module
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-set_tests_properties(python.module PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;UAVSIM_BIN=$<TARGET_FILE:uavsim>" TIMEOUT 600)
+# The Python module (tests/python), with Debian's python3 (numpy) and the module from the build
+# tree: the module itself, the scheduling environments, and Python policies in the program.
+foreach(suite module env policies)
+  add_test(NAME python.${suite}
+    COMMAND /usr/bin/python3 -m unittest -v test_${suite}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.${suite} PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;UAVSIM_BIN=$<TARGET_FILE:uavsim>" TIMEOUT 600)
+endforeach()
 
 # Every deliberate bug of tests/mutants.toml still applies to the sources: a change that moves a
 # mutant's line fails here, not at the next (long) mutant run.

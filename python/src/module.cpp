@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "scheduling_core.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
@@ -50,6 +51,20 @@ std::string TomlText(const py::handle& value) {
   }
   throw py::value_error("overrides: " + py::repr(value).cast<std::string>() +
                         " is not a number, boolean, string, list or dict");
+}
+
+/// `overrides` as `--set` overrides.
+std::vector<engine::ScenarioOverride> Overrides(const py::dict& overrides) {
+  std::vector<engine::ScenarioOverride> sets;
+  for (const auto& [key, value] : overrides) {
+    const std::string name = py::str(key);
+    sets.push_back({name, TomlText(value), "overrides[\"" + name + "\"]"});
+  }
+  return sets;
+}
+
+engine::ScenarioOverride SeedOverride(std::int64_t seed) {
+  return {"scenario.seed", std::to_string(seed), "seed=" + std::to_string(seed)};
 }
 
 /// json.loads(text): a Python dict of one of the documented JSON formats.
@@ -120,12 +135,8 @@ class Simulation {
   /// `policy`: None (the scenario's), a policy's name, or a callable decide(state) -> matching.
   Simulation(const std::string& scenario, const py::dict& overrides, std::optional<std::int64_t> seed,
              const py::object& policy, int threads) {
-    std::vector<engine::ScenarioOverride> sets;
-    for (const auto& [key, value] : overrides) {
-      const std::string name = py::str(key);
-      sets.push_back({name, TomlText(value), "overrides[\"" + name + "\"]"});
-    }
-    if (seed) sets.push_back({"scenario.seed", std::to_string(*seed), "seed=" + std::to_string(*seed)});
+    std::vector<engine::ScenarioOverride> sets = Overrides(overrides);
+    if (seed) sets.push_back(SeedOverride(*seed));
     if (py::isinstance<py::str>(policy)) {
       const std::string name = policy.cast<std::string>();
       sets.push_back({"scheduler.policy", name, "policy=\"" + name + "\""});
@@ -218,6 +229,138 @@ class Simulation {
   std::chrono::steady_clock::time_point start_;
 };
 
+/// The scheduling environment's core (scheduling_core.h) with its observation as numpy arrays.
+class EnvCore {
+ public:
+  EnvCore(const std::string& scenario, const py::dict& overrides, bool fast, std::optional<double> epsilon,
+          const std::string& reward) {
+    const std::vector<engine::ScenarioOverride> sets = Overrides(overrides);
+    engine::Scenario first;
+    try {
+      first = engine::LoadScenarioArgument(scenario, sets);
+      reward_ = scheduler::RewardFromName(reward);
+    } catch (const engine::ScenarioError& e) {
+      throw py::value_error(e.what());
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(std::string("reward: ") + e.what());
+    }
+    if (epsilon && !(*epsilon >= 0.0 && *epsilon <= 1.0)) {
+      throw py::value_error("epsilon = " + std::to_string(*epsilon) + "; allowed: [0, 1]");
+    }
+    epsilon_ = epsilon.value_or(first.scheduling.epsilon.value_or(scheduler::kReportEpsilon));
+    default_seed_ = first.seed;
+    core_ = std::make_unique<SchedulingCore>(
+        [scenario, sets](std::int64_t seed) {
+          std::vector<engine::ScenarioOverride> with_seed = sets;
+          with_seed.push_back(SeedOverride(seed));
+          return engine::LoadScenarioArgument(scenario, with_seed);
+        },
+        fast, epsilon_, reward_);
+    Reset(default_seed_);
+  }
+
+  void Reset(std::int64_t seed) {
+    py::gil_scoped_release release;
+    core_->Reset(seed);
+  }
+
+  /// The fixed-shape observation of docs/python.md: M UAVs, N towers.
+  py::dict Observe() const {
+    const scheduler::State& s = core_->state();
+    const std::size_t m = s.uavs.size(), n = s.towers.size();
+    py::dict o;
+    const auto floats = [](std::size_t rows, std::size_t cols, auto at) {
+      py::array_t<float> a = cols == 0 ? py::array_t<float>({static_cast<py::ssize_t>(rows)})
+                                       : py::array_t<float>({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
+      float* data = a.mutable_data();
+      const std::size_t width = std::max<std::size_t>(cols, 1);
+      for (std::size_t r = 0; r < rows; ++r) {
+        for (std::size_t c = 0; c < width; ++c) data[r * width + c] = static_cast<float>(at(r, c));
+      }
+      return a;
+    };
+    o["uav_xyz"] = floats(m, 3, [&](std::size_t j, std::size_t c) { return s.uavs[j].xyz[static_cast<int>(c)]; });
+    o["uav_next_waypoint"] =
+        floats(m, 3, [&](std::size_t j, std::size_t c) { return s.uavs[j].next_waypoint_xyz[static_cast<int>(c)]; });
+    o["uav_energy_j"] = floats(m, 0, [&](std::size_t j, std::size_t) { return s.uavs[j].energy_j; });
+    o["uav_soc"] = floats(m, 0, [&](std::size_t j, std::size_t) { return s.uavs[j].energy_j / s.uavs[j].capacity_j; });
+    o["uav_buffer_frames"] = floats(m, 0, [&](std::size_t j, std::size_t) { return s.uavs[j].buffer_frames; });
+    o["uav_alive"] = Column<std::int8_t>(m, [&](std::size_t j) { return static_cast<std::int8_t>(s.uavs[j].alive); });
+    o["tower_xyz"] = floats(n, 3, [&](std::size_t i, std::size_t c) { return s.towers[i].panel_xyz[static_cast<int>(c)]; });
+    o["tower_frames"] = floats(n, 0, [&](std::size_t i, std::size_t) { return s.towers[i].data_frames; });
+    // Every panel is free at a decision: the epoch's trips start from it.
+    o["tower_free_panels"] = Column<std::int32_t>(n, [&](std::size_t i) { return s.towers[i].panels; });
+    py::array_t<std::int8_t> mask({static_cast<py::ssize_t>(m), static_cast<py::ssize_t>(n)});
+    std::int8_t* bits = mask.mutable_data();
+    for (std::size_t j = 0; j < m; ++j) {
+      for (std::size_t i = 0; i < n; ++i) bits[j * n + i] = core_->Feasible(static_cast<int>(j), static_cast<int>(i));
+    }
+    o["mask"] = mask;
+    o["epoch"] = Column<std::int32_t>(1, [&](std::size_t) { return core_->epoch(); });
+    return o;
+  }
+
+  static py::dict OutcomeDict(const EpochOutcome& out) {
+    py::dict d;
+    d["reward"] = out.reward;
+    d["r_data"] = out.r_data;
+    d["r_power"] = out.r_power;
+    py::list matching;
+    for (const scheduler::Assignment& a : out.matching) {
+      py::dict pair;
+      pair["uav"] = a.uav;
+      pair["tower"] = a.tower;
+      matching.append(pair);
+    }
+    d["matching"] = matching;
+    d["dropped"] = out.dropped;
+    return d;
+  }
+
+  py::dict Step(const std::vector<int>& action) {
+    EpochOutcome out;
+    {
+      py::gil_scoped_release release;
+      out = core_->Step(action);
+    }
+    return OutcomeDict(out);
+  }
+
+  py::object State() const { return FromJson(scheduler::StateToJson(core_->state())); }
+  bool terminated() const { return core_->terminated(); }
+  int epoch() const { return core_->epoch(); }
+  int epochs() const { return core_->epochs(); }
+  int uavs() const { return static_cast<int>(core_->state().uavs.size()); }
+  int towers() const { return static_cast<int>(core_->state().towers.size()); }
+  std::int64_t default_seed() const { return default_seed_; }
+  bool fast() const { return core_->fast(); }
+  SchedulingCore& core() { return *core_; }
+
+ private:
+  std::unique_ptr<SchedulingCore> core_;
+  double epsilon_ = scheduler::kReportEpsilon;
+  scheduler::RewardKind reward_ = scheduler::RewardKind::kNormalized;
+  std::int64_t default_seed_ = 1;
+};
+
+/// Steps every core with its row of `actions` (StepAll), the GIL released.
+py::list StepEnvCores(const std::vector<EnvCore*>& cores, const std::vector<std::vector<int>>& actions, int threads) {
+  if (actions.size() != cores.size()) {
+    throw py::value_error("actions: " + std::to_string(actions.size()) + " rows; expected one per environment, " +
+                          std::to_string(cores.size()));
+  }
+  std::vector<SchedulingCore*> plain;
+  for (EnvCore* c : cores) plain.push_back(&c->core());
+  std::vector<EpochOutcome> outcomes;
+  {
+    py::gil_scoped_release release;
+    outcomes = StepAll(plain, actions, threads);
+  }
+  py::list out;
+  for (const EpochOutcome& o : outcomes) out.append(EnvCore::OutcomeDict(o));
+  return out;
+}
+
 /// `uavsim schedule`'s decision for `state` (a dict of the state format).
 py::object Decide(const py::object& state, const std::string& policy, std::optional<double> epsilon,
                   const std::string& reward, std::uint64_t seed, double time_budget_s) {
@@ -270,6 +413,22 @@ PYBIND11_MODULE(_uavsim, m) {
       .def("towers", &Simulation::Towers, "The towers now: a dict of numpy arrays, one row a tower")
       .def("state", &Simulation::State, "The scheduler's state for the epoch under way (docs/scheduler.md)")
       .def("summary", &Simulation::Summary, "summary.json of the run so far");
+  using uavsim::python::EnvCore;
+  py::class_<EnvCore>(m, "_EnvCore", "The scheduling environment's engine (uavsim.env wraps it)")
+      .def(py::init<const std::string&, const py::dict&, bool, std::optional<double>, const std::string&>(),
+           py::arg("scenario"), py::arg("overrides"), py::arg("fast"), py::arg("epsilon"), py::arg("reward"))
+      .def("reset", &EnvCore::Reset, py::arg("seed"))
+      .def("observe", &EnvCore::Observe)
+      .def("step", &EnvCore::Step, py::arg("action"))
+      .def("state", &EnvCore::State)
+      .def_property_readonly("terminated", &EnvCore::terminated)
+      .def_property_readonly("epoch", &EnvCore::epoch, "Epochs flown in this episode")
+      .def_property_readonly("epochs", &EnvCore::epochs)
+      .def_property_readonly("uavs", &EnvCore::uavs)
+      .def_property_readonly("towers", &EnvCore::towers)
+      .def_property_readonly("default_seed", &EnvCore::default_seed)
+      .def_property_readonly("fast", &EnvCore::fast);
+  m.def("_step_env_cores", &uavsim::python::StepEnvCores, py::arg("cores"), py::arg("actions"), py::arg("threads"));
   m.def("decide", &uavsim::python::Decide, py::arg("state"), py::arg("policy") = "proposed",
         py::arg("epsilon") = py::none(), py::arg("reward") = "normalized", py::arg("seed") = 1,
         py::arg("time_budget_s") = 1.0, "One decision for a state, as `uavsim schedule` prints it");

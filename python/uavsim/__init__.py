@@ -9,5 +9,6 @@
 docs/python.md describes every call.
 """
 from ._uavsim import Simulation, decide
+from . import env
 
-__all__ = ["Simulation", "decide"]
+__all__ = ["Simulation", "decide", "env"]
