@@ -1,8 +1,11 @@
 #include "uavsim/engine/run.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -90,6 +93,23 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
                 scheduler::StateToJson(d.state) + "\n");
     }
   }
+}
+
+/// Everything written to `from` so far, into `to` through an AtomicFile; `from` stays where it was
+/// for what is written next.
+void CopyInto(std::FILE* from, const fs::path& to) {
+  std::fflush(from);
+  const long end = std::ftell(from);
+  std::rewind(from);
+  AtomicFile out(to);
+  char chunk[1 << 16];
+  for (long left = end; left > 0;) {
+    const std::size_t n = std::fread(chunk, 1, std::min<long>(left, sizeof chunk), from);
+    if (n == 0 || std::fwrite(chunk, 1, n, out.get()) != n) throw std::runtime_error("cannot write " + to.string());
+    left -= static_cast<long>(n);
+  }
+  std::fseek(from, end, SEEK_SET);
+  out.Commit();
 }
 
 double Mean(const std::vector<double>& v) {
@@ -197,42 +217,66 @@ nlohmann::ordered_json SummaryOf(const Simulation& sim, double wall_s) {
 
 std::string SummaryJson(const Simulation& sim, double wall_s) { return SummaryOf(sim, wall_s).dump(2) + "\n"; }
 
+RunLog::RunLog(const Simulation& sim)
+    : telemetry_(std::tmpfile()),
+      towers_(std::tmpfile()),
+      towers_every_(std::max<std::int64_t>(
+          1, std::llround(sim.scenario().tower_record_period_s * sim.scenario().simulation.physics_hz))) {
+  if (telemetry_ == nullptr || towers_ == nullptr) {
+    throw std::runtime_error(std::string("cannot make a temporary file for the run's records (") +
+                             std::strerror(errno) + ")");
+  }
+  std::fprintf(telemetry_, "%s\n", records::kTelemetryHeader);
+  std::fprintf(towers_, "%s\n", records::kTowersHeader);
+  WriteTelemetryRows(telemetry_, sim);
+  WriteTowerRows(towers_, sim);
+}
+
+RunLog::~RunLog() {
+  if (telemetry_ != nullptr) std::fclose(telemetry_);
+  if (towers_ != nullptr) std::fclose(towers_);
+}
+
+void RunLog::Observe(const Simulation& sim) {
+  if (sim.TelemetryDue()) WriteTelemetryRows(telemetry_, sim);
+  if (sim.tick() % towers_every_ == 0) WriteTowerRows(towers_, sim);
+}
+
+double RunLog::Write(const Simulation& sim, const fs::path& out_dir, bool dump_states,
+                     std::chrono::steady_clock::time_point started, const std::vector<RunRecorder*>& recorders) const {
+  fs::create_directories(out_dir);
+  CopyInto(telemetry_, out_dir / records::kTelemetryCsv);
+  CopyInto(towers_, out_dir / records::kTowersCsv);
+  WriteRecords(sim, out_dir, dump_states);
+  RunRecorder::SummaryEntries recorded;
+  for (RunRecorder* recorder : recorders) {
+    for (auto& entry : recorder->Finish(sim, out_dir)) recorded.push_back(std::move(entry));
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  WriteTextAtomically(out_dir / "scenario.toml", sim.scenario().resolved_toml);
+  nlohmann::ordered_json summary = SummaryOf(sim, wall_s);
+  for (const auto& [name, value] : recorded) summary[name] = value;
+  WriteTextAtomically(out_dir / records::kSummaryJson, summary.dump(2) + "\n");
+  return wall_s;
+}
+
 RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const ProgressFn& progress) {
   fs::create_directories(options.out_dir);
   const auto wall_start = std::chrono::steady_clock::now();
 
   Simulation sim(scenario);
   const double duration = options.duration_s > 0.0 ? options.duration_s : scenario.plan.duration_s();
-  AtomicFile telemetry(options.out_dir / records::kTelemetryCsv);
-  AtomicFile towers(options.out_dir / records::kTowersCsv);
-  std::fprintf(telemetry.get(), "%s\n", records::kTelemetryHeader);
-  std::fprintf(towers.get(), "%s\n", records::kTowersHeader);
-  WriteTelemetryRows(telemetry.get(), sim);
-  WriteTowerRows(towers.get(), sim);
+  RunLog log(sim);
   const SimulationSpec& spec = scenario.simulation;
-  const std::int64_t end_tick = static_cast<std::int64_t>(std::floor(duration * spec.physics_hz + 1e-9));
-  const std::int64_t towers_every = std::max<std::int64_t>(1, std::llround(scenario.tower_record_period_s * spec.physics_hz));
+  const std::int64_t end_tick = sim.TickAt(duration);
   for (RunRecorder* recorder : options.recorders) recorder->Observe(sim);
   while (sim.tick() < end_tick) {
     sim.Step();
     for (RunRecorder* recorder : options.recorders) recorder->Observe(sim);
-    if (sim.TelemetryDue()) WriteTelemetryRows(telemetry.get(), sim);
-    if (sim.tick() % towers_every == 0) WriteTowerRows(towers.get(), sim);
+    log.Observe(sim);
     if (progress && sim.tick() % spec.physics_hz == 0) progress(sim);
   }
-  telemetry.Commit();
-  towers.Commit();
-  WriteRecords(sim, options.out_dir, options.dump_states);
-  RunRecorder::SummaryEntries recorded;
-  for (RunRecorder* recorder : options.recorders) {
-    for (auto& entry : recorder->Finish(sim, options.out_dir)) recorded.push_back(std::move(entry));
-  }
-
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  WriteTextAtomically(options.out_dir / "scenario.toml", scenario.resolved_toml);
-  nlohmann::ordered_json summary = SummaryOf(sim, wall_s);
-  for (const auto& [name, value] : recorded) summary[name] = value;
-  WriteTextAtomically(options.out_dir / records::kSummaryJson, summary.dump(2) + "\n");
+  const double wall_s = log.Write(sim, options.out_dir, options.dump_states, wall_start, options.recorders);
   return {sim.time_s(), wall_s, sim.uavs_alive()};
 }
 

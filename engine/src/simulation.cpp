@@ -640,8 +640,12 @@ void Simulation::Kill(UavState& uav) {
   physics_->RemoveBody(uav.id);
 }
 
+std::int64_t Simulation::TickAt(double t_s) const {
+  return static_cast<std::int64_t>(std::floor(t_s * scenario_.simulation.physics_hz + 1e-9));
+}
+
 void Simulation::RunUntil(double t_s) {
-  const auto end_tick = static_cast<std::int64_t>(std::floor(t_s * scenario_.simulation.physics_hz + 1e-9));
+  const std::int64_t end_tick = TickAt(t_s);
   while (tick_ < end_tick) Step();
 }
 

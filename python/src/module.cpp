@@ -157,18 +157,15 @@ class Simulation {
     } else {
       sim_ = std::make_unique<engine::Simulation>(scenario_, threads);
     }
+    log_ = std::make_unique<engine::RunLog>(*sim_);
     start_ = std::chrono::steady_clock::now();
   }
 
   void Step(int n) {
     if (n < 0) throw py::value_error("step: n = " + std::to_string(n) + "; allowed: 0 or more");
-    py::gil_scoped_release release;
-    for (int k = 0; k < n; ++k) sim_->Step();
+    StepTo(sim_->tick() + n);
   }
-  void RunUntil(double t_s) {
-    py::gil_scoped_release release;
-    sim_->RunUntil(t_s);
-  }
+  void RunUntil(double t_s) { StepTo(sim_->TickAt(t_s)); }
   /// Steps to the end of the epoch under way (or, at an epoch's start, to the end of that one).
   void RunEpoch() {
     const double epoch_s = scenario_.plan.epoch_s;
@@ -221,11 +218,26 @@ class Simulation {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     return FromJson(engine::SummaryJson(*sim_, wall_s));
   }
-  const engine::Scenario& scenario() const { return scenario_; }
+  /// The run folder of the run so far, as `uavsim run` writes it; RuntimeError naming the file
+  /// when one cannot be written.
+  void Write(const std::string& out_dir, bool dump_states) const {
+    py::gil_scoped_release release;
+    log_->Write(*sim_, out_dir, dump_states, start_);
+  }
 
  private:
+  /// Steps to tick `end`, the run's records kept as `uavsim run` keeps them.
+  void StepTo(std::int64_t end) {
+    py::gil_scoped_release release;
+    while (sim_->tick() < end) {
+      sim_->Step();
+      log_->Observe(*sim_);
+    }
+  }
+
   engine::Scenario scenario_;
   std::unique_ptr<engine::Simulation> sim_;
+  std::unique_ptr<engine::RunLog> log_;
   std::chrono::steady_clock::time_point start_;
 };
 
@@ -412,7 +424,9 @@ PYBIND11_MODULE(_uavsim, m) {
       .def("uavs", &Simulation::Uavs, "The fleet now: a dict of numpy arrays, one row a UAV")
       .def("towers", &Simulation::Towers, "The towers now: a dict of numpy arrays, one row a tower")
       .def("state", &Simulation::State, "The scheduler's state for the epoch under way (docs/scheduler.md)")
-      .def("summary", &Simulation::Summary, "summary.json of the run so far");
+      .def("summary", &Simulation::Summary, "summary.json of the run so far")
+      .def("write", &Simulation::Write, py::arg("out_dir"), py::arg("dump_states") = false,
+           "Writes the run folder of the run so far, as `uavsim run` writes it");
   using uavsim::python::EnvCore;
   py::class_<EnvCore>(m, "_EnvCore", "The scheduling environment's engine (uavsim.env wraps it)")
       .def(py::init<const std::string&, const py::dict&, bool, std::optional<double>, const std::string&>(),

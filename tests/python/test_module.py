@@ -122,6 +122,35 @@ class RunTest(unittest.TestCase):
             uavsim.decide(state, "greedy")
 
 
+class WriteTest(unittest.TestCase):
+    def test_write_writes_the_run_folder_uavsim_run_writes(self):
+        with tempfile.TemporaryDirectory() as out:
+            program, python = os.path.join(out, "program"), os.path.join(out, "python")
+            subprocess.run([BIN, "run", "--duration", "1800", "--dump-states", "--no-render", "--no-report",
+                            "--quiet", "--out", program], check=True)
+            sim = uavsim.Simulation()
+            sim.run_until(900.0)
+            sim.write(python)  # halfway: the log goes on
+            sim.run_until(1800.0)
+            sim.write(python, dump_states=True)
+            names = sorted(os.path.relpath(os.path.join(d, f), program)
+                           for d, _, files in os.walk(program) for f in files)
+            self.assertEqual(names, sorted(os.path.relpath(os.path.join(d, f), python)
+                                           for d, _, files in os.walk(python) for f in files))
+            for name in names:
+                with open(os.path.join(program, name)) as a, open(os.path.join(python, name)) as b:
+                    expected, got = a.read(), b.read()
+                if name == "summary.json":
+                    self.assertEqual(wall_clock_free(json.loads(got)), wall_clock_free(json.loads(expected)))
+                elif name == "decisions.csv":  # its last column is the wall time of each decision
+                    self.assertEqual([line.rsplit(",", 1)[0] for line in got.splitlines()],
+                                     [line.rsplit(",", 1)[0] for line in expected.splitlines()])
+                else:
+                    self.assertEqual(got, expected, name)
+            with self.assertRaises(RuntimeError):
+                sim.write(os.path.join(program, "summary.json", "inside-a-file"))
+
+
 class PythonPolicyTest(unittest.TestCase):
     def test_a_python_policy_deciding_as_proposed_flies_the_run_proposed_flies(self):
         with tempfile.TemporaryDirectory() as out:

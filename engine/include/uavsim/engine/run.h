@@ -5,7 +5,9 @@
 // failed run never leaves a half-written file behind.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -52,6 +54,32 @@ struct RunResult {
 /// summary.json of `sim` as it stands, `wall_s` its wall time so far (what RunToFolder writes,
 /// less what the recorders add).
 std::string SummaryJson(const Simulation& sim, double wall_s);
+
+/// The records a run keeps as it goes (telemetry.csv and towers.csv, in temporary files) and the
+/// run folder they end in: what RunToFolder writes, and what a simulation stepped from elsewhere
+/// (the Python module's Simulation.write) writes the same way.
+class RunLog {
+ public:
+  /// Starts the records of `sim` before its first tick: the headers and the rows of t = 0.
+  explicit RunLog(const Simulation& sim);
+  ~RunLog();
+  RunLog(const RunLog&) = delete;
+  RunLog& operator=(const RunLog&) = delete;
+
+  /// After each tick of `sim`: the rows due at its time.
+  void Observe(const Simulation& sim);
+  /// Writes the run folder of `sim` as it stands into `out_dir` (created if missing), every file
+  /// atomically: the records, the recorders' files, scenario.toml and summary.json, whose wall
+  /// time runs from `started` to when the recorders are done. Returns that wall time [s]. The log
+  /// goes on and can write again. Throws std::runtime_error if a file cannot be written.
+  double Write(const Simulation& sim, const std::filesystem::path& out_dir, bool dump_states,
+               std::chrono::steady_clock::time_point started, const std::vector<RunRecorder*>& recorders = {}) const;
+
+ private:
+  std::FILE* telemetry_;
+  std::FILE* towers_;
+  std::int64_t towers_every_;
+};
 
 /// Runs `scenario` and writes the run folder. Throws std::runtime_error if a file cannot be
 /// written (the folder then holds only files from complete earlier runs).

@@ -141,8 +141,10 @@ class Simulation {
 
   /// Advances one physics tick.
   void Step();
-  /// Steps until the clock reaches `t_s` (rounded down to whole ticks).
+  /// Steps until the clock reaches `t_s` (rounded down to whole ticks: TickAt).
   void RunUntil(double t_s);
+  /// The tick at which the clock reaches `t_s`, rounded down to whole ticks.
+  std::int64_t TickAt(double t_s) const;
 
   double time_s() const { return static_cast<double>(tick_) / scenario_.simulation.physics_hz; }
   std::int64_t tick() const { return tick_; }
