@@ -1,12 +1,21 @@
 #include "uavsim/pipeline/dataset_run.h"
 
 #include "uavsim/engine/data_dir.h"
-#include "uavsim/engine/scenario.h"
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/render_backend.h"
 #include "uavsim/render/scene_builder.h"
 
 namespace uavsim::pipeline {
+
+render::DatasetRequest DatasetRequestOf(const engine::Scenario& scenario) {
+  render::DatasetRequest request;
+  request.map = scenario.map;
+  for (const world::TowerSpec& t : scenario.towers) request.towers.push_back({t.base_xy_m, t.height_m});
+  request.epoch_s = scenario.plan.epoch_s;
+  request.seed = scenario.seed;
+  request.cameras = scenario.sensors;
+  return request;
+}
 
 render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, const DatasetOptions& options) {
   for (const char* file : {records::kScenarioToml, records::kContentsCsv, records::kEventsCsv, records::kTelemetryCsv}) {
@@ -14,13 +23,7 @@ render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, co
       throw records::RunFolderError((run_dir / file).string() + ": missing; a run folder written by `uavsim run` holds it");
     }
   }
-  const engine::Scenario scenario = engine::LoadScenarioFile(run_dir / records::kScenarioToml);
-  render::DatasetRequest request;
-  request.map = scenario.map;
-  for (const world::TowerSpec& t : scenario.towers) request.towers.push_back({t.base_xy_m, t.height_m});
-  request.epoch_s = scenario.plan.epoch_s;
-  request.seed = scenario.seed;
-  request.cameras = scenario.sensors;
+  render::DatasetRequest request = DatasetRequestOf(engine::LoadScenarioFile(run_dir / records::kScenarioToml));
   for (sensors::Camera& camera : request.cameras) {
     camera.width = options.width.value_or(camera.width);
     camera.height = options.height.value_or(camera.height);

@@ -14,9 +14,15 @@
 #include <vector>
 
 #include "scheduling_core.h"
+#include "uavsim/engine/data_dir.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
+#include "uavsim/pipeline/dataset_run.h"
+#include "uavsim/render/asset_library.h"
+#include "uavsim/render/dataset.h"
+#include "uavsim/render/render_backend.h"
+#include "uavsim/render/scene_builder.h"
 #include "uavsim/scheduler/matching.h"
 #include "uavsim/scheduler/policy.h"
 #include "uavsim/scheduler/prediction.h"
@@ -129,6 +135,46 @@ class CallablePolicy : public scheduler::ExternalPolicy {
   py::object decide_;
 };
 
+/// What Simulation.render draws with, made at its first call: the assets, an OSMesa backend and
+/// the scene of the epoch under way, the scene the run's dataset draws that epoch's frames in.
+class CameraRenderer {
+ public:
+  explicit CameraRenderer(const engine::Scenario& scenario)
+      : request_(pipeline::DatasetRequestOf(scenario)),
+        assets_(engine::AssetsDir()),
+        backend_(assets_),
+        builder_(assets_) {}
+
+  /// `camera` carried by UAV `uav` of `sim` now, the other UAVs as the dataset draws them (level
+  /// and heading east; dead ones left out).
+  render::Frame Render(const engine::Simulation& sim, int uav, const sensors::Camera& camera,
+                       const render::Channels& channels) {
+    const int epoch = std::max(static_cast<int>(sim.region_history().size()) - 1, 0);
+    if (epoch != scene_epoch_) {
+      request_.region_history = sim.region_history();
+      if (request_.region_history.empty()) request_.region_history.push_back(sim.region_states());
+      backend_.SetScene(render::ContentScene(request_, builder_, epoch));
+      scene_epoch_ = epoch;
+    }
+    std::vector<render::UavPose> others;
+    for (const engine::UavState& u : sim.uavs()) {
+      if (u.id != uav && u.mode != engine::FlightMode::kDead) others.push_back({u.body.p_W, Eigen::Quaterniond::Identity()});
+    }
+    const engine::UavState& carrier = sim.uavs()[static_cast<std::size_t>(uav)];
+    render::Frame frame;
+    render::DrawCarried(backend_, camera, carrier.body.p_W, carrier.body.q_WB, sim.time_s(), std::move(others),
+                        request_.hour, channels, &frame);
+    return frame;
+  }
+
+ private:
+  render::DatasetRequest request_;
+  render::AssetLibrary assets_;
+  render::OsMesaBackend backend_;
+  render::SceneBuilder builder_;
+  int scene_epoch_ = -1;
+};
+
 /// One simulation of a scenario, stepped from Python.
 class Simulation {
  public:
@@ -218,6 +264,50 @@ class Simulation {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     return FromJson(engine::SummaryJson(*sim_, wall_s));
   }
+  /// UAV `uav`'s camera now (`camera`: its name, else the first the UAV carries), at its size or
+  /// `width` x `height`: an (H, W, 3) uint8 array for "rgb", (H, W) float32 metres for "depth"
+  /// (inf: sky), (H, W) uint8 classes for "segmentation"; one output its array, several a dict.
+  py::object Render(int uav, std::optional<int> width, std::optional<int> height, const std::vector<std::string>& outputs,
+                    const std::optional<std::string>& camera_name) {
+    const int m = static_cast<int>(sim_->uavs().size());
+    if (uav < 0 || uav >= m) {
+      throw py::value_error("render: uav " + std::to_string(uav) + "; allowed: 0 to " + std::to_string(m - 1));
+    }
+    sensors::Camera camera = CameraOf(uav, camera_name);
+    for (const auto& [size, name] : {std::pair{width, "width"}, std::pair{height, "height"}}) {
+      if (size && (*size < 8 || *size > 4096)) {
+        throw py::value_error(std::string("render: ") + name + " = " + std::to_string(*size) + "; allowed: 8 to 4096");
+      }
+    }
+    camera.width = width.value_or(camera.width);
+    camera.height = height.value_or(camera.height);
+    if (outputs.empty()) throw py::value_error("render: outputs is empty; allowed: rgb, depth, segmentation");
+    std::vector<sensors::Channel> channels;
+    for (const std::string& name : outputs) {
+      const std::optional<sensors::Channel> c = sensors::ChannelFromName(name);
+      if (!c) throw py::value_error("render: output '" + name + "'; allowed: rgb, depth, segmentation");
+      channels.push_back(*c);
+    }
+    render::Frame frame;
+    {
+      py::gil_scoped_release release;
+      if (!renderer_) renderer_ = std::make_unique<CameraRenderer>(scenario_);
+      frame = renderer_->Render(*sim_, uav, camera, render::Channels(channels));
+    }
+    py::dict images;
+    const auto h = static_cast<py::ssize_t>(camera.height), w = static_cast<py::ssize_t>(camera.width);
+    for (const std::string& name : outputs) {
+      if (name == "rgb") {
+        images[name.c_str()] = py::array_t<std::uint8_t>({h, w, py::ssize_t{3}}, frame.rgb.rgb.data());
+      } else if (name == "depth") {
+        images[name.c_str()] = py::array_t<float>({h, w}, frame.depth.depth_m.data());
+      } else {
+        images[name.c_str()] = py::array_t<std::uint8_t>({h, w}, frame.segmentation.class_id.data());
+      }
+    }
+    return outputs.size() == 1 ? py::object(images[outputs.front().c_str()]) : py::object(images);
+  }
+
   /// The run folder of the run so far, as `uavsim run` writes it; RuntimeError naming the file
   /// when one cannot be written.
   void Write(const std::string& out_dir, bool dump_states) const {
@@ -235,9 +325,21 @@ class Simulation {
     }
   }
 
+  sensors::Camera CameraOf(int uav, const std::optional<std::string>& name) const {
+    const std::vector<const sensors::Camera*> carried = sensors::CamerasOf(scenario_.sensors, uav);
+    std::string names;
+    for (const sensors::Camera* c : carried) {
+      if (!name || c->name == *name) return *c;
+      names += (names.empty() ? "" : ", ") + c->name;
+    }
+    if (carried.empty()) throw py::value_error("render: UAV " + std::to_string(uav) + " carries no camera ([[sensors]])");
+    throw py::value_error("render: UAV " + std::to_string(uav) + " carries no camera '" + *name + "'; it carries " + names);
+  }
+
   engine::Scenario scenario_;
   std::unique_ptr<engine::Simulation> sim_;
   std::unique_ptr<engine::RunLog> log_;
+  std::unique_ptr<CameraRenderer> renderer_;
   std::chrono::steady_clock::time_point start_;
 };
 
@@ -425,6 +527,10 @@ PYBIND11_MODULE(_uavsim, m) {
       .def("towers", &Simulation::Towers, "The towers now: a dict of numpy arrays, one row a tower")
       .def("state", &Simulation::State, "The scheduler's state for the epoch under way (docs/scheduler.md)")
       .def("summary", &Simulation::Summary, "summary.json of the run so far")
+      .def("render", &Simulation::Render, py::arg("uav"), py::arg("width") = py::none(), py::arg("height") = py::none(),
+           py::arg("outputs") = std::vector<std::string>{"rgb"}, py::arg("camera") = py::none(),
+           "UAV uav's camera now, as the run's dataset draws it: (H, W, 3) uint8 rgb, (H, W) float32 depth [m], "
+           "(H, W) uint8 segmentation; one output its array, several a dict")
       .def("write", &Simulation::Write, py::arg("out_dir"), py::arg("dump_states") = false,
            "Writes the run folder of the run so far, as `uavsim run` writes it");
   using uavsim::python::EnvCore;

@@ -197,6 +197,24 @@ SceneSpec BuildScene(const DatasetRequest& r, const SceneBuilder& builder,
 
 }  // namespace
 
+SceneSpec ContentScene(const DatasetRequest& request, const SceneBuilder& builder, int epoch) {
+  return BuildScene(request, builder, request.region_history.at(static_cast<size_t>(epoch)),
+                    RunLayoutSeed(request.seed), RunEventSeed(request.seed, epoch));
+}
+
+void DrawCarried(RenderBackend& backend, const sensors::Camera& camera, const Eigen::Vector3d& p_W,
+                 const Eigen::Quaterniond& q_WB, double t_s, std::vector<UavPose> uavs, double hour,
+                 const Channels& channels, Frame* frame) {
+  CameraView view;
+  view.spec = SpecOf(camera);
+  view.pose = GimbalCameraPose(p_W, q_WB, view.spec.gimbal_pitch_rad, view.spec.gimbal_yaw_rad);
+  SceneSnapshot snap;
+  snap.t_s = t_s;
+  snap.uavs = std::move(uavs);
+  snap.atmosphere.hour = hour;
+  backend.Render(snap, view, channels, frame);
+}
+
 std::vector<UavPose> FleetAt(const FleetTrack& track, double t_s, int except_uav) {
   std::vector<UavPose> poses;
   for (int id = 0; id < static_cast<int>(track.uavs.size()); ++id) {
@@ -292,14 +310,12 @@ DatasetWriter::Drawn DatasetWriter::Draw(int camera, const Eigen::Vector3d& p, c
   d.view.spec = specs_[static_cast<size_t>(camera)];
   d.view.pose = GimbalCameraPose(p, q, d.view.spec.gimbal_pitch_rad, d.view.spec.gimbal_yaw_rad);
   d.snap.t_s = t_s;
-  d.snap.uavs = std::move(uavs);
-  d.snap.atmosphere.hour = r_.hour;
   // The segmentation labels every frame; depth is read only for a camera that records it.
-  const bool depth = r_.cameras[static_cast<size_t>(camera)].Records(Channel::kDepth);
-  backend_.Render(d.snap, d.view,
-                  depth ? Channels{Channel::kRgb, Channel::kDepth, Channel::kSegmentation}
-                        : Channels{Channel::kRgb, Channel::kSegmentation},
-                  &frame_);
+  const sensors::Camera& carried = r_.cameras[static_cast<size_t>(camera)];
+  DrawCarried(backend_, carried, p, q, t_s, std::move(uavs), r_.hour,
+              carried.Records(Channel::kDepth) ? Channels{Channel::kRgb, Channel::kDepth, Channel::kSegmentation}
+                                               : Channels{Channel::kRgb, Channel::kSegmentation},
+              &frame_);
   d.counts = Count(frame_.segmentation);
   d.label = LabelOfCounts(d.counts, static_cast<long>(d.view.spec.width) * d.view.spec.height);
   return d;
@@ -357,7 +373,7 @@ void DatasetWriter::WriteContentFrames() {
                                   " has no region on the map");
     const int e = EpochOf(c);
     if (e != scene_epoch) {  // captures are sorted by epoch: one scene per epoch
-      backend_.SetScene(BuildScene(r_, builder_, r_.region_history[e], layout_seed_, RunEventSeed(r_.seed, e)));
+      backend_.SetScene(ContentScene(r_, builder_, e));
       scene_epoch = e;
     }
     WriteCapture(c);

@@ -10,6 +10,7 @@ import tempfile
 import unittest
 
 import numpy as np
+from PIL import Image
 
 import uavsim
 
@@ -149,6 +150,47 @@ class WriteTest(unittest.TestCase):
                     self.assertEqual(got, expected, name)
             with self.assertRaises(RuntimeError):
                 sim.write(os.path.join(program, "summary.json", "inside-a-file"))
+
+
+class RenderTest(unittest.TestCase):
+    def test_a_frame_rendered_now_is_the_datasets_frame_of_that_capture(self):
+        flown = uavsim.Simulation()
+        ticks = 0
+        while not flown.uavs()["buffer_frames"].any():  # the first capture, on a UAV's arrival
+            flown.step()
+            ticks += 1
+        uav = int(np.argmax(flown.uavs()["buffer_frames"]))
+        # The capture took the pose the UAV had as that step began: a twin stops one step short.
+        twin = uavsim.Simulation()
+        twin.step(ticks - 1)
+        frame = twin.render(uav)
+        self.assertEqual((frame.shape, frame.dtype), ((224, 224, 3), np.uint8))
+        images = twin.render(uav, width=64, height=48, outputs=("rgb", "depth", "segmentation"))
+        self.assertEqual(images["rgb"].shape, (48, 64, 3))
+        self.assertEqual((images["depth"].shape, images["depth"].dtype), ((48, 64), np.float32))
+        self.assertEqual((images["segmentation"].shape, images["segmentation"].dtype), ((48, 64), np.uint8))
+        with tempfile.TemporaryDirectory() as out:
+            flown.write(out)
+            subprocess.run([BIN, "render", out, "--test-frames", "0", "--quiet"], check=True)
+            with open(os.path.join(out, "dataset", "manifest.jsonl")) as f:
+                entries = [json.loads(line) for line in f]
+            first = min((e for e in entries if e["uav"] == uav and e["file"].endswith("_f0.png")),
+                        key=lambda e: e["t_s"])
+            self.assertAlmostEqual(first["t_s"], twin.time_s, places=9)
+            dataset = np.asarray(Image.open(os.path.join(out, "dataset", first["file"])).convert("RGB"))
+        np.testing.assert_array_equal(frame, dataset)
+
+    def test_bad_render_requests_name_what_is_allowed(self):
+        sim = uavsim.Simulation()
+        for kwargs, message in (({"uav": 10}, "0 to 9"), ({"uav": 0, "outputs": ("thermal",)}, "rgb, depth"),
+                                ({"uav": 0, "width": 4}, "8 to 4096"), ({"uav": 0, "camera": "rear"}, "nadir")):
+            with self.assertRaises(ValueError) as bad:
+                sim.render(**kwargs)
+            self.assertIn(message, str(bad.exception), kwargs)
+        blind = uavsim.Simulation(overrides={"sensors": [{"name": "nadir", "uavs": [1]}]})
+        with self.assertRaises(ValueError) as none:
+            blind.render(0)
+        self.assertIn("carries no camera", str(none.exception))
 
 
 class PythonPolicyTest(unittest.TestCase):

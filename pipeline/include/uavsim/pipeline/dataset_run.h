@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "uavsim/engine/scenario.h"
 #include "uavsim/render/dataset.h"
 
 namespace uavsim::pipeline {
@@ -20,6 +21,10 @@ struct DatasetOptions {
   std::filesystem::path out_dir;     ///< where dataset/ goes; empty: the run folder
   std::vector<render::DatasetFormat> formats = {render::DatasetFormat::kImageFolder};
 };
+
+/// What a dataset of `scenario` draws with before any capture: its map, towers, epoch length,
+/// seed and cameras ([[sensors]]).
+render::DatasetRequest DatasetRequestOf(const engine::Scenario& scenario);
 
 /// Renders the dataset of the run in `run_dir` (scenario.toml, contents.csv, events.csv,
 /// telemetry.csv). Throws records::RunFolderError naming a file missing or malformed.

@@ -87,6 +87,16 @@ struct DatasetSummary {
 std::uint64_t RunLayoutSeed(std::uint64_t run_seed);
 std::uint64_t RunEventSeed(std::uint64_t run_seed, int epoch);
 
+/// The scene the dataset draws the content frames of 0-based epoch `epoch` in: the run's town and
+/// that epoch's regions, fires and smoke (RunLayoutSeed, RunEventSeed of the request's seed).
+SceneSpec ContentScene(const DatasetRequest& request, const SceneBuilder& builder, int epoch);
+
+/// Draws `camera` carried by a UAV at (p_W, q_WB) at `t_s`, with `uavs` in view, as the dataset
+/// draws a content frame (its gimbal, the light of `hour`), the `channels` asked into `frame`.
+void DrawCarried(RenderBackend& backend, const sensors::Camera& camera, const Eigen::Vector3d& p_W,
+                 const Eigen::Quaterniond& q_WB, double t_s, std::vector<UavPose> uavs, double hour,
+                 const Channels& channels, Frame* frame);
+
 /// Writes the dataset. The backend's scene is replaced. A previous `dataset/` is replaced as a
 /// whole once the new one is complete (it is written to `dataset.partial/` first). Throws
 /// std::invalid_argument on a request that does not fit the map, std::runtime_error if a file
