@@ -344,25 +344,40 @@ void AddPythonBench(CLI::App& bench) {
   auto options = std::make_shared<uavsim::bench::PythonBenchOptions>();
   CLI::App* bench_python = bench.add_subcommand(
       "python", "The paper scenario stepped from the Python module against the same flight in the program");
-  bench_python->add_flag("--json", *json, "Print one JSON object: cli_s, python_s, ratio, simulated_s, repeats");
+  bench_python->add_flag("--json", *json,
+                         "Print one JSON object: cli_s, python_s, ratio, simulated_s, repeats, vec_envs, "
+                         "vec_fast_epochs_per_s, vec_physical_epochs_per_s, vec_fast_ratio");
   bench_python->add_option("--seconds", options->seconds, "Simulated seconds of each flight")
       ->check(CLI::Range(60.0, 6000.0))
       ->capture_default_str();
   bench_python->add_option("--repeats", options->repeats, "Timed flights of each (medians are reported)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  bench_python->add_option("--vec-envs", options->vec_envs, "Environments of the SchedulingVecEnv timed")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  bench_python->add_option("--vec-seconds", options->vec_seconds, "Wall time each of its modes is stepped [s]")
+      ->check(CLI::Range(0.1, 600.0))
+      ->capture_default_str();
   bench_python->callback([json, options] {
     if (!*json) std::fprintf(stderr, "bench python: %d flights of %.0f s each way...\n", options->repeats, options->seconds);
     const uavsim::bench::PythonBenchResult r = uavsim::bench::RunPythonBench(*options);
     if (*json) {
-      std::printf("{\"cli_s\": %.6f, \"python_s\": %.6f, \"ratio\": %.6f, \"simulated_s\": %.1f, \"repeats\": %d}\n",
-                  r.cli_s, r.python_s, r.ratio, r.simulated_s, r.repeats);
+      std::printf("{\"cli_s\": %.6f, \"python_s\": %.6f, \"ratio\": %.6f, \"simulated_s\": %.1f, \"repeats\": %d, "
+                  "\"vec_envs\": %d, \"vec_fast_epochs_per_s\": %.1f, \"vec_physical_epochs_per_s\": %.3f, "
+                  "\"vec_fast_ratio\": %.1f}\n",
+                  r.cli_s, r.python_s, r.ratio, r.simulated_s, r.repeats, r.vec_envs, r.vec_fast_epochs_per_s,
+                  r.vec_physical_epochs_per_s, r.vec_fast_epochs_per_s / r.vec_physical_epochs_per_s);
       return;
     }
     std::printf("python benchmark: %.0f s of the paper scenario, medians of %d flights\n", r.simulated_s, r.repeats);
     std::printf("  uavsim run --no-render  %8.3f s\n", r.cli_s);
     std::printf("  Python run_until        %8.3f s   (module from %s)\n", r.python_s, r.module_dir.c_str());
     std::printf("  ratio                   %8.3f\n", r.ratio);
+    std::printf("SchedulingVecEnv(%d) of the paper, epochs a second summed over its environments\n", r.vec_envs);
+    std::printf("  fast=True               %8.1f\n", r.vec_fast_epochs_per_s);
+    std::printf("  physical                %8.3f\n", r.vec_physical_epochs_per_s);
+    std::printf("  ratio                   %8.1f\n", r.vec_fast_epochs_per_s / r.vec_physical_epochs_per_s);
   });
 }
 

@@ -740,13 +740,18 @@ TEST_F(CliTest, ExportReadsARunFolderBackAsTheReportsRead) {
 }
 
 TEST_F(CliTest, BenchPythonTimesBothFlightsAndTheirRatio) {
-  const Result r = Uavsim({"bench", "python", "--seconds", "60", "--repeats", "1", "--json"});
+  const Result r = Uavsim({"bench", "python", "--seconds", "60", "--repeats", "1", "--vec-envs", "2", "--vec-seconds",
+                           "0.1", "--json"});
   ASSERT_EQ(r.status, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
   EXPECT_EQ(j.at("simulated_s").get<double>(), 60.0);
   EXPECT_GT(j.at("cli_s").get<double>(), 0.0);
   EXPECT_GT(j.at("python_s").get<double>(), 0.0);
   EXPECT_NEAR(j.at("ratio").get<double>(), j.at("python_s").get<double>() / j.at("cli_s").get<double>(), 1e-3);
+  EXPECT_EQ(j.at("vec_envs").get<int>(), 2);
+  // An epoch predicted is microseconds, an epoch flown a tenth of a second at least.
+  EXPECT_GT(j.at("vec_fast_epochs_per_s").get<double>(), 10.0 * j.at("vec_physical_epochs_per_s").get<double>());
+  EXPECT_GT(j.at("vec_physical_epochs_per_s").get<double>(), 0.0);
 }
 
 TEST_F(CliTest, VersionSaysWhereTheDataIs) {
