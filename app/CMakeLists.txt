@@ -10,8 +10,9 @@ add_executable(uavsim
   run_command.cpp
   scenario_command.cpp
   schedule_command.cpp
+  sweep_command.cpp
   train_command.cpp)
 set_target_properties(uavsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(uavsim PRIVATE UAVSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(uavsim PRIVATE uavsim::pipeline uavsim::bench CLI11::CLI11 nlohmann_json::nlohmann_json uavsim_options)
+target_link_libraries(uavsim PRIVATE uavsim::pipeline uavsim::sweep uavsim::bench CLI11::CLI11 nlohmann_json::nlohmann_json uavsim_options)
 install(TARGETS uavsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,5 +17,6 @@ void AddTrainCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddPoliciesCommand(CLI::App& app);
 void AddExportCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
 
 }  // namespace uavsim::app

@@ -21,7 +21,7 @@ constexpr AddCommand kCommands[] = {
     uavsim::app::AddRunCommand,   uavsim::app::AddScenarioCommand, uavsim::app::AddRenderCommand,
     uavsim::app::AddPowerCommand, uavsim::app::AddScheduleCommand, uavsim::app::AddBenchCommand,
     uavsim::app::AddTrainCommand, uavsim::app::AddCompareCommand,  uavsim::app::AddPoliciesCommand,
-    uavsim::app::AddExportCommand,
+    uavsim::app::AddExportCommand, uavsim::app::AddSweepCommand,
 };
 
 }  // namespace

@@ -35,6 +35,11 @@ uavsim_add_test(engine_test
   LIBS uavsim::core nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
 
+uavsim_add_test(sweep_test
+  SOURCES sweep/sweep_test.cpp
+  LIBS uavsim::sweep)
+add_dependencies(sweep_test uavsim)  # its sweeps are flown by the program (UAVSIM_BIN)
+
 uavsim_add_test(pipeline_test
   SOURCES pipeline/run_video_test.cpp
   LIBS uavsim::pipeline PkgConfig::LIBAV)  # support/video.h decodes
