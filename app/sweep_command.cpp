@@ -29,19 +29,21 @@ void Sweep(const SweepArgs& a) {
   options.out_dir = a.out.empty() ? std::filesystem::path("runs") / ("sweep-" + spec.name) : std::filesystem::path(a.out);
   options.jobs = a.jobs;
   const std::size_t points = sweep::Points(spec).size();
-  if (!a.quiet) {
+  const bool speaks = !a.quiet && sweep::LauncherRank() == 0;  // under MPI, rank 0 alone
+  if (speaks) {
     std::fprintf(stderr, "sweep %s: %zu runs (%zu policies x %zu seeds x %zu grid points) into %s\n", spec.name.c_str(),
                  points, spec.policies.size(), spec.seeds.size(),
                  points / (spec.policies.size() * spec.seeds.size()), options.out_dir.c_str());
   }
-  const bool terminal = !a.quiet && isatty(STDERR_FILENO);
+  const bool terminal = speaks && isatty(STDERR_FILENO);
   const sweep::SweepResult result = sweep::RunSweep(spec, options, [&](const sweep::SweepProgress& p) {
-    if (a.quiet) return;
+    if (!speaks) return;
     char to_go[32] = "?";
     if (p.to_go_s >= 0.0) std::snprintf(to_go, sizeof to_go, "%.0f s", p.to_go_s);
     std::fprintf(stderr, "%s  %d done, %d running, %d failed, %d left; %.0f s so far, about %s to go%s",
                  terminal ? "\r" : "", p.done, p.running, p.failed, p.left, p.elapsed_s, to_go, terminal ? "   " : "\n");
   });
+  if (!result.primary) return;  // an MPI rank's: rank 0 reports
   int failed = 0;
   for (const sweep::PointResult& r : result.results) failed += r.status == sweep::PointResult::Status::kFailed;
   if (!a.quiet) {

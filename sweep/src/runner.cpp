@@ -16,6 +16,7 @@
 #include "uavsim/engine/atomic_file.h"
 #include "uavsim/engine/data_dir.h"
 #include "uavsim/records/run_folder.h"
+#include "runner.h"
 #include "uavsim/sweep/sweep.h"
 
 extern char** environ;
@@ -24,7 +25,6 @@ namespace uavsim::sweep {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 /// summary.json's fields that differ between two runs of one point: the wall clock's.
 constexpr const char* kWallClockFields[] = {"wall_time_s", "realtime_factor"};
@@ -57,169 +57,6 @@ std::string FailureOf(const fs::path& log, int status) {
   return last.empty() ? "exit status " + std::to_string(WEXITSTATUS(status)) : last;
 }
 
-/// A point's work: its run, then its training when the sweep trains.
-struct Job {
-  std::size_t point = 0;
-  int stage = 0;  ///< 0 the run, 1 the training
-  Clock::time_point started;
-};
-
-class Runner {
- public:
-  Runner(const SweepSpec& spec, const SweepOptions& options, const std::function<void(const SweepProgress&)>& progress)
-      : spec_(spec),
-        options_(options),
-        progress_(progress),
-        program_(options.program.empty() ? engine::RunningProgram() : options.program),
-        jobs_(options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))),
-        points_(Points(spec)),
-        results_(points_.size()) {}
-
-  SweepResult Run() {
-    const Clock::time_point start = Clock::now();
-    fs::create_directories(options_.out_dir / "runs");
-    engine::WriteTextAtomically(options_.out_dir / "sweep.toml", ResolvedSweepToml(spec_));
-    Report(start);
-    while (next_ < points_.size() || !running_.empty()) {
-      while (static_cast<int>(running_.size()) < jobs_ && next_ < points_.size()) Start(next_++);
-      if (running_.empty()) continue;
-      int status = 0;
-      const pid_t pid = waitpid(-1, &status, 0);
-      const auto job = running_.find(pid);
-      if (job == running_.end()) continue;
-      const Job ended = job->second;
-      running_.erase(job);
-      Ended(ended, status);
-      Report(start);
-    }
-    engine::WriteTextAtomically(options_.out_dir / "results.csv", ResultsCsv(spec_, points_, results_, options_.out_dir));
-    std::string timings = "point,status,wall_s\n";
-    for (std::size_t k = 0; k < points_.size(); ++k) {
-      static constexpr const char* kStatus[] = {"ran", "skipped", "failed"};
-      std::ostringstream row;
-      row << points_[k].id << "," << kStatus[static_cast<int>(results_[k].status)] << "," << results_[k].wall_s << "\n";
-      timings += row.str();
-    }
-    engine::WriteTextAtomically(options_.out_dir / "timings.csv", timings);
-    return {points_, results_, std::chrono::duration<double>(Clock::now() - start).count()};
-  }
-
- private:
-  fs::path RunDir(std::size_t k) const { return options_.out_dir / "runs" / points_[k].id; }
-  fs::path Log(std::size_t k) const { return options_.out_dir / "logs" / (points_[k].id + ".txt"); }
-
-  /// Whether the run folder holds the point's finished run: its resolved scenario to the byte.
-  bool Finished(std::size_t k, const std::string& resolved) const {
-    const fs::path dir = RunDir(k);
-    std::error_code error;
-    if (!fs::is_regular_file(dir / records::kSummaryJson, error)) return false;
-    if (spec_.train && !fs::is_regular_file(dir / "training.json", error)) return false;
-    if (spec_.render && !fs::is_regular_file(dir / records::kDatasetDir / records::kManifestJsonl, error)) return false;
-    return ReadText(dir / records::kScenarioToml) == resolved;
-  }
-
-  void Start(std::size_t k) {
-    std::string resolved;
-    try {
-      resolved = engine::LoadScenarioArgument(spec_.scenario, points_[k].overrides).resolved_toml;
-    } catch (const engine::ScenarioError& e) {
-      results_[k] = {PointResult::Status::kFailed, e.what(), 0.0};
-      return;
-    }
-    if (Finished(k, resolved)) {
-      results_[k] = {PointResult::Status::kSkipped, "", 0.0};
-      return;
-    }
-    fs::remove_all(RunDir(k));  // what an interrupted or older run left
-    Spawn({k, 0, Clock::now()});
-  }
-
-  std::vector<std::string> Arguments(const Job& job) const {
-    const fs::path dir = RunDir(job.point);
-    if (job.stage == 1) return {program_.string(), "train", dir.string(), "--threads", "1", "--quiet"};
-    std::vector<std::string> args = {program_.string(), "run", spec_.scenario, "--out", dir.string(), "--no-report",
-                                     "--quiet"};
-    if (!spec_.render) args.push_back("--no-render");
-    if (spec_.duration_s) {
-      std::ostringstream d;
-      d.precision(17);
-      d << *spec_.duration_s;
-      args.insert(args.end(), {"--duration", d.str()});
-    }
-    for (const engine::ScenarioOverride& o : points_[job.point].overrides) {
-      args.insert(args.end(), {"--set", o.key + "=" + o.value});
-    }
-    return args;
-  }
-
-  void Spawn(const Job& job) {
-    fs::create_directories(Log(job.point).parent_path());
-    std::vector<std::string> args = Arguments(job);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const std::string log = Log(job.point).string();
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | (job.stage == 0 ? O_TRUNC : O_APPEND), 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    pid_t pid = 0;
-    const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (spawned != 0) {
-      results_[job.point] = {PointResult::Status::kFailed, "cannot start " + args[0] + " (" + std::strerror(spawned) + ")", 0.0};
-      return;
-    }
-    running_[pid] = job;
-  }
-
-  void Ended(const Job& job, int status) {
-    PointResult& result = results_[job.point];
-    result.wall_s += std::chrono::duration<double>(Clock::now() - job.started).count();
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      result.status = PointResult::Status::kFailed;
-      result.error = (job.stage == 1 ? "training: " : "") + FailureOf(Log(job.point), status);
-      return;
-    }
-    if (job.stage == 0 && spec_.train) {
-      Spawn({job.point, 1, Clock::now()});
-      return;
-    }
-    result.status = PointResult::Status::kDone;
-    std::error_code error;
-    fs::remove(Log(job.point), error);
-    ran_s_ += result.wall_s;
-    ++ran_;
-  }
-
-  void Report(Clock::time_point start) const {
-    if (!progress_) return;
-    SweepProgress p;
-    for (std::size_t k = 0; k < next_; ++k) {
-      const bool running = std::any_of(running_.begin(), running_.end(), [&](const auto& j) { return j.second.point == k; });
-      if (running) ++p.running;
-      else if (results_[k].status == PointResult::Status::kFailed) ++p.failed;
-      else ++p.done;
-    }
-    p.left = static_cast<int>(points_.size() - next_);
-    p.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
-    if (ran_ > 0) p.to_go_s = ran_s_ / ran_ * (p.left + p.running) / jobs_;
-    progress_(p);
-  }
-
-  const SweepSpec& spec_;
-  const SweepOptions& options_;
-  const std::function<void(const SweepProgress&)>& progress_;
-  const fs::path program_;
-  const int jobs_;
-  std::vector<SweepPoint> points_;
-  std::vector<PointResult> results_;
-  std::map<pid_t, Job> running_;
-  std::size_t next_ = 0;
-  double ran_s_ = 0.0;
-  int ran_ = 0;
-};
-
 /// The scalars of a JSON object, in its order, but those named in `skip`.
 std::vector<std::pair<std::string, std::string>> Scalars(const nlohmann::ordered_json& object,
                                                          const std::vector<std::string>& skip) {
@@ -233,9 +70,186 @@ std::vector<std::pair<std::string, std::string>> Scalars(const nlohmann::ordered
 
 }  // namespace
 
+Runner::Runner(const SweepSpec& spec, const SweepOptions& options,
+               const std::function<void(const SweepProgress&)>& progress)
+    : spec_(spec),
+      options_(options),
+      progress_(progress),
+      program_(options.program.empty() ? engine::RunningProgram() : options.program),
+      jobs_(options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))),
+      points_(Points(spec)),
+      results_(points_.size()),
+      ended_(points_.size(), false) {}
+
+fs::path Runner::RunDir(std::size_t k) const { return options_.out_dir / "runs" / points_[k].id; }
+fs::path Runner::Log(std::size_t k) const { return options_.out_dir / "logs" / (points_[k].id + ".txt"); }
+
+void Runner::Begin() {
+  fs::create_directories(options_.out_dir / "runs");
+  engine::WriteTextAtomically(options_.out_dir / "sweep.toml", ResolvedSweepToml(spec_));
+}
+
+bool Runner::Finished(std::size_t k, const std::string& resolved) const {
+  const fs::path dir = RunDir(k);
+  std::error_code error;
+  if (!fs::is_regular_file(dir / records::kSummaryJson, error)) return false;
+  if (spec_.train && !fs::is_regular_file(dir / "training.json", error)) return false;
+  if (spec_.render && !fs::is_regular_file(dir / records::kDatasetDir / records::kManifestJsonl, error)) return false;
+  return ReadText(dir / records::kScenarioToml) == resolved;
+}
+
+bool Runner::Prepare(std::size_t k) {
+  std::string resolved;
+  try {
+    resolved = engine::LoadScenarioArgument(spec_.scenario, points_[k].overrides).resolved_toml;
+  } catch (const engine::ScenarioError& e) {
+    Record(k, {PointResult::Status::kFailed, e.what(), 0.0});
+    return false;
+  }
+  if (Finished(k, resolved)) {
+    Record(k, {PointResult::Status::kSkipped, "", 0.0});
+    return false;
+  }
+  fs::remove_all(RunDir(k));  // what an interrupted or older run left
+  return true;
+}
+
+std::vector<std::string> Runner::Arguments(const Job& job) const {
+  const fs::path dir = RunDir(job.point);
+  if (job.stage == 1) return {program_.string(), "train", dir.string(), "--threads", "1", "--quiet"};
+  std::vector<std::string> args = {program_.string(), "run", spec_.scenario, "--out", dir.string(), "--no-report",
+                                   "--quiet"};
+  if (!spec_.render) args.push_back("--no-render");
+  if (spec_.duration_s) {
+    std::ostringstream d;
+    d.precision(17);
+    d << *spec_.duration_s;
+    args.insert(args.end(), {"--duration", d.str()});
+  }
+  for (const engine::ScenarioOverride& o : points_[job.point].overrides) {
+    args.insert(args.end(), {"--set", o.key + "=" + o.value});
+  }
+  return args;
+}
+
+void Runner::Launch(std::size_t k) { Spawn({k, 0, Clock::now()}); }
+
+void Runner::Spawn(const Job& job) {
+  fs::create_directories(Log(job.point).parent_path());
+  std::vector<std::string> args = Arguments(job);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log = Log(job.point).string();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | (job.stage == 0 ? O_TRUNC : O_APPEND), 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) {
+    Record(job.point, {PointResult::Status::kFailed, "cannot start " + args[0] + " (" + std::strerror(spawned) + ")", 0.0});
+    return;
+  }
+  running_[pid] = job;
+}
+
+long Runner::Reap(bool block) {
+  while (!running_.empty()) {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, block ? 0 : WNOHANG);
+    if (pid <= 0) return -1;
+    const auto job = running_.find(pid);
+    if (job == running_.end()) continue;  // not a run of ours
+    const Job ended = job->second;
+    running_.erase(job);
+    if (Ended(ended, status)) return static_cast<long>(ended.point);
+  }
+  return -1;
+}
+
+bool Runner::Ended(const Job& job, int status) {
+  PointResult result = results_[job.point];
+  result.wall_s += std::chrono::duration<double>(Clock::now() - job.started).count();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    result.status = PointResult::Status::kFailed;
+    result.error = (job.stage == 1 ? "training: " : "") + FailureOf(Log(job.point), status);
+    Record(job.point, result);
+    return true;
+  }
+  if (job.stage == 0 && spec_.train) {
+    results_[job.point].wall_s = result.wall_s;
+    Spawn({job.point, 1, Clock::now()});
+    return ended_[job.point];  // true only if the training could not start
+  }
+  result.status = PointResult::Status::kDone;
+  std::error_code error;
+  fs::remove(Log(job.point), error);
+  Record(job.point, result);
+  return true;
+}
+
+PointResult Runner::Fly(std::size_t k) {
+  Launch(k);
+  while (!ended_[k] && Reap(true) >= 0) {
+  }
+  return results_[k];
+}
+
+void Runner::Record(std::size_t k, const PointResult& result) {
+  results_[k] = result;
+  ended_[k] = true;
+  if (result.status == PointResult::Status::kDone) {
+    ran_s_ += result.wall_s;
+    ++ran_;
+  }
+}
+
+void Runner::Report(std::size_t handed) const {
+  if (!progress_) return;
+  SweepProgress p;
+  for (std::size_t k = 0; k < handed; ++k) {
+    if (!ended_[k]) ++p.running;
+    else if (results_[k].status == PointResult::Status::kFailed) ++p.failed;
+    else ++p.done;
+  }
+  p.left = static_cast<int>(points_.size() - handed);
+  p.elapsed_s = std::chrono::duration<double>(Clock::now() - start_).count();
+  const int lanes = std::max(1, std::max(jobs_, running() + remote_));
+  if (ran_ > 0) p.to_go_s = ran_s_ / ran_ * (p.left + p.running) / lanes;
+  progress_(p);
+}
+
+SweepResult Runner::Finish() const {
+  engine::WriteTextAtomically(options_.out_dir / "results.csv", ResultsCsv(spec_, points_, results_, options_.out_dir));
+  std::string timings = "point,status,wall_s\n";
+  for (std::size_t k = 0; k < points_.size(); ++k) {
+    static constexpr const char* kStatus[] = {"ran", "skipped", "failed"};
+    std::ostringstream row;
+    row << points_[k].id << "," << kStatus[static_cast<int>(results_[k].status)] << "," << results_[k].wall_s << "\n";
+    timings += row.str();
+  }
+  engine::WriteTextAtomically(options_.out_dir / "timings.csv", timings);
+  return {points_, results_, std::chrono::duration<double>(Clock::now() - start_).count()};
+}
+
 SweepResult RunSweep(const SweepSpec& spec, const SweepOptions& options,
                      const std::function<void(const SweepProgress&)>& progress) {
-  return Runner(spec, options, progress).Run();
+  if (UnderMpi()) return RunSweepUnderMpi(spec, options, progress);
+  Runner runner(spec, options, progress);
+  runner.Begin();
+  runner.Report(0);
+  std::size_t next = 0;
+  while (next < runner.size() || runner.running() > 0) {
+    while (runner.running() < runner.jobs() && next < runner.size()) {
+      const std::size_t k = next++;
+      if (runner.Prepare(k)) runner.Launch(k);
+    }
+    if (runner.Reap(true) >= 0) runner.Report(next);
+  }
+  runner.Report(next);
+  return runner.Finish();
 }
 
 std::string ResultsCsv(const SweepSpec& spec, const std::vector<SweepPoint>& points,

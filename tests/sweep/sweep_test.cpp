@@ -168,6 +168,32 @@ TEST_F(SweepTest, TheProgramRefusesABadFileWithStatus2BeforeAnyRun) {
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
+TEST_F(SweepTest, ThreeMpiRanksWriteWhatOneMachineWrites) {
+  ASSERT_FALSE(Program().empty()) << "UAVSIM_BIN must name the uavsim program";
+  const fs::path file = Write("s.toml", kSmall);
+  const SweepResult local = RunSweep(LoadSweepFile(file), {dir_ / "local", 2, Program()});
+  ASSERT_TRUE(local.primary);
+  // --oversubscribe: three ranks on this machine's two cores; as root in CI's containers.
+  const std::string command = "mpirun --allow-run-as-root --oversubscribe -np 3 " + Program().string() + " sweep " +
+                              file.string() + " --out " + (dir_ / "mpi").string() + " > " + (dir_ / "log").string() +
+                              " 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadFile(dir_ / "log");
+  for (const char* name : {"results.csv", "sweep.toml"}) {
+    EXPECT_EQ(ReadFile(dir_ / "mpi" / name), ReadFile(dir_ / "local" / name)) << name;
+  }
+  for (const SweepPoint& p : local.points) {
+    EXPECT_EQ(ReadFile(dir_ / "mpi" / "runs" / p.id / "telemetry.csv"),
+              ReadFile(dir_ / "local" / "runs" / p.id / "telemetry.csv")) << p.id;
+  }
+  // What the sweep says it prints once, by rank 0.
+  const std::string log = ReadFile(dir_ / "log");
+  for (const char* line : {"sweep small: 8 runs (", "sweep small: 8 runs, 0 failed"}) {
+    ASSERT_NE(log.find(line), std::string::npos) << log;
+    EXPECT_EQ(log.find(line), log.rfind(line)) << log;
+  }
+}
+
 /// Starts `uavsim sweep FILE --out OUT --jobs 2 --quiet` in a process group of its own.
 pid_t StartSweep(const fs::path& file, const fs::path& out) {
   const pid_t pid = fork();

@@ -107,9 +107,11 @@ struct SweepResult {
   std::vector<SweepPoint> points;
   std::vector<PointResult> results;  ///< one a point
   double wall_s = 0.0;
+  /// Whether this process wrote the results: false on an MPI job's ranks other than 0.
+  bool primary = true;
 };
 
-/// Runs every point not finished before into out_dir/runs/<id>/ (a run folder is finished when
+/// Runs every point not finished before into out_dir/runs/<id>/ (under MPI: RunSweepUnderMpi) (a run folder is finished when
 /// its summary.json is there, and training.json when trained, and its scenario.toml is the
 /// point's resolved scenario to the byte), up to `jobs` at once, each by the program in a process
 /// of its own; a point that fails (its scenario refused, its run's exit status) is recorded and
@@ -117,6 +119,19 @@ struct SweepResult {
 /// (the wall times), and each failed run's messages to out_dir/logs/<id>.txt.
 SweepResult RunSweep(const SweepSpec& spec, const SweepOptions& options,
                      const std::function<void(const SweepProgress&)>& progress = {});
+
+/// Whether this process is a rank of an MPI job (started by Open MPI's mpirun, or Slurm's srun
+/// with PMIx): RunSweep then shares the points out over the ranks.
+bool UnderMpi();
+/// This process's rank as the MPI launcher tells it, before MPI starts; 0 outside MPI.
+int LauncherRank();
+
+/// RunSweep under MPI: rank 0 checks each point and hands it to the next rank that asks, itself
+/// included, one run at a time a rank, and writes the files once every point is back; the run
+/// folders are written by the ranks' runs into out_dir, which every rank must see. The results
+/// are those of a sweep on one machine, to the byte.
+SweepResult RunSweepUnderMpi(const SweepSpec& spec, const SweepOptions& options,
+                             const std::function<void(const SweepProgress&)>& progress);
 
 /// results.csv of `points` as their run folders under `out_dir` stand: one row a point, its id,
 /// policy, seed, grid values, status and error, then every scalar of summary.json but the
