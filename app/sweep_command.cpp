@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "uavsim/pipeline/compare.h"
 #include "uavsim/sweep/sweep.h"
 
 namespace uavsim::app {
@@ -16,6 +17,7 @@ struct SweepArgs {
   std::string out;
   int jobs = 0;
   bool quiet = false;
+  bool no_report = false;
 };
 
 void Sweep(const SweepArgs& a) {
@@ -46,10 +48,13 @@ void Sweep(const SweepArgs& a) {
   if (!result.primary) return;  // an MPI rank's: rank 0 reports
   int failed = 0;
   for (const sweep::PointResult& r : result.results) failed += r.status == sweep::PointResult::Status::kFailed;
+  const bool reported = !a.no_report && failed < static_cast<int>(result.points.size());
+  if (reported) pipeline::WriteSweepReport(options.out_dir);
   if (!a.quiet) {
     std::fprintf(stderr, "%s", terminal ? "\n" : "");
-    std::printf("sweep %s: %zu runs, %d failed, %.1f s; %s\n", spec.name.c_str(), result.points.size(), failed,
-                result.wall_s, (options.out_dir / "results.csv").c_str());
+    std::printf("sweep %s: %zu runs, %d failed, %.1f s; %s%s\n", spec.name.c_str(), result.points.size(), failed,
+                result.wall_s, (options.out_dir / "results.csv").c_str(),
+                reported ? (", " + (options.out_dir / "report.html").string()).c_str() : "");
     for (std::size_t k = 0; k < result.points.size(); ++k) {
       if (result.results[k].status == sweep::PointResult::Status::kFailed) {
         std::printf("  failed %s: %s\n", result.points[k].id.c_str(), result.results[k].error.c_str());
@@ -70,6 +75,8 @@ void AddSweepCommand(CLI::App& app) {
                                       "skips the runs it finished");
   cmd->add_option("--jobs", args->jobs, "Runs at once (default: the machine's cores)")->check(CLI::Range(1, 1024));
   cmd->add_flag("--quiet", args->quiet, "Print nothing but errors");
+  cmd->add_flag("--no-report", args->no_report,
+                "Skip report.html and statistics.csv (each figure's mean and 95 % interval over the seeds)");
   cmd->callback([args] { Sweep(*args); });
 }
 

@@ -81,6 +81,8 @@ std::string RunPoliciesJson() {
 
 void WriteRunReport(const fs::path& run_dir) { RunReportScript({run_dir.string()}); }
 
+void WriteSweepReport(const fs::path& sweep_dir) { RunReportScript({"--sweep", sweep_dir.string()}); }
+
 CompareResult RunComparison(const CompareRequest& request, const CompareProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
   // Every scenario is loaded before anything runs, so a bad policy or key costs no simulation.

@@ -6,6 +6,7 @@ Run with Debian's python3, which has python3-matplotlib:
 UAVSIM_REPORT names the script (ctest sets it); by default the one in this checkout.
 """
 import base64
+import csv
 import importlib.machinery
 import importlib.util
 import json
@@ -588,6 +589,74 @@ class ComparisonTest(ReportTestCase):
         first = self.snapshot(self.true_case[0])
         self.assert_ok(self.report("--compare", out))
         self.assertEqual(self.snapshot(out), first)
+
+
+def make_sweep(out_dir, objectives):
+    """A sweep folder as `uavsim sweep` writes it, shrunk: objectives[(grid value, policy)] is the
+    time-average objective of each seed's run, in seed order; grid key fleet.cruise_speed_mps."""
+    rows, header = [], ("point,policy,seed,fleet.cruise_speed_mps,status,error,uavs_alive,"
+                        "time_average_objective,mean_soc")
+    grid_values = sorted({g for g, _ in objectives}, key=float)
+    policies = list(dict.fromkeys(p for _, p in objectives))
+    for g, speed in enumerate(grid_values):
+        for policy in policies:
+            for seed, objective in enumerate(objectives[(speed, policy)], start=1):
+                point = f"g{g}-{policy}-s{seed}"
+                make_run(os.path.join(out_dir, "runs", point), policy, seed, mean_soc=0.5 + 0.1 * seed,
+                         frames=[10, 20])
+                rows.append(f"{point},{policy},{seed},{speed},ok,,2,{objective},{0.5 + 0.1 * seed}")
+    with open(os.path.join(out_dir, "results.csv"), "w") as f:
+        f.write(header + "\n" + "\n".join(rows) + "\n")
+    with open(os.path.join(out_dir, "sweep.toml"), "w") as f:
+        f.write("[sweep]\nname = 'tiny'\nscenario = 'paper'\n"
+                f"policies = [{', '.join(repr(p) for p in policies)}]\nseeds = [1, 2, 3]\n"
+                f"\n[sweep.grid]\n\"fleet.cruise_speed_mps\" = [{', '.join(grid_values)}]\n")
+
+
+class SweepReportTest(ReportTestCase):
+    # Student's t for a two-sided 95 % interval, from its table: 4.303 for 2 degrees of freedom,
+    # 12.706 for 1.
+    T2, T1 = 4.3027, 12.706
+
+    def test_intervals_are_students_over_the_seeds(self):
+        out = os.path.join(self.tmp, "sweep")
+        make_sweep(out, {("15.0", "proposed"): [0.5, 0.6, 0.7], ("15.0", "comp3"): [0.2, 0.2, 0.5],
+                         ("20.0", "proposed"): [0.6, 0.6, 0.6], ("20.0", "comp3"): [0.1, 0.4, 0.4]})
+        self.assert_ok(self.report("--sweep", out))
+        with open(os.path.join(out, "statistics.csv")) as f:
+            rows = {(r["grid_point"], r["policy"], r["figure"]): r for r in csv.DictReader(f)}
+        # mean 0.6, s = 0.1: half-width t s / sqrt(3)
+        cell = rows[("g0", "proposed", "time_average_objective")]
+        self.assertAlmostEqual(float(cell["mean"]), 0.6, places=12)
+        self.assertAlmostEqual(float(cell["ci95_half_width"]), self.T2 * 0.1 / 3 ** 0.5, places=4)
+        self.assertEqual(cell["n"], "3")
+        self.assertEqual(cell["fleet.cruise_speed_mps"], "15.0")
+        # mean 0.3, s = sqrt(0.03) = 0.17321
+        cell = rows[("g0", "comp3", "time_average_objective")]
+        self.assertAlmostEqual(float(cell["ci95_half_width"]), self.T2 * 0.03 ** 0.5 / 3 ** 0.5, places=4)
+        self.assertAlmostEqual(float(rows[("g1", "proposed", "time_average_objective")]["ci95_half_width"]), 0.0)
+        self.assertAlmostEqual(float(rows[("g1", "proposed", "mean_soc")]["mean"]), 0.7, places=12)
+        with open(os.path.join(out, "report.html")) as f:
+            page = f.read()
+        self.assertIn("0.6 ± 0.25", visible_text(page))
+        self.assert_plots(os.path.join(out, "plots"), ("figures", "energy_bands"))
+        self.assert_self_contained(os.path.join(out, "report.html"), os.path.join(out, "plots"), "plots")
+
+    def test_the_half_width_with_two_seeds_and_none_with_one(self):
+        report = load_report_module()
+        mean, half = report.mean_ci([1.0, 3.0])  # s = sqrt(2)
+        self.assertEqual(mean, 2.0)
+        self.assertAlmostEqual(half, self.T1 * 2 ** 0.5 / 2 ** 0.5, places=2)
+        mean, half = report.mean_ci([4.0])
+        self.assertEqual(mean, 4.0)
+        self.assertTrue(half != half)  # NaN: no interval from one seed
+
+    def test_a_folder_that_is_not_a_sweep_is_bad_input(self):
+        out = os.path.join(self.tmp, "empty")
+        os.makedirs(out)
+        r = self.report("--sweep", out)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("sweep.toml: no such file", r.stderr)
 
 
 class CheckFindingsTest(unittest.TestCase):

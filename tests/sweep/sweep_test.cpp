@@ -186,6 +186,10 @@ TEST_F(SweepTest, ThreeMpiRanksWriteWhatOneMachineWrites) {
     EXPECT_EQ(ReadFile(dir_ / "mpi" / "runs" / p.id / "telemetry.csv"),
               ReadFile(dir_ / "local" / "runs" / p.id / "telemetry.csv")) << p.id;
   }
+  // The report of the sweep, by rank 0: each figure's interval over the seeds (scripts/report).
+  EXPECT_NE(ReadFile(dir_ / "mpi" / "statistics.csv").find("g1,comp3,20.0,time_average_objective,2,"),
+            std::string::npos);
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "mpi" / "report.html"));
   // What the sweep says it prints once, by rank 0.
   const std::string log = ReadFile(dir_ / "log");
   for (const char* line : {"sweep small: 8 runs (", "sweep small: 8 runs, 0 failed"}) {

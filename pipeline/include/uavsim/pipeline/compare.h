@@ -59,5 +59,7 @@ std::string RunPoliciesJson();
 /// Writes `run_dir/report.html` for one run folder with scripts/report. Throws std::runtime_error
 /// with the script's exit status if it fails.
 void WriteRunReport(const std::filesystem::path& run_dir);
+/// scripts/report --sweep: `sweep_dir`/report.html and statistics.csv of a sweep's results.
+void WriteSweepReport(const std::filesystem::path& sweep_dir);
 
 }  // namespace uavsim::pipeline
