@@ -24,6 +24,12 @@ constexpr AddCommand kCommands[] = {
     uavsim::app::AddExportCommand, uavsim::app::AddSweepCommand,
 };
 
+/// Input the user can fix: its message, and exit status 2.
+int BadInput(const std::exception& e) {
+  std::cerr << "uavsim: " << e.what() << "\n";
+  return uavsim::app::kBadInput;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,20 +56,15 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kBadInput;
   } catch (const uavsim::engine::ScenarioError& e) {
-    std::cerr << "uavsim: " << e.what() << "\n";
-    return kBadInput;
+    return BadInput(e);
   } catch (const uavsim::records::RunFolderError& e) {
-    std::cerr << "uavsim: " << e.what() << "\n";
-    return kBadInput;
+    return BadInput(e);
   } catch (const uavsim::app::UsageError& e) {
-    std::cerr << "uavsim: " << e.what() << "\n";
-    return kBadInput;
+    return BadInput(e);
   } catch (const uavsim::scheduler::MatchingError& e) {
-    std::cerr << "uavsim: " << e.what() << "\n";
-    return kBadInput;
+    return BadInput(e);
   } catch (const uavsim::engine::PythonPolicyError& e) {
-    std::cerr << "uavsim: " << e.what() << "\n";
-    return kBadInput;
+    return BadInput(e);
   } catch (const std::exception& e) {
     std::cerr << "uavsim: error: " << e.what() << "\n";
     return 1;
