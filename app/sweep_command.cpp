@@ -28,36 +28,44 @@ void Sweep(const SweepArgs& a) {
     throw UsageError(e.what());
   }
   sweep::SweepOptions options;
-  options.out_dir = a.out.empty() ? std::filesystem::path("runs") / ("sweep-" + spec.name) : std::filesystem::path(a.out);
+  options.out_dir = a.out.empty() ? std::filesystem::path("runs") / ("sweep-" + spec.name)
+                                  : std::filesystem::path(a.out);
   options.jobs = a.jobs;
   const std::size_t points = sweep::Points(spec).size();
   const bool speaks = !a.quiet && sweep::LauncherRank() == 0;  // under MPI, rank 0 alone
   if (speaks) {
-    std::fprintf(stderr, "sweep %s: %zu runs (%zu policies x %zu seeds x %zu grid points) into %s\n", spec.name.c_str(),
-                 points, spec.policies.size(), spec.seeds.size(),
+    std::fprintf(stderr,
+                 "sweep %s: %zu runs (%zu policies x %zu seeds x %zu grid points) into %s\n",
+                 spec.name.c_str(), points, spec.policies.size(), spec.seeds.size(),
                  points / (spec.policies.size() * spec.seeds.size()), options.out_dir.c_str());
   }
   const bool terminal = speaks && isatty(STDERR_FILENO);
-  const sweep::SweepResult result = sweep::RunSweep(spec, options, [&](const sweep::SweepProgress& p) {
-    if (!speaks) return;
-    char to_go[32] = "?";
-    if (p.to_go_s >= 0.0) std::snprintf(to_go, sizeof to_go, "%.0f s", p.to_go_s);
-    std::fprintf(stderr, "%s  %d done, %d running, %d failed, %d left; %.0f s so far, about %s to go%s",
-                 terminal ? "\r" : "", p.done, p.running, p.failed, p.left, p.elapsed_s, to_go, terminal ? "   " : "\n");
-  });
+  const sweep::SweepResult result =
+      sweep::RunSweep(spec, options, [&](const sweep::SweepProgress& p) {
+        if (!speaks) return;
+        char to_go[32] = "?";
+        if (p.to_go_s >= 0.0) std::snprintf(to_go, sizeof to_go, "%.0f s", p.to_go_s);
+        std::fprintf(stderr,
+                     "%s  %d done, %d running, %d failed, %d left; %.0f s so far, about %s to go%s",
+                     terminal ? "\r" : "", p.done, p.running, p.failed, p.left, p.elapsed_s, to_go,
+                     terminal ? "   " : "\n");
+      });
   if (!result.primary) return;  // an MPI rank's: rank 0 reports
   int failed = 0;
-  for (const sweep::PointResult& r : result.results) failed += r.status == sweep::PointResult::Status::kFailed;
+  for (const sweep::PointResult& r : result.results)
+    failed += r.status == sweep::PointResult::Status::kFailed;
   const bool reported = !a.no_report && failed < static_cast<int>(result.points.size());
   if (reported) pipeline::WriteSweepReport(options.out_dir);
   if (!a.quiet) {
     std::fprintf(stderr, "%s", terminal ? "\n" : "");
-    std::printf("sweep %s: %zu runs, %d failed, %.1f s; %s%s\n", spec.name.c_str(), result.points.size(), failed,
-                result.wall_s, (options.out_dir / "results.csv").c_str(),
+    std::printf("sweep %s: %zu runs, %d failed, %.1f s; %s%s\n", spec.name.c_str(),
+                result.points.size(), failed, result.wall_s,
+                (options.out_dir / "results.csv").c_str(),
                 reported ? (", " + (options.out_dir / "report.html").string()).c_str() : "");
     for (std::size_t k = 0; k < result.points.size(); ++k) {
       if (result.results[k].status == sweep::PointResult::Status::kFailed) {
-        std::printf("  failed %s: %s\n", result.points[k].id.c_str(), result.results[k].error.c_str());
+        std::printf("  failed %s: %s\n", result.points[k].id.c_str(),
+                    result.results[k].error.c_str());
       }
     }
   }
@@ -67,16 +75,20 @@ void Sweep(const SweepArgs& a) {
 
 void AddSweepCommand(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "sweep", "Fly every point of a sweep file (policies x seeds x a grid of scenario keys) into DIR/runs/, "
-               "gathered into DIR/results.csv (docs/sweeps.md)");
+  CLI::App* cmd = app.add_subcommand("sweep",
+                                     "Fly every point of a sweep file (policies x seeds x a grid "
+                                     "of scenario keys) into DIR/runs/, "
+                                     "gathered into DIR/results.csv (docs/sweeps.md)");
   cmd->add_option("file", args->file, "Sweep file (TOML, [sweep]: docs/sweeps.md)")->required();
-  cmd->add_option("--out", args->out, "Sweep folder (default: runs/sweep-<name>); a sweep started again there "
-                                      "skips the runs it finished");
-  cmd->add_option("--jobs", args->jobs, "Runs at once (default: the machine's cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--out", args->out,
+                  "Sweep folder (default: runs/sweep-<name>); a sweep started again there "
+                  "skips the runs it finished");
+  cmd->add_option("--jobs", args->jobs, "Runs at once (default: the machine's cores)")
+      ->check(CLI::Range(1, 1024));
   cmd->add_flag("--quiet", args->quiet, "Print nothing but errors");
-  cmd->add_flag("--no-report", args->no_report,
-                "Skip report.html and statistics.csv (each figure's mean and 95 % interval over the seeds)");
+  cmd->add_flag(
+      "--no-report", args->no_report,
+      "Skip report.html and statistics.csv (each figure's mean and 95 % interval over the seeds)");
   cmd->callback([args] { Sweep(*args); });
 }
 

@@ -8,11 +8,10 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "uavsim/engine/data_dir.h"
 #include "uavsim/scheduler/state_json.h"
@@ -24,7 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string FileOf(std::string_view name) { return std::string(name.substr(kPythonPolicyPrefix.size())); }
+std::string FileOf(std::string_view name) {
+  return std::string(name.substr(kPythonPolicyPrefix.size()));
+}
 
 /// The environment of the policy's process: this one's, with the `uavsim` package first on
 /// PYTHONPATH.
@@ -50,7 +51,8 @@ class PolicyProcess {
   explicit PolicyProcess(const std::string& file) {
     int fds[2];
     if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) {
-      throw std::runtime_error(std::string("py:") + file + ": cannot make a socket (" + std::strerror(errno) + ")");
+      throw std::runtime_error(std::string("py:") + file + ": cannot make a socket (" +
+                               std::strerror(errno) + ")");
     }
     socket_ = fds[0];
     posix_spawn_file_actions_t actions;
@@ -65,12 +67,14 @@ class PolicyProcess {
     for (std::string& e : env) envp.push_back(e.data());
     argv.push_back(nullptr);
     envp.push_back(nullptr);
-    const int spawned = posix_spawnp(&pid_, program.c_str(), &actions, nullptr, argv.data(), envp.data());
+    const int spawned =
+        posix_spawnp(&pid_, program.c_str(), &actions, nullptr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&actions);
     close(fds[1]);
     if (spawned != 0) {
       close(socket_);
-      throw std::runtime_error("py:" + file + ": cannot start " + program + " (" + std::strerror(spawned) + ")");
+      throw std::runtime_error("py:" + file + ": cannot start " + program + " (" +
+                               std::strerror(spawned) + ")");
     }
   }
   ~PolicyProcess() {
@@ -86,7 +90,8 @@ class PolicyProcess {
     for (std::size_t sent = 0; sent < text.size();) {
       const ssize_t n = send(socket_, text.data() + sent, text.size() - sent, MSG_NOSIGNAL);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw std::runtime_error("the policy's python3 stopped answering (see its messages above)");
+      if (n <= 0)
+        throw std::runtime_error("the policy's python3 stopped answering (see its messages above)");
       sent += static_cast<std::size_t>(n);
     }
   }
@@ -98,7 +103,9 @@ class PolicyProcess {
       char chunk[65536];
       const ssize_t n = recv(socket_, chunk, sizeof chunk, 0);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw std::runtime_error("the policy's python3 ended without answering (see its messages above)");
+      if (n <= 0)
+        throw std::runtime_error(
+            "the policy's python3 ended without answering (see its messages above)");
       buffer_.append(chunk, static_cast<std::size_t>(n));
     }
     const std::string line = buffer_.substr(0, end);
@@ -117,7 +124,8 @@ class PythonFilePolicy : public scheduler::ExternalPolicy {
   PythonFilePolicy(const std::string& name, double epsilon, scheduler::RewardKind reward)
       : ExternalPolicy(name, epsilon, reward), process_(FileOf(name)) {
     const nlohmann::json hello = process_.Receive();
-    if (hello.contains("error")) throw PythonPolicyError("policy " + name + ": " + hello.at("error").get<std::string>());
+    if (hello.contains("error"))
+      throw PythonPolicyError("policy " + name + ": " + hello.at("error").get<std::string>());
   }
 
  private:
@@ -125,7 +133,8 @@ class PythonFilePolicy : public scheduler::ExternalPolicy {
     process_.Send(nlohmann::json::parse(scheduler::StateToJson(state)).dump());
     const nlohmann::json reply = process_.Receive();
     const std::string at = "epoch " + std::to_string(epoch) + ": " + name();
-    if (reply.contains("error")) throw std::runtime_error(at + ": " + reply.at("error").get<std::string>());
+    if (reply.contains("error"))
+      throw std::runtime_error(at + ": " + reply.at("error").get<std::string>());
     const nlohmann::json& matching = reply.at("matching");
     std::vector<scheduler::Assignment> pairs;
     const auto refuse = [&](const std::string& why) {
@@ -136,7 +145,8 @@ class PythonFilePolicy : public scheduler::ExternalPolicy {
       if (!pair.is_object() || !pair.contains("uav") || !pair.contains("tower")) {
         refuse("expected a list of {\"uav\": id, \"tower\": id}");
       }
-      if (!pair["uav"].is_number_integer() || !pair["tower"].is_number_integer()) refuse("ids must be integers");
+      if (!pair["uav"].is_number_integer() || !pair["tower"].is_number_integer())
+        refuse("ids must be integers");
       pairs.push_back({pair["uav"].get<int>(), pair["tower"].get<int>()});
     }
     return pairs;
@@ -147,7 +157,9 @@ class PythonFilePolicy : public scheduler::ExternalPolicy {
 
 }  // namespace
 
-bool IsPythonPolicy(std::string_view name) { return name.substr(0, kPythonPolicyPrefix.size()) == kPythonPolicyPrefix; }
+bool IsPythonPolicy(std::string_view name) {
+  return name.substr(0, kPythonPolicyPrefix.size()) == kPythonPolicyPrefix;
+}
 
 std::string PythonPolicyFileProblem(std::string_view name) {
   const fs::path file = FileOf(name);
@@ -173,8 +185,9 @@ fs::path PythonModuleDir() {
   for (const fs::path& dir : candidates) {
     if (fs::is_regular_file(dir / "uavsim" / "__init__.py", error)) return dir;
   }
-  throw std::runtime_error("no uavsim Python module beside " + RunningProgram().string() +
-                           " (build/python, or an installed lib/python3/dist-packages); build it with scripts/build");
+  throw std::runtime_error(
+      "no uavsim Python module beside " + RunningProgram().string() +
+      " (build/python, or an installed lib/python3/dist-packages); build it with scripts/build");
 }
 
 std::string PythonProgram() {
@@ -194,7 +207,8 @@ std::unique_ptr<scheduler::Policy> MakePythonPolicy(const std::string& name, dou
 std::unique_ptr<scheduler::Policy> MakeAnyPolicy(const std::string& name, double epsilon,
                                                  scheduler::RewardKind reward, std::uint64_t seed,
                                                  double time_budget_s) {
-  if (!IsPythonPolicy(name)) return scheduler::MakePolicy(name, epsilon, reward, seed, time_budget_s);
+  if (!IsPythonPolicy(name))
+    return scheduler::MakePolicy(name, epsilon, reward, seed, time_budget_s);
   return MakePythonPolicy(name, epsilon < 0.0 ? scheduler::kReportEpsilon : epsilon, reward);
 }
 

@@ -15,7 +15,8 @@ namespace uavsim::python {
 /// The environment's policy in a physical episode: the matching the step was given.
 class ScriptedPolicy : public scheduler::ExternalPolicy {
  public:
-  ScriptedPolicy(double epsilon, scheduler::RewardKind reward) : ExternalPolicy("env", epsilon, reward) {}
+  ScriptedPolicy(double epsilon, scheduler::RewardKind reward)
+      : ExternalPolicy("env", epsilon, reward) {}
   void Set(std::vector<scheduler::Assignment> matching) { next_ = std::move(matching); }
 
  private:
@@ -23,7 +24,8 @@ class ScriptedPolicy : public scheduler::ExternalPolicy {
   std::vector<scheduler::Assignment> next_;
 };
 
-SchedulingCore::SchedulingCore(ScenarioLoader load, bool fast, double epsilon, scheduler::RewardKind reward)
+SchedulingCore::SchedulingCore(ScenarioLoader load, bool fast, double epsilon,
+                               scheduler::RewardKind reward)
     : load_(std::move(load)), fast_(fast), epsilon_(epsilon), reward_(reward) {}
 
 SchedulingCore::~SchedulingCore() = default;
@@ -48,11 +50,13 @@ void SchedulingCore::Reset(std::int64_t seed) {
 }
 
 bool SchedulingCore::terminated() const {
-  return epoch_ >= epochs_ ||
-         std::none_of(state_.uavs.begin(), state_.uavs.end(), [](const scheduler::UavSnapshot& u) { return u.alive; });
+  return epoch_ >= epochs_ || std::none_of(state_.uavs.begin(), state_.uavs.end(),
+                                           [](const scheduler::UavSnapshot& u) { return u.alive; });
 }
 
-bool SchedulingCore::Feasible(int j, int i) const { return scheduler::Feasible(state_, j, i); }
+bool SchedulingCore::Feasible(int j, int i) const {
+  return scheduler::Feasible(state_, j, i);
+}
 
 std::vector<scheduler::Assignment> SchedulingCore::Masked(const std::vector<int>& action,
                                                           std::vector<int>& dropped) const {
@@ -70,15 +74,17 @@ std::vector<scheduler::Assignment> SchedulingCore::Masked(const std::vector<int>
     --free[i];
     matching.push_back({state_.uavs[j].id, state_.towers[i].id});
   }
-  std::sort(matching.begin(), matching.end(),
-            [](const scheduler::Assignment& a, const scheduler::Assignment& b) { return a.uav < b.uav; });
+  std::sort(
+      matching.begin(), matching.end(),
+      [](const scheduler::Assignment& a, const scheduler::Assignment& b) { return a.uav < b.uav; });
   return matching;
 }
 
 EpochOutcome SchedulingCore::Step(const std::vector<int>& action) {
   if (terminated()) throw std::logic_error("step: the episode has ended; call reset()");
   if (action.size() != state_.uavs.size()) {
-    throw std::invalid_argument("action: " + std::to_string(action.size()) + " entries; expected one per UAV, " +
+    throw std::invalid_argument("action: " + std::to_string(action.size()) +
+                                " entries; expected one per UAV, " +
                                 std::to_string(state_.uavs.size()));
   }
   EpochOutcome out;
@@ -105,7 +111,8 @@ EpochOutcome SchedulingCore::Step(const std::vector<int>& action) {
 std::vector<EpochOutcome> StepAll(const std::vector<SchedulingCore*>& cores,
                                   const std::vector<std::vector<int>>& actions, int threads) {
   std::vector<EpochOutcome> out(cores.size());
-  const bool physical = std::any_of(cores.begin(), cores.end(), [](const SchedulingCore* c) { return !c->fast(); });
+  const bool physical =
+      std::any_of(cores.begin(), cores.end(), [](const SchedulingCore* c) { return !c->fast(); });
   const int workers = physical ? std::clamp(threads, 1, static_cast<int>(cores.size())) : 1;
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;

@@ -56,7 +56,8 @@ class SchedulingCore {
   bool Feasible(int j, int i) const;
 
  private:
-  std::vector<scheduler::Assignment> Masked(const std::vector<int>& action, std::vector<int>& dropped) const;
+  std::vector<scheduler::Assignment> Masked(const std::vector<int>& action,
+                                            std::vector<int>& dropped) const;
 
   ScenarioLoader load_;
   bool fast_;

@@ -64,12 +64,16 @@ void Hand(Runner& runner, int ranks) {
       }
       int k = take();
       MPI_Send(&k, 1, MPI_INT, status.MPI_SOURCE, kTag, MPI_COMM_WORLD);
-      if (k == kStop) --asking;
-      else runner.AddRemote(+1);
+      if (k == kStop)
+        --asking;
+      else
+        runner.AddRemote(+1);
       moved = true;
     }
-    if (moved) runner.Report(next);
-    else std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (moved)
+      runner.Report(next);
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   runner.Report(next);
 }

@@ -1,3 +1,5 @@
+#include "runner.h"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -8,15 +10,13 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "uavsim/engine/atomic_file.h"
 #include "uavsim/engine/data_dir.h"
 #include "uavsim/records/run_folder.h"
-#include "runner.h"
 #include "uavsim/sweep/sweep.h"
 
 extern char** environ;
@@ -42,7 +42,8 @@ std::string ReadText(const fs::path& file) {
 std::string CsvField(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
   std::string quoted = "\"";
-  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  for (const char c : text)
+    quoted += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
   return quoted + "\"";
 }
 
@@ -53,7 +54,9 @@ std::string FailureOf(const fs::path& log, int status) {
   for (std::string line; std::getline(lines, line);) {
     if (!line.empty()) last = line;
   }
-  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status)) + (last.empty() ? "" : ": " + last);
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) +
+           (last.empty() ? "" : ": " + last);
   return last.empty() ? "exit status " + std::to_string(WEXITSTATUS(status)) : last;
 }
 
@@ -76,13 +79,18 @@ Runner::Runner(const SweepSpec& spec, const SweepOptions& options,
       options_(options),
       progress_(progress),
       program_(options.program.empty() ? engine::RunningProgram() : options.program),
-      jobs_(options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))),
+      jobs_(options.jobs > 0 ? options.jobs
+                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))),
       points_(Points(spec)),
       results_(points_.size()),
       ended_(points_.size(), false) {}
 
-fs::path Runner::RunDir(std::size_t k) const { return options_.out_dir / "runs" / points_[k].id; }
-fs::path Runner::Log(std::size_t k) const { return options_.out_dir / "logs" / (points_[k].id + ".txt"); }
+fs::path Runner::RunDir(std::size_t k) const {
+  return options_.out_dir / "runs" / points_[k].id;
+}
+fs::path Runner::Log(std::size_t k) const {
+  return options_.out_dir / "logs" / (points_[k].id + ".txt");
+}
 
 void Runner::Begin() {
   fs::create_directories(options_.out_dir / "runs");
@@ -94,7 +102,9 @@ bool Runner::Finished(std::size_t k, const std::string& resolved) const {
   std::error_code error;
   if (!fs::is_regular_file(dir / records::kSummaryJson, error)) return false;
   if (spec_.train && !fs::is_regular_file(dir / "training.json", error)) return false;
-  if (spec_.render && !fs::is_regular_file(dir / records::kDatasetDir / records::kManifestJsonl, error)) return false;
+  if (spec_.render &&
+      !fs::is_regular_file(dir / records::kDatasetDir / records::kManifestJsonl, error))
+    return false;
   return ReadText(dir / records::kScenarioToml) == resolved;
 }
 
@@ -116,9 +126,10 @@ bool Runner::Prepare(std::size_t k) {
 
 std::vector<std::string> Runner::Arguments(const Job& job) const {
   const fs::path dir = RunDir(job.point);
-  if (job.stage == 1) return {program_.string(), "train", dir.string(), "--threads", "1", "--quiet"};
-  std::vector<std::string> args = {program_.string(), "run", spec_.scenario, "--out", dir.string(), "--no-report",
-                                   "--quiet"};
+  if (job.stage == 1)
+    return {program_.string(), "train", dir.string(), "--threads", "1", "--quiet"};
+  std::vector<std::string> args = {program_.string(), "run",         spec_.scenario, "--out",
+                                   dir.string(),      "--no-report", "--quiet"};
   if (!spec_.render) args.push_back("--no-render");
   if (spec_.duration_s) {
     std::ostringstream d;
@@ -132,7 +143,9 @@ std::vector<std::string> Runner::Arguments(const Job& job) const {
   return args;
 }
 
-void Runner::Launch(std::size_t k) { Spawn({k, 0, Clock::now()}); }
+void Runner::Launch(std::size_t k) {
+  Spawn({k, 0, Clock::now()});
+}
 
 void Runner::Spawn(const Job& job) {
   fs::create_directories(Log(job.point).parent_path());
@@ -143,13 +156,15 @@ void Runner::Spawn(const Job& job) {
   const std::string log = Log(job.point).string();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | (job.stage == 0 ? O_TRUNC : O_APPEND), 0644);
+  posix_spawn_file_actions_addopen(
+      &actions, 1, log.c_str(), O_WRONLY | O_CREAT | (job.stage == 0 ? O_TRUNC : O_APPEND), 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = 0;
   const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) {
-    Record(job.point, {PointResult::Status::kFailed, "cannot start " + args[0] + " (" + std::strerror(spawned) + ")", 0.0});
+    Record(job.point, {PointResult::Status::kFailed,
+                       "cannot start " + args[0] + " (" + std::strerror(spawned) + ")", 0.0});
     return;
   }
   running_[pid] = job;
@@ -210,9 +225,12 @@ void Runner::Report(std::size_t handed) const {
   if (!progress_) return;
   SweepProgress p;
   for (std::size_t k = 0; k < handed; ++k) {
-    if (!ended_[k]) ++p.running;
-    else if (results_[k].status == PointResult::Status::kFailed) ++p.failed;
-    else ++p.done;
+    if (!ended_[k])
+      ++p.running;
+    else if (results_[k].status == PointResult::Status::kFailed)
+      ++p.failed;
+    else
+      ++p.done;
   }
   p.left = static_cast<int>(points_.size() - handed);
   p.elapsed_s = std::chrono::duration<double>(Clock::now() - start_).count();
@@ -222,12 +240,14 @@ void Runner::Report(std::size_t handed) const {
 }
 
 SweepResult Runner::Finish() const {
-  engine::WriteTextAtomically(options_.out_dir / "results.csv", ResultsCsv(spec_, points_, results_, options_.out_dir));
+  engine::WriteTextAtomically(options_.out_dir / "results.csv",
+                              ResultsCsv(spec_, points_, results_, options_.out_dir));
   std::string timings = "point,status,wall_s\n";
   for (std::size_t k = 0; k < points_.size(); ++k) {
     static constexpr const char* kStatus[] = {"ran", "skipped", "failed"};
     std::ostringstream row;
-    row << points_[k].id << "," << kStatus[static_cast<int>(results_[k].status)] << "," << results_[k].wall_s << "\n";
+    row << points_[k].id << "," << kStatus[static_cast<int>(results_[k].status)] << ","
+        << results_[k].wall_s << "\n";
     timings += row.str();
   }
   engine::WriteTextAtomically(options_.out_dir / "timings.csv", timings);
@@ -262,9 +282,11 @@ std::string ResultsCsv(const SweepSpec& spec, const std::vector<SweepPoint>& poi
   for (std::size_t k = 0; k < points.size(); ++k) {
     if (results[k].status == PointResult::Status::kFailed) continue;
     const fs::path dir = out_dir / "runs" / points[k].id;
-    figures[k] = Scalars(nlohmann::ordered_json::parse(ReadText(dir / records::kSummaryJson)), skip);
+    figures[k] =
+        Scalars(nlohmann::ordered_json::parse(ReadText(dir / records::kSummaryJson)), skip);
     if (spec.train) {
-      for (auto& [key, value] : Scalars(nlohmann::ordered_json::parse(ReadText(dir / "training.json")), {})) {
+      for (auto& [key, value] :
+           Scalars(nlohmann::ordered_json::parse(ReadText(dir / "training.json")), {})) {
         figures[k].emplace_back("training." + key, value);
       }
     }
@@ -284,7 +306,8 @@ std::string ResultsCsv(const SweepSpec& spec, const std::vector<SweepPoint>& poi
     const bool failed = results[k].status == PointResult::Status::kFailed;
     csv += std::string(failed ? ",failed," : ",ok,") + CsvField(results[k].error);
     for (const std::string& c : columns) {
-      const auto found = std::find_if(figures[k].begin(), figures[k].end(), [&](const auto& f) { return f.first == c; });
+      const auto found = std::find_if(figures[k].begin(), figures[k].end(),
+                                      [&](const auto& f) { return f.first == c; });
       csv += "," + (found == figures[k].end() ? std::string() : CsvField(found->second));
     }
     csv += "\n";

@@ -19,7 +19,8 @@ namespace uavsim::sweep {
 
 class Runner {
  public:
-  Runner(const SweepSpec& spec, const SweepOptions& options, const std::function<void(const SweepProgress&)>& progress);
+  Runner(const SweepSpec& spec, const SweepOptions& options,
+         const std::function<void(const SweepProgress&)>& progress);
 
   std::size_t size() const { return points_.size(); }
   int jobs() const { return jobs_; }

@@ -1,10 +1,10 @@
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
-
-#include <toml++/toml.h>
 
 #include "uavsim/engine/python_policy.h"
 #include "uavsim/engine/scenario_schema.h"
@@ -15,8 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kSweepKeys[] = {"name", "scenario", "policies", "seeds", "duration_s",
-                                      "render", "train", "set", "grid"};
+constexpr const char* kSweepKeys[] = {"name",   "scenario", "policies", "seeds", "duration_s",
+                                      "render", "train",    "set",      "grid"};
 constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
 constexpr std::int64_t kMaxSeeds = 100000;
 
@@ -27,7 +27,9 @@ class Reader {
   [[noreturn]] void Fail(const toml::node& node, const std::string& what) const {
     throw SweepError(file_.string() + ":" + std::to_string(node.source().begin.line) + ": " + what);
   }
-  [[noreturn]] void Fail(const std::string& what) const { throw SweepError(file_.string() + ": " + what); }
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw SweepError(file_.string() + ": " + what);
+  }
 
   /// The value of `key` in [sweep] as TOML text (a --set value).
   static std::string Text(const toml::node& node) {
@@ -49,35 +51,43 @@ std::string Joined(const std::vector<std::string>& names) {
 }
 
 /// A [sweep.set] or [sweep.grid] key: dotted, and a scenario key.
-void CheckScenarioKey(const Reader& r, const toml::node& node, const std::string& key, const char* table) {
+void CheckScenarioKey(const Reader& r, const toml::node& node, const std::string& key,
+                      const char* table) {
   if (engine::FindScenarioKey(key) == nullptr) {
     r.Fail(node, std::string("[sweep.") + table + "] key '" + key +
-                     "' is not a scenario key; the keys are in docs/scenario-keys.md (\"table.key\", quoted)");
+                     "' is not a scenario key; the keys are in docs/scenario-keys.md "
+                     "(\"table.key\", quoted)");
   }
 }
 
 std::vector<std::int64_t> Seeds(const Reader& r, const toml::node& node) {
   std::vector<std::int64_t> seeds;
   if (const auto* n = node.as_integer()) {
-    if (n->get() < 1 || n->get() > kMaxSeeds) r.Fail(node, "seeds = " + std::to_string(n->get()) + ": allowed: 1 to " + std::to_string(kMaxSeeds) + " (seeds 1..n), or a list");
+    if (n->get() < 1 || n->get() > kMaxSeeds)
+      r.Fail(node, "seeds = " + std::to_string(n->get()) + ": allowed: 1 to " +
+                       std::to_string(kMaxSeeds) + " (seeds 1..n), or a list");
     for (std::int64_t s = 1; s <= n->get(); ++s) seeds.push_back(s);
     return seeds;
   }
   const toml::array* list = node.as_array();
-  if (list == nullptr || list->empty()) r.Fail(node, "seeds must be a count (1..n) or a non-empty list of seeds");
+  if (list == nullptr || list->empty())
+    r.Fail(node, "seeds must be a count (1..n) or a non-empty list of seeds");
   std::set<std::int64_t> seen;
   for (const toml::node& s : *list) {
     const auto* n = s.as_integer();
     if (n == nullptr || n->get() < 0) r.Fail(s, "seeds: each seed is an integer, 0 to 2^63 - 1");
-    if (!seen.insert(n->get()).second) r.Fail(s, "seeds: seed " + std::to_string(n->get()) + " twice");
+    if (!seen.insert(n->get()).second)
+      r.Fail(s, "seeds: seed " + std::to_string(n->get()) + " twice");
     seeds.push_back(n->get());
   }
   return seeds;
 }
 
-std::vector<std::string> Policies(const Reader& r, const toml::node& node, const std::string& scenario) {
+std::vector<std::string> Policies(const Reader& r, const toml::node& node,
+                                  const std::string& scenario) {
   const toml::array* list = node.as_array();
-  if (list == nullptr || list->empty()) r.Fail(node, "policies must be a non-empty list of policy names");
+  if (list == nullptr || list->empty())
+    r.Fail(node, "policies must be a non-empty list of policy names");
   std::vector<std::string> policies;
   for (const toml::node& p : *list) {
     const auto* name = p.as_string();
@@ -115,15 +125,20 @@ SweepSpec LoadSweepFile(const fs::path& file) {
                      std::string(e.description()));
   }
   for (const auto& [key, node] : root) {
-    if (key.str() != "sweep") r.Fail(node, "table [" + std::string(key.str()) + "] is not allowed; a sweep file holds [sweep]");
+    if (key.str() != "sweep")
+      r.Fail(node,
+             "table [" + std::string(key.str()) + "] is not allowed; a sweep file holds [sweep]");
   }
   const toml::table* sweep = root["sweep"].as_table();
   if (sweep == nullptr) r.Fail("no [sweep] table");
   for (const auto& [key, node] : *sweep) {
     const std::string k(key.str());
     if (std::find(std::begin(kSweepKeys), std::end(kSweepKeys), k) == std::end(kSweepKeys)) {
-      r.Fail(node, "key '" + k + "' is not allowed in [sweep]; allowed: name, scenario, policies, seeds, duration_s, "
-                   "render, train, [sweep.set], [sweep.grid]");
+      r.Fail(
+          node,
+          "key '" + k +
+              "' is not allowed in [sweep]; allowed: name, scenario, policies, seeds, duration_s, "
+              "render, train, [sweep.set], [sweep.grid]");
     }
   }
   SweepSpec spec;
@@ -134,14 +149,18 @@ SweepSpec LoadSweepFile(const fs::path& file) {
     return *node;
   };
   const toml::node& name = required("name");
-  if (!name.is_string() || name.as_string()->get().empty()) r.Fail(name, "name must be a non-empty string");
+  if (!name.is_string() || name.as_string()->get().empty())
+    r.Fail(name, "name must be a non-empty string");
   spec.name = name.as_string()->get();
   if (const toml::node* s = sweep->get("scenario")) {
-    if (!s->is_string()) r.Fail(*s, "scenario must be a built-in name (" + Joined(engine::BuiltinScenarioNames()) + ") or a file");
+    if (!s->is_string())
+      r.Fail(*s, "scenario must be a built-in name (" + Joined(engine::BuiltinScenarioNames()) +
+                     ") or a file");
     spec.scenario = s->as_string()->get();
     // A relative file is the sweep file's neighbour.
     const fs::path beside = file.parent_path() / spec.scenario;
-    if (fs::path(spec.scenario).is_relative() && fs::is_regular_file(beside, error)) spec.scenario = beside.string();
+    if (fs::path(spec.scenario).is_relative() && fs::is_regular_file(beside, error))
+      spec.scenario = beside.string();
     try {
       engine::LoadScenarioArgument(spec.scenario);
     } catch (const engine::ScenarioError& e) {
@@ -152,7 +171,8 @@ SweepSpec LoadSweepFile(const fs::path& file) {
   spec.seeds = Seeds(r, required("seeds"));
   if (const toml::node* d = sweep->get("duration_s")) {
     const std::optional<double> v = d->value<double>();
-    if (!v || !(*v > 0.0) || !std::isfinite(*v)) r.Fail(*d, "duration_s must be a number of seconds > 0");
+    if (!v || !(*v > 0.0) || !std::isfinite(*v))
+      r.Fail(*d, "duration_s must be a number of seconds > 0");
     spec.duration_s = *v;
   }
   if (const toml::node* b = sweep->get("render")) spec.render = Boolean(r, *b, "render");
@@ -163,19 +183,23 @@ SweepSpec LoadSweepFile(const fs::path& file) {
     for (const auto& [key, value] : *set->as_table()) {
       const std::string k(key.str());
       CheckScenarioKey(r, value, k, "set");
-      spec.set.push_back({k, Reader::Text(value), file.string() + ":" + std::to_string(value.source().begin.line)});
+      spec.set.push_back({k, Reader::Text(value),
+                          file.string() + ":" + std::to_string(value.source().begin.line)});
     }
   }
   if (const toml::node* grid = sweep->get("grid")) {
-    if (!grid->is_table()) r.Fail(*grid, "[sweep.grid] must be a table of scenario keys, each a list of values");
+    if (!grid->is_table())
+      r.Fail(*grid, "[sweep.grid] must be a table of scenario keys, each a list of values");
     for (const auto& [key, value] : *grid->as_table()) {
       const std::string k(key.str());
       CheckScenarioKey(r, value, k, "grid");
-      if (std::any_of(spec.set.begin(), spec.set.end(), [&](const engine::ScenarioOverride& o) { return o.key == k; })) {
+      if (std::any_of(spec.set.begin(), spec.set.end(),
+                      [&](const engine::ScenarioOverride& o) { return o.key == k; })) {
         r.Fail(value, "'" + k + "' is in [sweep.set] and [sweep.grid]; give it one place");
       }
       const toml::array* values = value.as_array();
-      if (values == nullptr || values->empty()) r.Fail(value, "[sweep.grid] '" + k + "' must be a non-empty list of values");
+      if (values == nullptr || values->empty())
+        r.Fail(value, "[sweep.grid] '" + k + "' must be a non-empty list of values");
       GridAxis axis{k, {}};
       for (const toml::node& v : *values) axis.values.push_back(Reader::Text(v));
       spec.grid.push_back(std::move(axis));
@@ -202,14 +226,16 @@ std::vector<SweepPoint> Points(const SweepSpec& spec) {
         p.policy = policy;
         p.seed = seed;
         p.grid_values = values;
-        p.id = (spec.grid.empty() ? "" : "g" + std::to_string(g) + "-") + engine::PolicyLabel(policy) + "-s" +
-               std::to_string(seed);
+        p.id = (spec.grid.empty() ? "" : "g" + std::to_string(g) + "-") +
+               engine::PolicyLabel(policy) + "-s" + std::to_string(seed);
         p.overrides = spec.set;
         for (std::size_t a = 0; a < spec.grid.size(); ++a) {
-          p.overrides.push_back({spec.grid[a].key, values[a], "[sweep.grid] " + spec.grid[a].key + " = " + values[a]});
+          p.overrides.push_back({spec.grid[a].key, values[a],
+                                 "[sweep.grid] " + spec.grid[a].key + " = " + values[a]});
         }
         p.overrides.push_back({"scheduler.policy", policy, "policies: " + policy});
-        p.overrides.push_back({"scenario.seed", std::to_string(seed), "seeds: " + std::to_string(seed)});
+        p.overrides.push_back(
+            {"scenario.seed", std::to_string(seed), "seeds: " + std::to_string(seed)});
         points.push_back(std::move(p));
       }
     }
@@ -236,7 +262,8 @@ std::string ResolvedSweepToml(const SweepSpec& spec) {
   const auto quoted = [](const std::string& key) { return "\"" + key + "\""; };
   if (!spec.set.empty()) {
     out << "\n[sweep.set]\n";
-    for (const engine::ScenarioOverride& o : spec.set) out << quoted(o.key) << " = " << o.value << "\n";
+    for (const engine::ScenarioOverride& o : spec.set)
+      out << quoted(o.key) << " = " << o.value << "\n";
   }
   if (!spec.grid.empty()) {
     out << "\n[sweep.grid]\n";

@@ -1,6 +1,9 @@
 // Sweeps (docs/sweeps.md): the file's checks with file:line, the points of a grid, results.csv
 // from run folders, and sweeps flown by the program (UAVSIM_BIN): a failing point recorded, a
 // sweep killed half way and started again ending where an uninterrupted one ends, to the byte.
+#include "uavsim/sweep/sweep.h"
+
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,10 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "support/files.h"
-#include "uavsim/sweep/sweep.h"
 
 namespace uavsim::sweep {
 namespace {
@@ -57,7 +57,8 @@ class SweepTest : public ::testing::Test {
 };
 
 TEST_F(SweepTest, TheFileLoadsWithItsSeedsGridAndSet) {
-  const SweepSpec spec = LoadSweepFile(Write("s.toml", std::string(kSmall) + "[sweep.set]\n\"fleet.altitude_m\" = 120.0\n"));
+  const SweepSpec spec = LoadSweepFile(
+      Write("s.toml", std::string(kSmall) + "[sweep.set]\n\"fleet.altitude_m\" = 120.0\n"));
   EXPECT_EQ(spec.name, "small");
   EXPECT_EQ(spec.policies, (std::vector<std::string>{"proposed", "comp3"}));
   EXPECT_EQ(spec.seeds, (std::vector<std::int64_t>{1, 2}));
@@ -67,11 +68,12 @@ TEST_F(SweepTest, TheFileLoadsWithItsSeedsGridAndSet) {
   EXPECT_EQ(spec.grid[0].values, (std::vector<std::string>{"15.0", "20.0"}));
   ASSERT_EQ(spec.set.size(), 1u);
   EXPECT_EQ(spec.set[0].value, "120.0");
-  const SweepSpec counted = LoadSweepFile(Write("n.toml", "[sweep]\nname = \"n\"\npolicies = [\"none\"]\nseeds = 3\n"));
+  const SweepSpec counted =
+      LoadSweepFile(Write("n.toml", "[sweep]\nname = \"n\"\npolicies = [\"none\"]\nseeds = 3\n"));
   EXPECT_EQ(counted.seeds, (std::vector<std::int64_t>{1, 2, 3}));
   EXPECT_FALSE(counted.render);
-  const SweepSpec trained =
-      LoadSweepFile(Write("t.toml", "[sweep]\nname = \"t\"\npolicies = [\"none\"]\nseeds = 1\ntrain = true\n"));
+  const SweepSpec trained = LoadSweepFile(
+      Write("t.toml", "[sweep]\nname = \"t\"\npolicies = [\"none\"]\nseeds = 1\ntrain = true\n"));
   EXPECT_TRUE(trained.render);  // training needs the dataset
 }
 
@@ -85,8 +87,9 @@ TEST_F(SweepTest, BadFilesNameTheLineAndWhatIsAllowed) {
       {"[sweep]\nname = \"b\"\npolicies = [\"greedy\"]\nseeds = 2\n", ":3:", "comp3"},
       {head + "[sweep.grid]\n\"fleet.speed\" = [1.0]\n", ":6:", "not a scenario key"},
       {head + "[sweep.grid]\n\"fleet.altitude_m\" = []\n", ":6:", "non-empty list"},
-      {head + "[sweep.set]\n\"fleet.altitude_m\" = 90.0\n[sweep.grid]\n\"fleet.altitude_m\" = [80.0]\n", ":8:",
-       "one place"},
+      {head + "[sweep.set]\n\"fleet.altitude_m\" = 90.0\n[sweep.grid]\n\"fleet.altitude_m\" = "
+              "[80.0]\n",
+       ":8:", "one place"},
       {"[sweep]\nname = \"b\"\npolicies = [\"proposed\"]\nseeds = [1, 1]\n", ":4:", "seed 1 twice"},
       {"[sweep]\nname = \"b\"\npolicies = [\"proposed\"]\nseeds = 0\n", ":4:", "1 to 100000"},
       {head + "duration_s = -5\n", ":5:", "> 0"},
@@ -98,21 +101,25 @@ TEST_F(SweepTest, BadFilesNameTheLineAndWhatIsAllowed) {
   };
   for (const Case& c : cases) {
     const std::string error = ErrorOf(c.text);
-    EXPECT_NE(error.find((dir_ / "bad.toml").string() + c.line), std::string::npos) << c.text << "\n" << error;
+    EXPECT_NE(error.find((dir_ / "bad.toml").string() + c.line), std::string::npos)
+        << c.text << "\n"
+        << error;
     EXPECT_NE(error.find(c.words), std::string::npos) << c.text << "\n" << error;
   }
   EXPECT_EQ(ErrorOf(head), "");  // the cases' common head is a good file
 }
 
 TEST_F(SweepTest, PointsAreTheGridsProductThenPoliciesThenSeeds) {
-  SweepSpec spec = LoadSweepFile(Write("s.toml", std::string(kSmall) + "\"towers.panels\" = [1, 2, 3]\n"));
+  SweepSpec spec =
+      LoadSweepFile(Write("s.toml", std::string(kSmall) + "\"towers.panels\" = [1, 2, 3]\n"));
   const std::vector<SweepPoint> points = Points(spec);
   ASSERT_EQ(points.size(), 2u * 3u * 2u * 2u);
   EXPECT_EQ(points[0].id, "g0-proposed-s1");
   EXPECT_EQ(points[1].id, "g0-proposed-s2");
   EXPECT_EQ(points[2].id, "g0-comp3-s1");
   EXPECT_EQ(points[4].id, "g1-proposed-s1");
-  EXPECT_EQ(points[4].grid_values, (std::vector<std::string>{"15.0", "2"}));  // the last key fastest
+  EXPECT_EQ(points[4].grid_values,
+            (std::vector<std::string>{"15.0", "2"}));  // the last key fastest
   EXPECT_EQ(points.back().grid_values, (std::vector<std::string>{"20.0", "3"}));
   EXPECT_EQ(points.back().id, "g5-comp3-s2");
   spec.grid.clear();
@@ -124,8 +131,9 @@ TEST_F(SweepTest, ResultsHoldEverySummaryScalarButTheWallClock) {
   std::vector<SweepPoint> points = Points(spec);
   points.resize(2);
   fs::create_directories(dir_ / "runs" / points[0].id);
-  Write("runs/" + points[0].id + "/summary.json",
-        R"({"scenario": "paper", "seed": 1, "policy": "proposed", "wall_time_s": 3.2, "realtime_factor": 180.0,
+  Write(
+      "runs/" + points[0].id + "/summary.json",
+      R"({"scenario": "paper", "seed": 1, "policy": "proposed", "wall_time_s": 3.2, "realtime_factor": 180.0,
             "uavs_alive": 10, "mean_soc": 0.5, "note": "a, \"b\"", "tower_frames": [1, 2]})");
   const std::vector<PointResult> results = {{PointResult::Status::kDone, "", 3.2},
                                             {PointResult::Status::kFailed, "key 'x', bad", 0.0}};
@@ -157,13 +165,15 @@ duration_s = 600
 
 TEST_F(SweepTest, TheProgramRefusesABadFileWithStatus2BeforeAnyRun) {
   ASSERT_FALSE(Program().empty()) << "UAVSIM_BIN must name the uavsim program";
-  const fs::path file = Write("bad.toml", "[sweep]\nname = \"b\"\npolicies = [\"proposed\"]\nseeds = 2\nspeed = 1\n");
-  const std::string command = Program().string() + " sweep " + file.string() + " --out " + (dir_ / "out").string() +
-                              " > " + (dir_ / "log").string() + " 2>&1";
+  const fs::path file =
+      Write("bad.toml", "[sweep]\nname = \"b\"\npolicies = [\"proposed\"]\nseeds = 2\nspeed = 1\n");
+  const std::string command = Program().string() + " sweep " + file.string() + " --out " +
+                              (dir_ / "out").string() + " > " + (dir_ / "log").string() + " 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 2);
-  EXPECT_NE(ReadFile(dir_ / "log").find(file.string() + ":5: key 'speed' is not allowed"), std::string::npos)
+  EXPECT_NE(ReadFile(dir_ / "log").find(file.string() + ":5: key 'speed' is not allowed"),
+            std::string::npos)
       << ReadFile(dir_ / "log");
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
@@ -174,9 +184,9 @@ TEST_F(SweepTest, ThreeMpiRanksWriteWhatOneMachineWrites) {
   const SweepResult local = RunSweep(LoadSweepFile(file), {dir_ / "local", 2, Program()});
   ASSERT_TRUE(local.primary);
   // --oversubscribe: three ranks on this machine's two cores; as root in CI's containers.
-  const std::string command = "mpirun --allow-run-as-root --oversubscribe -np 3 " + Program().string() + " sweep " +
-                              file.string() + " --out " + (dir_ / "mpi").string() + " > " + (dir_ / "log").string() +
-                              " 2>&1";
+  const std::string command = "mpirun --allow-run-as-root --oversubscribe -np 3 " +
+                              Program().string() + " sweep " + file.string() + " --out " +
+                              (dir_ / "mpi").string() + " > " + (dir_ / "log").string() + " 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadFile(dir_ / "log");
   for (const char* name : {"results.csv", "sweep.toml"}) {
@@ -184,11 +194,13 @@ TEST_F(SweepTest, ThreeMpiRanksWriteWhatOneMachineWrites) {
   }
   for (const SweepPoint& p : local.points) {
     EXPECT_EQ(ReadFile(dir_ / "mpi" / "runs" / p.id / "telemetry.csv"),
-              ReadFile(dir_ / "local" / "runs" / p.id / "telemetry.csv")) << p.id;
+              ReadFile(dir_ / "local" / "runs" / p.id / "telemetry.csv"))
+        << p.id;
   }
   // The report of the sweep, by rank 0: each figure's interval over the seeds (scripts/report).
-  EXPECT_NE(ReadFile(dir_ / "mpi" / "statistics.csv").find("g1,comp3,20.0,time_average_objective,2,"),
-            std::string::npos);
+  EXPECT_NE(
+      ReadFile(dir_ / "mpi" / "statistics.csv").find("g1,comp3,20.0,time_average_objective,2,"),
+      std::string::npos);
   EXPECT_TRUE(fs::is_regular_file(dir_ / "mpi" / "report.html"));
   // What the sweep says it prints once, by rank 0.
   const std::string log = ReadFile(dir_ / "log");
@@ -204,8 +216,8 @@ pid_t StartSweep(const fs::path& file, const fs::path& out) {
   if (pid == 0) {
     setpgid(0, 0);
     const std::string program = Program().string(), f = file.string(), o = out.string();
-    execl(program.c_str(), program.c_str(), "sweep", f.c_str(), "--out", o.c_str(), "--jobs", "2", "--quiet",
-          static_cast<char*>(nullptr));
+    execl(program.c_str(), program.c_str(), "sweep", f.c_str(), "--out", o.c_str(), "--jobs", "2",
+          "--quiet", static_cast<char*>(nullptr));
     _exit(127);
   }
   setpgid(pid, pid);
@@ -216,7 +228,8 @@ TEST_F(SweepTest, AKilledSweepStartedAgainEndsWhereAnUninterruptedOneEnds) {
   ASSERT_FALSE(Program().empty()) << "UAVSIM_BIN must name the uavsim program";
   const SweepSpec spec = LoadSweepFile(Write("s.toml", kSmall));
   const SweepResult whole = RunSweep(spec, {dir_ / "whole", 2, Program()});
-  for (const PointResult& p : whole.results) ASSERT_EQ(p.status, PointResult::Status::kDone) << p.error;
+  for (const PointResult& p : whole.results)
+    ASSERT_EQ(p.status, PointResult::Status::kDone) << p.error;
 
   // Killed, runs in flight and all, once the first run is finished.
   const pid_t sweep = StartSweep(dir_ / "s.toml", dir_ / "again");

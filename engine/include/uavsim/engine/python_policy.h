@@ -44,14 +44,14 @@ std::filesystem::path PythonModuleDir();
 std::string PythonProgram();
 
 /// The policy "py:FILE": starts python3 with FILE imported and `uavsim` importable. Throws
-/// PythonPolicyError when FILE cannot be a policy, fails to import or defines no callable decide, and
-/// std::runtime_error when python3 cannot start.
+/// PythonPolicyError when FILE cannot be a policy, fails to import or defines no callable decide,
+/// and std::runtime_error when python3 cannot start.
 std::unique_ptr<scheduler::Policy> MakePythonPolicy(const std::string& name, double epsilon,
                                                     scheduler::RewardKind reward);
 
 /// scheduler::MakePolicy, or MakePythonPolicy for "py:FILE".
-std::unique_ptr<scheduler::Policy> MakeAnyPolicy(const std::string& name, double epsilon,
-                                                 scheduler::RewardKind reward, std::uint64_t seed,
-                                                 double time_budget_s = scheduler::kPolicyDefaultTimeBudgetS);
+std::unique_ptr<scheduler::Policy> MakeAnyPolicy(
+    const std::string& name, double epsilon, scheduler::RewardKind reward, std::uint64_t seed,
+    double time_budget_s = scheduler::kPolicyDefaultTimeBudgetS);
 
 }  // namespace uavsim::engine

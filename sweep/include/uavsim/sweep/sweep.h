@@ -49,7 +49,7 @@ struct SweepSpec {
   std::vector<std::int64_t> seeds;
   std::optional<double> duration_s;
   bool render = false;
-  bool train = false;  ///< implies render
+  bool train = false;                         ///< implies render
   std::vector<engine::ScenarioOverride> set;  ///< [sweep.set], in the file's order
   std::vector<GridAxis> grid;                 ///< [sweep.grid], in the file's order
   std::filesystem::path file;                 ///< where it was read from (messages)
@@ -66,7 +66,7 @@ std::string ResolvedSweepToml(const SweepSpec& spec);
 
 /// One run of the sweep.
 struct SweepPoint {
-  std::string id;       ///< its folder under runs/: "<policy>-s<seed>", "g<k>-" in front with a grid
+  std::string id;  ///< its folder under runs/: "<policy>-s<seed>", "g<k>-" in front with a grid
   int grid_index = -1;  ///< into the grid's cartesian product (last key fastest), -1 without a grid
   std::string policy;
   std::int64_t seed = 0;
@@ -111,12 +111,13 @@ struct SweepResult {
   bool primary = true;
 };
 
-/// Runs every point not finished before into out_dir/runs/<id>/ (under MPI: RunSweepUnderMpi) (a run folder is finished when
-/// its summary.json is there, and training.json when trained, and its scenario.toml is the
-/// point's resolved scenario to the byte), up to `jobs` at once, each by the program in a process
-/// of its own; a point that fails (its scenario refused, its run's exit status) is recorded and
-/// the sweep goes on. Writes out_dir/sweep.toml, results.csv (deterministic) and timings.csv
-/// (the wall times), and each failed run's messages to out_dir/logs/<id>.txt.
+/// Runs every point not finished before into out_dir/runs/<id>/ (under MPI: RunSweepUnderMpi) (a
+/// run folder is finished when its summary.json is there, and training.json when trained, and its
+/// scenario.toml is the point's resolved scenario to the byte), up to `jobs` at once, each by the
+/// program in a process of its own; a point that fails (its scenario refused, its run's exit
+/// status) is recorded and the sweep goes on. Writes out_dir/sweep.toml, results.csv
+/// (deterministic) and timings.csv (the wall times), and each failed run's messages to
+/// out_dir/logs/<id>.txt.
 SweepResult RunSweep(const SweepSpec& spec, const SweepOptions& options,
                      const std::function<void(const SweepProgress&)>& progress = {});
 
@@ -137,6 +138,7 @@ SweepResult RunSweepUnderMpi(const SweepSpec& spec, const SweepOptions& options,
 /// policy, seed, grid values, status and error, then every scalar of summary.json but the
 /// wall-clock ones and those already named, then training.json's totals when `trained`.
 std::string ResultsCsv(const SweepSpec& spec, const std::vector<SweepPoint>& points,
-                       const std::vector<PointResult>& results, const std::filesystem::path& out_dir);
+                       const std::vector<PointResult>& results,
+                       const std::filesystem::path& out_dir);
 
 }  // namespace uavsim::sweep
