@@ -34,6 +34,8 @@ function(uavsim_install_package)
   install(FILES ${PROJECT_BINARY_DIR}/uavsimConfig.cmake ${PROJECT_BINARY_DIR}/uavsimConfigVersion.cmake
     DESTINATION ${UAVSIM_INSTALL_CMAKEDIR})
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/models ${PROJECT_SOURCE_DIR}/assets/textures
-    ${PROJECT_SOURCE_DIR}/assets/scenarios DESTINATION ${UAVSIM_INSTALL_DATADIR}/assets)
+    ${PROJECT_SOURCE_DIR}/assets/scenarios ${PROJECT_SOURCE_DIR}/assets/schedulers
+    DESTINATION ${UAVSIM_INSTALL_DATADIR}/assets)
+  install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/train-scheduler DESTINATION ${UAVSIM_INSTALL_DATADIR}/scripts)
   install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/report DESTINATION ${UAVSIM_INSTALL_DATADIR}/scripts)
 endfunction()

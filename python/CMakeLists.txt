@@ -27,7 +27,7 @@ set_target_properties(uavsim_python PROPERTIES
 target_link_libraries(uavsim_python PRIVATE uavsim::core uavsim::frames uavsim_options)
 
 # The package's Python files beside the extension, in the build tree and installed.
-set(UAVSIM_PYTHON_FILES uavsim/__init__.py uavsim/env.py uavsim/policy_host.py)
+set(UAVSIM_PYTHON_FILES uavsim/__init__.py uavsim/env.py uavsim/learned.py uavsim/policy_host.py)
 foreach(file ${UAVSIM_PYTHON_FILES})
   configure_file(${file} ${CMAKE_BINARY_DIR}/python/${file} COPYONLY)
 endforeach()

@@ -98,8 +98,9 @@ set_tests_properties(scripts.report PROPERTIES
   ENVIRONMENT "UAVSIM_REPORT=${PROJECT_SOURCE_DIR}/scripts/report;UAVSIM_BIN=$<TARGET_FILE:uavsim>" TIMEOUT 600)
 
 # The Python module (tests/python), with Debian's python3 (numpy) and the module from the build
-# tree: the module itself, the scheduling environments, and Python policies in the program.
-foreach(suite module env policies)
+# tree: the module itself, the scheduling environments, Python policies in the program, and the
+# learned scheduler (which trains quick runs of scripts/train-scheduler).
+foreach(suite module env policies learned)
   add_test(NAME python.${suite}
     COMMAND /usr/bin/python3 -m unittest -v test_${suite}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)

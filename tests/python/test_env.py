@@ -12,6 +12,7 @@ import unittest
 import numpy as np
 
 import uavsim
+from scheduler_reference import feasibility
 from uavsim.env import SchedulingEnv, SchedulingVecEnv
 
 BIN = os.environ["UAVSIM_BIN"]
@@ -26,21 +27,6 @@ def action_of(state, matching):
     for pair in matching:
         action[uav_index[pair["uav"]]] = tower_index[pair["tower"]]
     return action
-
-
-def feasibility(state):
-    """docs/scheduler.md section 3's feasibility of every pair, from the state's dict: alive,
-    t_c = u - t_go - t_back >= 0, and e_j - P_v t_go >= f_res E_j."""
-    v, u, p_v = state["cruise_speed_mps"], state["epoch_s"], state["power"]["cruise_w"]
-    mask = np.zeros((len(state["uavs"]), len(state["towers"])), dtype=np.int8)
-    for j, uav in enumerate(state["uavs"]):
-        for i, tower in enumerate(state["towers"]):
-            q = np.array(tower["panel_xyz"])
-            t_go = np.linalg.norm(q - np.array(uav["xyz"])) / v
-            t_back = np.linalg.norm(np.array(uav["next_waypoint_xyz"]) - q) / v
-            mask[j, i] = (uav["alive"] and u - t_go - t_back >= 0
-                          and uav["energy_j"] - p_v * t_go >= state["reserve_fraction"] * uav["capacity_j"])
-    return mask
 
 
 def fly(env, seed, choose):
@@ -96,7 +82,7 @@ class SpacesTest(unittest.TestCase):
         while obs["mask"].all():
             obs, _, terminated, _, _ = env.step(np.full(10, -1))
             self.assertFalse(terminated, "no pair ever became infeasible")
-        np.testing.assert_array_equal(obs["mask"], feasibility(env.state()))
+        np.testing.assert_array_equal(obs["mask"].astype(bool), feasibility(env.state()))
         j, i = map(int, np.argwhere(obs["mask"] == 0)[0])
         action = np.full(10, -1)
         action[j] = i
