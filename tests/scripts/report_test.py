@@ -639,7 +639,7 @@ class SweepReportTest(ReportTestCase):
         with open(os.path.join(out, "report.html")) as f:
             page = f.read()
         self.assertIn("0.6 ± 0.25", visible_text(page))
-        self.assert_plots(os.path.join(out, "plots"), ("figures", "energy_bands"))
+        self.assert_plots(os.path.join(out, "plots"), ("figures", "energy_bands", "data_bands"))
         self.assert_self_contained(os.path.join(out, "report.html"), os.path.join(out, "plots"), "plots")
 
     def test_the_half_width_with_two_seeds_and_none_with_one(self):
