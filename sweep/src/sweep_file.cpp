@@ -111,6 +111,39 @@ bool Boolean(const Reader& r, const toml::node& node, const char* key) {
   return b->get();
 }
 
+/// [sweep.set] and [sweep.grid] into `spec`: scenario keys, each in one of them, the grid's a
+/// non-empty list of values.
+void ReadSetAndGrid(const Reader& r, const toml::table& sweep, SweepSpec& spec) {
+  const fs::path& file = r.file();
+  if (const toml::node* set = sweep.get("set")) {
+    if (!set->is_table()) r.Fail(*set, "[sweep.set] must be a table of scenario keys");
+    for (const auto& [key, value] : *set->as_table()) {
+      const std::string k(key.str());
+      CheckScenarioKey(r, value, k, "set");
+      spec.set.push_back({k, Reader::Text(value),
+                          file.string() + ":" + std::to_string(value.source().begin.line)});
+    }
+  }
+  if (const toml::node* grid = sweep.get("grid")) {
+    if (!grid->is_table())
+      r.Fail(*grid, "[sweep.grid] must be a table of scenario keys, each a list of values");
+    for (const auto& [key, value] : *grid->as_table()) {
+      const std::string k(key.str());
+      CheckScenarioKey(r, value, k, "grid");
+      if (std::any_of(spec.set.begin(), spec.set.end(),
+                      [&](const engine::ScenarioOverride& o) { return o.key == k; })) {
+        r.Fail(value, "'" + k + "' is in [sweep.set] and [sweep.grid]; give it one place");
+      }
+      const toml::array* values = value.as_array();
+      if (values == nullptr || values->empty())
+        r.Fail(value, "[sweep.grid] '" + k + "' must be a non-empty list of values");
+      GridAxis axis{k, {}};
+      for (const toml::node& v : *values) axis.values.push_back(Reader::Text(v));
+      spec.grid.push_back(std::move(axis));
+    }
+  }
+}
+
 }  // namespace
 
 SweepSpec LoadSweepFile(const fs::path& file) {
@@ -178,33 +211,7 @@ SweepSpec LoadSweepFile(const fs::path& file) {
   if (const toml::node* b = sweep->get("render")) spec.render = Boolean(r, *b, "render");
   if (const toml::node* b = sweep->get("train")) spec.train = Boolean(r, *b, "train");
   spec.render = spec.render || spec.train;
-  if (const toml::node* set = sweep->get("set")) {
-    if (!set->is_table()) r.Fail(*set, "[sweep.set] must be a table of scenario keys");
-    for (const auto& [key, value] : *set->as_table()) {
-      const std::string k(key.str());
-      CheckScenarioKey(r, value, k, "set");
-      spec.set.push_back({k, Reader::Text(value),
-                          file.string() + ":" + std::to_string(value.source().begin.line)});
-    }
-  }
-  if (const toml::node* grid = sweep->get("grid")) {
-    if (!grid->is_table())
-      r.Fail(*grid, "[sweep.grid] must be a table of scenario keys, each a list of values");
-    for (const auto& [key, value] : *grid->as_table()) {
-      const std::string k(key.str());
-      CheckScenarioKey(r, value, k, "grid");
-      if (std::any_of(spec.set.begin(), spec.set.end(),
-                      [&](const engine::ScenarioOverride& o) { return o.key == k; })) {
-        r.Fail(value, "'" + k + "' is in [sweep.set] and [sweep.grid]; give it one place");
-      }
-      const toml::array* values = value.as_array();
-      if (values == nullptr || values->empty())
-        r.Fail(value, "[sweep.grid] '" + k + "' must be a non-empty list of values");
-      GridAxis axis{k, {}};
-      for (const toml::node& v : *values) axis.values.push_back(Reader::Text(v));
-      spec.grid.push_back(std::move(axis));
-    }
-  }
+  ReadSetAndGrid(r, *sweep, spec);
   return spec;
 }
 
