@@ -85,8 +85,8 @@ class PolicyProcess {
   PolicyProcess(const PolicyProcess&) = delete;
   PolicyProcess& operator=(const PolicyProcess&) = delete;
 
-  void Send(const std::string& line) {
-    std::string text = line + "\n";
+  /// Sends `text`, a line ending in a newline.
+  void Send(const std::string& text) {
     for (std::size_t sent = 0; sent < text.size();) {
       const ssize_t n = send(socket_, text.data() + sent, text.size() - sent, MSG_NOSIGNAL);
       if (n < 0 && errno == EINTR) continue;
@@ -130,7 +130,7 @@ class PythonFilePolicy : public scheduler::ExternalPolicy {
 
  private:
   std::vector<scheduler::Assignment> Match(const scheduler::State& state, int epoch) override {
-    process_.Send(nlohmann::json::parse(scheduler::StateToJson(state)).dump());
+    process_.Send(scheduler::StateToJson(state, -1));
     const nlohmann::json reply = process_.Receive();
     const std::string at = "epoch " + std::to_string(epoch) + ": " + name();
     if (reply.contains("error"))

@@ -115,7 +115,7 @@ class CallablePolicy : public scheduler::ExternalPolicy {
  private:
   std::vector<scheduler::Assignment> Match(const scheduler::State& state, int epoch) override {
     py::gil_scoped_acquire gil;  // the simulation steps with the GIL released
-    const py::object result = decide_(FromJson(scheduler::StateToJson(state)));
+    const py::object result = decide_(FromJson(scheduler::StateToJson(state, -1)));
     std::vector<scheduler::Assignment> matching;
     try {
       for (const py::handle& pair : result) {
@@ -259,7 +259,7 @@ class Simulation {
   }
 
   /// The scheduler's state for the epoch under way, as docs/scheduler.md's JSON.
-  py::object State() const { return FromJson(scheduler::StateToJson(sim_->Snapshot(epoch()))); }
+  py::object State() const { return FromJson(scheduler::StateToJson(sim_->Snapshot(epoch()), -1)); }
   py::object Summary() const {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     return FromJson(engine::SummaryJson(*sim_, wall_s));
@@ -440,7 +440,7 @@ class EnvCore {
     return OutcomeDict(out);
   }
 
-  py::object State() const { return FromJson(scheduler::StateToJson(core_->state())); }
+  py::object State() const { return FromJson(scheduler::StateToJson(core_->state(), -1)); }
   bool terminated() const { return core_->terminated(); }
   int epoch() const { return core_->epoch(); }
   int epochs() const { return core_->epochs(); }

@@ -220,7 +220,7 @@ State StateFromJson(const std::string& text) {
   return state;
 }
 
-std::string StateToJson(const State& state) {
+std::string StateToJson(const State& state, int indent) {
   ValidateState(state);  // what is written must read back
   OrderedJson root;
   root["epoch_s"] = state.epoch_s;
@@ -259,7 +259,7 @@ std::string StateToJson(const State& state) {
     }
     root["uavs"].push_back(uav);
   }
-  return root.dump(2) + "\n";
+  return root.dump(indent) + "\n";
 }
 
 namespace {

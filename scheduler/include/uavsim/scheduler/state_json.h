@@ -17,8 +17,9 @@ State StateFromJson(const std::string& text);
 
 /// Writes the format of docs/scheduler.md section 1.1, fields in its order, plus
 /// `later_waypoints_xyz` and `expected_frames_per_epoch` for UAVs where they are not empty.
-/// Numbers round-trip exactly through StateFromJson.
-std::string StateToJson(const State& state);
+/// Numbers round-trip exactly through StateFromJson. `indent` spaces a level; -1 writes it all on
+/// one line (what a Python policy's process reads, a line a state). Ends in a newline.
+std::string StateToJson(const State& state, int indent = 2);
 
 /// `{"matching": [{"uav": 0, "tower": 0}], "reward": ..., "r_data": ..., "r_power": ...,
 /// "solver": "exact", "upper_bound": ..., "gap": ..., "nodes": ...}`; upper_bound and gap are null
