@@ -215,6 +215,7 @@ PointResult Runner::Fly(std::size_t k) {
 void Runner::Record(std::size_t k, const PointResult& result) {
   results_[k] = result;
   ended_[k] = true;
+  ++(result.status == PointResult::Status::kFailed ? failed_ : finished_);
   if (result.status == PointResult::Status::kDone) {
     ran_s_ += result.wall_s;
     ++ran_;
@@ -224,14 +225,9 @@ void Runner::Record(std::size_t k, const PointResult& result) {
 void Runner::Report(std::size_t handed) const {
   if (!progress_) return;
   SweepProgress p;
-  for (std::size_t k = 0; k < handed; ++k) {
-    if (!ended_[k])
-      ++p.running;
-    else if (results_[k].status == PointResult::Status::kFailed)
-      ++p.failed;
-    else
-      ++p.done;
-  }
+  p.done = finished_;
+  p.failed = failed_;
+  p.running = static_cast<int>(handed) - finished_ - failed_;
   p.left = static_cast<int>(points_.size() - handed);
   p.elapsed_s = std::chrono::duration<double>(Clock::now() - start_).count();
   const int lanes = std::max(1, std::max(jobs_, running() + remote_));

@@ -77,7 +77,9 @@ class Runner {
   std::vector<PointResult> results_;
   std::vector<bool> ended_;
   std::map<pid_t, Job> running_;
-  int remote_ = 0;  ///< points under way on other ranks
+  int remote_ = 0;    ///< points under way on other ranks
+  int finished_ = 0;  ///< points ended done or skipped
+  int failed_ = 0;    ///< points ended failed
   double ran_s_ = 0.0;
   int ran_ = 0;
 };
