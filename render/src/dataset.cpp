@@ -202,7 +202,7 @@ SceneSpec ContentScene(const DatasetRequest& request, const SceneBuilder& builde
                     RunLayoutSeed(request.seed), RunEventSeed(request.seed, epoch));
 }
 
-void DrawCarried(RenderBackend& backend, const sensors::Camera& camera, const Eigen::Vector3d& p_W,
+CameraView DrawCarried(RenderBackend& backend, const sensors::Camera& camera, const Eigen::Vector3d& p_W,
                  const Eigen::Quaterniond& q_WB, double t_s, std::vector<UavPose> uavs, double hour,
                  const Channels& channels, Frame* frame) {
   CameraView view;
@@ -213,6 +213,7 @@ void DrawCarried(RenderBackend& backend, const sensors::Camera& camera, const Ei
   snap.uavs = std::move(uavs);
   snap.atmosphere.hour = hour;
   backend.Render(snap, view, channels, frame);
+  return view;
 }
 
 std::vector<UavPose> FleetAt(const FleetTrack& track, double t_s, int except_uav) {
@@ -255,7 +256,6 @@ class DatasetWriter {
         // and take up what drawing leaves idle.
         pngs_(std::thread::hardware_concurrency()) {
     if (r.cameras.empty()) throw std::invalid_argument("WriteDataset: no camera");
-    for (const sensors::Camera& c : r.cameras) specs_.push_back(SpecOf(c));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -290,7 +290,6 @@ class DatasetWriter {
   RenderBackend& backend_;
   const SceneBuilder& builder_;
   const std::uint64_t layout_seed_;
-  std::vector<CameraSpec> specs_;  ///< by camera
   const fs::path final_dir_;
   const fs::path dir_;
   const bool detection_;  // a detection format is asked for: instances are found
@@ -307,12 +306,10 @@ DatasetWriter::Drawn DatasetWriter::Draw(int camera, const Eigen::Vector3d& p, c
                                          double t_s, std::vector<UavPose> uavs) {
   Drawn d;
   d.camera = camera;
-  d.view.spec = specs_[static_cast<size_t>(camera)];
-  d.view.pose = GimbalCameraPose(p, q, d.view.spec.gimbal_pitch_rad, d.view.spec.gimbal_yaw_rad);
   d.snap.t_s = t_s;
   // The segmentation labels every frame; depth is read only for a camera that records it.
   const sensors::Camera& carried = r_.cameras[static_cast<size_t>(camera)];
-  DrawCarried(backend_, carried, p, q, t_s, std::move(uavs), r_.hour,
+  d.view = DrawCarried(backend_, carried, p, q, t_s, std::move(uavs), r_.hour,
               carried.Records(Channel::kDepth) ? Channels{Channel::kRgb, Channel::kDepth, Channel::kSegmentation}
                                                : Channels{Channel::kRgb, Channel::kSegmentation},
               &frame_);

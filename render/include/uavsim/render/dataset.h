@@ -93,7 +93,8 @@ SceneSpec ContentScene(const DatasetRequest& request, const SceneBuilder& builde
 
 /// Draws `camera` carried by a UAV at (p_W, q_WB) at `t_s`, with `uavs` in view, as the dataset
 /// draws a content frame (its gimbal, the light of `hour`), the `channels` asked into `frame`.
-void DrawCarried(RenderBackend& backend, const sensors::Camera& camera, const Eigen::Vector3d& p_W,
+/// Returns the camera's view: its spec and pose.
+CameraView DrawCarried(RenderBackend& backend, const sensors::Camera& camera, const Eigen::Vector3d& p_W,
                  const Eigen::Quaterniond& q_WB, double t_s, std::vector<UavPose> uavs, double hour,
                  const Channels& channels, Frame* frame);
 
