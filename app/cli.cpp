@@ -80,4 +80,13 @@ std::optional<std::int64_t> ParseSeed(const std::string& text) {
   return seed;
 }
 
+void SweepProgressLine::Update(const sweep::SweepProgress& p) {
+  if (!enabled_) return;
+  char to_go[32] = "?";
+  if (p.to_go_s >= 0.0) std::snprintf(to_go, sizeof to_go, "%.0f s", p.to_go_s);
+  std::fprintf(stderr, "%s  %d done, %d running, %d failed, %d left; %.0f s so far, about %s to go%s",
+               terminal_ ? "\r" : "", p.done, p.running, p.failed, p.left, p.elapsed_s, to_go,
+               terminal_ ? "   " : "\n");
+}
+
 }  // namespace uavsim::app

@@ -17,6 +17,7 @@
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
 #include "uavsim/learning/classifier.h"
+#include "uavsim/sweep/sweep.h"
 
 namespace uavsim::app {
 
@@ -82,6 +83,22 @@ class ProgressLine {
   bool drawn_ = false;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_{};
+};
+
+/// A sweep's progress (done / running / failed / left, time to go): redrawn in place on a
+/// terminal, a line each time a run ends otherwise.
+class SweepProgressLine {
+ public:
+  explicit SweepProgressLine(bool enabled) : enabled_(enabled), terminal_(enabled && isatty(STDERR_FILENO)) {}
+  void Update(const sweep::SweepProgress& p);
+  /// Ends the redrawn line, so that what is printed next starts on a line of its own.
+  ~SweepProgressLine() {
+    if (terminal_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool enabled_;
+  bool terminal_;
 };
 
 /// A progress bar redrawn after every batch, on a terminal only.

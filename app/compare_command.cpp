@@ -1,4 +1,4 @@
-// `uavsim compare`: the policies over the same seeds, trained, into one report.
+// `uavsim compare`: the policies over the same seeds as a sweep, trained, into one report.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -6,12 +6,12 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cli.h"
 #include "commands.h"
 #include "uavsim/learning/training_run.h"
+#include "uavsim/sweep/sweep.h"
 #include "uavsim/pipeline/compare.h"
 #include "uavsim/scheduler/policy.h"
 
@@ -21,17 +21,22 @@ namespace {
 struct CompareArgs {
   std::string scenario;
   std::string policies = CommaList(scheduler::PaperPolicyNames());
-  int seeds = 1;
+  int seeds = 0;
   bool no_train = false;
   std::string out;
   double duration_s = 0.0;
   std::vector<std::string> sets;
   std::string model = "cnn";
   int epochs = 20;
-  int threads = 0;
+  int jobs = 0;
+  int threads = 1;
   int test_frames = 300;
   bool quiet = false;
 };
+
+/// Seeds by default: ten without training, three with it (each trained run costs minutes here).
+constexpr int kDefaultSeeds = 10;
+constexpr int kDefaultTrainedSeeds = 3;
 
 /// `uavsim compare`: the policies over the same seeds, trained, into one report.
 void Compare(const CompareArgs& a) {
@@ -46,48 +51,39 @@ void Compare(const CompareArgs& a) {
     request.policies.push_back(p);
   }
   if (request.policies.empty()) throw UsageError("--policies: expected at least one policy");
-  request.seeds = a.seeds;
+  request.seeds = a.seeds > 0 ? a.seeds : a.no_train ? kDefaultSeeds : kDefaultTrainedSeeds;
   request.duration_s = a.duration_s;
   request.train = !a.no_train;
-  request.training.model = a.model;
-  request.training.epochs = a.epochs;
-  request.training.input_size = uavsim::learning::DefaultInputSize(a.model);
-  request.training.threads =
-      a.threads > 0 ? a.threads
-                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  request.model = a.model;
+  request.epochs = a.epochs;
+  request.train_threads = a.threads;
+  request.jobs = a.jobs;
   request.test_frames_per_class = a.test_frames;
   const engine::Scenario first = LoadScenario(a.scenario, a.sets, std::nullopt);
   request.out_dir = a.out.empty() ? std::filesystem::path("runs") / ("compare-" + first.name)
                                   : std::filesystem::path(a.out);
-  const double duration = a.duration_s > 0.0 ? a.duration_s : first.plan.duration_s();
 
-  std::optional<ProgressLine> line;
-  TrainingBar bar(!a.quiet);
+  const bool speaks = !a.quiet && sweep::LauncherRank() == 0;  // under MPI, rank 0 alone
+  if (speaks) {
+    std::fprintf(stderr, "compare: %zu policies x %d seeds%s into %s\n", request.policies.size(),
+                 request.seeds, request.train ? ", each rendered and trained" : "",
+                 request.out_dir.c_str());
+    if (request.train && a.model != "cnn")
+      std::fprintf(stderr, "note: %s on a CPU takes long; cnn is the CPU default\n", a.model.c_str());
+  }
+  std::optional<SweepProgressLine> line(std::in_place, speaks);
   pipeline::CompareProgress progress;
+  progress.sweep = [&](const sweep::SweepProgress& p) { line->Update(p); };
   progress.stage = [&](const std::string& stage) {
     line.reset();
-    bar.Clear();
-    if (!a.quiet) std::fprintf(stderr, "%s\n", stage.c_str());
-    line.emplace(!a.quiet, duration);
+    if (speaks) std::fprintf(stderr, "%s\n", stage.c_str());
   };
-  progress.run = [&](const engine::Simulation& sim) { line->Update(sim); };
-  progress.training = [&](int tower, int towers, int epoch, std::int64_t done, std::int64_t total,
-                          const uavsim::learning::EpochStats& running) {
-    bar.Update("tower " + std::to_string(tower + 1) + "/" + std::to_string(towers), epoch, a.epochs,
-               done, total, running);
-  };
-  if (!a.no_train && a.model != "cnn" && !a.quiet) {
-    std::fprintf(stderr, "note: %s on a CPU takes long; cnn is the CPU default\n", a.model.c_str());
-  }
   const pipeline::CompareResult result = pipeline::RunComparison(request, progress);
-  line.reset();
-  bar.Clear();
-  if (!a.quiet) {
+  if (speaks && result.primary) {
     std::printf("compared %zu policies over %d seed(s) (%d runs) in %.0f s; report: %s\n",
                 request.policies.size(), request.seeds, result.runs, result.wall_s,
                 result.report.c_str());
   }
-  return;
 }
 
 }  // namespace
@@ -97,8 +93,9 @@ void AddCompareCommand(CLI::App& app) {
   CompareArgs& compare = *args;
   CLI::App* compare_cmd =
       app.add_subcommand("compare",
-                         "Fly the policies over the same seeds, train the towers, and write "
-                         "report.html with the paper's figures");
+                         "Fly the policies over the same seeds as a sweep, train the towers, and "
+                         "write report.html with the paper's figures and its findings judged "
+                         "over the seeds");
   compare_cmd
       ->add_option(
           "scenario", compare.scenario,
@@ -110,12 +107,15 @@ void AddCompareCommand(CLI::App& app) {
       ->capture_default_str();
   compare_cmd
       ->add_option("--seeds", compare.seeds,
-                   "Seeds per policy: the scenario's seed and the next ones")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+                   "Seeds per policy: the scenario's seed and the next ones (default: " +
+                       std::to_string(kDefaultSeeds) + ", " + std::to_string(kDefaultTrainedSeeds) +
+                       " when training)")
+      ->check(CLI::Range(1, 1000));
   compare_cmd->add_flag("--no-train", compare.no_train,
                         "Skip datasets and training (energy, data and fairness only)");
-  compare_cmd->add_option("--out", compare.out, "Output folder (default: runs/compare-<scenario>)");
+  compare_cmd->add_option("--out", compare.out,
+                          "Output folder (default: runs/compare-<scenario>); a comparison started "
+                          "again there flies only the runs it has not finished");
   compare_cmd
       ->add_option("--duration", compare.duration_s,
                    "Stop each run after S simulated seconds (default: every epoch)")
@@ -130,8 +130,13 @@ void AddCompareCommand(CLI::App& app) {
   compare_cmd->add_option("--epochs", compare.epochs, "Training epochs (the paper: 20)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
-  compare_cmd->add_option("--threads", compare.threads, "Training threads (default: all cores)")
+  compare_cmd->add_option("--jobs", compare.jobs, "Runs at once (default: the machine's cores)")
       ->check(CLI::Range(1, 1024));
+  compare_cmd
+      ->add_option("--threads", compare.threads,
+                   "Threads of each run's training (the runs at once share the cores)")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
   compare_cmd->add_option("--test-frames", compare.test_frames, "Held-out test frames per class")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();

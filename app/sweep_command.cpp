@@ -2,6 +2,7 @@
 // folder of DIR/runs/, gathered into DIR/results.csv (docs/sweeps.md).
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli.h"
@@ -39,17 +40,10 @@ void Sweep(const SweepArgs& a) {
                  spec.name.c_str(), points, spec.policies.size(), spec.seeds.size(),
                  points / (spec.policies.size() * spec.seeds.size()), options.out_dir.c_str());
   }
-  const bool terminal = speaks && isatty(STDERR_FILENO);
+  std::optional<SweepProgressLine> line(std::in_place, speaks);
   const sweep::SweepResult result =
-      sweep::RunSweep(spec, options, [&](const sweep::SweepProgress& p) {
-        if (!speaks) return;
-        char to_go[32] = "?";
-        if (p.to_go_s >= 0.0) std::snprintf(to_go, sizeof to_go, "%.0f s", p.to_go_s);
-        std::fprintf(stderr,
-                     "%s  %d done, %d running, %d failed, %d left; %.0f s so far, about %s to go%s",
-                     terminal ? "\r" : "", p.done, p.running, p.failed, p.left, p.elapsed_s, to_go,
-                     terminal ? "   " : "\n");
-      });
+      sweep::RunSweep(spec, options, [&](const sweep::SweepProgress& p) { line->Update(p); });
+  line.reset();
   if (!result.primary) return;  // an MPI rank's: rank 0 reports
   int failed = 0;
   for (const sweep::PointResult& r : result.results)
@@ -57,7 +51,6 @@ void Sweep(const SweepArgs& a) {
   const bool reported = !a.no_report && failed < static_cast<int>(result.points.size());
   if (reported) pipeline::WriteSweepReport(options.out_dir);
   if (!a.quiet) {
-    std::fprintf(stderr, "%s", terminal ? "\n" : "");
     std::printf("sweep %s: %zu runs, %d failed, %.1f s; %s%s\n", spec.name.c_str(),
                 result.points.size(), failed, result.wall_s,
                 (options.out_dir / "results.csv").c_str(),

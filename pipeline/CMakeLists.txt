@@ -9,9 +9,10 @@ target_link_libraries(uavsim_frames
   PUBLIC uavsim::core uavsim::render
   PRIVATE nlohmann_json::nlohmann_json uavsim_options)
 
+# Comparisons are sweeps (uavsim::sweep), each run and training a process of the program.
 add_library(uavsim_pipeline src/compare.cpp)
 add_library(uavsim::pipeline ALIAS uavsim_pipeline)
 uavsim_export_library(uavsim_pipeline)
 target_link_libraries(uavsim_pipeline
-  PUBLIC uavsim::frames uavsim::learning
+  PUBLIC uavsim::frames uavsim::learning uavsim::sweep
   PRIVATE nlohmann_json::nlohmann_json uavsim_options)

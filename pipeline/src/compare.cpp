@@ -14,7 +14,6 @@
 #include "uavsim/engine/atomic_file.h"
 #include "uavsim/engine/data_dir.h"
 #include "uavsim/engine/python_policy.h"
-#include "uavsim/pipeline/dataset_run.h"
 
 extern char** environ;
 
@@ -85,15 +84,6 @@ void WriteSweepReport(const fs::path& sweep_dir) { RunReportScript({"--sweep", s
 
 CompareResult RunComparison(const CompareRequest& request, const CompareProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
-  // Every scenario is loaded before anything runs, so a bad policy or key costs no simulation.
-  const std::int64_t first_seed = LoadFor(request, request.policies.front(), -1).seed;
-  std::vector<Scenario> scenarios;
-  for (const std::string& policy : request.policies) {
-    for (int k = 0; k < request.seeds; ++k) scenarios.push_back(LoadFor(request, policy, first_seed + k));
-  }
-
-  nlohmann::ordered_json manifest;
-  manifest["scenario"] = scenarios.front().name;
   // A py:FILE policy goes by its label (py-<stem>) in folders and plots; labels must differ.
   std::vector<std::string> labels;
   for (const std::string& policy : request.policies) {
@@ -104,47 +94,59 @@ CompareResult RunComparison(const CompareRequest& request, const CompareProgress
     }
     labels.push_back(label);
   }
+  const Scenario first = LoadFor(request, request.policies.front(), -1);
+  sweep::SweepSpec spec;
+  spec.name = "compare-" + first.name;
+  spec.scenario = request.scenario_file.empty() ? "paper" : request.scenario_file;
+  spec.policies = request.policies;
+  for (int k = 0; k < request.seeds; ++k) spec.seeds.push_back(first.seed + k);
+  if (request.duration_s > 0.0) spec.duration_s = request.duration_s;
+  spec.render = spec.train = request.train;
+  spec.set = request.overrides;
+  // Every scenario is loaded before anything runs, so a bad policy or key costs no simulation.
+  const std::vector<sweep::SweepPoint> points = sweep::Points(spec);
+  for (const sweep::SweepPoint& point : points) engine::LoadScenarioArgument(spec.scenario, point.overrides);
+
+  sweep::SweepOptions options;
+  options.out_dir = request.out_dir;
+  options.jobs = request.jobs;
+  options.run_args = {"--test-frames", std::to_string(request.test_frames_per_class)};
+  options.train_args = {"--model", request.model, "--epochs", std::to_string(request.epochs)};
+  options.train_threads = request.train_threads;
+  const sweep::SweepResult swept = sweep::RunSweep(spec, options, progress.sweep);
+  CompareResult result;
+  result.primary = swept.primary;
+  if (!swept.primary) return result;
+  std::string failures;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (swept.results[k].status != sweep::PointResult::Status::kFailed) continue;
+    failures += "\n  " + points[k].id + ": " + swept.results[k].error;
+  }
+  if (!failures.empty()) {
+    throw std::runtime_error("compare: runs failed (their messages are in " +
+                             (request.out_dir / "logs").string() +
+                             "; compare started again flies only these):" + failures);
+  }
+
+  nlohmann::ordered_json manifest;
+  manifest["scenario"] = first.name;
   manifest["policies"] = labels;
-  nlohmann::ordered_json seeds = nlohmann::ordered_json::array();
-  for (int k = 0; k < request.seeds; ++k) seeds.push_back(first_seed + k);
-  manifest["seeds"] = seeds;
+  manifest["seeds"] = spec.seeds;
   manifest["trained"] = request.train;
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
-
-  fs::create_directories(request.out_dir);
-  CompareResult result;
-  const int total = static_cast<int>(scenarios.size());
-  for (const Scenario& scenario : scenarios) {
-    const std::string policy = engine::PolicyLabel(scenario.scheduling.policy);
-    const fs::path relative = fs::path(policy) / ("seed" + std::to_string(scenario.seed));
-    const fs::path dir = request.out_dir / relative;
-    const std::string name = "[" + std::to_string(result.runs + 1) + "/" + std::to_string(total) + "] " + policy +
-                             " seed " + std::to_string(scenario.seed);
-    if (progress.stage) progress.stage(name + ": flying");
-    engine::RunOptions options;
-    options.out_dir = dir;
-    options.duration_s = request.duration_s;
-    engine::RunToFolder(scenario, options, progress.run);
-    if (request.train) {
-      if (progress.stage) progress.stage(name + ": rendering the dataset");
-      DatasetOptions dataset;
-      dataset.test_frames_per_class = request.test_frames_per_class;
-      RenderRunDataset(dir, dataset);
-      if (progress.stage) progress.stage(name + ": training the towers");
-      const learning::TrainingReport report = learning::TrainRunFolder(dir, request.training, progress.training);
-      engine::WriteTextAtomically(dir / "training.json", learning::TrainingJson(report));
-    }
-    WriteRunReport(dir);
-    runs.push_back({{"policy", policy}, {"seed", scenario.seed}, {"dir", relative.string()}});
-    ++result.runs;
+  for (const sweep::SweepPoint& point : points) {
+    runs.push_back({{"policy", engine::PolicyLabel(point.policy)},
+                    {"seed", point.seed},
+                    {"dir", (fs::path("runs") / point.id).string()}});
   }
   manifest["runs"] = runs;
-  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  manifest["wall_s"] = result.wall_s;
+  result.runs = static_cast<int>(points.size());
+  manifest["wall_s"] = swept.wall_s;
   engine::WriteTextAtomically(request.out_dir / "compare.json", manifest.dump(2) + "\n");
   if (progress.stage) progress.stage("writing the report");
   RunReportScript({"--compare", request.out_dir.string()});
   result.report = request.out_dir / "report.html";
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

@@ -126,10 +126,15 @@ bool Runner::Prepare(std::size_t k) {
 
 std::vector<std::string> Runner::Arguments(const Job& job) const {
   const fs::path dir = RunDir(job.point);
-  if (job.stage == 1)
-    return {program_.string(), "train", dir.string(), "--threads", "1", "--quiet"};
-  std::vector<std::string> args = {program_.string(), "run",         spec_.scenario, "--out",
-                                   dir.string(),      "--no-report", "--quiet"};
+  std::vector<std::string> args;
+  if (job.stage == 1) {
+    args = {program_.string(), "train", dir.string(), "--quiet",
+            "--threads", std::to_string(options_.train_threads)};
+    args.insert(args.end(), options_.train_args.begin(), options_.train_args.end());
+    return args;
+  }
+  args = {program_.string(), "run", spec_.scenario, "--out", dir.string(), "--no-report", "--quiet"};
+  args.insert(args.end(), options_.run_args.begin(), options_.run_args.end());
   if (!spec_.render) args.push_back("--no-render");
   if (spec_.duration_s) {
     std::ostringstream d;
@@ -255,14 +260,14 @@ SweepResult RunSweep(const SweepSpec& spec, const SweepOptions& options,
   if (UnderMpi()) return RunSweepUnderMpi(spec, options, progress);
   Runner runner(spec, options, progress);
   runner.Begin();
-  runner.Report(0);
   std::size_t next = 0;
   while (next < runner.size() || runner.running() > 0) {
     while (runner.running() < runner.jobs() && next < runner.size()) {
       const std::size_t k = next++;
       if (runner.Prepare(k)) runner.Launch(k);
     }
-    if (runner.Reap(true) >= 0) runner.Report(next);
+    runner.Report(next);  // at the start, and each time a run has ended and the next begun
+    runner.Reap(true);
   }
   runner.Report(next);
   return runner.Finish();

@@ -291,13 +291,13 @@ TEST_F(CliTest, TrainWritesEveryTowerOfARenderedRun) {
   EXPECT_GT(trained, 0);  // 700 s: epoch 2's uploads have reached towers
 }
 
-TEST_F(CliTest, CompareWritesAReportWhoseNumbersAreTheRuns) {
-  const Result r = Uavsim({"compare", "--no-train", "--duration", "700", "--policies", "proposed,comp1", "--out", "c",
-                           "--quiet"});
+TEST_F(CliTest, CompareIsASweepWhoseFindingsAreTheRunsOwnFigures) {
+  const Result r = Uavsim({"compare", "--no-train", "--duration", "3600", "--seeds", "2", "--policies",
+                           "proposed,comp1", "--out", "c", "--quiet"});
   ASSERT_EQ(r.status, 0) << r.output;
   const fs::path c = dir_ / "c";
-  for (const char* file : {"report.html", "compare.json", "findings.json", "proposed/seed1/report.html",
-                           "comp1/seed1/summary.json"}) {
+  for (const char* file : {"report.html", "compare.json", "findings.json", "results.csv", "sweep.toml",
+                           "runs/proposed-s1/summary.json", "runs/comp1-s2/summary.json"}) {
     EXPECT_TRUE(fs::exists(c / file)) << file;
   }
   int pngs = 0, svgs = 0;
@@ -308,20 +308,34 @@ TEST_F(CliTest, CompareWritesAReportWhoseNumbersAreTheRuns) {
   EXPECT_GT(pngs, 0);
   EXPECT_EQ(pngs, svgs);  // every plot in both formats
   const nlohmann::json compare = nlohmann::json::parse(ReadFile(c / "compare.json"));
-  EXPECT_EQ(compare.at("runs").size(), 2u);
-  // Finding (a) quotes each policy's final mean state of charge: the runs' own figures.
+  EXPECT_EQ(compare.at("runs").size(), 4u);
+  EXPECT_EQ(compare.at("seeds"), nlohmann::json::array({1, 2}));
+  // Finding (a) at 60 minutes, the runs' end: comp1 − proposed in the fleet's mean energy, paired
+  // by seed, is the runs' own figure (summary.json's UAV energies).
+  const auto fleet_kj = [&](const std::string& policy, int seed) {
+    const nlohmann::json summary = nlohmann::json::parse(
+        ReadFile(c / "runs" / (policy + "-s" + std::to_string(seed)) / "summary.json"));
+    double sum = 0.0;
+    for (const nlohmann::json& u : summary.at("uavs")) sum += u.at("energy_j").get<double>();
+    return sum / static_cast<double>(summary.at("uavs").size()) / 1000.0;
+  };
+  const double expected =
+      ((fleet_kj("comp1", 1) - fleet_kj("proposed", 1)) + (fleet_kj("comp1", 2) - fleet_kj("proposed", 2))) / 2.0;
   const nlohmann::json findings = nlohmann::json::parse(ReadFile(c / "findings.json"));
-  int finding_a = 0;
+  int checked = 0;
   for (const nlohmann::json& f : findings.at("findings")) {
     if (f.at("id") != "a") continue;
-    ++finding_a;
-    for (const char* policy : {"proposed", "comp1"}) {
-      const nlohmann::json summary =
-          nlohmann::json::parse(ReadFile(c / policy / "seed1" / "summary.json"));
-      EXPECT_EQ(f.at("values").at(policy).get<double>(), summary.at("mean_soc").get<double>()) << policy;
+    for (const nlohmann::json& view : f.at("views")) {
+      if (view.at("view") != "60-end") continue;
+      const nlohmann::json& test = view.at("tests").at(0);
+      EXPECT_EQ(test.at("other"), "proposed");
+      EXPECT_EQ(test.at("n").get<int>(), 2);
+      EXPECT_NEAR(test.at("mean").get<double>(), expected, 1e-5);  // telemetry.csv prints to the mJ
+      ++checked;
     }
+    EXPECT_EQ(f.at("views").back().at("status"), "not checked");  // no run reaches 100 minutes
   }
-  EXPECT_EQ(finding_a, 1);
+  EXPECT_EQ(checked, 1);
 }
 
 TEST_F(CliTest, CompareRejectsAnUnknownPolicyBeforeFlying) {

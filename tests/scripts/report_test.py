@@ -26,6 +26,7 @@ REPORT = os.environ.get("UAVSIM_REPORT") or os.path.join(HERE, "..", "..", "scri
 PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
 
 CAPACITY_J = 367696.8  # the paper's battery, 5,870 mAh at 17.4 V
+T_975_2 = 4.3027  # Student's t, 97.5th percentile, 2 degrees of freedom, from a printed table
 SINGLE_PLOTS = ("energy", "data_per_tower", "data_boxes")
 COMPARE_PLOTS = ("energy", "data_total", "data_per_tower", "data_box_final", "data_box_over_time")
 TRAINING_PLOTS = ("training_curves", "training_mean")
@@ -165,7 +166,7 @@ def make_comparison(out_dir, cases):
         for seed, kwargs in seeds:
             rel = os.path.join(policy, f"seed{seed}")
             summaries[(policy, seed)] = make_run(os.path.join(out_dir, rel), policy, seed,
-                                                 **kwargs)
+                                                 **{"duration_s": 6000, **kwargs})
             runs.append({"policy": policy, "seed": seed, "dir": rel})
     seeds = sorted({seed for entries in cases.values() for seed, _ in entries})
     with open(os.path.join(out_dir, "compare.json"), "w") as f:
@@ -173,39 +174,59 @@ def make_comparison(out_dir, cases):
     return summaries
 
 
-# Each of the paper's findings holds: comp1 keeps the most energy; proposed is within 10 % of
-# comp1 on energy and of comp2 on data; comp3 has the least even data; proposed the lowest spread
-# of tower accuracy. Two seeds each.
+def spread_around(level, offsets, towers=5):
+    """Tower accuracies around `level`: the towers' offsets from it."""
+    return [round(level + o, 4) for o in offsets[:towers]]
+
+
+# Each of the paper's findings holds, by margins that three seeds settle: comp1 keeps the most
+# energy; proposed is close to comp1 on energy and to comp2 on data; comp3 is the worst on energy
+# and the least even; proposed has the lowest spread of tower accuracy; proposed and comp2 train
+# more accurate towers than comp1 and comp3. Runs of 100 minutes.
+TIGHT, WIDE = (0.001, -0.001, 0.0005, -0.0005, 0.0), (0.02, -0.02, 0.01, -0.01, 0.0)
 TRUE_CASE = {
     "proposed": [(1, dict(mean_soc=0.78, frames=[190, 185, 195, 190, 188],
-                          accuracies=[0.95, 0.951, 0.949, 0.95, 0.952])),
+                          accuracies=spread_around(0.95, TIGHT))),
                  (2, dict(mean_soc=0.76, frames=[180, 192, 186, 190, 184],
-                          accuracies=[0.948, 0.95, 0.951, 0.949, 0.95]))],
-    "comp1": [(1, dict(mean_soc=0.80, frames=[150, 120, 160, 130, 140],
-                       accuracies=[0.93, 0.91, 0.94, 0.92, 0.925])),
-              (2, dict(mean_soc=0.82, frames=[140, 150, 120, 150, 130],
-                       accuracies=[0.92, 0.93, 0.91, 0.93, 0.92]))],
+                          accuracies=spread_around(0.951, TIGHT))),
+                 (3, dict(mean_soc=0.77, frames=[186, 188, 190, 184, 192],
+                          accuracies=spread_around(0.949, TIGHT)))],
+    "comp1": [(1, dict(mean_soc=0.82, frames=[150, 120, 160, 130, 140],
+                       accuracies=spread_around(0.92, WIDE))),
+              (2, dict(mean_soc=0.81, frames=[140, 150, 120, 150, 130],
+                       accuracies=spread_around(0.921, WIDE))),
+              (3, dict(mean_soc=0.83, frames=[130, 140, 150, 120, 150],
+                       accuracies=spread_around(0.919, WIDE)))],
     "comp2": [(1, dict(mean_soc=0.60, frames=[200, 205, 195, 200, 198],
-                       accuracies=[0.96, 0.95, 0.97, 0.955, 0.965])),
+                       accuracies=spread_around(0.96, WIDE))),
               (2, dict(mean_soc=0.62, frames=[202, 198, 200, 204, 196],
-                       accuracies=[0.955, 0.965, 0.95, 0.97, 0.96]))],
+                       accuracies=spread_around(0.961, WIDE))),
+              (3, dict(mean_soc=0.61, frames=[199, 201, 203, 197, 200],
+                       accuracies=spread_around(0.959, WIDE)))],
     "comp3": [(1, dict(mean_soc=0.50, frames=[300, 200, 60, 30, 10],
                        accuracies=[0.96, 0.95, 0.90, 0.85, None])),
               (2, dict(mean_soc=0.52, frames=[250, 20, 220, 40, 70],
-                       accuracies=[0.96, 0.86, 0.95, 0.87, 0.90]))],
+                       accuracies=[0.96, 0.86, 0.95, 0.87, 0.90])),
+              (3, dict(mean_soc=0.51, frames=[20, 260, 40, 230, 60],
+                       accuracies=[0.85, 0.97, 0.86, 0.95, 0.90]))],
 }
 
-# Each finding fails: comp2 keeps the most energy; proposed is far from comp1 on energy and from
-# comp2 on data; comp1 has the least even data; proposed has the widest spread of accuracy.
+# Each finding fails as clearly: comp2 keeps the most energy; proposed is far from comp1 on
+# energy and from comp2 on data; comp1 is the worst on energy and the least even, comp3 not; proposed has
+# the widest spread of accuracy; comp1 trains the most accurate towers.
 FALSE_CASE = {
-    "proposed": [(1, dict(mean_soc=0.50, frames=[100, 20, 90, 10, 80],
-                          accuracies=[0.95, 0.80, 0.93, 0.75, 0.90]))],
-    "comp1": [(1, dict(mean_soc=0.80, frames=[300, 10, 10, 10, 10],
-                       accuracies=[0.95, 0.94, 0.95, 0.94, 0.95]))],
-    "comp2": [(1, dict(mean_soc=0.90, frames=[200, 200, 200, 200, 200],
-                       accuracies=[0.96, 0.95, 0.96, 0.95, 0.96]))],
-    "comp3": [(1, dict(mean_soc=0.60, frames=[150, 150, 150, 150, 150],
-                       accuracies=[0.90, 0.91, 0.90, 0.91, 0.90]))],
+    "proposed": [(k, dict(mean_soc=0.50 + d, frames=[100, 20, 90, 10, 80],
+                          accuracies=spread_around(0.90 + d, WIDE))) for k, d in
+                 ((1, 0.0), (2, 0.01), (3, -0.01))],
+    "comp1": [(k, dict(mean_soc=0.40 + d, frames=[300, 10, 10, 10, 10],
+                       accuracies=spread_around(0.97 + d, TIGHT))) for k, d in
+              ((1, 0.0), (2, -0.01), (3, 0.01))],
+    "comp2": [(k, dict(mean_soc=0.90 + d, frames=[200, 200, 200, 200, 200],
+                       accuracies=spread_around(0.91 + d, TIGHT))) for k, d in
+              ((1, 0.0), (2, 0.005), (3, -0.005))],
+    "comp3": [(k, dict(mean_soc=0.70 + d, frames=[150, 150, 150, 150, 150],
+                       accuracies=spread_around(0.95 + d, TIGHT))) for k, d in
+              ((1, 0.0), (2, 0.004), (3, -0.004))],
 }
 
 
@@ -519,67 +540,90 @@ class ComparisonTest(ReportTestCase):
             "policy", "seeds", "time-average reward", "time-average objective", "final mean SoC",
             "Jain index", "UAVs alive", "frames at towers"))
         self.assertEqual(list(summary_rows), list(TRUE_CASE))
-        # Two seeds a policy whose states of charge differ by 2 points: sample deviation sqrt(2).
+        # Three seeds a policy whose states of charge are 1 point apart: sample deviation 1.
         self.assertEqual({p: row[3] for p, row in summary_rows.items()}, {
-            "proposed": "77.0 ± 1.4 %", "comp1": "81.0 ± 1.4 %", "comp2": "61.0 ± 1.4 %",
-            "comp3": "51.0 ± 1.4 %"})
+            "proposed": "77.0 ± 1.0 %", "comp1": "82.0 ± 1.0 %", "comp2": "61.0 ± 1.0 %",
+            "comp3": "51.0 ± 1.0 %"})
         for policy in TRUE_CASE:
-            self.assertAlmostEqual(by_id["a"]["values"][policy], mean(policy, "mean_soc"))
-            self.assertAlmostEqual(by_id["c"]["values"][policy], mean(policy, "jain_index"))
             totals = [sum(kw["frames"]) for _, kw in TRUE_CASE[policy]]
-            self.assertEqual(summary_rows[policy][0], "2")
+            self.assertEqual(summary_rows[policy][0], "3")
             self.assertEqual(summary_rows[policy][6],
                              f"{statistics.fmean(totals):,.0f} ± {statistics.stdev(totals):,.0f}")
-        energy, data = by_id["b"]["parts"]
-        self.assertAlmostEqual(energy["proposed"], mean("proposed", "mean_soc"))
-        self.assertAlmostEqual(energy["reference_value"], mean("comp1", "mean_soc"))
-        frames = {p: statistics.fmean(sum(s["tower_frames"]) for (q, _), s in summaries.items()
-                                      if q == p) for p in ("proposed", "comp2")}
-        self.assertAlmostEqual(data["proposed"], frames["proposed"])
-        self.assertAlmostEqual(data["reference_value"], frames["comp2"])
-        self.assertAlmostEqual(data["relative_difference"],
-                               (frames["proposed"] - frames["comp2"]) / frames["comp2"])
-        spread = statistics.fmean(100 * statistics.pstdev(kw["accuracies"]) for _, kw in
-                                  TRUE_CASE["proposed"])
-        self.assertAlmostEqual(by_id["d"]["values"]["proposed"], spread)
+        # Finding (a) at 100 minutes: comp1 − proposed in energy per seed is (0.04, 0.05, 0.06) of
+        # a battery, so the mean is 0.05 of one and the interval's half-width
+        # t(0.975, 2) * 0.01 / sqrt(3) of one, t from the table.
+        views = {v["view"]: v for v in by_id["a"]["views"]}
+        test = next(t for t in views["100-end"]["tests"] if t["other"] == "proposed")
+        battery_kj = CAPACITY_J / 1000
+        half = T_975_2 * 0.01 / 3 ** 0.5 * battery_kj
+        self.assertEqual(test["n"], 3)
+        self.assertAlmostEqual(test["mean"], 0.05 * battery_kj, places=4)
+        self.assertAlmostEqual(test["low"], 0.05 * battery_kj - half, places=3)
+        self.assertAlmostEqual(test["high"], 0.05 * battery_kj + half, places=3)
+        # At 60 minutes the energies have fallen 60 % of the way: the same, scaled by 0.6; averaged
+        # over 0-60 minutes, by 0.3.
+        for view, scale in (("60-end", 0.6), ("60-curve", 0.3)):
+            test = next(t for t in {v["view"]: v for v in by_id["a"]["views"]}[view]["tests"]
+                        if t["other"] == "proposed")
+            self.assertAlmostEqual(test["mean"], scale * 0.05 * battery_kj, places=3)
+        # Finding (b)'s margin on energy at 100 minutes: a third of comp1's distance to comp3.
+        energy = next(t for t in {v["view"]: v for v in by_id["b"]["views"]}["100-end"]["tests"]
+                      if t["figure"] == "energy")
+        self.assertAlmostEqual(energy["margin"], (0.82 - 0.51) / 3 * battery_kj, places=3)
+        # Finding (d) on the trained towers: proposed's spread minus comp1's, every seed alike.
+        d = by_id["d"]["views"][0]["tests"]
+        spread = {p: 100 * statistics.pstdev(TRUE_CASE[p][0][1]["accuracies"]) for p in
+                  ("proposed", "comp1")}
+        self.assertAlmostEqual(next(t for t in d if t["other"] == "comp1")["mean"],
+                               spread["proposed"] - spread["comp1"], places=6)
         # The training table has the paper's rows and a column per policy.
         training_rows = table_rows(text, ("Method", "proposed", "comp1", "comp2", "comp3"))
         self.assertEqual(list(training_rows), [f"Tower #{i}" for i in range(1, 6)] + [
             "Total Accuracy", "Standard Deviation", "Total Loss"])
-        # comp3's tower 5 was trained on seed 2 only, at 90 %; proposed's tower 1 scored 95.0 and
-        # 94.8 % on the two seeds: mean 94.9, sample deviation 0.14.
-        self.assertEqual(training_rows["Tower #5"][3], "90.0 % (1 of 2 seeds)")
-        self.assertEqual(training_rows["Tower #1"][0], "94.9 ± 0.1 %")
+        # comp3's tower 5 was trained on seeds 2 and 3 only, at 90 % both; proposed's tower 1
+        # scored 95.1, 95.2 and 95.0 % on the three seeds: mean 95.1, sample deviation 0.1.
+        self.assertEqual(training_rows["Tower #5"][3], "90.0 ± 0.0 % (2 of 3 seeds)")
+        self.assertEqual(training_rows["Tower #1"][0], "95.1 ± 0.1 %")
         self.assertEqual(findings["policies"], ["proposed", "comp1", "comp2", "comp3"])
 
     def test_findings_reproduced(self):
-        _, _, _, by_id = self.true_case
-        for key in "abcd":
+        _, _, findings, by_id = self.true_case
+        for key in "abcde":
             self.assertEqual(by_id[key]["status"], "reproduced", by_id[key]["text"])
-        self.assertTrue(all(part["close"] for part in by_id["b"]["parts"]))
+            for view in by_id[key]["views"]:
+                self.assertEqual(view["status"], "reproduced", (key, view))
+        self.assertEqual([v["view"] for v in by_id["a"]["views"]],
+                         ["60-end", "60-curve", "100-end", "100-curve"])
+        self.assertEqual([v["view"] for v in by_id["e"]["views"]], ["trained"])
+        self.assertEqual((findings["seeds"], findings["reward"]), (3, "normalized"))
 
     def test_findings_not_reproduced(self):
         out, _, _, by_id = self.run_comparison(FALSE_CASE)
-        for key in "abcd":
+        for key in "abcde":
             self.assertEqual(by_id[key]["status"], "not reproduced", by_id[key]["text"])
             self.assertTrue(by_id[key]["text"].startswith("Not reproduced"))
-        self.assertEqual([p["close"] for p in by_id["b"]["parts"]], [False, False])
         with open(os.path.join(out, "report.html"), encoding="utf-8") as f:
-            text = f.read()
-        self.assertIn("0 of 4 reproduced", text)
-        self.assertIn("comp2 has the highest final mean state of charge, 90.0 %", text)
+            text = visible_text(f.read())
+        self.assertIn("Of 5 findings: 5 not reproduced.", text)
+        # comp1 − comp2 in energy at 100 minutes, every seed: (0.40 - 0.90) of a battery.
+        self.assertIn(f"{-0.5 * CAPACITY_J / 1000:+,.2f} kJ", text)
+
+    def test_findings_with_one_seed_are_inconclusive(self):
+        one_seed = {p: runs[:1] for p, runs in TRUE_CASE.items()}
+        _, _, _, by_id = self.run_comparison(one_seed)
+        for key in "abcde":
+            self.assertEqual(by_id[key]["status"], "inconclusive", by_id[key]["text"])
 
     def test_findings_not_checked(self):
-        # Without comp1, comp2 and any training: only (c) can be decided.
-        cases = {"proposed": [(1, dict(mean_soc=0.7, frames=[10, 10, 10]))],
-                 "comp3": [(1, dict(mean_soc=0.5, frames=[30, 0, 0]))]}
+        # Without comp1, comp2 and any training, and with runs of 30 minutes, nothing is decided.
+        cases = {"proposed": [(1, dict(mean_soc=0.7, frames=[10, 10, 10], duration_s=1800))],
+                 "comp3": [(1, dict(mean_soc=0.5, frames=[30, 0, 0], duration_s=1800))]}
         out, _, _, by_id = self.run_comparison(cases)
-        self.assertEqual(by_id["a"]["status"], "not checked")
-        self.assertIn("comp1", by_id["a"]["reason"])
-        self.assertEqual(by_id["b"]["status"], "not checked")
-        self.assertEqual(by_id["c"]["status"], "reproduced")
-        self.assertEqual(by_id["d"]["status"], "not checked")
-        self.assertIn("no training", by_id["d"]["reason"])
+        for key in "abcde":
+            self.assertEqual(by_id[key]["status"], "not checked", by_id[key]["text"])
+        self.assertIn("comp1 is not in this comparison", by_id["a"]["text"])
+        self.assertIn("the runs of comp3 end before 60 min", by_id["c"]["text"])
+        self.assertIn("no training for proposed", by_id["d"]["text"])
         self.assert_plots(os.path.join(out, "plots"), COMPARE_PLOTS)
         self.assertFalse(os.path.exists(os.path.join(out, "plots", "training_curves.png")))
 
@@ -659,6 +703,20 @@ class SweepReportTest(ReportTestCase):
         self.assertIn("sweep.toml: no such file", r.stderr)
 
 
+def run_of(policy, seed, energy_kj, frames, duration_s=6000.0, average_kj=None, spread=None,
+           accuracy=None):
+    """A run as check_findings reads one: energy falling linearly from `start` (set so that the
+    average over the run is average_kj, or from energy_kj itself: flat) to energy_kj, the towers'
+    frames from the start, and a training with that accuracy and spread."""
+    start = energy_kj if average_kj is None else 2 * average_kj - energy_kj
+    training = None if accuracy is None else {"total_accuracy": accuracy, "accuracy_std": spread}
+    return {"policy": policy, "seed": seed,
+            "summary": {"sim_time_s": duration_s, "reward": "paper"},
+            "energy": {"t_s": [0.0, duration_s], "mean_j": [1000 * start, 1000 * energy_kj]},
+            "towers": {"t_s": [0.0], "frames": [[f] for f in frames]},
+            "training": training}
+
+
 class CheckFindingsTest(unittest.TestCase):
     """The findings' logic on its own (scripts/report loaded as a module)."""
 
@@ -666,51 +724,125 @@ class CheckFindingsTest(unittest.TestCase):
     def setUpClass(cls):
         cls.report = load_report_module()
 
-    def figures(self, soc, frames, jain_index, spread=None):
-        return {p: {"mean_soc": [soc[p]], "frames_total": [frames[p]],
-                    "jain_index": [jain_index[p]],
-                    "accuracy_std": [] if spread is None else [spread[p]]} for p in soc}
+    def findings(self, runs):
+        return {f["id"]: f for f in self.report.check_findings(runs)["findings"]}
 
-    def test_close_is_within_the_tolerance_either_way(self):
-        policies = ("proposed", "comp1", "comp2")
-        result = self.report.check_findings(self.figures(
-            dict(zip(policies, (0.72, 0.80, 0.5))), dict(zip(policies, (1100, 500, 1000))),
-            dict(zip(policies, (0.9, 0.9, 0.9)))))
-        b = {f["id"]: f for f in result["findings"]}["b"]
-        self.assertEqual([p["close"] for p in b["parts"]], [True, True])  # -10 % and +10 %
-        self.assertEqual(b["status"], "reproduced")
-        result = self.report.check_findings(self.figures(
-            dict(zip(policies, (0.71, 0.80, 0.5))), dict(zip(policies, (1000, 500, 1000))),
-            dict(zip(policies, (0.9, 0.9, 0.9)))))
-        b = {f["id"]: f for f in result["findings"]}["b"]
-        self.assertEqual([p["close"] for p in b["parts"]], [False, True])
-        self.assertEqual(b["status"], "not reproduced")
+    @staticmethod
+    def finding_test(finding, view, other=None, figure=None):
+        tests = {v["view"]: v for v in finding["views"]}[view]["tests"]
+        return next(t for t in tests if other in (None, t["other"]) and figure in (None, t["figure"]))
+
+    def test_the_interval_is_students_on_the_paired_differences(self):
+        # comp1 − proposed per seed: 2, 4 and 9 kJ; mean 5, sample deviation sqrt(13).
+        runs = [run_of("comp1", k, 100 + d, [10, 10]) for k, d in ((1, 2), (2, 4), (3, 9))]
+        runs += [run_of("proposed", k, 100, [10, 10]) for k in (1, 2, 3)]
+        test = self.finding_test(self.findings(runs)["a"], "100-end", "proposed")
+        half = T_975_2 * 13 ** 0.5 / 3 ** 0.5
+        self.assertEqual(test["n"], 3)
+        self.assertAlmostEqual(test["mean"], 5.0)
+        self.assertAlmostEqual(test["low"], 5.0 - half, places=3)
+        self.assertAlmostEqual(test["high"], 5.0 + half, places=3)
+        self.assertEqual(test["status"], "inconclusive")  # 5 ± 8.96 holds zero
+
+    def test_an_interval_across_zero_is_inconclusive_and_one_wholly_below_is_not(self):
+        runs = [run_of("comp1", k, 100 + d, [10, 10]) for k, d in ((1, -3), (2, 1), (3, 5))]
+        runs += [run_of("proposed", k, 100, [10, 10]) for k in (1, 2, 3)]
+        self.assertEqual(self.findings(runs)["a"]["status"], "inconclusive")
+        runs = [run_of("comp1", k, 100 - d, [10, 10]) for k, d in ((1, 3), (2, 4), (3, 5))]
+        runs += [run_of("proposed", k, 100, [10, 10]) for k in (1, 2, 3)]
+        self.assertEqual(self.findings(runs)["a"]["status"], "not reproduced")
+
+    def test_one_seed_gives_no_interval(self):
+        runs = [run_of("comp1", 1, 120, [10, 10]), run_of("proposed", 1, 100, [10, 10])]
+        test = self.finding_test(self.findings(runs)["a"], "100-end", "proposed")
+        self.assertEqual((test["n"], test["low"], test["high"]), (1, None, None))
+        self.assertEqual(test["status"], "inconclusive")
+
+    def test_close_is_a_third_of_the_way_to_the_farthest_other_policy(self):
+        # On energy comp1 has 100 kJ, comp3 70 and comp2 85: the margin is 10 kJ, whichever
+        # side proposed is on. proposed 9.5 kJ below on three seeds is close; 10.5 is not.
+        def case(gap, scatter=0.0):
+            runs = []
+            for k, d in ((1, -0.2), (2, 0.0), (3, 0.2)):
+                runs += [run_of("comp1", k, 100 + d, [10, 10]),
+                         run_of("comp2", k, 85, [10, 10]),
+                         run_of("comp3", k, 70, [10, 10]),
+                         run_of("proposed", k, 100 - gap + d + scatter * (k - 2), [10, 10])]
+            return self.finding_test(self.findings(runs)["b"], "100-end", "comp1", "energy")
+        inside, outside = case(9.5), case(10.5)
+        self.assertAlmostEqual(inside["margin"], 10.0)
+        self.assertEqual(inside["status"], "reproduced")
+        self.assertEqual(outside["status"], "not reproduced")
+        # -9 ± 4.97 kJ (differences -11, -9, -7) reaches past the margin's -10: inconclusive.
+        self.assertEqual(case(9.0, scatter=2.0)["status"], "inconclusive")
+
+    def test_the_curve_can_disagree_with_the_end(self):
+        # comp1 ends 5 kJ above proposed but spends the run 20 kJ below it on average.
+        runs = []
+        for k, d in ((1, -0.5), (2, 0.0), (3, 0.5)):
+            runs += [run_of("comp1", k, 105 + d, [10, 10], average_kj=120 + d),
+                     run_of("proposed", k, 100, [10, 10], average_kj=140)]
+        a = self.findings(runs)["a"]
+        statuses = {v["view"]: v["status"] for v in a["views"]}
+        self.assertEqual(statuses["100-end"], "reproduced")
+        self.assertEqual(statuses["100-curve"], "not reproduced")
+        self.assertEqual(a["status"], "not reproduced")
+        # At 60 minutes each line is 60 % of the way from its start (2 average - end) to its end.
+        self.assertAlmostEqual(self.finding_test(a, "60-end", "proposed")["mean"],
+                               (2 * 120 - 105 + 0.6 * (105 - 2 * 120 + 105))
+                               - (2 * 140 - 100 + 0.6 * (100 - 2 * 140 + 100)))
+
+    def test_runs_shorter_than_a_horizon_are_judged_at_the_one_they_reach(self):
+        runs = []
+        for k, d in ((1, 3), (2, 4), (3, 5)):
+            runs += [run_of("comp1", k, 100 + d, [10, 10], duration_s=4000),
+                     run_of("proposed", k, 100, [10, 10], duration_s=4000)]
+        a = self.findings(runs)["a"]
+        statuses = {v["view"]: v["status"] for v in a["views"]}
+        self.assertEqual(statuses, {"60-end": "reproduced", "60-curve": "reproduced",
+                                    "100-end": "not checked", "100-curve": "not checked"})
+        self.assertEqual(a["status"], "reproduced")
+        self.assertIn("the runs of comp1 end before 100 min",
+                      self.finding_test(a, "100-end")["reason"])
 
     def test_only_the_papers_policies_count(self):
         # A better policy outside the paper's four does not overturn finding (a).
-        soc = {"proposed": 0.7, "comp1": 0.8, "exact": 0.95}
-        result = self.report.check_findings(self.figures(
-            soc, {p: 100 for p in soc}, {p: 0.9 for p in soc}))
-        a = {f["id"]: f for f in result["findings"]}["a"]
+        runs = []
+        for k, d in ((1, 3), (2, 4), (3, 5)):
+            runs += [run_of("comp1", k, 100 + d, [10, 10]), run_of("proposed", k, 100, [10, 10]),
+                     run_of("exact", k, 200, [10, 10])]
+        a = self.findings(runs)["a"]
         self.assertEqual(a["status"], "reproduced")
-        self.assertNotIn("exact", a["values"])
+        self.assertNotIn("exact", [t["other"] for v in a["views"] for t in v["tests"]])
 
-    def test_training_of_proposed_missing(self):
-        soc = {"proposed": 0.7, "comp1": 0.8}
-        figures = self.figures(soc, {p: 100 for p in soc}, {p: 0.9 for p in soc},
-                               spread={"proposed": 0.3, "comp1": 0.5})
-        figures["proposed"]["accuracy_std"] = []
-        d = {f["id"]: f for f in self.report.check_findings(figures)["findings"]}["d"]
-        self.assertEqual(d["status"], "not checked")
-        self.assertIn("proposed", d["reason"])
+    def test_evenness_and_data_come_from_the_towers_frames(self):
+        # comp3's towers hold 30 and 0 frames, proposed's 15 and 15: Jain 0.5 against 1.
+        runs = []
+        for k in (1, 2, 3):
+            runs += [run_of("comp3", k, 50 + k, [30, 0]), run_of("proposed", k, 100, [15, 15])]
+        c = self.findings(runs)["c"]
+        evenness = self.finding_test(c, "100-end", "proposed", "evenness")
+        self.assertAlmostEqual(evenness["mean"], -0.5)
+        self.assertEqual(c["status"], "reproduced")
 
-    def test_only_one_policy(self):
-        figures = self.figures({"comp1": 0.8}, {"comp1": 100}, {"comp1": 0.9}, {"comp1": 0.4})
-        by_id = {f["id"]: f for f in self.report.check_findings(figures)["findings"]}
-        self.assertEqual(by_id["a"]["status"], "not checked")
-        self.assertEqual(by_id["b"]["status"], "not checked")
-        self.assertEqual(by_id["c"]["status"], "not checked")
+    def test_accuracy_findings_need_training(self):
+        runs = []
+        for k, d in ((1, 0.03), (2, 0.04), (3, 0.05)):
+            runs += [run_of("proposed", k, 100, [10, 10], accuracy=0.95, spread=0.2),
+                     run_of("comp1", k, 100, [10, 10], accuracy=0.95 - d, spread=0.5 + d)]
+        by_id = self.findings(runs)
+        self.assertEqual(by_id["d"]["status"], "reproduced")
+        # (e) holds where it can be judged, proposed above comp1, but comp2 and comp3 are absent.
+        e = by_id["e"]["views"][0]
+        self.assertEqual([t["status"] for t in e["tests"]],
+                         ["reproduced", "not checked", "not checked", "not checked"])
+        self.assertEqual(by_id["e"]["status"], "not checked")
+        self.assertIn("comp3 is not in this comparison", e["tests"][1]["reason"])
+        for run in runs:
+            run["training"] = None
+        by_id = self.findings(runs)
         self.assertEqual(by_id["d"]["status"], "not checked")
+        self.assertIn("no training for proposed", by_id["d"]["text"])
 
 
 if __name__ == "__main__":

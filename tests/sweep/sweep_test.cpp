@@ -38,6 +38,15 @@ fs::path Program() {
   return bin == nullptr ? fs::path() : fs::path(bin);
 }
 
+/// A sweep into `out` on two jobs, each run flown by the program under test.
+SweepOptions Into(const fs::path& out) {
+  SweepOptions options;
+  options.out_dir = out;
+  options.jobs = 2;
+  options.program = Program();
+  return options;
+}
+
 class SweepTest : public ::testing::Test {
  protected:
   fs::path Write(const std::string& name, const std::string& text) const {
@@ -153,7 +162,7 @@ duration_s = 600
 [sweep.grid]
 "fleet.altitude_m" = [100.0, -5.0]
 )"));
-  const SweepResult r = RunSweep(spec, {dir_ / "out", 2, Program()});
+  const SweepResult r = RunSweep(spec, Into(dir_ / "out"));
   ASSERT_EQ(r.results.size(), 2u);
   EXPECT_EQ(r.results[0].status, PointResult::Status::kDone);
   EXPECT_EQ(r.results[1].status, PointResult::Status::kFailed);
@@ -181,7 +190,7 @@ TEST_F(SweepTest, TheProgramRefusesABadFileWithStatus2BeforeAnyRun) {
 TEST_F(SweepTest, ThreeMpiRanksWriteWhatOneMachineWrites) {
   ASSERT_FALSE(Program().empty()) << "UAVSIM_BIN must name the uavsim program";
   const fs::path file = Write("s.toml", kSmall);
-  const SweepResult local = RunSweep(LoadSweepFile(file), {dir_ / "local", 2, Program()});
+  const SweepResult local = RunSweep(LoadSweepFile(file), Into(dir_ / "local"));
   ASSERT_TRUE(local.primary);
   // --oversubscribe: three ranks on this machine's two cores; as root in CI's containers.
   const std::string command = "mpirun --allow-run-as-root --oversubscribe -np 3 " +
@@ -227,7 +236,7 @@ pid_t StartSweep(const fs::path& file, const fs::path& out) {
 TEST_F(SweepTest, AKilledSweepStartedAgainEndsWhereAnUninterruptedOneEnds) {
   ASSERT_FALSE(Program().empty()) << "UAVSIM_BIN must name the uavsim program";
   const SweepSpec spec = LoadSweepFile(Write("s.toml", kSmall));
-  const SweepResult whole = RunSweep(spec, {dir_ / "whole", 2, Program()});
+  const SweepResult whole = RunSweep(spec, Into(dir_ / "whole"));
   for (const PointResult& p : whole.results)
     ASSERT_EQ(p.status, PointResult::Status::kDone) << p.error;
 
@@ -247,7 +256,7 @@ TEST_F(SweepTest, AKilledSweepStartedAgainEndsWhereAnUninterruptedOneEnds) {
   // One finished run's scenario changed since (another sweep's folder): its digest differs.
   const fs::path stale = dir_ / "whole" / "runs" / whole.points[1].id / "scenario.toml";
   std::ofstream(stale, std::ios::app) << "# changed\n";
-  const SweepResult resumed = RunSweep(spec, {dir_ / "again", 2, Program()});
+  const SweepResult resumed = RunSweep(spec, Into(dir_ / "again"));
   EXPECT_EQ(resumed.results[0].status, PointResult::Status::kSkipped);
   int ran = 0;
   for (const PointResult& p : resumed.results) ran += p.status == PointResult::Status::kDone;
@@ -255,7 +264,7 @@ TEST_F(SweepTest, AKilledSweepStartedAgainEndsWhereAnUninterruptedOneEnds) {
   EXPECT_EQ(ReadFile(dir_ / "again" / "results.csv"), ReadFile(dir_ / "whole" / "results.csv"));
   EXPECT_EQ(ReadFile(dir_ / "again" / "sweep.toml"), ReadFile(dir_ / "whole" / "sweep.toml"));
 
-  const SweepResult rerun = RunSweep(spec, {dir_ / "whole", 2, Program()});
+  const SweepResult rerun = RunSweep(spec, Into(dir_ / "whole"));
   EXPECT_EQ(rerun.results[1].status, PointResult::Status::kDone);  // the stale one flown again
   for (std::size_t k = 0; k < rerun.results.size(); ++k) {
     if (k != 1) {

@@ -83,6 +83,11 @@ struct SweepOptions {
   int jobs = 0;  ///< runs at once; 0: the machine's cores
   /// The uavsim program each run is flown by (a child process each); empty: this one.
   std::filesystem::path program;
+  /// Added to each point's `uavsim run` and `uavsim train` (compare's dataset and training
+  /// options). A finished point is one of the same scenario whatever these were.
+  std::vector<std::string> run_args;
+  std::vector<std::string> train_args;
+  int train_threads = 1;  ///< each training's threads: the runs at once share the cores
 };
 
 /// How a point ended.
