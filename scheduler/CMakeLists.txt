@@ -1,6 +1,7 @@
 # The MDP scheduler (docs/scheduler.md): state snapshot and its JSON form, one-epoch prediction,
 # rewards, feasible matchings, exact / brute-force / large-fleet solvers, policies. Pure code: it
-# sees a plain state snapshot, never Bullet or the engine.
+# sees a plain state snapshot, never Bullet or the engine; of the world it takes the project's
+# random numbers alone (world/random.h, comp3's draws).
 add_library(uavsim_scheduler
   src/brute_force_solver.cpp
   src/exact_solver.cpp
@@ -19,4 +20,4 @@ add_library(uavsim::scheduler ALIAS uavsim_scheduler)
 uavsim_export_library(uavsim_scheduler)
 target_link_libraries(uavsim_scheduler
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json uavsim_options)
+  PRIVATE uavsim::world nlohmann_json::nlohmann_json uavsim_options)

@@ -34,7 +34,7 @@ double MatchingCounter::CountFrom(std::size_t j) {
   return total;
 }
 
-std::vector<Assignment> MatchingCounter::Draw(std::mt19937_64& rng) {
+std::vector<Assignment> MatchingCounter::Draw(world::Rng& rng) {
   std::vector<Assignment> matching;
   std::vector<std::pair<int, double>> choices;  // (tower index or -1, matchings that follow)
   // UAV j goes idle or to tower i with probability count(after that choice) / count(before).
@@ -48,8 +48,7 @@ std::vector<Assignment> MatchingCounter::Draw(std::mt19937_64& rng) {
       total += choices.back().second;
       ++free_panels_[i];
     }
-    // 53 random bits: the same draw from the same seed with any standard library.
-    double pick = static_cast<double>(rng() >> 11) * 0x1p-53 * total;
+    double pick = rng.Uniform() * total;
     int chosen = choices.back().first;  // when rounding leaves pick at the very end
     for (const auto& [tower, count] : choices) {
       if (pick < count) {

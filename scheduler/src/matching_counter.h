@@ -4,11 +4,11 @@
 
 #include <cstddef>
 #include <map>
-#include <random>
 #include <vector>
 
 #include "uavsim/scheduler/matching.h"
 #include "uavsim/scheduler/state.h"
+#include "uavsim/world/random.h"
 
 namespace uavsim::scheduler {
 
@@ -27,7 +27,7 @@ class MatchingCounter {
   double Count() { return CountFrom(0); }
 
   /// A matching drawn uniformly from all feasible ones: each has probability 1 / Count().
-  std::vector<Assignment> Draw(std::mt19937_64& rng);
+  std::vector<Assignment> Draw(world::Rng& rng);
 
  private:
   double CountFrom(std::size_t j);  // with free_panels_ as the free panels

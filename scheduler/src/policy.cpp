@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <stdexcept>
 #include <utility>
 
@@ -75,7 +74,7 @@ class RandomPolicy : public Policy {
  private:
   double epsilon_;
   RewardKind kind_;
-  std::mt19937_64 rng_;
+  world::Rng rng_;
 };
 
 // nearest and threshold: UAVs below `soc_below`, lowest state of charge first (ties by index),

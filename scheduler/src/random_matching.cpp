@@ -12,12 +12,7 @@ namespace {
 constexpr double kMaxExactEntries = 200'000;
 constexpr std::uint64_t kProposalsPerOption = 20;
 
-// Uniform in [0, n); the modulo bias, n / 2^64, is far below anything a run could detect.
-int UniformIndex(std::mt19937_64& rng, std::uint64_t n) {
-  return static_cast<int>(rng() % n);
-}
-
-std::vector<Assignment> RandomWalkMatching(const State& state, std::mt19937_64& rng) {
+std::vector<Assignment> RandomWalkMatching(const State& state, world::Rng& rng) {
   const std::vector<std::vector<bool>> feasible = FeasiblePairs(state);
   const std::uint64_t uavs = state.uavs.size();
   const std::uint64_t towers = state.towers.size();
@@ -25,8 +20,8 @@ std::vector<Assignment> RandomWalkMatching(const State& state, std::mt19937_64& 
   std::vector<int> used(towers, 0);
   const std::uint64_t steps = kProposalsPerOption * uavs * (towers + 1);
   for (std::uint64_t step = 0; step < steps; ++step) {
-    const int j = UniformIndex(rng, uavs);
-    const int to = UniformIndex(rng, towers + 1) - 1;  // -1: idle
+    const int j = static_cast<int>(rng.Below(uavs));
+    const int to = static_cast<int>(rng.Below(towers + 1)) - 1;  // -1: idle
     const int from = tower_of[j];
     if (to == from) continue;
     if (to >= 0 && (!feasible[j][to] || used[to] == state.towers[to].panels)) continue;
@@ -45,7 +40,7 @@ std::vector<Assignment> RandomWalkMatching(const State& state, std::mt19937_64& 
 
 }  // namespace
 
-std::vector<Assignment> RandomFeasibleMatching(const State& state, std::mt19937_64& rng) {
+std::vector<Assignment> RandomFeasibleMatching(const State& state, world::Rng& rng) {
   if (MatchingCounter::MemoBound(state, kMaxExactEntries) >= kMaxExactEntries) {
     return RandomWalkMatching(state, rng);
   }

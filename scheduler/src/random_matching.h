@@ -1,11 +1,11 @@
 // comp3's draw: a uniformly random feasible matching.
 #pragma once
 
-#include <random>
 #include <vector>
 
 #include "uavsim/scheduler/matching.h"
 #include "uavsim/scheduler/state.h"
+#include "uavsim/world/random.h"
 
 namespace uavsim::scheduler {
 
@@ -16,6 +16,6 @@ namespace uavsim::scheduler {
 /// (uniform) a new option (idle or a tower, uniform) and taking it when feasible. The proposal is
 /// symmetric, so the walk's stationary distribution is uniform; it runs 20 proposals per (UAV,
 /// option) pair.
-std::vector<Assignment> RandomFeasibleMatching(const State& state, std::mt19937_64& rng);
+std::vector<Assignment> RandomFeasibleMatching(const State& state, world::Rng& rng);
 
 }  // namespace uavsim::scheduler

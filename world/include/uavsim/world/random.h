@@ -17,7 +17,10 @@ namespace uavsim::world {
 class Rng {
  public:
   /// `stream` separates independent uses of one scenario seed (events, policies, ...).
-  Rng(std::uint64_t seed, std::uint64_t stream) : engine_(seed ^ (0x9E3779B97F4A7C15ULL * (stream + 1))) {}
+  Rng(std::uint64_t seed, std::uint64_t stream) : Rng(seed ^ (0x9E3779B97F4A7C15ULL * (stream + 1))) {}
+  /// The engine seeded with `engine_seed` itself: a policy's own seed (comp3's), its draws the
+  /// same as they were from a bare std::mt19937_64.
+  explicit Rng(std::uint64_t engine_seed) : engine_(engine_seed) {}
 
   /// Uniform in [0, 1), 53 random bits.
   double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
