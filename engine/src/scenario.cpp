@@ -599,6 +599,8 @@ void ReadVehicle(Reader& r, Scenario& s) {
   a.motor_time_constant_s = r.Number("vehicle.motor_time_constant_s");
   a.drag_linear = r.Vector3("vehicle.drag_linear");
   a.drag_quadratic = r.Vector3("vehicle.drag_quadratic");
+  s.drivetrain.efficiency = r.Number("vehicle.drivetrain_efficiency");
+  s.drivetrain.payload_w = r.Number("vehicle.payload_w");
   const double weight = a.mass_kg * sim.gravity_mps2;
   if (!(a.max_total_thrust_n() >= 1.2 * weight)) {
     std::ostringstream msg;

@@ -253,6 +253,10 @@ ScenarioTable TableVehicle() {
                   "[0.03, 0.03, 0.05]", "linear drag per world axis"),
           Numbers("vehicle.drag_quadratic", 3, Range::NonNegative(1000.0), "N s^2/m^2",
                   "[0.008, 0.008, 0.02]", "quadratic drag per world axis: 3.8 N at 20 m/s"),
+          Number("vehicle.drivetrain_efficiency", Range::Fraction(), "", "1.0",
+                 "motor x ESC x propeller: the battery gives P / efficiency for rotor power P"),
+          Number("vehicle.payload_w", Range::NonNegative(1e4), "W", "0.0",
+                 "avionics, payload and camera drawn in flight, beside the rotors"),
       }};
 }
 

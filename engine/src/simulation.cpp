@@ -171,7 +171,8 @@ scheduler::State Simulation::Snapshot(int epoch) const {
   state.cruise_speed_mps = scenario_.cruise_speed_mps;
   state.reserve_fraction = scenario_.charging.reserve_fraction;
   state.departure = scenario_.charging.departure;
-  state.power = {power_model_.HoverPower(), power_model_.Power(scenario_.cruise_speed_mps)};
+  state.power = {scenario_.drivetrain.Electrical(power_model_.HoverPower()),
+                 scenario_.drivetrain.Electrical(power_model_.Power(scenario_.cruise_speed_mps))};
   for (size_t i = 0; i < towers_.size(); ++i) {
     const world::TowerSpec& spec = scenario_.towers[i];
     scheduler::TowerSnapshot t;
@@ -516,8 +517,9 @@ Simulation::Settlement Simulation::AfterStep(UavState& uav) {
   uav.thrust_n = rotors_[uav.id].TotalThrust();
   if (MotorsRunning(uav.mode)) {
     const double v = uav.body.horizontal_speed();
-    uav.power_w = scenario_.thrust_coupled_power ? power_model_.PowerAtThrust(v, uav.thrust_n)
-                                                 : power_model_.Power(v);
+    const double rotor_w = scenario_.thrust_coupled_power ? power_model_.PowerAtThrust(v, uav.thrust_n)
+                                                          : power_model_.Power(v);
+    uav.power_w = scenario_.drivetrain.Electrical(rotor_w);
     uav.battery.Drain(uav.power_w, dt);
     if (uav.battery.empty()) {
       rotors_[uav.id].Stop();

@@ -114,6 +114,22 @@ TEST(ClosedForm, HoverHoldsThrustAtWeightWithoutDrift) {
   EXPECT_NEAR(used, kHoverW * 120.0, kPrintedW * 120.0);
 }
 
+TEST(ClosedForm, TheDrivetrainDrawsRotorPowerOverItsEfficiencyPlusThePayload) {
+  const Scenario s = FlightOnly({{"fleet.waypoints_m", "[[[600, 600]]]"},
+                                 {"vehicle.drivetrain_efficiency", "0.7"},
+                                 {"vehicle.payload_w", "20"}});
+  Simulation sim(s);
+  sim.RunUntil(120.0);
+  // Hover: 128.92 W of rotor power is 128.92 / 0.7 + 20 = 204.17 W from the battery, what
+  // telemetry records, and the scheduler's epoch model is handed the same.
+  const double battery_w = kHoverW / 0.7 + 20.0;
+  EXPECT_NEAR(sim.uavs()[0].power_w, battery_w, kPrintedW / 0.7);
+  const double used = s.battery.capacity_j() - sim.uavs()[0].battery.energy_j;
+  EXPECT_NEAR(used, battery_w * 120.0, kPrintedW / 0.7 * 120.0);
+  EXPECT_NEAR(sim.Snapshot(1).power.hover_w, battery_w, kPrintedW / 0.7);
+  EXPECT_NEAR(sim.Snapshot(1).power.cruise_w, kCruiseW / 0.7 + 20.0, kPrintedW / 0.7);
+}
+
 TEST(ClosedForm, EnergyOverAConstantSpeedLegIsPowerTimesTime) {
   // A 4.8 km straight leg on a 5 km map: about 230 s at cruise speed.
   const Scenario s = FlightOnly({{"map.size_m", "5000"},

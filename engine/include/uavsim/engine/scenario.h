@@ -17,6 +17,7 @@
 #include "uavsim/scheduler/state.h"
 #include "uavsim/sensors/camera.h"
 #include "uavsim/vehicles/battery.h"
+#include "uavsim/vehicles/drivetrain.h"
 #include "uavsim/vehicles/flight_controller.h"
 #include "uavsim/vehicles/quadrotor.h"
 #include "uavsim/vehicles/rotor_power_model.h"
@@ -86,6 +87,7 @@ struct Scenario {
   vehicles::ControllerSpec controller;
   vehicles::RotorPowerParams power;
   bool thrust_coupled_power = false;
+  vehicles::Drivetrain drivetrain;  ///< what the battery gives for the rotors' power
   vehicles::BatterySpec battery;
   world::RegionEventSpec events;
   world::ContentSpec content;

@@ -81,7 +81,7 @@ struct UavState {
   vehicles::ControllerState control;
   FlightMode mode = FlightMode::kSurvey;
   ChargingTrip trip;
-  double power_w = 0.0;        ///< propulsion power drawn in the last step [W]
+  double power_w = 0.0;        ///< the battery's power in flight, last step: the drivetrain's draw for the rotors [W]
   double thrust_n = 0.0;       ///< total rotor thrust in the last step [N]
   double distance_m = 0.0;     ///< path flown [m]
   double death_time_s = -1.0;  ///< when it became dead, or -1

@@ -42,7 +42,8 @@ struct UavSnapshot {
   std::vector<double> expected_frames_per_epoch;
 };
 
-/// Rotor power at the two speeds the epoch model uses.
+/// The battery's power at the two speeds the epoch model uses: the rotors' through the drivetrain
+/// (docs/model.md section 6).
 struct PowerFigures {
   double hover_w = 0.0;   ///< P_0 = P(0) [W]
   double cruise_w = 0.0;  ///< P_v = P(v) at the cruise speed [W]
