@@ -517,8 +517,9 @@ Simulation::Settlement Simulation::AfterStep(UavState& uav) {
   uav.thrust_n = rotors_[uav.id].TotalThrust();
   if (MotorsRunning(uav.mode)) {
     const double v = uav.body.horizontal_speed();
-    const double rotor_w = scenario_.thrust_coupled_power ? power_model_.PowerAtThrust(v, uav.thrust_n)
-                                                          : power_model_.Power(v);
+    const double rotor_w = scenario_.thrust_coupled_power
+                               ? power_model_.PowerAtThrust(v, uav.thrust_n) + power_model_.ClimbPower(uav.body.v_W.z())
+                               : power_model_.Power(v);
     uav.power_w = scenario_.drivetrain.Electrical(rotor_w);
     uav.battery.Drain(uav.power_w, dt);
     if (uav.battery.empty()) {

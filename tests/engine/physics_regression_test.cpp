@@ -175,8 +175,10 @@ TEST(ClosedForm, ThrustCoupledPowerChargesForManoeuvres) {
     for (int n = 0; n < 5 * 240; ++n) {
       sim.Step();
       const UavState& u = sim.uavs()[0];
-      e.hand_accel += testing::HandPower(u.body.horizontal_speed(), u.thrust_n,
-                                         testing::HandInducedVelocity(u.thrust_n)) * kDt;
+      e.hand_accel += (testing::HandPower(u.body.horizontal_speed(), u.thrust_n,
+                                          testing::HandInducedVelocity(u.thrust_n)) +
+                       s.airframe.mass_kg * kG * std::max(u.body.v_W.z(), 0.0)) *
+                      kDt;
     }
     e.accel = after_hover - sim.uavs()[0].battery.energy_j;
     return e;
@@ -185,14 +187,56 @@ TEST(ClosedForm, ThrustCoupledPowerChargesForManoeuvres) {
   const Energies coupled = energies("true");
   // In a still hover the thrust is m g, so both modes agree (the residual thrust error is ~1e-12).
   EXPECT_NEAR(coupled.hover, plain.hover, 1e-6 * plain.hover);
-  // Tick by tick the coupled drain is P(V) with W = T and v_0 = sqrt(T / (2 rho A)) (docs/model.md):
-  // only rounding separates the two sums.
+  // Tick by tick the coupled drain is P(V) with W = T and v_0 = sqrt(T / (2 rho A)), plus m g v_z
+  // while climbing (docs/model.md): only rounding separates the two sums.
   EXPECT_NEAR(coupled.accel, coupled.hand_accel, 1e-9 * coupled.hand_accel);
   // Accelerating at 4 m/s^2 needs up to 15 % more thrust than m g; induced power grows as
   // T^(3/2), so the coupled mode pays 3.4 % more over the acceleration (measured). The band
   // leaves room for a retuned acceleration limit (+-40 % of the extra), not for a wrong law.
   EXPECT_GT(coupled.accel, 1.02 * plain.accel);
   EXPECT_LT(coupled.accel, 1.05 * plain.accel);
+}
+
+TEST(ClosedForm, AThrustCoupledClimbPaysTheWorkAgainstGravity) {
+  // The first charging trip's climb from its panel back to the layer, at up to 5 m/s.
+  const Scenario s = LoadPaperScenario({{"power.thrust_coupled", "true"}});
+  Simulation sim(s);
+  const double weight = s.airframe.mass_kg * kG;
+  const std::size_t n = sim.uavs().size();
+  int climber = -1;
+  double z0 = 0.0, z1 = 0.0, beyond_level_j = 0.0, rise_m = 0.0;
+  std::vector<double> energy(n), z(n);
+  while (sim.time_s() < 1800.0) {
+    for (std::size_t j = 0; j < n; ++j) {
+      energy[j] = sim.uavs()[j].battery.energy_j;
+      z[j] = sim.uavs()[j].body.p_W.z();
+    }
+    sim.Step();
+    if (climber < 0) {
+      for (std::size_t j = 0; j < n && climber < 0; ++j) {
+        if (sim.uavs()[j].trip.phase == TripPhase::kClimbing) climber = static_cast<int>(j), z0 = z[j];
+      }
+      if (climber < 0) continue;
+    }
+    const UavState& u = sim.uavs()[climber];
+    if (u.trip.phase != TripPhase::kClimbing) break;
+    // What the battery gave beyond level flight at this tick's thrust (the paper's equation by hand).
+    beyond_level_j += energy[climber] - u.battery.energy_j -
+                      testing::HandPower(u.body.horizontal_speed(), u.thrust_n,
+                                         testing::HandInducedVelocity(u.thrust_n)) * kDt;
+    rise_m += std::max(u.body.v_W.z(), 0.0) * kDt;
+    z1 = u.body.p_W.z();
+  }
+  ASSERT_GE(climber, 0) << "no UAV climbed off a panel in 1,800 s";
+  // The climb rises from the panel to the approach point: tens of metres, not a hop.
+  EXPECT_GT(z1 - z0, 20.0);
+  // Beyond level flight the battery gave exactly m g v_z while climbing (rounding apart)...
+  EXPECT_NEAR(beyond_level_j, weight * rise_m, 1e-9 * weight * rise_m);
+  // ...which over a climb that never sinks is the work against gravity, m g (z1 - z0): Bullet's
+  // semi-implicit step moves each tick by v dt of its new velocity, so the sum is the rise
+  // itself (27.8 m here, equal to 1.3e-12 of it; 0.5 % leaves room for an overshoot's dip, and
+  // still fails T v_z, 5.6 % more).
+  EXPECT_NEAR(beyond_level_j, weight * (z1 - z0), 0.005 * weight * (z1 - z0));
 }
 
 TEST(Flight, EveryUavReachesEveryWaypointAndSettles) {

@@ -98,6 +98,7 @@ RotorPowerModel::RotorPowerModel(const RotorPowerParams& params, double body_wei
   CheckDerived("fuselage_drag_ratio", params.fuselage_drag_ratio,
                0.0151 / (params.rotor_solidity * params.rotor_disc_area_m2), "0.0151 / (s A)");
 
+  body_weight_n_ = body_weight_n;
   weight_n_ = params.weight_n > 0.0 ? params.weight_n : body_weight_n;
   CheckPositive("weight_n", weight_n_);
 

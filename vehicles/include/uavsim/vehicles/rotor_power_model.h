@@ -9,6 +9,7 @@
 // why the paper's printed table cannot be used as it stands.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,6 +57,9 @@ class RotorPowerModel {
   double Power(double speed_mps) const;
   /// Power [W] with the weight replaced by the actual rotor thrust [N] (thrust-coupled mode).
   double PowerAtThrust(double speed_mps, double thrust_n) const;
+  /// The work against gravity of a climb at `climb_mps` [W]: m g v_z while climbing, 0 in a
+  /// descent (docs/model.md section 5, "Climbs and descents"); m g is the simulated body's.
+  double ClimbPower(double climb_mps) const { return body_weight_n_ * std::max(climb_mps, 0.0); }
 
   double HoverPower() const { return Power(0.0); }
   /// Speed [m/s] of minimum power on [0, 40] m/s (golden-section search, 1e-9 m/s).
@@ -71,6 +75,7 @@ class RotorPowerModel {
   double Evaluate(double speed_mps, double induced_power_w, double induced_velocity_mps) const;
 
   RotorPowerParams params_;
+  double body_weight_n_ = 0.0;
   double weight_n_ = 0.0;
   double blade_profile_power_w_ = 0.0;
   double induced_power_w_ = 0.0;
