@@ -14,7 +14,7 @@ function(uavsim_add_test name)
 endfunction()
 
 uavsim_add_test(vehicles_test
-  SOURCES vehicles/quadrotor_test.cpp vehicles/rotor_power_model_test.cpp
+  SOURCES vehicles/battery_test.cpp vehicles/quadrotor_test.cpp vehicles/rotor_power_model_test.cpp
   LIBS uavsim::vehicles)
 
 uavsim_add_test(physics_test
@@ -26,6 +26,7 @@ uavsim_add_test(engine_test
           engine/scenario_schema_test.cpp
           engine/airspace_test.cpp
           engine/charging_test.cpp
+          engine/energy_test.cpp
           engine/run_recorder_test.cpp
           engine/data_dir_test.cpp
           engine/sensors_scenario_test.cpp

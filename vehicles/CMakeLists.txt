@@ -1,6 +1,8 @@
 # Quadrotor airframe, rotors and motor lag, flight controller, rotary-wing power model, battery.
 # Pure dynamics: no Bullet here; the engine owns the rigid bodies and applies these wrenches.
 add_library(uavsim_vehicles
+  src/battery.cpp
+  src/charger.cpp
   src/flight_controller.cpp
   src/quadrotor.cpp
   src/rotor_power_model.cpp)

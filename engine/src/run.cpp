@@ -33,12 +33,20 @@ void WriteTelemetryRows(std::FILE* out, const Simulation& sim) {
                                                  .power_w = u.power_w,
                                                  .energy_j = u.battery.energy_j,
                                                  .soc = u.battery.state_of_charge(),
-                                                 .mode = ModeName(u.mode)});
+                                                 .mode = ModeName(u.mode),
+                                                 .voltage_v = u.battery.voltage_v,
+                                                 .current_a = u.battery.current_a});
   }
 }
 
 void WriteTowerRows(std::FILE* out, const Simulation& sim) {
-  for (const TowerState& t : sim.towers()) records::WriteRow(out, records::TowerRow{sim.time_s(), t.id, t.frames, t.contents});
+  std::vector<int> queued(sim.towers().size(), 0);
+  for (const UavState& u : sim.uavs()) {
+    if (u.trip.phase == TripPhase::kOnPanel) queued[u.trip.tower] += u.buffer_frames;
+  }
+  for (const TowerState& t : sim.towers()) {
+    records::WriteRow(out, records::TowerRow{sim.time_s(), t.id, t.frames, t.contents, queued[t.id]});
+  }
 }
 
 void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) {
@@ -164,6 +172,7 @@ nlohmann::ordered_json SummaryOf(const Simulation& sim, double wall_s) {
   j["physics_steps"] = sim.tick();
   j["uavs_alive"] = sim.uavs_alive();
   j["first_death_s"] = sim.first_death_s() >= 0.0 ? ordered_json(sim.first_death_s()) : ordered_json(nullptr);
+  j["emergency_landings"] = sim.emergency_landings();
 
   std::vector<double> rewards;
   for (const DecisionRecord& d : sim.decisions()) rewards.push_back(d.decision.reward);

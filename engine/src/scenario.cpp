@@ -577,6 +577,7 @@ void ReadTowers(Reader& r, toml::table& root, Scenario& s) {
   tower.panel_size_m = r.Number("towers.panel_size_m");
   tower.tx_power_w = r.Number("towers.tx_power_w");
   tower.eta_t = r.Number("towers.eta_t");
+  tower.upload_mbps = r.OptionalNumber("towers.upload_mbps");
   const std::vector<Eigen::Vector2d> tower_xy = ReadTowerPositions(r, root, s.map, s.plan.waypoints_xy);
   for (size_t i = 0; i < tower_xy.size(); ++i) {
     tower.id = static_cast<int>(i);
@@ -681,9 +682,26 @@ void ReadCharging(Reader& r, Scenario& s) {
                                          " must be a whole number of physics steps (1 / physics_hz)");
   }
 
+  s.battery.model = vehicles::BatteryModelFromName(r.String("battery.model"));
   s.battery.capacity_mah = r.Number("battery.capacity_mah");
   s.battery.voltage_v = r.Number("battery.voltage_v");
   s.battery.avionics_w = r.Number("battery.avionics_w");
+  s.battery.circuit.cells = static_cast<int>(r.Integer("battery.cells"));
+  s.battery.circuit.r0_ohm = r.Number("battery.r0_ohm");
+  s.battery.circuit.r1_ohm = r.Number("battery.r1_ohm");
+  s.battery.circuit.c1_f = r.Number("battery.c1_f");
+  s.battery.cutoff_v = r.Number("battery.cutoff_v");
+
+  vehicles::ChargerSpec& charger = s.charging.charger;
+  charger.profile = vehicles::ChargingProfileFromName(r.String("charging.profile"));
+  charger.cc_current_a = r.Number("charging.cc_current_a");
+  charger.cv_voltage_v = r.Number("charging.cv_voltage_v");
+  charger.cutoff_current_a = r.Number("charging.cutoff_current_a");
+  charger.half_power_offset_m = r.OptionalNumber("charging.half_power_offset_m");
+  if (charger.profile == vehicles::ChargingProfile::kCccv && s.battery.model != vehicles::BatteryModel::kEcm) {
+    Fail(r.Require("charging.profile"),
+         "key 'charging.profile' = 'cccv' needs a battery with a voltage: set battery.model = 'ecm'");
+  }
 }
 
 /// The UAVs a camera's `uavs` names: "all" (none listed) or ids of the fleet, each once.

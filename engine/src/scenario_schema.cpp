@@ -9,6 +9,8 @@
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state.h"
 #include "uavsim/sensors/camera.h"
+#include "uavsim/vehicles/battery.h"
+#include "uavsim/vehicles/charger.h"
 #include "uavsim/vehicles/rotor_power_model.h"
 #include "uavsim/world/generators.h"
 
@@ -193,6 +195,8 @@ ScenarioTable TableTowers() {
                  "P_tx,i: a panel's transmitted power"),
           Number("towers.eta_t", Range::Fraction(), "", "0.9",
                  "eta_T,i: the tower-side charging efficiency"),
+          Number("towers.upload_mbps", Range::Positive(1e6), "Mbit/s", "",
+                 "a panel's link: a landed UAV uploads for bytes / rate (default: at once)"),
       }};
 }
 
@@ -321,13 +325,26 @@ ScenarioTable TablePower() {
 
 ScenarioTable TableBattery() {
   return {"battery",
-          "",
+          "model \"ideal\" is the paper's energy store at a constant voltage; \"ecm\" an equivalent circuit of\n"
+          "cells LiPo cells in series (docs/model.md section 6): Chen and Rincon-Mora's open-circuit voltage,\n"
+          "r0_ohm in series and one RC pair, a UAV landing where it is at its reserve or the cut-off.",
           {
+              Choice("battery.model", vehicles::BatteryModelNames, R"("ideal")", "the battery model"),
               Number("battery.capacity_mah", Range::Positive(1e7), "mAh", "5870.0",
-                     "5,870 mAh x 17.4 V = 367,697 J"),
-              Number("battery.voltage_v", Range::Positive(1000.0), "V", "17.4", "nominal voltage"),
+                     "ideal: 5,870 mAh x 17.4 V = 367,697 J; ecm: 321,553 J (89.3 Wh) in 4 cells"),
+              Number("battery.voltage_v", Range::Positive(1000.0), "V", "17.4",
+                     "the ideal model's constant voltage"),
               Number("battery.avionics_w", Range::NonNegative(1e4), "W", "0.0",
                      "drawn while landed with motors stopped"),
+              Integer("battery.cells", 1, 100, "", "4", "ecm: cells in series"),
+              Number("battery.r0_ohm", Range::Positive(100.0), "ohm", "0.0431",
+                     "ecm: the pack's series resistance"),
+              Number("battery.r1_ohm", Range::Positive(100.0), "ohm", "0.0559",
+                     "ecm: the RC pair's resistance"),
+              Number("battery.c1_f", Range::Positive(1e7), "F", "2344.0",
+                     "ecm: the RC pair's capacitance (R1 C1 = 131 s)"),
+              Number("battery.cutoff_v", Range::Positive(1000.0), "V", "13.2",
+                     "ecm: below this under load a UAV lands where it is (3.3 V a cell)"),
           }};
 }
 
@@ -413,6 +430,17 @@ ScenarioTable TableCharging() {
               Choice("charging.departure", scheduler::DepartureNames, R"("in_time")",
                      "in_time: back at the waypoint by the epoch's end; when_full: stay until full "
                      "or the epoch ends"),
+              Also(Choice("charging.profile", vehicles::ChargingProfileNames, R"("constant")",
+                          "constant: the panel's power to full; cccv: constant current, then voltage"),
+                   "cccv needs battery.model 'ecm'"),
+              Number("charging.cc_current_a", Range::Positive(1e4), "A", "5.87",
+                     "cccv: the constant current (1 C)"),
+              Number("charging.cv_voltage_v", Range::Positive(1000.0), "V", "16.4",
+                     "cccv: the knee, the voltage then held (4.1 V a cell)"),
+              Number("charging.cutoff_current_a", Range::Positive(1e4), "A", "0.29",
+                     "cccv: charging ends below this current (C / 20)"),
+              Number("charging.half_power_offset_m", Range::Positive(100.0), "m", "",
+                     "the coupling halves at this offset from the panel's centre (default: none)"),
           }};
 }
 

@@ -62,11 +62,21 @@ void ForEachUav(ForkJoin& parallel, std::vector<UavState>& uavs, const F& f) {
   });
 }
 
+/// Whether an ECM battery has reached its reserve (charging.reserve_fraction of its capacity) or,
+/// under load, its cut-off voltage: the UAV lands where it is. The paper's ideal store flies on
+/// to empty (docs/model.md section 6, "Emergency landing").
+bool AtReserve(const Scenario& s, const vehicles::Battery& b) {
+  if (s.battery.model != vehicles::BatteryModel::kEcm) return false;
+  return b.voltage_v < s.battery.cutoff_v || b.state_of_charge() <= s.charging.reserve_fraction;
+}
+
 bool Finite(const vehicles::BodyState& s) {
   return s.p_W.allFinite() && s.v_W.allFinite() && s.q_WB.coeffs().allFinite() && s.w_B.allFinite();
 }
 
-bool MotorsRunning(FlightMode mode) { return mode == FlightMode::kSurvey || mode == FlightMode::kTransit; }
+bool MotorsRunning(FlightMode mode) {
+  return mode == FlightMode::kSurvey || mode == FlightMode::kTransit || mode == FlightMode::kEmergency;
+}
 
 std::unique_ptr<scheduler::Policy> MakeRunPolicy(const Scenario& s) {
   if (s.scheduling.policy == "none") return nullptr;
@@ -78,6 +88,10 @@ std::unique_ptr<scheduler::Policy> MakeRunPolicy(const Scenario& s) {
 
 bool Alive(FlightMode mode) { return mode != FlightMode::kDead && mode != FlightMode::kFalling; }
 
+bool InService(FlightMode mode) {
+  return Alive(mode) && mode != FlightMode::kEmergency && mode != FlightMode::kGrounded;
+}
+
 std::string_view ModeName(FlightMode mode) {
   switch (mode) {
     case FlightMode::kSurvey: return "survey";
@@ -86,6 +100,8 @@ std::string_view ModeName(FlightMode mode) {
     case FlightMode::kCharging: return "charging";
     case FlightMode::kFalling: return "falling";
     case FlightMode::kDead: return "dead";
+    case FlightMode::kEmergency: return "emergency";
+    case FlightMode::kGrounded: return "grounded";
   }
   return "?";
 }
@@ -116,8 +132,7 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<scheduler::Poli
     uav.id = j;
     uav.films = !sensors::CamerasOf(scenario.sensors, j).empty();
     uav.body.p_W = scenario.plan.Waypoint(0, j);
-    uav.battery = vehicles::Battery::Full(scenario.battery);
-    uav.battery.energy_j *= scenario.initial_soc;
+    uav.battery = vehicles::Battery::At(scenario.battery, scenario.initial_soc);
     physics_->AddQuadrotor(scenario.airframe, uav.body);
     rotors_.emplace_back(scenario.airframe, sim.physics_dt_s());
     rotors_.back().SetSpeeds({hover_speed, hover_speed, hover_speed, hover_speed});
@@ -171,8 +186,10 @@ scheduler::State Simulation::Snapshot(int epoch) const {
   state.cruise_speed_mps = scenario_.cruise_speed_mps;
   state.reserve_fraction = scenario_.charging.reserve_fraction;
   state.departure = scenario_.charging.departure;
-  state.power = {scenario_.drivetrain.Electrical(power_model_.HoverPower()),
-                 scenario_.drivetrain.Electrical(power_model_.Power(scenario_.cruise_speed_mps))};
+  const auto stored_w = [this](double rotor_w) {
+    return scenario_.battery.StoredPower(scenario_.drivetrain.Electrical(rotor_w));
+  };
+  state.power = {stored_w(power_model_.HoverPower()), stored_w(power_model_.Power(scenario_.cruise_speed_mps))};
   for (size_t i = 0; i < towers_.size(); ++i) {
     const world::TowerSpec& spec = scenario_.towers[i];
     scheduler::TowerSnapshot t;
@@ -194,7 +211,7 @@ scheduler::State Simulation::Snapshot(int epoch) const {
     s.capacity_j = u.battery.capacity_j;
     s.eta_u = scenario_.eta_u;
     s.buffer_frames = u.buffer_frames;
-    s.alive = Alive(u.mode);
+    s.alive = InService(u.mode);
     Eigen::Vector3d from = u.body.p_W;
     for (int k = epoch; k < epochs; ++k) {
       if (k > epoch) s.later_waypoints_xyz.push_back(scenario_.plan.Waypoint(k, u.id));
@@ -428,7 +445,8 @@ const std::vector<Eigen::Vector2d>* Simulation::SeparationSteering() {
   separation_input_.resize(uavs_.size());
   for (const UavState& uav : uavs_) {
     // A UAV on the vertical leg above its panel keeps its column: the others steer around it.
-    const bool vertical_leg = uav.trip.phase == TripPhase::kDescending || uav.trip.phase == TripPhase::kClimbing;
+    const bool vertical_leg = uav.trip.phase == TripPhase::kDescending || uav.trip.phase == TripPhase::kClimbing ||
+                              uav.mode == FlightMode::kEmergency;
     separation_input_[uav.id] = {uav.body.p_W, uav.body.v_W, MotorsRunning(uav.mode), !vertical_leg};
   }
   const std::vector<Eigen::Vector2d>& steer = separation_.Steer(separation_input_);
@@ -445,7 +463,7 @@ void Simulation::ControlTick() {
   for (UavState& uav : uavs_) {
     if (uav.trip.phase == TripPhase::kOnPanel && LeavesPanel(uav)) TakeOff(uav);
     if (!MotorsRunning(uav.mode)) continue;
-    targets_[uav.id] = TripTarget(uav, epoch);
+    targets_[uav.id] = uav.mode == FlightMode::kEmergency ? EmergencyTarget(uav) : TripTarget(uav, epoch);
     if (steer) targets_[uav.id].steer_W = (*steer)[uav.id];
   }
   ForEachUav(*parallel_, uavs_, [this](UavState& uav) {
@@ -488,6 +506,7 @@ void Simulation::Step() {
   });
   for (UavState& uav : uavs_) {
     if (settlements_[uav.id] != Settlement::kNone) Settle(uav, settlements_[uav.id]);
+    if (uav.trip.phase == TripPhase::kOnPanel && !uav.buffer.empty()) Upload(uav);
   }
   if (tick_ % epoch_every_ == 0 && tick_ / epoch_every_ <= scenario_.plan.epochs()) {
     ScoreEpoch(static_cast<int>(tick_ / epoch_every_) - 1);
@@ -521,31 +540,43 @@ Simulation::Settlement Simulation::AfterStep(UavState& uav) {
                                ? power_model_.PowerAtThrust(v, uav.thrust_n) + power_model_.ClimbPower(uav.body.v_W.z())
                                : power_model_.Power(v);
     uav.power_w = scenario_.drivetrain.Electrical(rotor_w);
-    uav.battery.Drain(uav.power_w, dt);
+    uav.battery.Draw(scenario_.battery, uav.power_w, dt);
     if (uav.battery.empty()) {
       rotors_[uav.id].Stop();
       return Settlement::kBatteryEmpty;
     }
-  } else {
+    if (uav.mode != FlightMode::kEmergency && AtReserve(scenario_, uav.battery)) return Settlement::kEmergency;
+  } else if (uav.trip.phase == TripPhase::kOnPanel) {
+    // Wireless charging at P_tx eta_T eta_U times the coupling of the landing, by the charging
+    // profile; the avionics may draw (docs/model.md section 8, "Charging profiles").
     uav.power_w = 0.0;
-  }
-  if (uav.trip.phase == TripPhase::kOnPanel) {
-    // Wireless charging at P_tx eta_T eta_U, capped at capacity; the avionics may draw
-    // (docs/model.md section 8, "Charging trips").
     const world::TowerSpec& tower = scenario_.towers[uav.trip.tower];
-    const double charge_w = tower.tx_power_w * tower.eta_t * scenario_.eta_u;
+    const double supply_w = tower.tx_power_w * tower.eta_t * scenario_.eta_u * uav.trip.coupling;
     const double before = uav.battery.energy_j;
-    uav.battery.energy_j = std::min(uav.battery.energy_j + charge_w * dt, uav.battery.capacity_j);
-    uav.battery.Drain(scenario_.battery.avionics_w, dt);
+    uav.trip.charged =
+        scenario_.charging.charger.Step(scenario_.battery, uav.battery, supply_w, scenario_.battery.avionics_w, dt,
+                                        uav.trip.charged);
     uav.charged_j += uav.battery.energy_j - before;
-    uav.mode = uav.battery.energy_j < uav.battery.capacity_j ? FlightMode::kCharging : FlightMode::kLanded;
+    uav.mode = uav.trip.charged ? FlightMode::kLanded : FlightMode::kCharging;
+  } else {
+    // Falling or grounded: nothing is drawn, and the ECM's RC pair relaxes.
+    uav.power_w = 0.0;
+    uav.battery.Draw(scenario_.battery, 0.0, dt);
   }
   return ContactSettlement(uav);
 }
 
 Simulation::Settlement Simulation::ContactSettlement(const UavState& uav) const {
+  if (uav.mode == FlightMode::kGrounded) return Settlement::kNone;
   const Contact contact = physics_->LastContact(uav.id);
   if (contact == Contact::kTower && uav.trip.phase == TripPhase::kDescending) return Settlement::kLand;
+  // An emergency descent ends on whatever it comes down on: the ground, a tower, or near the
+  // ground a UAV already down there.
+  if (uav.mode == FlightMode::kEmergency &&
+      (contact == Contact::kGround || contact == Contact::kTower ||
+       (contact == Contact::kUav && uav.body.p_W.z() < kFinalDescentM))) {
+    return Settlement::kGroundLanding;
+  }
   // Touching the ground is the end of the vehicle, and so is a falling UAV hitting anything: a
   // tower, or a UAV below it (which flies on, its collision recorded).
   if (contact == Contact::kGround || (contact != Contact::kNone && uav.mode == FlightMode::kFalling)) {
@@ -572,6 +603,21 @@ void Simulation::Settle(UavState& uav, Settlement settlement) {
       uav.mode = FlightMode::kFalling;
       if (ContactSettlement(uav) == Settlement::kKill) Kill(uav);
       return;
+    case Settlement::kEmergency:
+      // Any trip ends, and the contents stay on board (docs/model.md section 6, "Emergency landing").
+      ReleasePanel(uav);
+      uav.trip = {};
+      uav.mode = FlightMode::kEmergency;
+      uav.emergency_xy_m = uav.body.p_W.head<2>();
+      uav.control = {};
+      ++emergency_landings_;
+      return;
+    case Settlement::kGroundLanding:
+      rotors_[uav.id].Stop();
+      physics_->SetResting(uav.id, true);
+      uav.control = {};
+      uav.mode = FlightMode::kGrounded;
+      return;
     case Settlement::kLand:
       Land(uav);
       return;
@@ -588,18 +634,53 @@ void Simulation::Land(UavState& uav) {
   uav.trip.phase = TripPhase::kOnPanel;
   uav.mode = FlightMode::kCharging;
   ++uav.charging_sessions;
-  // Upload every content on board (docs/model.md section 8, "Charging trips").
+  uav.trip.coupling = scenario_.charging.charger.Coupling((uav.body.p_W - PanelTop(uav.trip)).head<2>().norm());
+  uav.trip.charged = false;
+  uav.trip.depart_s = DepartureTime(uav);
+  uav.uploaded_bytes = 0.0;
+  // Without a timed link every content on board is uploaded at once (docs/model.md section 8,
+  // "Charging trips"); with one, Upload sends them step by step.
+  if (scenario_.towers[uav.trip.tower].upload_mbps) return;
   TowerState& tower = towers_[uav.trip.tower];
-  for (int id : uav.buffer) {
-    world::Content& c = contents_[id];
-    c.tower = tower.id;
-    c.delivered_t_s = time_s();
-    tower.frames += c.frames;
-    ++tower.contents;
-  }
+  for (int id : uav.buffer) Deliver(tower, id);
   uav.buffer.clear();
   uav.buffer_frames = 0;
-  uav.trip.depart_s = DepartureTime(uav);
+}
+
+void Simulation::Deliver(TowerState& tower, int id) {
+  world::Content& c = contents_[id];
+  c.tower = tower.id;
+  c.delivered_t_s = time_s();
+  tower.frames += c.frames;
+  ++tower.contents;
+}
+
+void Simulation::Upload(UavState& uav) {
+  const std::optional<double>& mbps = scenario_.towers[uav.trip.tower].upload_mbps;
+  if (!mbps) return;
+  // The link sends contents whole, in the order they were captured (docs/model.md section 8,
+  // "Uploads"); what one step sends beyond a content's end goes on to the next.
+  uav.uploaded_bytes += *mbps * 1e6 / 8.0 * scenario_.simulation.physics_dt_s();
+  TowerState& tower = towers_[uav.trip.tower];
+  size_t sent = 0;
+  for (; sent < uav.buffer.size(); ++sent) {
+    const world::Content& c = contents_[uav.buffer[sent]];
+    const double bytes = c.frames * scenario_.content.bytes_per_frame;
+    if (uav.uploaded_bytes < bytes) break;
+    uav.uploaded_bytes -= bytes;
+    uav.buffer_frames -= c.frames;
+    Deliver(tower, uav.buffer[sent]);
+  }
+  uav.buffer.erase(uav.buffer.begin(), uav.buffer.begin() + static_cast<std::ptrdiff_t>(sent));
+  if (uav.buffer.empty()) uav.uploaded_bytes = 0.0;
+}
+
+vehicles::FlightTarget Simulation::EmergencyTarget(const UavState& uav) const {
+  // Aim below the ground so the descent speed holds to the touch, as onto a panel.
+  vehicles::FlightTarget target;
+  target.position_W = {uav.emergency_xy_m.x(), uav.emergency_xy_m.y(), -1.0};
+  if (uav.body.p_W.z() < kFinalDescentM) target.max_vertical_mps = scenario_.charging.landing_speed_mps;
+  return target;
 }
 
 double Simulation::DepartureTime(const UavState& uav) const {
@@ -620,6 +701,7 @@ bool Simulation::LeavesPanel(const UavState& uav) const {
 
 void Simulation::TakeOff(UavState& uav) {
   physics_->SetResting(uav.id, false);
+  uav.uploaded_bytes = 0.0;  // a content cut off is sent again whole at the next panel
   uav.trip.phase = TripPhase::kClimbing;
   uav.mode = FlightMode::kTransit;
   uav.control = {};

@@ -63,6 +63,8 @@ render::MarkerState MarkerStateOf(FlightMode mode) {
     case FlightMode::kCharging:
       return render::MarkerState::kOnPanel;
     case FlightMode::kFalling:
+    case FlightMode::kEmergency:
+    case FlightMode::kGrounded:
       return render::MarkerState::kFalling;
     case FlightMode::kSurvey:
     case FlightMode::kTransit:

@@ -73,14 +73,14 @@ std::string ManifestLine(const ManifestEntry& e) {
 }
 
 void WriteRow(std::FILE* out, const TelemetryRow& r) {
-  std::fprintf(out, "%.3f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.6f,%.*s\n", r.t_s, r.uav,
+  std::fprintf(out, "%.3f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.6f,%.*s,%.3f,%.3f\n", r.t_s, r.uav,
                Mm(r.p_W.x()), Mm(r.p_W.y()), Mm(r.p_W.z()), Mm(r.v_W.x()), Mm(r.v_W.y()), Mm(r.v_W.z()),
                Mm(r.v_W.norm()), Mm(r.thrust_n), Mm(r.power_w), Mm(r.energy_j), r.soc, static_cast<int>(r.mode.size()),
-               r.mode.data());
+               r.mode.data(), Mm(r.voltage_v), Mm(r.current_a));
 }
 
 void WriteRow(std::FILE* out, const TowerRow& r) {
-  std::fprintf(out, "%.3f,%d,%d,%d\n", r.t_s, r.tower, r.frames, r.contents);
+  std::fprintf(out, "%.3f,%d,%d,%d,%d\n", r.t_s, r.tower, r.frames, r.contents, r.queued_frames);
 }
 
 void WriteRow(std::FILE* out, const DecisionRow& r) {

@@ -202,6 +202,20 @@ TEST(ScenarioErrors, DepartureOutsideTheListNamesTheAllowedRules) {
   ExpectMentions(message, {"trip.toml:2:", "'charging.departure' = 'later'", "in_time, when_full"});
 }
 
+TEST(ScenarioErrors, BatteryModelAndChargingProfileOutsideTheListsNameTheAllowed) {
+  ExpectMentions(TextError("[battery]\nmodel = \"lead\"\n", "b.toml"), {"b.toml:2:", "'battery.model' = 'lead'", "ideal, ecm"});
+  ExpectMentions(TextError("[charging]\nprofile = \"pulse\"\n", "c.toml"),
+                 {"c.toml:2:", "'charging.profile' = 'pulse'", "constant, cccv"});
+}
+
+TEST(ScenarioErrors, CcCvNeedsABatteryWithAVoltage) {
+  ExpectMentions(SetError("charging.profile=cccv"), {"'charging.profile' = 'cccv'", "battery.model = 'ecm'"});
+  const Scenario s = LoadPaperScenario({{"charging.profile", "cccv"}, {"battery.model", "ecm"}});
+  EXPECT_EQ(s.charging.charger.profile, vehicles::ChargingProfile::kCccv);
+  EXPECT_EQ(s.battery.model, vehicles::BatteryModel::kEcm);
+  EXPECT_NEAR(s.battery.capacity_j(), 321553.07, 0.01);
+}
+
 TEST(ScenarioErrors, ControlRateThatDoesNotDividePhysicsRateNamesBoth) {
   const std::string message = TextError("[simulation]\ncontrol_hz = 50\n", "rate.toml");
   ExpectMentions(message,

@@ -17,6 +17,7 @@
 #include "uavsim/scheduler/state.h"
 #include "uavsim/sensors/camera.h"
 #include "uavsim/vehicles/battery.h"
+#include "uavsim/vehicles/charger.h"
 #include "uavsim/vehicles/drivetrain.h"
 #include "uavsim/vehicles/flight_controller.h"
 #include "uavsim/vehicles/quadrotor.h"
@@ -52,6 +53,7 @@ struct ChargingSpec {
   double landing_speed_mps = 0.0;  ///< descent speed of that last stretch
   double return_margin_s = 0.0;    ///< take-off this much earlier than the estimated return needs
   scheduler::Departure departure = scheduler::Departure::kInTime;  ///< when a UAV leaves its panel
+  vehicles::ChargerSpec charger;   ///< what the panel puts into the battery (section 8, "Charging profiles")
 };
 
 /// Which policy schedules the UAVs, and with which reward.

@@ -8,9 +8,10 @@
 //   3. every UAV's rotors advance their motor lag and give a wrench, applied to its body;
 //   4. Bullet takes one fixed step;
 //   5. every UAV reads its new state back: propulsion power from the horizontal speed drains the
-//      battery (an empty battery stops the motors), a UAV on a panel charges, a descending UAV
-//      that touches its panel lands and uploads its content, a contact while falling ends the
-//      UAV, and a non-finite or runaway state is recorded as a numerical fault.
+//      battery (an empty battery stops the motors; an ECM battery at its reserve or cut-off starts
+//      an emergency landing), a UAV on a panel charges and uploads, a descending UAV that touches
+//      its panel lands, a contact while falling ends the UAV, and a non-finite or runaway state is
+//      recorded as a numerical fault.
 // In a large fleet the per-UAV work of steps 2, 3 and 5 runs on several threads, and what it does
 // to shared state is done after it in id order: the same bits as one thread (docs/model.md
 // section 7, "Cost at scale").
@@ -48,10 +49,14 @@ enum class FlightMode {
   kCharging,  ///< on a panel, charging
   kFalling,   ///< battery empty, motors stopped, airborne
   kDead,      ///< on the ground after a fall, or removed after a numerical fault
+  kEmergency, ///< the ECM battery at its reserve or cut-off: descending to land where it is
+  kGrounded,  ///< landed where it was after an emergency, motors stopped, out of service
 };
 std::string_view ModeName(FlightMode mode);
 /// Whether a UAV in `mode` is alive: neither falling nor dead.
 bool Alive(FlightMode mode);
+/// Whether a UAV in `mode` can be scheduled: alive and not down after an emergency.
+bool InService(FlightMode mode);
 
 /// Where a UAV is in its charging trip.
 enum class TripPhase {
@@ -71,6 +76,8 @@ struct ChargingTrip {
   double depart_s = 0.0;  ///< take-off time, set on landing [s]
   Eigen::Vector3d lift_to_W = Eigen::Vector3d::Zero();  ///< kLifting's end: above the panel left [m]
   int epoch = -1;  ///< the epoch whose decision started the trip, or kept the UAV on its panel
+  double coupling = 1.0;  ///< on the panel: the share of its power received, by the landing offset
+  bool charged = false;   ///< on the panel: charging has ended (full, or the CC-CV cut-off)
 };
 
 /// Evolving state of one UAV, copyable.
@@ -92,6 +99,8 @@ struct UavState {
   double last_content_s = 0.0; ///< time of its last content [s]
   std::vector<int> buffer;     ///< ids of the contents on board
   int buffer_frames = 0;       ///< frames of those contents
+  double uploaded_bytes = 0.0; ///< on a panel with a timed link: sent of the first content on board [B]
+  Eigen::Vector2d emergency_xy_m = Eigen::Vector2d::Zero();  ///< where an emergency landing comes down
 };
 
 /// Evolving state of one tower.
@@ -168,6 +177,8 @@ class Simulation {
   double first_death_s() const;
   const std::vector<UavCollision>& uav_collisions() const { return collisions_; }
   const std::vector<NumericalFault>& numerical_faults() const { return faults_; }
+  /// Emergency landings begun: ECM batteries that reached their reserve or cut-off in flight.
+  int emergency_landings() const { return emergency_landings_; }
   /// Conflicts the separation rule resolved, summed over control ticks (a pair in conflict for a
   /// second at 48 Hz counts 48); 0 when every UAV has a layer of its own.
   std::int64_t separation_conflicts() const { return separation_conflicts_; }
@@ -196,13 +207,29 @@ class Simulation {
   void Survey(UavState& uav);
   int SurveyedRegion(const UavState& uav) const;
   /// What a UAV's update after a physics step leaves to be done on shared state, in id order.
-  enum class Settlement : std::uint8_t { kNone, kNonFiniteState, kRunawayState, kBatteryEmpty, kLand, kKill };
+  enum class Settlement : std::uint8_t {
+    kNone,
+    kNonFiniteState,
+    kRunawayState,
+    kBatteryEmpty,
+    kEmergency,  ///< the battery at its reserve or cut-off: land where it is
+    kLand,
+    kGroundLanding,  ///< an emergency descent touched down
+    kKill,
+  };
   /// The update of `uav`'s own state after a physics step; safe on any thread, for any UAV at once.
   Settlement AfterStep(UavState& uav);
   Settlement ContactSettlement(const UavState& uav) const;
   /// The rest of AfterStep: faults, panels, uploads and the physics world's bodies.
   void Settle(UavState& uav, Settlement settlement);
   void Land(UavState& uav);
+  /// The content `id` reaches the tower `tower`.
+  void Deliver(TowerState& tower, int id);
+  /// One step of a landed UAV's timed upload (towers.upload_mbps): contents reach the tower one
+  /// by one as their bytes are sent.
+  void Upload(UavState& uav);
+  /// The target of an emergency descent: straight down, the last metres at the landing speed.
+  vehicles::FlightTarget EmergencyTarget(const UavState& uav) const;
   /// When a UAV that is on its panel now takes off, by `charging.departure`.
   double DepartureTime(const UavState& uav) const;
   /// Gives UAV `uav_id` a panel of tower `tower` for a trip decided at an epoch boundary.
@@ -243,6 +270,7 @@ class Simulation {
   Separation separation_;
   std::vector<SeparationInput> separation_input_;
   std::int64_t separation_conflicts_ = 0;
+  int emergency_landings_ = 0;
 };
 
 }  // namespace uavsim::engine

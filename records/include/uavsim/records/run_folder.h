@@ -41,8 +41,9 @@ inline constexpr const char* kManifestJsonl = "manifest.jsonl";  ///< in dataset
 
 /// The CSV headers, exactly as written.
 inline constexpr const char* kTelemetryHeader =
-    "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode";
-inline constexpr const char* kTowersHeader = "t_s,tower,frames,contents";
+    "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode,voltage_v,current_a";
+/// towers.csv: queued_frames are on board of the UAVs on the tower's panels, not yet uploaded.
+inline constexpr const char* kTowersHeader = "t_s,tower,frames,contents,queued_frames";
 /// decisions.csv: solver, nodes and gap say how the epoch was decided (docs/scheduler.md);
 /// decide_wall_s, its wall time, is the one column that differs between two runs of one scenario.
 inline constexpr const char* kDecisionsHeader =
@@ -62,6 +63,8 @@ struct TelemetryRow {
   double energy_j = 0.0;
   double soc = 0.0;
   std::string_view mode;  ///< FlightMode's name
+  double voltage_v = 0.0;  ///< the battery's terminal voltage [V]
+  double current_a = 0.0;  ///< out of the battery, negative while charging [A]
 };
 
 /// One row of towers.csv.
@@ -70,6 +73,7 @@ struct TowerRow {
   int tower = 0;
   int frames = 0;
   int contents = 0;
+  int queued_frames = 0;  ///< on the panels, not yet uploaded
 };
 
 /// One row of decisions.csv: what one epoch's decision gave one UAV.

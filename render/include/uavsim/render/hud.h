@@ -84,7 +84,7 @@ inline constexpr Rgb kMarkerFlying{0, 229, 255};
 enum class MarkerState {
   kFlying,   ///< surveying or in transit: kMarkerFlying
   kOnPanel,  ///< landed on a charging panel, charging or full: kChargingYellow
-  kFalling,  ///< battery empty, motors stopped: kBatteryRed
+  kFalling,  ///< battery empty and falling, or landing or down at its reserve: kBatteryRed
 };
 
 /// A live UAV's marker: a ring centred on its pixel, its id beside it.

@@ -2,6 +2,7 @@
 // section 2, "Towers").
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -17,6 +18,8 @@ struct TowerSpec {
   double panel_size_m = 0.0;                            ///< side of a square panel [m]
   double tx_power_w = 0.0;                              ///< P_tx,i [W]
   double eta_t = 0.0;                                   ///< tower-side efficiency eta_T,i
+  /// A panel's link to a landed UAV [Mbit/s]; absent: uploads take no time (the paper).
+  std::optional<double> upload_mbps;
 
   /// Centre of the top face of panel `k` [m]; panels sit side by side along x on the mast top.
   Eigen::Vector3d PanelTop(int k) const;
