@@ -99,7 +99,7 @@ void AddCompareCommand(CLI::App& app) {
   compare_cmd
       ->add_option(
           "scenario", compare.scenario,
-          "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city")
+          "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city, realistic")
       ->check(ScenarioFileOrName());
   compare_cmd->add_option("--policies", compare.policies,
                           "Policies, comma-separated, of " + CommaList(scheduler::PolicyNames()) +

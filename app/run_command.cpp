@@ -140,7 +140,7 @@ void AddRunCommand(CLI::App& app) {
       ->add_option(
           "scenario", run.scenario,
           "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city "
-          "(1,000 UAVs, 100 towers)")
+          "(1,000 UAVs, 100 towers), realistic (the paper's with a LiPo pack, CC-CV charging and wind)")
       ->check(ScenarioFileOrName());
   run_cmd->add_option(
       "--policy", run.policy,

@@ -46,7 +46,7 @@ void AddScenarioCommand(CLI::App& app) {
                                      "base, or the reference of every key");
   cmd->add_option(
          "scenario", args->scenario,
-         "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city")
+         "Scenario TOML laid over the paper's, or a built-in scenario: paper (the default), city, realistic")
       ->check(ScenarioFileOrName());
   cmd->add_option("--set", args->sets,
                   "Override a scenario key, e.g. --set fleet.altitude_m=120 (repeatable)");

@@ -50,7 +50,7 @@ uavsim_add_test(records_test
   LIBS uavsim::records)
 
 uavsim_add_test(world_test
-  SOURCES world/region_events_test.cpp world/generators_test.cpp world/random_test.cpp
+  SOURCES world/region_events_test.cpp world/generators_test.cpp world/random_test.cpp world/weather_test.cpp
   LIBS uavsim::world)
 
 uavsim_add_test(scheduler_test

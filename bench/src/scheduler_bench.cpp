@@ -180,7 +180,8 @@ State RandomPaperLikeState(int uavs, int towers, int min_panels, int max_panels,
   s.epoch_s = 600.0;
   s.cruise_speed_mps = 20.0;
   s.reserve_fraction = 0.05;
-  s.power = {128.92, 168.56};
+  s.power.hover_w = 128.92;
+  s.power.cruise_w = 168.56;
   for (int i = 0; i < towers; ++i) {
     scheduler::TowerSnapshot t;
     t.id = i;

@@ -94,6 +94,14 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   }
   contents.Commit();
 
+  AtomicFile predictions(dir / records::kPredictionsCsv);
+  std::fprintf(predictions.get(), "%s\n", records::kPredictionsHeader);
+  for (const PredictionError& e : sim.prediction_errors()) {
+    records::WriteRow(predictions.get(),
+                      records::PredictionRow{e.epoch + 1, e.uav, e.scheduled, e.predicted_j, e.realised_j, e.capacity_j});
+  }
+  predictions.Commit();
+
   if (dump_states) {
     fs::create_directories(dir / "states");
     for (const DecisionRecord& d : sim.decisions()) {
@@ -157,6 +165,31 @@ nlohmann::ordered_json UavsJson(const Simulation& sim) {
   return uavs;
 }
 
+/// summary.json's "prediction_error": how far each epoch's predicted end-of-epoch energies were
+/// from the flights', as fractions of the capacity, for the UAVs sent to a tower and the others.
+nlohmann::ordered_json PredictionErrorJson(const Simulation& sim) {
+  nlohmann::ordered_json j;
+  for (const bool scheduled : {true, false}) {
+    std::vector<double> abs_errors;
+    for (const PredictionError& e : sim.prediction_errors()) {
+      if (e.scheduled == scheduled) abs_errors.push_back(std::abs(e.fraction()));
+    }
+    std::sort(abs_errors.begin(), abs_errors.end());
+    nlohmann::ordered_json part;
+    part["uav_epochs"] = abs_errors.size();
+    if (abs_errors.empty()) {
+      part["median_abs_fraction"] = nullptr;
+      part["max_abs_fraction"] = nullptr;
+    } else {
+      const size_t n = abs_errors.size();
+      part["median_abs_fraction"] = n % 2 ? abs_errors[n / 2] : 0.5 * (abs_errors[n / 2 - 1] + abs_errors[n / 2]);
+      part["max_abs_fraction"] = abs_errors.back();
+    }
+    j[scheduled ? "scheduled" : "unscheduled"] = part;
+  }
+  return j;
+}
+
 nlohmann::ordered_json SummaryOf(const Simulation& sim, double wall_s) {
   using nlohmann::ordered_json;
   const Scenario& s = sim.scenario();
@@ -217,6 +250,13 @@ nlohmann::ordered_json SummaryOf(const Simulation& sim, double wall_s) {
     faults.push_back({{"t_s", f.t_s}, {"uav", f.uav}, {"what", f.what}});
   }
   j["numerical_faults"] = faults;
+  ordered_json stalls = ordered_json::array();
+  for (const HeadwindStall& h : sim.headwind_stalls()) {
+    stalls.push_back({{"t_s", h.t_s}, {"uav", h.uav}, {"distance_m", h.distance_m},
+                      {"wind_mps", {h.wind_W.x(), h.wind_W.y(), h.wind_W.z()}}});
+  }
+  j["headwind_stalls"] = stalls;
+  j["prediction_error"] = PredictionErrorJson(sim);
   j["power_model"] = PowerModelJson(sim);
   j["uavs"] = UavsJson(sim);
   return j;

@@ -632,6 +632,15 @@ void ReadVehicle(Reader& r, Scenario& s) {
   }
 }
 
+/// [weather].
+void ReadWeather(Reader& r, Scenario& s) {
+  s.weather.wind_mps = r.Vector3("weather.wind_mps");
+  s.weather.turbulence = world::TurbulenceFromName(r.String("weather.turbulence"));
+  s.weather.gust_mps = r.Number("weather.gust_mps");
+  s.weather.gust_interval_s = r.Number("weather.gust_interval_s");
+  s.weather.gust_duration_s = r.Number("weather.gust_duration_s");
+}
+
 /// [events] and [content].
 void ReadEvents(Reader& r, Scenario& s) {
   s.events.initial = r.Distribution(r.Require("events.initial"), "events.initial");
@@ -674,6 +683,7 @@ void ReadCharging(Reader& r, Scenario& s) {
     Fail(r.Require("scheduler.policy"), "scheduler.policy 'exact' needs scheduler.epsilon (--epsilon E)");
   }
   s.scheduling.time_budget_s = r.Number("scheduler.time_budget_s");
+  s.scheduling.flown_trips = r.String("scheduler.trip_model") == "flown";
   s.tower_record_period_s = r.Number("simulation.tower_record_period_s");
 
   const double epoch_ticks = s.plan.epoch_s * sim.physics_hz;
@@ -795,6 +805,7 @@ Scenario Build(toml::table& root) {
   ReadFleet(r, root, s);
   ReadTowers(r, root, s);
   ReadVehicle(r, s);
+  ReadWeather(r, s);
   ReadEvents(r, s);
   ReadCharging(r, s);
   ReadSensors(root, s);
@@ -829,11 +840,14 @@ Scenario LoadPaperScenario(const std::vector<ScenarioOverride>& overrides) {
   return Load(std::nullopt, overrides);
 }
 
-std::vector<std::string> BuiltinScenarioNames() { return {"paper", "city"}; }
+std::vector<std::string> BuiltinScenarioNames() { return {"paper", "city", "realistic"}; }
 
 Scenario LoadBuiltinScenario(const std::string& name, const std::vector<ScenarioOverride>& overrides) {
   if (name == "paper") return LoadPaperScenario(overrides);
   if (name == "city") return Load(std::make_pair(std::string(assets::CityScenarioToml()), "city.toml (built-in)"), overrides);
+  if (name == "realistic") {
+    return Load(std::make_pair(std::string(assets::RealisticScenarioToml()), "realistic.toml (built-in)"), overrides);
+  }
   std::string names;
   for (const std::string& n : BuiltinScenarioNames()) names += (names.empty() ? "" : ", ") + n;
   throw ScenarioError("no built-in scenario '" + name + "'; built-in: " + names);

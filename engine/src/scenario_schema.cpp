@@ -13,6 +13,7 @@
 #include "uavsim/vehicles/charger.h"
 #include "uavsim/vehicles/rotor_power_model.h"
 #include "uavsim/world/generators.h"
+#include "uavsim/world/weather.h"
 
 namespace uavsim::engine {
 namespace {
@@ -101,6 +102,8 @@ ScenarioKey PythonPolicies(ScenarioKey key) {
   key.open_choice = "py:FILE.py";
   return key;
 }
+
+std::vector<std::string> TripModelNames() { return {"paper", "flown"}; }
 
 std::vector<std::string> SchedulerPolicies() {
   std::vector<std::string> names = scheduler::PolicyNames();
@@ -348,6 +351,24 @@ ScenarioTable TableBattery() {
           }};
 }
 
+ScenarioTable TableWeather() {
+  return {"weather",
+          "Still air by default (the paper). A mean wind, Dryden turbulence after MIL-F-8785C and discrete\n"
+          "\"1 - cosine\" gusts, each UAV meeting its own seeded sample (docs/model.md section 10, \"Wind\").",
+          {
+              Numbers("weather.wind_mps", 3, Range::Closed(-100.0, 100.0), "m/s", "[0.0, 0.0, 0.0]",
+                      "the mean wind, world frame (x east, y north, z up)"),
+              Choice("weather.turbulence", world::TurbulenceNames, R"("none")",
+                     "Dryden severity: W20 = 15, 30, 45 knots for light, moderate, severe"),
+              Number("weather.gust_mps", Range::NonNegative(100.0), "m/s", "0.0",
+                     "a gust's peak, horizontal, in a random heading; 0: no gusts"),
+              Number("weather.gust_interval_s", Range::Positive(1e6), "s", "300.0",
+                     "mean time between a UAV's gusts (Poisson arrivals)"),
+              Number("weather.gust_duration_s", Range::Positive(1000.0), "s", "4.0",
+                     "a gust's length, up to its peak and back"),
+          }};
+}
+
 ScenarioTable TableEvents() {
   return {"events",
           "Every region is default, smoke or fire (paper section II-A: damage events i.i.d. over "
@@ -457,12 +478,14 @@ ScenarioTable TableScheduler() {
                      "a decision's wall time, as a deterministic work limit (docs/scheduler.md)"),
               Number("scheduler.epsilon", Range::Closed(0.0, 1.0), "", "",
                      "weight on R_data (default: the policy's own)"),
+              Choice("scheduler.trip_model", TripModelNames, R"("paper")",
+                     "paper: the printed trip; flown: with the trip's overhead and the charger's limit"),
           }};
 }
 
 std::vector<ScenarioTable> Declare() {
   return {TableScenario(), TableSimulation(), TableMap(),      TableTowers(),  TableFleet(),
-          TableVehicle(),  TableController(), TablePower(),    TableBattery(), TableEvents(),
+          TableVehicle(),  TableController(), TablePower(),    TableBattery(), TableWeather(), TableEvents(),
           TableContent(),  TableSensors(),    TableCharging(), TableScheduler()};
 }
 

@@ -33,6 +33,11 @@ constexpr double kPanelStaggerS = 5.0;
 // Region borders: a UAV hovering on a border jitters across it by millimetres; it must be this
 // far into the next region before it counts as having entered it.
 constexpr double kRegionHysteresisM = 1.0;
+// A UAV farther than this from its target that closes less than kStallProgressM of it in
+// kStallWindowS is stalled by a headwind (docs/model.md section 10, "Wind").
+constexpr double kStallFarM = 20.0;
+constexpr double kStallProgressM = 5.0;
+constexpr double kStallWindowS = 30.0;
 // Two UAVs apart this long after touching make a new collision when they touch again [s].
 constexpr double kCollisionApartS = 1.0;
 // The weight and reward of the objective every run reports, whatever its policy optimizes.
@@ -139,6 +144,9 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<scheduler::Poli
     uav.thrust_n = rotors_.back().TotalThrust();
     uavs_.push_back(uav);
   }
+  if (!scenario.weather.calm()) {
+    for (const UavState& uav : uavs_) winds_.emplace_back(scenario.weather, scenario.seed, uav.id);
+  }
   targets_.resize(uavs_.size());
   settlements_.resize(uavs_.size(), Settlement::kNone);
   for (const world::TowerSpec& t : scenario.towers) {
@@ -180,16 +188,73 @@ double Simulation::ExpectedFrames(int uav, int epoch, int now_epoch, const Eigen
   return contents * frames;
 }
 
+scheduler::PowerFigures Simulation::PowerFiguresOf() const {
+  const auto stored_w = [this](double rotor_w) {
+    return scenario_.battery.StoredPower(scenario_.drivetrain.Electrical(rotor_w));
+  };
+  scheduler::PowerFigures p;
+  p.hover_w = stored_w(power_model_.HoverPower());
+  p.cruise_w = stored_w(power_model_.Power(scenario_.cruise_speed_mps));
+  p.wind_xy_mps = scenario_.weather.wind_mps.head<2>();
+  if (p.still_air()) return p;
+  // The fastest level flight through the air: where the drag takes all the horizontal force the
+  // tilt limit leaves, c2 V^2 + c1 V = m g tan(tilt).
+  const vehicles::QuadrotorSpec& a = scenario_.airframe;
+  const double force = a.mass_kg * scenario_.simulation.gravity_mps2 * std::tan(scenario_.controller.max_tilt_rad);
+  const double c1 = a.drag_linear.x(), c2 = a.drag_quadratic.x();
+  p.max_airspeed_mps = c2 > 0.0 ? (std::sqrt(c1 * c1 + 4.0 * c2 * force) - c1) / (2.0 * c2) : force / c1;
+  for (int v = 0; v <= static_cast<int>(std::ceil(p.max_airspeed_mps)); ++v) {
+    p.by_airspeed_w.push_back(stored_w(power_model_.Power(v)));
+  }
+  return p;
+}
+
+double Simulation::TripOverheadS() const {
+  // Beyond its straight legs a trip brakes to the approach point and after the panel accelerates
+  // away (v / a_max each), descends the approach height (the last 3 m at the landing speed),
+  // climbs it again, and leaves its panel the return margin early (docs/scheduler.md section 3).
+  const ChargingSpec& c = scenario_.charging;
+  const vehicles::ControllerSpec& k = scenario_.controller;
+  const double braking_s = 2.0 * scenario_.cruise_speed_mps / k.max_accel_mps2;
+  const double descent_s = (c.approach_height_m - kFinalDescentM) / k.max_climb_mps + kFinalDescentM / c.landing_speed_mps;
+  const double climb_s = c.approach_height_m / k.max_climb_mps;
+  const double margin_s = c.departure == scheduler::Departure::kInTime ? c.return_margin_s : 0.0;
+  return braking_s + descent_s + climb_s + margin_s;
+}
+
+std::vector<double> Simulation::ChargeLimitCurve() const {
+  // CC-CV on the ECM, steadily: the current is the CC limit, or what holds the terminals at the
+  // knee with the RC pair settled, OCV + I (R0 + R1) = V_cv, and none below the cut-off; the
+  // store gains OCV I. The constant profile takes the panel's power whole: no limit.
+  const vehicles::BatterySpec& b = scenario_.battery;
+  const vehicles::ChargerSpec& c = scenario_.charging.charger;
+  if (b.model != vehicles::BatteryModel::kEcm || c.profile != vehicles::ChargingProfile::kCccv) return {};
+  constexpr int kPoints = 21;
+  std::vector<double> limit;
+  for (int k = 0; k < kPoints; ++k) {
+    // The state of charge that stores this fraction of the capacity, by bisection.
+    const double target = b.capacity_j() * k / (kPoints - 1);
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 60; ++i) (b.EnergyAt(0.5 * (lo + hi)) < target ? lo : hi) = 0.5 * (lo + hi);
+    const double ocv = b.circuit.Ocv(0.5 * (lo + hi));
+    const double by_voltage = (c.cv_voltage_v - ocv) / (b.circuit.r0_ohm + b.circuit.r1_ohm);
+    const double current = std::min(c.cc_current_a, by_voltage);
+    limit.push_back(by_voltage < c.cc_current_a && current < c.cutoff_current_a ? 0.0 : ocv * std::max(current, 0.0));
+  }
+  return limit;
+}
+
 scheduler::State Simulation::Snapshot(int epoch) const {
   scheduler::State state;
   state.epoch_s = scenario_.plan.epoch_s;
   state.cruise_speed_mps = scenario_.cruise_speed_mps;
   state.reserve_fraction = scenario_.charging.reserve_fraction;
   state.departure = scenario_.charging.departure;
-  const auto stored_w = [this](double rotor_w) {
-    return scenario_.battery.StoredPower(scenario_.drivetrain.Electrical(rotor_w));
-  };
-  state.power = {stored_w(power_model_.HoverPower()), stored_w(power_model_.Power(scenario_.cruise_speed_mps))};
+  state.power = PowerFiguresOf();
+  if (scenario_.scheduling.flown_trips) {
+    state.trip_overhead_s = TripOverheadS();
+    state.charge_limit_w = ChargeLimitCurve();
+  }
   for (size_t i = 0; i < towers_.size(); ++i) {
     const world::TowerSpec& spec = scenario_.towers[i];
     scheduler::TowerSnapshot t;
@@ -483,8 +548,17 @@ void Simulation::Step() {
   }
   if (tick_ % control_every_ == 0) ControlTick();
   // A UAV's rotors and wrench touch its own rotor set and body only.
+  // A UAV's wind, rotors and wrench touch its own sampler, rotor set and body only. The wind
+  // blows on UAVs in the air; one on a panel or on the ground is sheltered.
   ForEachUav(*parallel_, uavs_, [this](UavState& uav) {
-    if (physics_->HasBody(uav.id)) physics_->ApplyWrench(uav.id, rotors_[uav.id].Step(uav.body));
+    if (!physics_->HasBody(uav.id)) return;
+    if (!winds_.empty() && (MotorsRunning(uav.mode) || uav.mode == FlightMode::kFalling)) {
+      uav.wind_W = winds_[uav.id].Step(scenario_.simulation.physics_dt_s(), uav.body.p_W.z(),
+                                       (uav.body.v_W - uav.wind_W).norm());
+    } else {
+      uav.wind_W.setZero();
+    }
+    physics_->ApplyWrench(uav.id, rotors_[uav.id].Step(uav.body, uav.wind_W));
   });
   physics_->Step();
   ++tick_;
@@ -508,8 +582,32 @@ void Simulation::Step() {
     if (settlements_[uav.id] != Settlement::kNone) Settle(uav, settlements_[uav.id]);
     if (uav.trip.phase == TripPhase::kOnPanel && !uav.buffer.empty()) Upload(uav);
   }
+  if (tick_ % scenario_.simulation.physics_hz == 0) CheckProgress();
   if (tick_ % epoch_every_ == 0 && tick_ / epoch_every_ <= scenario_.plan.epochs()) {
     ScoreEpoch(static_cast<int>(tick_ / epoch_every_) - 1);
+  }
+}
+
+void Simulation::CheckProgress() {
+  const double t = time_s();
+  for (UavState& uav : uavs_) {
+    const bool flying_to = uav.mode == FlightMode::kSurvey || uav.mode == FlightMode::kTransit;
+    const double d = (targets_[uav.id].position_W - uav.body.p_W).head<2>().norm();
+    if (!flying_to || d < kStallFarM) {
+      uav.progress_check_s = -1.0;
+      uav.stalled = false;
+      continue;
+    }
+    if (uav.progress_check_s < 0.0) {
+      uav.progress_check_s = t;
+      uav.progress_distance_m = d;
+    } else if (t - uav.progress_check_s >= kStallWindowS) {
+      const bool made_way = d < uav.progress_distance_m - kStallProgressM;
+      if (!made_way && !uav.stalled) stalls_.push_back({t, uav.id, d, uav.wind_W});
+      uav.stalled = !made_way;
+      uav.progress_check_s = t;
+      uav.progress_distance_m = d;
+    }
   }
 }
 
@@ -519,6 +617,17 @@ void Simulation::ScoreEpoch(int epoch) {
   const scheduler::State state = Snapshot(epoch);
   epoch_objectives_.push_back(
       scheduler::Reward(state, scheduler::Realized(state), kObjectiveEpsilon, scheduler::RewardKind::kNormalized).reward);
+  // The epoch's prediction of every UAV that lived through it, against its flight.
+  const DecisionRecord& d = decisions_.back();
+  if (d.epoch != epoch) return;
+  const scheduler::Prediction predicted = scheduler::Predict(d.state, d.decision.matching);
+  for (size_t j = 0; j < state.uavs.size(); ++j) {
+    if (!d.state.uavs[j].alive || !state.uavs[j].alive) continue;
+    const bool scheduled = std::any_of(d.decision.matching.begin(), d.decision.matching.end(),
+                                       [&](const scheduler::Assignment& a) { return a.uav == state.uavs[j].id; });
+    prediction_errors_.push_back(
+        {epoch, state.uavs[j].id, scheduled, predicted.energy_j[j], state.uavs[j].energy_j, state.uavs[j].capacity_j});
+  }
 }
 
 Simulation::Settlement Simulation::AfterStep(UavState& uav) {
@@ -535,9 +644,11 @@ Simulation::Settlement Simulation::AfterStep(UavState& uav) {
 
   uav.thrust_n = rotors_[uav.id].TotalThrust();
   if (MotorsRunning(uav.mode)) {
-    const double v = uav.body.horizontal_speed();
+    // The power model is fed the velocity through the air (docs/model.md section 10, "Wind").
+    const Eigen::Vector3d air = uav.body.v_W - uav.wind_W;
+    const double v = air.head<2>().norm();
     const double rotor_w = scenario_.thrust_coupled_power
-                               ? power_model_.PowerAtThrust(v, uav.thrust_n) + power_model_.ClimbPower(uav.body.v_W.z())
+                               ? power_model_.PowerAtThrust(v, uav.thrust_n) + power_model_.ClimbPower(air.z())
                                : power_model_.Power(v);
     uav.power_w = scenario_.drivetrain.Electrical(rotor_w);
     uav.battery.Draw(scenario_.battery, uav.power_w, dt);

@@ -13,6 +13,7 @@ render::DatasetRequest DatasetRequestOf(const engine::Scenario& scenario) {
   for (const world::TowerSpec& t : scenario.towers) request.towers.push_back({t.base_xy_m, t.height_m});
   request.epoch_s = scenario.plan.epoch_s;
   request.seed = scenario.seed;
+  request.wind_xy_mps = scenario.weather.wind_mps.head<2>();
   request.cameras = scenario.sensors;
   return request;
 }

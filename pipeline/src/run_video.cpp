@@ -352,6 +352,7 @@ int RunVideo::Encode(const std::filesystem::path& file, const Simulation& sim,
   render::Hud hud;
   render::SceneLayout layout;
   layout.map = scenario.map;
+  layout.wind_xy_mps = scenario.weather.wind_mps.head<2>();
   for (const world::TowerSpec& t : scenario.towers)
     layout.towers.push_back({t.base_xy_m, t.height_m});
   layout.layout_seed = render::RunLayoutSeed(scenario.seed);  // the dataset's town and fires

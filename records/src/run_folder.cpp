@@ -97,6 +97,11 @@ void WriteRow(std::FILE* out, const EventRow& r) {
                static_cast<int>(state.size()), state.data());
 }
 
+void WriteRow(std::FILE* out, const PredictionRow& r) {
+  std::fprintf(out, "%d,%d,%d,%.3f,%.3f,%.3f\n", r.epoch, r.uav, r.scheduled ? 1 : 0, Mm(r.predicted_j), Mm(r.realised_j),
+               Mm(r.capacity_j));
+}
+
 void WriteRow(std::FILE* out, const Capture& c, double delivered_t_s) {
   const std::string_view state = world::RegionStateName(c.state);
   std::fprintf(out, "%d,%d,%d,%.*s,%.3f,%d,%.3f,%.3f,%.3f,%.9f,%.9f,%.9f,%.9f,%d,%.3f\n", c.content, c.uav, c.region,

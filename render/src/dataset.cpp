@@ -192,6 +192,7 @@ SceneSpec BuildScene(const DatasetRequest& r, const SceneBuilder& builder,
   layout.towers = r.towers;
   layout.layout_seed = layout_seed;
   layout.event_seed = event_seed;
+  layout.wind_xy_mps = r.wind_xy_mps;
   return builder.Build(layout);
 }
 

@@ -22,6 +22,8 @@ constexpr double kBushMaxSideM = 3.0;      // a smaller plant is a bush
 constexpr double kTowerClearanceM = 20.0;  // nothing is built this close to a tower's foot
 constexpr double kRoadMarginM = 2.0;       // verges between a road and what stands beside it
 constexpr int kRoadEvery = 3;              // a road along every third row and column of regions
+// A smoke plume's buoyant rise [m/s]: a run's wind leans it by wind speed / rise.
+constexpr double kPlumeRiseMps = 3.0;
 
 // Random streams of one seed (world::Rng's `stream`), apart so that, say, a region's fires move
 // with the event seed while its houses stay with the layout seed.
@@ -626,12 +628,21 @@ class SceneBuilder::RegionEffects {
 };
 
 void SceneBuilder::AddFiresAndSmoke(const SceneLayout& layout, SceneSpec* scene) const {
-  Rng wind_rng(layout.event_seed, kWindStream);
-  const double wind_dir = Between(wind_rng, 0.0, 2.0 * kPi);
-  // Horizontal drift of a plume per metre of rise: a light breeze bends it by 15 deg, a fresh one
-  // by 45 deg.
-  const double lean = std::tan(Between(wind_rng, 15.0, 45.0) * kPi / 180.0);
-  const Wind wind{Eigen::Vector2d(std::cos(wind_dir), std::sin(wind_dir)), lean};
+  Wind wind;
+  if (layout.wind_xy_mps.isZero(0.0)) {
+    Rng wind_rng(layout.event_seed, kWindStream);
+    const double wind_dir = Between(wind_rng, 0.0, 2.0 * kPi);
+    // Horizontal drift of a plume per metre of rise: a light breeze bends it by 15 deg, a fresh
+    // one by 45 deg.
+    const double lean = std::tan(Between(wind_rng, 15.0, 45.0) * kPi / 180.0);
+    wind = {Eigen::Vector2d(std::cos(wind_dir), std::sin(wind_dir)), lean};
+  } else {
+    // The run's wind: a plume drifts downwind at the wind's speed as it rises at
+    // kPlumeRiseMps, within 5 and 70 deg of the vertical.
+    const double speed = layout.wind_xy_mps.norm();
+    wind = {layout.wind_xy_mps / speed, std::clamp(speed / kPlumeRiseMps, std::tan(5.0 * kPi / 180.0),
+                                                   std::tan(70.0 * kPi / 180.0))};
+  }
   for (int r = 0; r < layout.map.region_count(); ++r) {
     const RegionState state = layout.states[r];
     if (state == RegionState::kDefault) continue;

@@ -24,12 +24,17 @@ ChargingTrip PlanChargingTrip(const State& state, int uav_index, int tower_index
   CheckIndex("tower", tower_index, state.towers.size());
   const UavSnapshot& uav = state.uavs[uav_index];
   const Eigen::Vector3d& panel = state.towers[tower_index].panel_xyz;
+  const PowerFigures& p = state.power;
   ChargingTrip trip;
-  trip.go_s = (panel - uav.xyz).norm() / state.cruise_speed_mps;
+  const double go_mps = p.GroundSpeed(uav.xyz, panel, state.cruise_speed_mps);
+  trip.go_s = (panel - uav.xyz).norm() / go_mps;
+  trip.go_w = p.Leg(uav.xyz, panel, go_mps);
   if (state.departure == Departure::kInTime) {
-    trip.back_s = (uav.next_waypoint_xyz - panel).norm() / state.cruise_speed_mps;
+    const double back_mps = p.GroundSpeed(panel, uav.next_waypoint_xyz, state.cruise_speed_mps);
+    trip.back_s = (uav.next_waypoint_xyz - panel).norm() / back_mps;
+    trip.back_w = p.Leg(panel, uav.next_waypoint_xyz, back_mps);
   }
-  trip.charge_s = state.epoch_s - trip.go_s - trip.back_s;
+  trip.charge_s = state.epoch_s - trip.go_s - trip.back_s - state.trip_overhead_s;
   return trip;
 }
 
@@ -37,27 +42,28 @@ bool Feasible(const State& state, int uav_index, int tower_index) {
   const ChargingTrip trip = PlanChargingTrip(state, uav_index, tower_index);
   const UavSnapshot& uav = state.uavs[uav_index];
   return uav.alive && trip.charge_s >= 0.0 &&
-         uav.energy_j - state.power.cruise_w * trip.go_s >= state.reserve_fraction * uav.capacity_j;
+         uav.energy_j - trip.go_w * trip.go_s >= state.reserve_fraction * uav.capacity_j;
 }
 
 double ScheduledEnergy(const State& state, int uav_index, int tower_index) {
   const ChargingTrip trip = PlanChargingTrip(state, uav_index, tower_index);
   const UavSnapshot& uav = state.uavs[uav_index];
   const TowerSnapshot& tower = state.towers[tower_index];
-  const double cruise_w = state.power.cruise_w;
   const double charge_w = tower.tx_power_w * tower.eta_t * uav.eta_u;
-  const double on_panel_j =
-      std::min(uav.energy_j - cruise_w * trip.go_s + charge_w * trip.charge_s, uav.capacity_j);
-  return std::max(on_panel_j - cruise_w * trip.back_s, 0.0);
+  const double arrive_j = uav.energy_j - trip.go_w * trip.go_s - state.power.Hover() * state.trip_overhead_s;
+  const double on_panel_j = state.Charged(arrive_j, uav.capacity_j, charge_w, trip.charge_s);
+  return std::max(on_panel_j - trip.back_w * trip.back_s, 0.0);
 }
 
 double UnscheduledEnergy(const State& state, int uav_index) {
   CheckIndex("UAV", uav_index, state.uavs.size());
   const UavSnapshot& uav = state.uavs[uav_index];
   if (!uav.alive) return 0.0;
-  const double flight_s = (uav.next_waypoint_xyz - uav.xyz).norm() / state.cruise_speed_mps;
+  const PowerFigures& p = state.power;
+  const double ground_mps = p.GroundSpeed(uav.xyz, uav.next_waypoint_xyz, state.cruise_speed_mps);
+  const double flight_s = (uav.next_waypoint_xyz - uav.xyz).norm() / ground_mps;
   const double hover_s = std::max(state.epoch_s - flight_s, 0.0);
-  return std::max(uav.energy_j - state.power.cruise_w * flight_s - state.power.hover_w * hover_s,
+  return std::max(uav.energy_j - p.Leg(uav.xyz, uav.next_waypoint_xyz, ground_mps) * flight_s - p.Hover() * hover_s,
                   0.0);
 }
 

@@ -1,5 +1,6 @@
 #include "uavsim/scheduler/state.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
@@ -101,6 +102,52 @@ std::vector<int> IndexIds(const std::string& kind, const std::vector<Snapshot>& 
 
 }  // namespace
 
+double PowerFigures::AtAirspeed(double mps) const {
+  const double last = static_cast<double>(by_airspeed_w.size() - 1);
+  const double x = std::clamp(mps, 0.0, last);
+  const std::size_t k = std::min(static_cast<std::size_t>(x), by_airspeed_w.size() - 2);
+  const double f = x - static_cast<double>(k);
+  return by_airspeed_w[k] * (1.0 - f) + by_airspeed_w[k + 1] * f;
+}
+
+double State::Charged(double energy_j, double capacity_j, double supply_w, double t_s) const {
+  if (charge_limit_w.empty()) return std::min(energy_j + supply_w * t_s, capacity_j);
+  // dE/dt = min(supply, limit(E / capacity)), by the midpoint rule in steps of at most 10 s: the
+  // limit changes over minutes.
+  const auto rate = [&](double e) {
+    const double x = std::clamp(e / capacity_j, 0.0, 1.0) * static_cast<double>(charge_limit_w.size() - 1);
+    const std::size_t k = std::min(static_cast<std::size_t>(x), charge_limit_w.size() - 2);
+    const double f = x - static_cast<double>(k);
+    return std::min(supply_w, charge_limit_w[k] * (1.0 - f) + charge_limit_w[k + 1] * f);
+  };
+  const int steps = std::max(1, static_cast<int>(std::ceil(t_s / 10.0)));
+  const double h = std::max(t_s, 0.0) / steps;
+  double e = energy_j;
+  for (int k = 0; k < steps; ++k) e = std::min(e + h * rate(e + 0.5 * h * rate(e)), capacity_j);
+  return e;
+}
+
+double PowerFigures::Hover() const { return still_air() ? hover_w : AtAirspeed(wind_xy_mps.norm()); }
+
+double PowerFigures::GroundSpeed(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double cruise_mps) const {
+  const Eigen::Vector2d d = (to - from).head<2>();
+  if (still_air() || d.norm() == 0.0) return cruise_mps;
+  // The ground speed g along d flies at airspeed |g d - w|: the most g with |g d - w| <= the
+  // airspeed limit is (d.w) + sqrt((d.w)^2 - |w|^2 + limit^2), none where that has no root.
+  const Eigen::Vector2d dir = d.normalized();
+  const double along = dir.dot(wind_xy_mps);
+  const double disc = along * along - wind_xy_mps.squaredNorm() + max_airspeed_mps * max_airspeed_mps;
+  if (disc < 0.0) return 0.0;
+  return std::clamp(along + std::sqrt(disc), 0.0, cruise_mps);
+}
+
+double PowerFigures::Leg(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double ground_mps) const {
+  if (still_air()) return cruise_w;
+  const Eigen::Vector2d d = (to - from).head<2>();
+  const Eigen::Vector2d dir = d.norm() > 0.0 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d::Zero();
+  return AtAirspeed((dir * ground_mps - wind_xy_mps).norm());
+}
+
 StateIndex::StateIndex(const State& state)
     : tower_of_id(IndexIds("towers", state.towers)), uav_of_id(IndexIds("uavs", state.uavs)) {}
 
@@ -110,6 +157,25 @@ void ValidateState(const State& state) {
   CheckUnitInterval("reserve_fraction", state.reserve_fraction);
   CheckNonNegative("power.hover_w", state.power.hover_w);
   CheckNonNegative("power.cruise_w", state.power.cruise_w);
+  CheckNonNegative("trip_overhead_s", state.trip_overhead_s);
+  if (state.charge_limit_w.size() == 1) {
+    ThrowFieldError("charge_limit_w", "1 value", "must be empty or hold at least 2 (fractions 0 to 1)");
+  }
+  for (std::size_t k = 0; k < state.charge_limit_w.size(); ++k) {
+    CheckNonNegative("charge_limit_w[" + std::to_string(k) + "]", state.charge_limit_w[k]);
+  }
+  if (!state.power.wind_xy_mps.allFinite()) ThrowFieldError("power.wind_xy_mps", "non-finite", "must be finite");
+  if (!state.power.still_air()) {
+    // In a wind the legs' powers come from the curve (docs/scheduler.md section 3, "Wind").
+    if (state.power.by_airspeed_w.size() < 2) {
+      ThrowFieldError("power.by_airspeed_w", std::to_string(state.power.by_airspeed_w.size()) + " values",
+                      "must hold the power at airspeeds 0, 1, 2, ... m/s, at least 2, when wind_xy_mps is not zero");
+    }
+    for (std::size_t k = 0; k < state.power.by_airspeed_w.size(); ++k) {
+      CheckNonNegative("power.by_airspeed_w[" + std::to_string(k) + "]", state.power.by_airspeed_w[k]);
+    }
+    CheckPositive("power.max_airspeed_mps", state.power.max_airspeed_mps);
+  }
   if (state.towers.empty()) throw StateError("towers: must hold at least one tower");
   if (state.uavs.empty()) throw StateError("uavs: must hold at least one UAV");
 

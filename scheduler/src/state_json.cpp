@@ -198,16 +198,36 @@ OrderedJson PointJson(const Eigen::Vector3d& xyz) {
 State StateFromJson(const std::string& text) {
   const Json root = ParseStrict(text);
   ExpectFields(root, "",
-               {"epoch_s", "cruise_speed_mps", "reserve_fraction", "power", "towers", "uavs"}, {"departure"});
+               {"epoch_s", "cruise_speed_mps", "reserve_fraction", "power", "towers", "uavs"},
+               {"departure", "trip_overhead_s", "charge_limit_w"});
   State state;
   state.epoch_s = ReadNumber(root["epoch_s"], "epoch_s");
   state.cruise_speed_mps = ReadNumber(root["cruise_speed_mps"], "cruise_speed_mps");
   state.reserve_fraction = ReadNumber(root["reserve_fraction"], "reserve_fraction");
   if (root.contains("departure")) state.departure = ReadDeparture(root["departure"]);
+  if (root.contains("trip_overhead_s")) state.trip_overhead_s = ReadNumber(root["trip_overhead_s"], "trip_overhead_s");
+  if (root.contains("charge_limit_w")) {
+    const Json& curve = ReadArray(root["charge_limit_w"], "charge_limit_w");
+    for (std::size_t k = 0; k < curve.size(); ++k) state.charge_limit_w.push_back(ReadNumber(curve[k], Join("charge_limit_w", k)));
+  }
   const Json& power = root["power"];
-  ExpectFields(power, "power", {"hover_w", "cruise_w"});
+  ExpectFields(power, "power", {"hover_w", "cruise_w"}, {"wind_xy_mps", "by_airspeed_w", "max_airspeed_mps"});
   state.power.hover_w = ReadNumber(power["hover_w"], "power.hover_w");
   state.power.cruise_w = ReadNumber(power["cruise_w"], "power.cruise_w");
+  if (power.contains("wind_xy_mps")) {
+    const Json& wind = power["wind_xy_mps"];
+    if (!wind.is_array() || wind.size() != 2) ThrowType("power.wind_xy_mps", "an array [x, y]", wind);
+    state.power.wind_xy_mps = {ReadNumber(wind[0], "power.wind_xy_mps[0]"), ReadNumber(wind[1], "power.wind_xy_mps[1]")};
+  }
+  if (power.contains("by_airspeed_w")) {
+    const Json& curve = ReadArray(power["by_airspeed_w"], "power.by_airspeed_w");
+    for (std::size_t k = 0; k < curve.size(); ++k) {
+      state.power.by_airspeed_w.push_back(ReadNumber(curve[k], Join("power.by_airspeed_w", k)));
+    }
+  }
+  if (power.contains("max_airspeed_mps")) {
+    state.power.max_airspeed_mps = ReadNumber(power["max_airspeed_mps"], "power.max_airspeed_mps");
+  }
   const Json& towers = ReadArray(root["towers"], "towers");
   for (std::size_t i = 0; i < towers.size(); ++i) {
     state.towers.push_back(ReadTower(towers[i], Join("towers", i)));
@@ -227,7 +247,14 @@ std::string StateToJson(const State& state, int indent) {
   root["cruise_speed_mps"] = state.cruise_speed_mps;
   root["reserve_fraction"] = state.reserve_fraction;
   if (state.departure != Departure::kInTime) root["departure"] = DepartureName(state.departure);
+  if (state.trip_overhead_s != 0.0) root["trip_overhead_s"] = state.trip_overhead_s;
+  if (!state.charge_limit_w.empty()) root["charge_limit_w"] = state.charge_limit_w;
   root["power"] = {{"hover_w", state.power.hover_w}, {"cruise_w", state.power.cruise_w}};
+  if (!state.power.still_air()) {
+    root["power"]["wind_xy_mps"] = {state.power.wind_xy_mps.x(), state.power.wind_xy_mps.y()};
+    root["power"]["by_airspeed_w"] = state.power.by_airspeed_w;
+    root["power"]["max_airspeed_mps"] = state.power.max_airspeed_mps;
+  }
   root["towers"] = OrderedJson::array();
   for (const TowerSnapshot& t : state.towers) {
     OrderedJson tower;

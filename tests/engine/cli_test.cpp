@@ -158,9 +158,9 @@ INSTANTIATE_TEST_SUITE_P(
                  {"bad.toml"},
                  {"uavsim: ", "bad.toml:3:", "unknown key", "'fleet.bogus_key'"}},
         BadInput{"unknown_table",
-                 "[weather]\nwind_mps = 3\n",
+                 "[climate]\nwind_mps = 3\n",
                  {"bad.toml"},
-                 {"bad.toml:1:", "unknown key", "'weather'"}},
+                 {"bad.toml:1:", "unknown key", "'climate'"}},
         BadInput{
             "wrong_type",
             "[simulation]\nphysics_hz = 240.5\n",
@@ -353,7 +353,7 @@ TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output, "");  // --quiet: nothing at all, on either stream
   const fs::path run = dir_ / "run1";
-  EXPECT_EQ(Entries(run), (std::set<std::string>{"contents.csv", "decisions.csv", "events.csv", "report",
+  EXPECT_EQ(Entries(run), (std::set<std::string>{"contents.csv", "decisions.csv", "events.csv", "predictions.csv", "report",
                                                  "report.html", "scenario.toml", "summary.json",
                                                  "telemetry.csv", "towers.csv"}));
 
@@ -364,7 +364,7 @@ TEST_F(CliTest, QuietRunWritesExactlyTheRunFolder) {
   ASSERT_FALSE(rows.empty());
   EXPECT_EQ(
       rows[0],
-      "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode");
+      "t_s,uav,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,thrust_n,power_w,energy_j,soc,mode,voltage_v,current_a");
   EXPECT_EQ(rows[0], records::kTelemetryHeader);
   // t = 0, 1, ..., 5 s at 1 Hz for 10 UAVs, after the header.
   ASSERT_EQ(rows.size(), 1u + 10u * 6u);

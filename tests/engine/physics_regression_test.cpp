@@ -114,6 +114,47 @@ TEST(ClosedForm, HoverHoldsThrustAtWeightWithoutDrift) {
   EXPECT_NEAR(used, kHoverW * 120.0, kPrintedW * 120.0);
 }
 
+TEST(Wind, AHoveringUavInASteadyWindHoldsItsPositionAndDrawsThePowerOfItsAirspeed) {
+  // A steady 20 m/s from the west: the UAV leans into it and stays over its waypoint, and its
+  // rotors work at 20 m/s through the air: the paper's P(20) = 168.56 W, not hover's 128.92 W.
+  const Scenario s = FlightOnly({{"fleet.waypoints_m", "[[[600, 600]]]"}, {"weather.wind_mps", "[20, 0, 0]"}});
+  Simulation sim(s);
+  const Eigen::Vector3d start = sim.uavs()[0].body.p_W;
+  sim.RunUntil(60.0);  // the velocity loop's integral takes up the drag the feed-forward misses
+  double worst_drift = 0.0, worst_power_error = 0.0;
+  for (int k = 0; k < 240 * 60; ++k) {
+    sim.Step();
+    const UavState& u = sim.uavs()[0];
+    worst_drift = std::max(worst_drift, (u.body.p_W - start).norm());
+    worst_power_error = std::max(worst_power_error, std::abs(u.power_w - kCruiseW));
+  }
+  // The integral's 2 m/s^2 bound leaves 0.76 of the drag's 2.76 m/s^2 to the proportional
+  // terms: 0.47 m downwind (measured 0.46 m).
+  EXPECT_LT(worst_drift, 0.6);
+  EXPECT_GT(sim.uavs()[0].body.p_W.x(), start.x() + 0.3);  // downwind of the waypoint
+  EXPECT_LT(worst_power_error, kPrintedW + 0.01);  // still: the ground speed is millimetres a second
+  EXPECT_EQ(sim.uavs()[0].wind_W, Eigen::Vector3d(20, 0, 0));
+}
+
+TEST(Wind, AHeadwindBeyondTheAirframesReachIsReportedNotSilentlyStalled) {
+  // 40 m/s from the east: the tilt limit holds the airspeed to 32.5 m/s, so the UAV is blown west
+  // off its waypoint at about 7.5 m/s however it leans, and the run says so once it has made no
+  // way for 30 s.
+  const Scenario s = FlightOnly({{"fleet.waypoints_m", "[[[600, 600]]]"}, {"weather.wind_mps", "[-40, 0, 0]"}});
+  Simulation sim(s);
+  sim.RunUntil(120.0);
+  ASSERT_EQ(sim.headwind_stalls().size(), 1u);  // once, until it makes way again
+  const HeadwindStall& h = sim.headwind_stalls().front();
+  EXPECT_EQ(h.uav, 0);
+  EXPECT_GE(h.t_s, 30.0);
+  EXPECT_LT(h.t_s, 40.0);
+  EXPECT_GT(h.distance_m, 150.0);
+  EXPECT_EQ(h.wind_W, Eigen::Vector3d(-40, 0, 0));
+  const UavState& u = sim.uavs()[0];
+  EXPECT_EQ(u.mode, FlightMode::kSurvey);
+  EXPECT_LT(u.body.p_W.x(), 600.0 - 500.0);  // 120 s of it
+}
+
 TEST(ClosedForm, TheDrivetrainDrawsRotorPowerOverItsEfficiencyPlusThePayload) {
   const Scenario s = FlightOnly({{"fleet.waypoints_m", "[[[600, 600]]]"},
                                  {"vehicle.drivetrain_efficiency", "0.7"},

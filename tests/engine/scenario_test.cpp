@@ -127,10 +127,10 @@ TEST(ScenarioErrors, UnknownTableNamesSourceLineAndTable) {
       "[fleet]\n"
       "altitude_m = 90.0\n"
       "\n"
-      "[weather]\n"
+      "[climate]\n"
       "wind_mps = 3.0\n",
       "my.toml");
-  ExpectMentions(message, {"my.toml:4:", "unknown key", "'weather'", "fleet", "simulation"});
+  ExpectMentions(message, {"my.toml:4:", "unknown key", "'climate'", "fleet", "simulation"});
 }
 
 TEST(ScenarioErrors, UnknownNestedTableIsRejected) {
@@ -334,8 +334,9 @@ TEST(Overrides, TomlArrayValue) {
 TEST(Overrides, UnknownKeyNamesSet) {
   ExpectMentions(SetError("fleet.altitud_m=120"),
                  {"--set fleet.altitud_m=120", "unknown key", "'fleet.altitud_m'"});
-  ExpectMentions(SetError("weather.wind_mps=3"),
-                 {"--set weather.wind_mps=3", "unknown key", "'weather.wind_mps'"});
+  ExpectMentions(SetError("climate.wind_mps=3"),
+                 {"--set climate.wind_mps=3", "unknown key", "'climate.wind_mps'"});
+  ExpectMentions(SetError("weather.wind_mps=3"), {"--set weather.wind_mps=3", "must be an array of 3 numbers"});
   ExpectMentions(SetError("fleet.altitude_m.x=3"), {"--set fleet.altitude_m.x=3", "unknown key"});
 }
 

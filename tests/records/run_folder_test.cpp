@@ -74,10 +74,10 @@ TEST(RunFolder, CsvFilesWrittenUnderTheirHeadersAreReadBackAndBadRowsNamed) {
   {
     std::ofstream out(telemetry);
     out << kTelemetryHeader << "\n"
-        << "0.000,0,1.000,2.000,100.000,0,0,0,0,12,130,367697,1.000000,survey\n"
-        << "0.000,1,5.000,6.000,98.000,0,0,0,0,12,130,367697,1.000000,transit\n"
-        << "1.000,0,1.500,2.000,100.000,0,0,0,0,12,130,367500,0.999000,survey\n"
-        << "1.000,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead\n";
+        << "0.000,0,1.000,2.000,100.000,0,0,0,0,12,130,367697,1.000000,survey,17.400,7.471\n"
+        << "0.000,1,5.000,6.000,98.000,0,0,0,0,12,130,367697,1.000000,transit,17.400,7.471\n"
+        << "1.000,0,1.500,2.000,100.000,0,0,0,0,12,130,367500,0.999000,survey,17.400,7.471\n"
+        << "1.000,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead,17.400,7.471\n";
   }
   const FleetTrack track = ReadFleetTrack(telemetry);
   ASSERT_EQ(track.uavs.size(), 2u);
@@ -88,7 +88,7 @@ TEST(RunFolder, CsvFilesWrittenUnderTheirHeadersAreReadBackAndBadRowsNamed) {
   EXPECT_TRUE(track.uavs[1][1].dead);
   {
     std::ofstream out(telemetry, std::ios::app);
-    out << "0.500,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead\n";
+    out << "0.500,1,5.000,6.000,0.100,0,0,0,0,0,0,0,0.000000,dead,17.400,7.471\n";
   }
   try {
     ReadFleetTrack(telemetry);
@@ -117,10 +117,10 @@ TEST(RunFolder, TheFleetsEnergyIsTheMeanLowestAndHighestAtEachTime) {
   const auto write = [&](const std::string& extra) {
     std::ofstream out(telemetry);
     out << kTelemetryHeader << "\n"
-        << "0.000,0,0,0,0,0,0,0,0,0,0,360000.000,1.000000,survey\n"
-        << "0.000,1,0,0,0,0,0,0,0,0,0,324000.000,0.900000,survey\n"
-        << "1.000,0,0,0,0,0,0,0,0,0,0,300000.000,0.833333,survey\n"
-        << "1.000,1,0,0,0,0,0,0,0,0,0,100000.000,0.277778,survey\n"
+        << "0.000,0,0,0,0,0,0,0,0,0,0,360000.000,1.000000,survey,17.400,7.471\n"
+        << "0.000,1,0,0,0,0,0,0,0,0,0,324000.000,0.900000,survey,17.400,7.471\n"
+        << "1.000,0,0,0,0,0,0,0,0,0,0,300000.000,0.833333,survey,17.400,7.471\n"
+        << "1.000,1,0,0,0,0,0,0,0,0,0,100000.000,0.277778,survey,17.400,7.471\n"
         << extra;
   };
   write("");
@@ -134,14 +134,14 @@ TEST(RunFolder, TheFleetsEnergyIsTheMeanLowestAndHighestAtEachTime) {
   EXPECT_EQ(*energy.capacity_j, 360000.0);
 
   // Batteries 1 % apart (UAV 1 at 91 % of 363.6 kJ) share no size.
-  write("2.000,1,0,0,0,0,0,0,0,0,0,330876.000,0.910000,survey\n"
-        "2.000,0,0,0,0,0,0,0,0,0,0,250000.000,0.700000,survey\n");
+  write("2.000,1,0,0,0,0,0,0,0,0,0,330876.000,0.910000,survey,17.400,7.471\n"
+        "2.000,0,0,0,0,0,0,0,0,0,0,250000.000,0.700000,survey,17.400,7.471\n");
   EXPECT_FALSE(ReadFleetEnergy(telemetry).capacity_j.has_value());
 
-  write("2.000,1,0,0,0,0,0,0,0,0,0,1.000,0.100000,survey\n");
+  write("2.000,1,0,0,0,0,0,0,0,0,0,1.000,0.100000,survey,17.400,7.471\n");
   EXPECT_NE(RunFolderErrorOf([&] { ReadFleetEnergy(telemetry); }).find("no row for UAV 0 at t_s=2"),
             std::string::npos);
-  write("1.000,1,0,0,0,0,0,0,0,0,0,1.000,0.100000,survey\n");
+  write("1.000,1,0,0,0,0,0,0,0,0,0,1.000,0.100000,survey,17.400,7.471\n");
   EXPECT_NE(RunFolderErrorOf([&] { ReadFleetEnergy(telemetry); })
                 .find("telemetry.csv:6: a second row for UAV 1 at t_s=1"),
             std::string::npos);
@@ -152,7 +152,7 @@ TEST(RunFolder, TowerFramesAreEveryTowersSeriesAndATowerOutOfRangeIsNamed) {
   const fs::path towers = scratch.path() / kTowersCsv;
   const auto write = [&](const std::string& extra) {
     std::ofstream out(towers);
-    out << kTowersHeader << "\n0.000,0,0,0\n0.000,1,0,0\n30.000,0,4,1\n30.000,1,7,2\n" << extra;
+    out << kTowersHeader << "\n0.000,0,0,0,0\n0.000,1,0,0,0\n30.000,0,4,1,0\n30.000,1,7,2,4\n" << extra;
   };
   write("");
   const TowerFrames frames = ReadTowerFrames(towers, 2);
@@ -163,7 +163,7 @@ TEST(RunFolder, TowerFramesAreEveryTowersSeriesAndATowerOutOfRangeIsNamed) {
   // A tower with no rows at all is missing at every time.
   EXPECT_NE(RunFolderErrorOf([&] { ReadTowerFrames(towers, 3); }).find("no row for tower 2 at t_s=0"),
             std::string::npos);
-  write("60.000,2,1,1\n");
+  write("60.000,2,1,1,0\n");
   EXPECT_NE(RunFolderErrorOf([&] { ReadTowerFrames(towers, 2); })
                 .find("towers.csv:6: tower 2, but the run has 2 towers"),
             std::string::npos);
@@ -180,14 +180,16 @@ TEST(RunFolder, RowsWrittenUnderTheirHeadersReadBackAndPrintAsTheFilesDo) {
     return path;
   };
   const fs::path telemetry = write(kTelemetryCsv, kTelemetryHeader, [](std::FILE* out) {
-    WriteRow(out, TelemetryRow{0.0, 0, {1.0, 2.0, 100.0}, {3.0, 4.0, -0.0000004}, 13.5, 128.9, 360000.0, 1.0, "survey"});
-    WriteRow(out, TelemetryRow{1.0, 0, {1.5, 2.0, 100.0}, {0, 0, 0}, 13.5, 128.9, 324000.0, 0.9, "transit"});
+    WriteRow(out, TelemetryRow{0.0, 0, {1.0, 2.0, 100.0}, {3.0, 4.0, -0.0000004}, 13.5, 128.9, 360000.0, 1.0, "survey",
+                               15.2, 8.4802631});
+    WriteRow(out, TelemetryRow{1.0, 0, {1.5, 2.0, 100.0}, {0, 0, 0}, 13.5, 128.9, 324000.0, 0.9, "transit", 15.1, -0.0000004});
   });
   const std::string text = uavsim::testing::ReadFile(telemetry);
   // Speed is the velocity's norm; a tiny negative prints as 0.000, never -0.000.
-  EXPECT_NE(text.find("0.000,0,1.000,2.000,100.000,3.000,4.000,0.000,5.000,13.500,128.900,360000.000,1.000000,survey\n"),
+  EXPECT_NE(text.find("0.000,0,1.000,2.000,100.000,3.000,4.000,0.000,5.000,13.500,128.900,360000.000,1.000000,survey,15.200,8.480\n"),
             std::string::npos)
       << text;
+  EXPECT_NE(text.find(",transit,15.100,0.000\n"), std::string::npos) << text;
   const FleetTrack track = ReadFleetTrack(telemetry);
   ASSERT_EQ(track.uavs.size(), 1u);
   EXPECT_DOUBLE_EQ(track.uavs[0][1].p_W.x(), 1.5);
@@ -195,7 +197,7 @@ TEST(RunFolder, RowsWrittenUnderTheirHeadersReadBackAndPrintAsTheFilesDo) {
 
   const fs::path towers = write(kTowersCsv, kTowersHeader, [](std::FILE* out) {
     WriteRow(out, TowerRow{0.0, 0, 0, 0});
-    WriteRow(out, TowerRow{10.0, 0, 12, 3});
+    WriteRow(out, TowerRow{10.0, 0, 12, 3, 4});
   });
   EXPECT_EQ(ReadTowerFrames(towers, 1).frames[0], (std::vector<double>{0.0, 12.0}));
 

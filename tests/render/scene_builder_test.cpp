@@ -124,6 +124,29 @@ TEST(SceneBuilder, FiresBurnInFireRegionsAndSmokeRisesOnlyWhereThereIsFireOrSmok
   }
 }
 
+TEST(SceneBuilder, TheSmokeDriftsDownwindOfTheRunsWind) {
+  // A 6 m/s wind from the south-west: every plume leans north-east, by 6 / 3 = 2 m a metre of rise
+  // (a fire's plume 0.3 more, to clear its flames; a low trail of smoke along the ground 4 to 8),
+  // whatever the epoch's seed; without the wind the epoch draws its own heading.
+  const testing::TinyAssets assets("builder_wind");
+  AssetLibrary library(assets.dir());
+  const SceneBuilder builder(library);
+  const Eigen::Vector2d downwind = Eigen::Vector2d(1, 1).normalized();
+  for (std::uint64_t event_seed : {2, 3}) {
+    SceneLayout layout = ThreeByThree(1, event_seed);
+    layout.wind_xy_mps = 6.0 * downwind;
+    const SceneSpec spec = builder.Build(layout);
+    ASSERT_FALSE(spec.smoke.empty());
+    for (const SmokePlume& p : spec.smoke) {
+      EXPECT_NEAR(p.drift_m.normalized().dot(downwind), 1.0, 1e-12);
+      const double lean = p.drift_m.norm() / p.height_m;
+      EXPECT_TRUE(std::abs(lean - 2.0) < 1e-9 || std::abs(lean - 2.3) < 1e-9 || (lean >= 4.0 && lean <= 8.0)) << lean;
+    }
+    const SceneSpec calm = builder.Build(ThreeByThree(1, event_seed));
+    EXPECT_LT(calm.smoke.front().drift_m.normalized().dot(downwind), 0.999);
+  }
+}
+
 TEST(SceneBuilder, NothingIsBuiltOnATowersFoot) {
   const testing::TinyAssets assets("builder_tower");
   AssetLibrary library(assets.dir());

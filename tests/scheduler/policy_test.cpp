@@ -199,7 +199,7 @@ State LeavingUavCase() {
   s.epoch_s = 100.0;
   s.cruise_speed_mps = 10.0;
   s.reserve_fraction = 0.0;
-  s.power = {3.0, 3.0};
+  s.power.hover_w = s.power.cruise_w = 3.0;
   TowerSnapshot tower = PaperTower(0, {0, 0, 30}, 1, 0);
   tower.tx_power_w = 4.0;
   tower.eta_t = 1.0;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "scheduler_fixtures.h"
@@ -46,6 +47,58 @@ TEST(ScheduledEnergy, ChargesBetweenTheTwoLegs) {
 TEST(ScheduledEnergy, CappedAtCapacityBeforeTheLegBack) {
   // 350000 - 2107 + 69862.5 = 417755.5 > 367697, so E' = 367697 - 2107 = 365590 J
   EXPECT_NEAR(ScheduledEnergy(OneTripState(350'000), 0, 0), 365'590.0, kEnergyTolJ);
+}
+
+TEST(ScheduledEnergy, TheFlownTripHoversThroughItsOverheadAndChargesUnderTheLimit) {
+  // 32 s of overhead at hover, and a charge limit of 80 W everywhere (below the panel's 121.5 W):
+  // t_c = 600 - 25 - 32 = 543 s;
+  // E' = 200000 - 2107 - 128.92 x 32 + 80 x 543 - 2107 = 200000 - 2107 - 4125.44 + 43440 - 2107
+  //    = 235100.56 J. The midpoint steps are exact on a constant limit.
+  State s = OneTripState(200'000);
+  s.trip_overhead_s = 32.0;
+  s.charge_limit_w.assign(21, 80.0);
+  EXPECT_DOUBLE_EQ(PlanChargingTrip(s, 0, 0).charge_s, 543.0);
+  EXPECT_NEAR(ScheduledEnergy(s, 0, 0), 235'100.56, 1e-6);
+  // A limit falling linearly from 200 W empty to 0 W full, against the ODE dE/dt = 200 (1 - E / C)
+  // while it is under 121.5 W: from E0 = 0.5 C (limit 100 W), E(t) = C - 0.5 C e^(-200 t / C).
+  s.charge_limit_w.clear();
+  for (int k = 0; k <= 20; ++k) s.charge_limit_w.push_back(200.0 * (1.0 - k / 20.0));
+  const double c = 367'697.0;
+  const double closed = c - 0.5 * c * std::exp(-200.0 * 543.0 / c);
+  EXPECT_NEAR(s.Charged(0.5 * c, c, 121.5, 543.0), closed, 1.0);  // the midpoint rule's 10 s steps
+  // The paper's panel (no limit) is the printed min(e + P t, E).
+  s.charge_limit_w.clear();
+  EXPECT_EQ(s.Charged(1000.0, c, 121.5, 100.0), 1000.0 + 121.5 * 100.0);
+}
+
+TEST(PowerFigures, AWindSetsEachLegsGroundSpeedAndAirspeed) {
+  // Power by airspeed 0..40 m/s as 100 + v W; a 5 m/s wind towards +x, the airspeed held to 30 m/s.
+  PowerFigures p;
+  p.hover_w = 128.92;
+  p.cruise_w = 168.56;
+  p.wind_xy_mps = {5.0, 0.0};
+  p.max_airspeed_mps = 30.0;
+  for (int v = 0; v <= 40; ++v) p.by_airspeed_w.push_back(100.0 + v);
+  const Eigen::Vector3d o(0, 0, 100), east(1000, 0, 100), west(-1000, 0, 100), north(0, 1000, 100);
+  // Downwind: cruise speed over the ground, 15 m/s through the air.
+  EXPECT_DOUBLE_EQ(p.GroundSpeed(o, east, 20.0), 20.0);
+  EXPECT_DOUBLE_EQ(p.Leg(o, east, 20.0), 115.0);
+  // Upwind: 25 m/s through the air, within the limit.
+  EXPECT_DOUBLE_EQ(p.GroundSpeed(o, west, 20.0), 20.0);
+  EXPECT_DOUBLE_EQ(p.Leg(o, west, 20.0), 125.0);
+  // Across it: |(-5, 20)| = sqrt(425) = 20.616 m/s.
+  EXPECT_NEAR(p.Leg(o, north, 20.0), 100.0 + std::sqrt(425.0), 1e-12);
+  // Hovering meets the wind's 5 m/s.
+  EXPECT_DOUBLE_EQ(p.Hover(), 105.0);
+  // 12 m/s upwind at a 30 m/s limit leaves 18 m/s over the ground; 35 m/s leaves none.
+  p.wind_xy_mps = {12.0, 0.0};
+  EXPECT_NEAR(p.GroundSpeed(o, west, 20.0), 18.0, 1e-12);
+  p.wind_xy_mps = {35.0, 0.0};
+  EXPECT_EQ(p.GroundSpeed(o, west, 20.0), 0.0);
+  // In still air the paper's two figures stand, whatever the curve.
+  p.wind_xy_mps = {0.0, 0.0};
+  EXPECT_EQ(p.Hover(), 128.92);
+  EXPECT_EQ(p.Leg(o, west, 20.0), 168.56);
 }
 
 TEST(UnscheduledEnergy, FliesToTheWaypointThenHovers) {

@@ -41,7 +41,8 @@ State PaperConstants() {
   s.epoch_s = 600.0;
   s.cruise_speed_mps = 20.0;
   s.reserve_fraction = 0.05;
-  s.power = {128.92, 168.56};
+  s.power.hover_w = 128.92;
+  s.power.cruise_w = 168.56;
   return s;
 }
 

@@ -109,7 +109,7 @@ State HandState() {
   State s = testing::PaperConstants();
   s.epoch_s = 100.0;
   s.reserve_fraction = 0.25;
-  s.power = {3.0, 3.0};
+  s.power.hover_w = s.power.cruise_w = 3.0;
   for (const auto& [id, frames] : {std::pair{0, 10.0}, std::pair{1, 30.0}}) {
     TowerSnapshot t = testing::PaperTower(id, {0, 0, 30}, 1, frames);
     t.tx_power_w = 4.0;

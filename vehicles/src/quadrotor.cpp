@@ -51,7 +51,7 @@ double RotorSet::TotalThrust() const {
   return total;
 }
 
-Wrench RotorSet::Step(const BodyState& state) {
+Wrench RotorSet::Step(const BodyState& state, const Eigen::Vector3d& wind_W) {
   const double a = spec_.arm_length_m / std::sqrt(2.0);
   double thrust_total = 0.0;
   Eigen::Vector3d torque_B = Eigen::Vector3d::Zero();
@@ -68,7 +68,7 @@ Wrench RotorSet::Step(const BodyState& state) {
   Wrench wrench;
   wrench.force_W = R_WB.col(2) * thrust_total;
   wrench.torque_W = R_WB * torque_B;
-  wrench.force_W += spec_.Drag(state.v_W);
+  wrench.force_W += spec_.Drag(state.v_W - wind_W);
   return wrench;
 }
 

@@ -27,6 +27,7 @@
 #include "uavsim/world/grid_map.h"
 #include "uavsim/world/region_events.h"
 #include "uavsim/world/tower.h"
+#include "uavsim/world/weather.h"
 
 namespace uavsim::engine {
 
@@ -62,6 +63,9 @@ struct SchedulingSpec {
   std::optional<double> epsilon;       ///< weight on R_data; absent: the policy's own
   scheduler::RewardKind reward = scheduler::RewardKind::kNormalized;
   double time_budget_s = 0.0;          ///< wall time a decision may take, as a work limit [s]
+  /// The prediction's trip: false, the paper's; true, with the trip's overhead and the charger's
+  /// limit (docs/scheduler.md section 3, "The flown trip").
+  bool flown_trips = false;
 };
 
 /// The fleet's airspace (docs/model.md section 2, "Altitude layers and separation").
@@ -91,6 +95,7 @@ struct Scenario {
   bool thrust_coupled_power = false;
   vehicles::Drivetrain drivetrain;  ///< what the battery gives for the rotors' power
   vehicles::BatterySpec battery;
+  world::WeatherSpec weather;  ///< still air unless [weather] says otherwise
   world::RegionEventSpec events;
   world::ContentSpec content;
   /// The cameras the UAVs carry ([[sensors]]); every UAV carries the first of the paper's.
@@ -124,7 +129,8 @@ Scenario LoadScenarioFile(const std::filesystem::path& path,
                           const std::vector<ScenarioOverride>& overrides = {});
 
 /// The scenarios compiled into the program, by the name `uavsim run NAME` knows them: "paper" (the
-/// base) and "city" (assets/scenarios/city.toml: 1,000 UAVs, 100 towers).
+/// base), "city" (assets/scenarios/city.toml: 1,000 UAVs, 100 towers) and "realistic"
+/// (assets/scenarios/realistic.toml: the paper's with a LiPo pack, CC-CV, a drivetrain and wind).
 std::vector<std::string> BuiltinScenarioNames();
 
 /// Loads the built-in scenario `name` (a BuiltinScenarioNames() entry) with `overrides`. Throws

@@ -36,6 +36,7 @@
 #include "uavsim/vehicles/rotor_power_model.h"
 #include "uavsim/world/content.h"
 #include "uavsim/world/region_events.h"
+#include "uavsim/world/weather.h"
 
 namespace uavsim::engine {
 
@@ -100,6 +101,10 @@ struct UavState {
   std::vector<int> buffer;     ///< ids of the contents on board
   int buffer_frames = 0;       ///< frames of those contents
   double uploaded_bytes = 0.0; ///< on a panel with a timed link: sent of the first content on board [B]
+  Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();  ///< the wind at the UAV in the last step [m/s]
+  double progress_check_s = -1.0;  ///< when its distance to its target was last checked, or -1 [s]
+  double progress_distance_m = 0.0;  ///< that distance [m]
+  bool stalled = false;             ///< making no way to its target, reported once (HeadwindStall)
   Eigen::Vector2d emergency_xy_m = Eigen::Vector2d::Zero();  ///< where an emergency landing comes down
 };
 
@@ -116,6 +121,27 @@ struct NumericalFault {
   double t_s = 0.0;
   int uav = 0;
   std::string what;
+};
+
+/// A UAV that makes no way to a target it flies to: a headwind beyond what it can fly against
+/// (docs/model.md section 10, "Wind").
+struct HeadwindStall {
+  double t_s = 0.0;
+  int uav = 0;
+  double distance_m = 0.0;  ///< from its target, horizontally [m]
+  Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();  ///< the wind it met [m/s]
+};
+
+/// What an epoch's decision predicted a UAV's energy would be at the epoch's end, against what
+/// the flight left it (docs/scheduler.md section 3, "How close the prediction comes").
+struct PredictionError {
+  int epoch = 0;  ///< 0-based
+  int uav = 0;
+  bool scheduled = false;  ///< the decision sent it to a tower
+  double predicted_j = 0.0;
+  double realised_j = 0.0;
+  double capacity_j = 0.0;
+  double fraction() const { return (predicted_j - realised_j) / capacity_j; }
 };
 
 /// Two UAVs touching: recorded when the contact begins.
@@ -179,6 +205,10 @@ class Simulation {
   const std::vector<NumericalFault>& numerical_faults() const { return faults_; }
   /// Emergency landings begun: ECM batteries that reached their reserve or cut-off in flight.
   int emergency_landings() const { return emergency_landings_; }
+  /// Every UAV alive through an epoch, that epoch's prediction of its energy against the flight's.
+  const std::vector<PredictionError>& prediction_errors() const { return prediction_errors_; }
+  /// UAVs that made no way to their target for 30 s, each once until it makes way again.
+  const std::vector<HeadwindStall>& headwind_stalls() const { return stalls_; }
   /// Conflicts the separation rule resolved, summed over control ticks (a pair in conflict for a
   /// second at 48 Hz counts 48); 0 when every UAV has a layer of its own.
   std::int64_t separation_conflicts() const { return separation_conflicts_; }
@@ -228,6 +258,14 @@ class Simulation {
   /// One step of a landed UAV's timed upload (towers.upload_mbps): contents reach the tower one
   /// by one as their bytes are sent.
   void Upload(UavState& uav);
+  /// Once a second: records the UAVs that make no way to their targets (HeadwindStall).
+  void CheckProgress();
+  /// The scheduler's power figures: at hover and cruise, and in a wind by airspeed.
+  scheduler::PowerFigures PowerFiguresOf() const;
+  /// The flown trip's time beyond its straight legs and the panel (scheduler.trip_model "flown").
+  double TripOverheadS() const;
+  /// The flown trip's charge limit by stored-energy fraction; empty for the constant profile.
+  std::vector<double> ChargeLimitCurve() const;
   /// The target of an emergency descent: straight down, the last metres at the landing speed.
   vehicles::FlightTarget EmergencyTarget(const UavState& uav) const;
   /// When a UAV that is on its panel now takes off, by `charging.departure`.
@@ -271,6 +309,9 @@ class Simulation {
   std::vector<SeparationInput> separation_input_;
   std::int64_t separation_conflicts_ = 0;
   int emergency_landings_ = 0;
+  std::vector<world::WindSampler> winds_;  ///< by UAV id; empty in still air
+  std::vector<HeadwindStall> stalls_;
+  std::vector<PredictionError> prediction_errors_;
 };
 
 }  // namespace uavsim::engine

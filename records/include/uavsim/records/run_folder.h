@@ -35,6 +35,7 @@ inline constexpr const char* kTowersCsv = "towers.csv";
 inline constexpr const char* kDecisionsCsv = "decisions.csv";
 inline constexpr const char* kEventsCsv = "events.csv";
 inline constexpr const char* kContentsCsv = "contents.csv";
+inline constexpr const char* kPredictionsCsv = "predictions.csv";
 inline constexpr const char* kSummaryJson = "summary.json";
 inline constexpr const char* kDatasetDir = "dataset";  ///< the rendered dataset (docs/rendering.md)
 inline constexpr const char* kManifestJsonl = "manifest.jsonl";  ///< in dataset/
@@ -49,6 +50,9 @@ inline constexpr const char* kTowersHeader = "t_s,tower,frames,contents,queued_f
 inline constexpr const char* kDecisionsHeader =
     "epoch,t_s,uav,tower,reward,r_data,r_power,solver,nodes,gap,decide_wall_s";
 inline constexpr const char* kEventsHeader = "epoch,t_s,region,x_m,y_m,state";
+/// predictions.csv: each epoch's predicted end-of-epoch energy of every UAV alive through it,
+/// against the flight's (docs/scheduler.md section 3, "How close the prediction comes").
+inline constexpr const char* kPredictionsHeader = "epoch,uav,scheduled,predicted_j,realised_j,capacity_j";
 inline constexpr const char* kContentsHeader =
     "content,uav,region,state,t_s,frames,x_m,y_m,z_m,qw,qx,qy,qz,tower,delivered_t_s";
 
@@ -89,6 +93,16 @@ struct DecisionRow {
   long long nodes = 0;
   double gap = 0.0;  ///< printed empty when not finite: the policy proves no bound
   double decide_wall_s = 0.0;
+};
+
+/// One row of predictions.csv.
+struct PredictionRow {
+  int epoch = 1;  ///< from 1
+  int uav = 0;
+  bool scheduled = false;
+  double predicted_j = 0.0;
+  double realised_j = 0.0;
+  double capacity_j = 0.0;
 };
 
 /// One row of events.csv: a region's state over one epoch.
@@ -185,6 +199,7 @@ void WriteRow(std::FILE* out, const TelemetryRow& row);
 void WriteRow(std::FILE* out, const TowerRow& row);
 void WriteRow(std::FILE* out, const DecisionRow& row);
 void WriteRow(std::FILE* out, const EventRow& row);
+void WriteRow(std::FILE* out, const PredictionRow& row);
 void WriteRow(std::FILE* out, const Capture& content, double delivered_t_s);
 
 /// Reads a run folder's contents.csv (columns by header name). Throws std::runtime_error naming

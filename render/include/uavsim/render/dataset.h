@@ -63,6 +63,7 @@ struct DatasetRequest {
   /// The cameras (the run's [[sensors]]); the held-out set is rendered by the first.
   std::vector<sensors::Camera> cameras = {sensors::Camera{}};
   std::uint64_t seed = 0;  ///< the town, the fires, the jitter and the test set
+  Eigen::Vector2d wind_xy_mps = Eigen::Vector2d::Zero();  ///< the run's mean wind (SceneLayout)
   double hour = 12.0;      ///< local solar time of the light
   int test_frames_per_class = 300;
   std::filesystem::path out_dir;  ///< the dataset goes to out_dir / "dataset"

@@ -39,6 +39,9 @@ struct SceneLayout {
   std::vector<TowerPlacement> towers;
   std::uint64_t layout_seed = 0;  ///< ground and props: the town stays when states change
   std::uint64_t event_seed = 0;   ///< where fires and smoke are, and the wind
+  /// The run's mean wind, which the smoke drifts with; zero: each epoch's own breeze, drawn from
+  /// the event seed (docs/rendering.md, "Fire and smoke").
+  Eigen::Vector2d wind_xy_mps = Eigen::Vector2d::Zero();
 };
 
 class SceneBuilder {

@@ -30,7 +30,9 @@ namespace uavsim::scheduler {
 struct ChargingTrip {
   double go_s = 0.0;      ///< t_go, position to panel [s]
   double back_s = 0.0;    ///< t_back, panel to next waypoint within the epoch (0 for kWhenFull) [s]
-  double charge_s = 0.0;  ///< t_c = u - t_go - t_back, time on the panel (negative: no fit) [s]
+  double charge_s = 0.0;  ///< t_c = u - t_go - t_back - the trip's overhead, on the panel (negative: no fit) [s]
+  double go_w = 0.0;      ///< the battery's power on the way there: P_v in still air [W]
+  double back_w = 0.0;    ///< on the way back [W]
 };
 
 /// The trip of UAV `uav_index` to tower `tower_index` (indices into the state's vectors).

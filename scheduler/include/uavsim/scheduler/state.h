@@ -43,10 +43,28 @@ struct UavSnapshot {
 };
 
 /// The battery's power at the two speeds the epoch model uses: the rotors' through the drivetrain
-/// (docs/model.md section 6).
+/// (docs/model.md section 6); and in a wind, the power by airspeed and the wind it blows
+/// (docs/scheduler.md section 3, "Wind").
 struct PowerFigures {
   double hover_w = 0.0;   ///< P_0 = P(0) [W]
   double cruise_w = 0.0;  ///< P_v = P(v) at the cruise speed [W]
+  /// The mean horizontal wind [m/s]; zero (still air): hover_w and cruise_w are the whole model.
+  Eigen::Vector2d wind_xy_mps = Eigen::Vector2d::Zero();
+  /// With a wind: the power at airspeeds 0, 1, 2, ... m/s, linear between, held beyond [W].
+  std::vector<double> by_airspeed_w;
+  /// With a wind: the fastest the UAVs fly through the air [m/s].
+  double max_airspeed_mps = 0.0;
+
+  bool still_air() const { return wind_xy_mps.isZero(0.0); }
+  /// The power hovering: hover_w in still air, else at the wind's speed.
+  double Hover() const;
+  /// The ground speed of a leg along `from` -> `to` at cruise speed `cruise_mps`: the cruise speed,
+  /// or in a headwind the most the airspeed limit allows; 0 when the wind is too strong to make way.
+  double GroundSpeed(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double cruise_mps) const;
+  /// The power of that leg flown at `ground_mps`: cruise_w in still air, else at its airspeed.
+  double Leg(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double ground_mps) const;
+  /// The power at airspeed `mps`, from by_airspeed_w.
+  double AtAirspeed(double mps) const;
 };
 
 /// When a UAV on its panel takes off again, which decides how its trip is predicted
@@ -70,8 +88,19 @@ struct State {
   double reserve_fraction = 0.0;  ///< f_res: a trip must leave e_j - P_v t_go >= f_res E_j
   Departure departure = Departure::kInTime;
   PowerFigures power;
+  /// The time a trip takes beyond its straight legs and its time on the panel (descent, climb,
+  /// braking, the return margin), flown at hover power; 0: the paper's trip [s]
+  /// (docs/scheduler.md section 3, "The flown trip").
+  double trip_overhead_s = 0.0;
+  /// The most the battery stores a second while charging, at stored-energy fractions 0, 1/20,
+  /// ..., 1, linear between; empty: the panel's power whole up to full (the paper's) [W].
+  std::vector<double> charge_limit_w;
   std::vector<TowerSnapshot> towers;
   std::vector<UavSnapshot> uavs;
+
+  /// The energy after `t_s` on a panel that supplies `supply_w`, from `energy_j` of `capacity_j`:
+  /// min(e + supply t, E) for the paper's panel, else with the charge limit.
+  double Charged(double energy_j, double capacity_j, double supply_w, double t_s) const;
 };
 
 /// Bad state input. The message names the field by its path (`uavs[3].energy_j`), its value, and

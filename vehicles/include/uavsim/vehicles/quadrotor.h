@@ -28,7 +28,7 @@ struct QuadrotorSpec {
   double max_total_thrust_n() const {
     return 4.0 * thrust_coeff * max_rotor_speed_radps * max_rotor_speed_radps;
   }
-  /// Air drag [N] at velocity `v_W` in still air: -(c1 v + c2 |v| v), per world axis.
+  /// Air drag [N] at velocity `v_W` through the air: -(c1 v + c2 |v| v), per world axis.
   Eigen::Vector3d Drag(const Eigen::Vector3d& v_W) const {
     return -(drag_linear.cwiseProduct(v_W) + drag_quadratic.cwiseProduct(v_W) * v_W.norm());
   }
@@ -66,8 +66,9 @@ class RotorSet {
   /// Sets rotor speeds and commands at once, skipping the lag (test set-ups, initial hover).
   void SetSpeeds(const std::array<double, 4>& speed);
 
-  /// Advances the motor lag one physics step and returns the wrench of rotors and drag.
-  Wrench Step(const BodyState& state);
+  /// Advances the motor lag one physics step and returns the wrench of rotors and drag, the drag
+  /// from the velocity through air moving at `wind_W`.
+  Wrench Step(const BodyState& state, const Eigen::Vector3d& wind_W = Eigen::Vector3d::Zero());
 
   /// Total rotor thrust [N] at the current rotor speeds.
   double TotalThrust() const;

@@ -9,6 +9,7 @@
 //                generator at all (sprite placement, ragged rims).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -24,6 +25,12 @@ class Rng {
 
   /// Uniform in [0, 1), 53 random bits.
   double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  /// Standard normal, by Box and Muller's transform of two uniforms (written out, as the
+  /// uniforms are, so that every standard library draws the same).
+  double Normal() {
+    const double r = std::sqrt(-2.0 * std::log(1.0 - Uniform()));
+    return r * std::cos(2.0 * 3.14159265358979323846 * Uniform());
+  }
   /// Uniform integer in [0, n), n > 0 (rejection sampling, unbiased).
   std::uint64_t Below(std::uint64_t n) {
     const std::uint64_t limit = UINT64_MAX - UINT64_MAX % n;
