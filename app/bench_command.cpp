@@ -19,8 +19,8 @@
 namespace uavsim::app {
 namespace {
 
-void BenchPhysics(bool json, int uavs, std::optional<double> seconds_given,
-                  std::optional<int> repeats_given) {
+void BenchPhysics(bool json, int uavs, std::optional<double> seconds_given, std::optional<int> repeats_given,
+                  bool realistic) {
   const double seconds = seconds_given.value_or(uavsim::bench::DefaultPhysicsBenchSeconds(uavs));
   const int repeats = repeats_given.value_or(uavsim::bench::DefaultPhysicsBenchRepeats(uavs));
   if (!json) {
@@ -30,14 +30,14 @@ void BenchPhysics(bool json, int uavs, std::optional<double> seconds_given,
                  uavs, repeats, seconds);
   }
   const uavsim::bench::PhysicsBenchResult r =
-      uavsim::bench::RunPhysicsBench(uavs, seconds, repeats);
+      uavsim::bench::RunPhysicsBench(uavs, seconds, repeats, realistic);
   if (json) {
     std::printf(
         "{\"sim_rtf\": %.2f, \"raw_bullet_rtf\": %.2f, \"ratio\": %.4f, \"uavs\": %d, "
         "\"simulated_s\": %.1f, \"decisions\": %d, "
-        "\"charging_sessions\": %d, \"contents_delivered\": %d}\n",
+        "\"charging_sessions\": %d, \"contents_delivered\": %d, \"realistic\": %s}\n",
         r.sim_rtf, r.raw_bullet_rtf, r.ratio, r.uavs, r.simulated_s, r.decisions,
-        r.charging_sessions, r.contents_delivered);
+        r.charging_sessions, r.contents_delivered, realistic ? "true" : "false");
   } else {
     if (r.uavs == uavsim::bench::kPaperBenchUavs) {
       std::printf(
@@ -61,6 +61,7 @@ void BenchPhysics(bool json, int uavs, std::optional<double> seconds_given,
         r.sim_rtf, r.decisions, r.charging_sessions, r.contents_delivered);
     std::printf("  raw Bullet  %8.1fx real time (%d bare bodies, applied forces)\n",
                 r.raw_bullet_rtf, r.uavs);
+    if (realistic) std::printf("  with the realistic preset's energy models and wind (assets/scenarios/realistic.toml)\n");
     std::printf("  ratio       %8.3f\n", r.ratio);
   }
   return;
@@ -205,6 +206,7 @@ struct PhysicsBenchArgs {
   int uavs = uavsim::bench::kPaperBenchUavs;
   std::optional<double> seconds;
   std::optional<int> repeats;
+  bool realistic = false;
 };
 
 struct SchedulerBenchArgs {
@@ -252,8 +254,11 @@ void AddPhysicsBench(CLI::App& bench) {
           "--repeats", a.repeats,
           "Timed runs of each loop, medians reported (default: 5 for 10 UAVs, otherwise 3)")
       ->check(CLI::Range(1, 100));
+  bench_physics->add_flag("--realistic", a.realistic,
+                          "Lay the realistic preset's energy models over the scenario: the ECM battery, "
+                          "CC-CV, the drivetrain, uploads, wind with turbulence and gusts");
   bench_physics->callback(
-      [args] { BenchPhysics(args->json, args->uavs, args->seconds, args->repeats); });
+      [args] { BenchPhysics(args->json, args->uavs, args->seconds, args->repeats, args->realistic); });
 }
 
 void AddSchedulerBench(CLI::App& bench) {

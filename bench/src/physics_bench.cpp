@@ -24,7 +24,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// The scenario `bench physics --uavs M` flies (see RunPhysicsBench).
-engine::Scenario BenchScenario(int uavs) {
+engine::Scenario BenchScenario(int uavs, bool realistic) {
   // The rates and the policy are pinned rather than taken from the paper scenario's defaults, so
   // the figure stays comparable if those change.
   std::vector<engine::ScenarioOverride> keys = {{"simulation.physics_hz", "240", "bench physics"},
@@ -45,7 +45,7 @@ engine::Scenario BenchScenario(int uavs) {
     add("map.size_m", std::to_string(side_m));
     add("map.regions_per_side", std::to_string(regions));
   }
-  return engine::LoadPaperScenario(keys);
+  return realistic ? engine::LoadBuiltinScenario("realistic", keys) : engine::LoadPaperScenario(keys);
 }
 
 /// The baseline: the same number of bodies with the UAVs' mass, inertia and hull, a force that
@@ -126,8 +126,8 @@ double DefaultPhysicsBenchSeconds(int uavs) { return uavs == kPaperBenchUavs ? 1
 
 int DefaultPhysicsBenchRepeats(int uavs) { return uavs == kPaperBenchUavs ? 5 : 3; }
 
-PhysicsBenchResult RunPhysicsBench(int uavs, double simulated_s, int repeats) {
-  const engine::Scenario s = BenchScenario(uavs);
+PhysicsBenchResult RunPhysicsBench(int uavs, double simulated_s, int repeats, bool realistic) {
+  const engine::Scenario s = BenchScenario(uavs, realistic);
   PhysicsBenchResult r;
   r.uavs = s.uav_count();
   r.towers = static_cast<int>(s.towers.size());

@@ -549,14 +549,17 @@ void Simulation::Step() {
   if (tick_ % control_every_ == 0) ControlTick();
   // A UAV's rotors and wrench touch its own rotor set and body only.
   // A UAV's wind, rotors and wrench touch its own sampler, rotor set and body only. The wind
-  // blows on UAVs in the air; one on a panel or on the ground is sheltered.
-  ForEachUav(*parallel_, uavs_, [this](UavState& uav) {
+  // blows on UAVs in the air, one on a panel or on the ground is sheltered, and it is sampled at
+  // the control rate: the turbulence's shortest time scale, L_w / V, is seconds (docs/model.md
+  // section 10, "Wind").
+  const bool wind_tick = !winds_.empty() && tick_ % control_every_ == 0;
+  ForEachUav(*parallel_, uavs_, [this, wind_tick](UavState& uav) {
     if (!physics_->HasBody(uav.id)) return;
-    if (!winds_.empty() && (MotorsRunning(uav.mode) || uav.mode == FlightMode::kFalling)) {
-      uav.wind_W = winds_[uav.id].Step(scenario_.simulation.physics_dt_s(), uav.body.p_W.z(),
-                                       (uav.body.v_W - uav.wind_W).norm());
-    } else {
+    if (!MotorsRunning(uav.mode) && uav.mode != FlightMode::kFalling) {
       uav.wind_W.setZero();
+    } else if (wind_tick) {
+      uav.wind_W = winds_[uav.id].Step(scenario_.simulation.control_dt_s(), uav.body.p_W.z(),
+                                       (uav.body.v_W - uav.wind_W).norm());
     }
     physics_->ApplyWrench(uav.id, rotors_[uav.id].Step(uav.body, uav.wind_W));
   });

@@ -55,6 +55,27 @@ TEST(Emergency, AnEcmUavAtItsReserveLandsWhereItIsAndStaysAlive) {
   EXPECT_FALSE(sim.Snapshot(0).uavs[0].alive);  // out of service: never scheduled again
 }
 
+TEST(Endurance, TheRealisticPresetHoversForTheAirframesRatedHalfHour) {
+  // The realistic preset's drivetrain (0.8, 8 W) and ECM pack in still air: 128.92 / 0.8 + 8 =
+  // 169.15 W at the terminals sags the pack to its 13.2 V cut-off after 1,653 s (the circuit's
+  // equations stepped by hand at 1/240 s), 27.6 minutes: within 10 % of the Phantom 4 Pro's rated
+  // 30 minutes (docs/model.md section 6, "Drivetrain").
+  const Scenario s = LoadBuiltinScenario("realistic", {{"towers.positions_m", "[[600, 600]]"},
+                                                       {"fleet.waypoints_m", "[[[300, 300]], [[300, 300]], [[300, 300]]]"},
+                                                       {"weather.wind_mps", "[0, 0, 0]"},
+                                                       {"weather.turbulence", "none"},
+                                                       {"weather.gust_mps", "0"},
+                                                       {"scheduler.policy", "none"}});
+  Simulation sim(s);
+  while (sim.time_s() < 1800.0 && sim.uavs()[0].mode != FlightMode::kEmergency) sim.Step();
+  const UavState& u = sim.uavs()[0];
+  ASSERT_EQ(u.mode, FlightMode::kEmergency);
+  EXPECT_NEAR(sim.time_s(), 1653.4, 2.0);  // the hover's power wavers by milliwatts
+  EXPECT_LT(u.battery.voltage_v, 13.2);
+  EXPECT_NEAR(sim.time_s() / 1800.0, 1.0, 0.10);
+  EXPECT_NEAR(u.power_w, 169.15, 0.01);
+}
+
 TEST(Emergency, TheIdealStoreFliesOnToEmptyAndFalls) {
   // The paper's battery has no reserve landing: from 1 % it hovers to 0 J and falls.
   const Scenario s = Hovering("ideal", 0.01);

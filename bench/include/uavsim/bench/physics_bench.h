@@ -40,7 +40,9 @@ int DefaultPhysicsBenchRepeats(int uavs);
 /// telemetry, towers, decisions, events, contents and summary written to a temporary folder
 /// removed afterwards; each wall time includes building the simulation and writing the records.
 /// In the same process a raw Bullet loop steps M bare rigid bodies with applied forces for the
-/// same number of steps. The two loops alternate `repeats` times.
-PhysicsBenchResult RunPhysicsBench(int uavs, double simulated_s, int repeats);
+/// same number of steps. The two loops alternate `repeats` times. `realistic`: the same with the
+/// realistic preset's energy models laid over it (assets/scenarios/realistic.toml: the ECM
+/// battery, CC-CV, the drivetrain, thrust-coupled power, uploads, wind with turbulence and gusts).
+PhysicsBenchResult RunPhysicsBench(int uavs, double simulated_s, int repeats, bool realistic = false);
 
 }  // namespace uavsim::bench
