@@ -110,6 +110,11 @@ void ExpectSame(const State& a, const State& b) {
   EXPECT_EQ(a.departure, b.departure);
   EXPECT_EQ(a.power.hover_w, b.power.hover_w);
   EXPECT_EQ(a.power.cruise_w, b.power.cruise_w);
+  EXPECT_EQ(a.power.wind_xy_mps, b.power.wind_xy_mps);
+  EXPECT_EQ(a.power.by_airspeed_w, b.power.by_airspeed_w);
+  EXPECT_EQ(a.power.max_airspeed_mps, b.power.max_airspeed_mps);
+  EXPECT_EQ(a.trip_overhead_s, b.trip_overhead_s);
+  EXPECT_EQ(a.charge_limit_w, b.charge_limit_w);
   ASSERT_EQ(a.towers.size(), b.towers.size());
   for (std::size_t i = 0; i < a.towers.size(); ++i) {
     EXPECT_EQ(a.towers[i].id, b.towers[i].id);
@@ -144,6 +149,17 @@ TEST(StateToJson, RoundTripsExactly) {
   }
   const State paper = testing::PaperEpochOneState(3);  // with the optional arrays
   ExpectSame(StateFromJson(StateToJson(paper)), paper);
+  // The wind, the flown trip's overhead and the charge limit (docs/scheduler.md section 3).
+  State flown = paper;
+  flown.power.wind_xy_mps = {4.0, 2.0 / 3.0};
+  flown.power.by_airspeed_w = {128.92, 127.1, 125.0 / 3.0};
+  flown.power.max_airspeed_mps = 32.47;
+  flown.trip_overhead_s = 31.4;
+  flown.charge_limit_w = {88.1, 90.0, 0.1 / 3.0};
+  ExpectSame(StateFromJson(StateToJson(flown)), flown);
+  // A wind without the curve it needs is refused.
+  flown.power.by_airspeed_w.clear();
+  EXPECT_THROW(StateToJson(flown), StateError);
 }
 
 TEST(StateToJson, WritesTheDesignFieldsInOrder) {
