@@ -34,14 +34,10 @@ void CheckMatching(const State& state, const StateIndex& index,
   std::vector<int> used_panels(state.towers.size(), 0);
   std::vector<bool> matched(state.uavs.size(), false);
   for (const Assignment& a : matching) {
-    if (a.uav < 0 || static_cast<std::size_t>(a.uav) >= state.uavs.size()) {
-      ThrowBadAssignment(a, "no UAV has this id");
-    }
-    if (a.tower < 0 || static_cast<std::size_t>(a.tower) >= state.towers.size()) {
-      ThrowBadAssignment(a, "no tower has this id");
-    }
-    const int j = index.uav_of_id[a.uav];
-    const int i = index.tower_of_id[a.tower];
+    const int j = index.Uav(a.uav);
+    const int i = index.Tower(a.tower);
+    if (j < 0) ThrowBadAssignment(a, "no UAV has this id");
+    if (i < 0) ThrowBadAssignment(a, "no tower has this id");
     if (matched[j]) ThrowBadAssignment(a, "the UAV is matched twice");
     matched[j] = true;
     if (++used_panels[i] > state.towers[i].panels) {
@@ -68,21 +64,19 @@ void ForEachFeasibleMatching(const State& state,
   for (const TowerSnapshot& t : state.towers) free_panels.push_back(t.panels);
   std::vector<Assignment> matching;
   const int uavs = static_cast<int>(state.uavs.size());
-  const int towers = static_cast<int>(state.towers.size());
-  // Depth-first over UAV ids; at each, "not scheduled" first, then the towers by id.
-  const std::function<void(int)> branch = [&](int uav_id) {
-    if (uav_id == uavs) {
+  // Depth-first over the UAVs by id; at each, "not scheduled" first, then the towers by id.
+  const std::function<void(int)> branch = [&](int rank) {
+    if (rank == uavs) {
       visit(matching);
       return;
     }
-    branch(uav_id + 1);
-    const int j = index.uav_of_id[uav_id];
-    for (int tower_id = 0; tower_id < towers; ++tower_id) {
-      const int i = index.tower_of_id[tower_id];
+    branch(rank + 1);
+    const int j = index.uavs_by_id[rank];
+    for (const int i : index.towers_by_id) {
       if (free_panels[i] == 0 || !feasible[j][i]) continue;
       --free_panels[i];
-      matching.push_back({uav_id, tower_id});
-      branch(uav_id + 1);
+      matching.push_back({state.uavs[j].id, state.towers[i].id});
+      branch(rank + 1);
       matching.pop_back();
       ++free_panels[i];
     }

@@ -85,8 +85,8 @@ Prediction Predict(const State& state, const std::vector<Assignment>& matching) 
     p.xyz[j] = state.uavs[j].next_waypoint_xyz;
   }
   for (const Assignment& a : matching) {
-    const int j = index.uav_of_id[a.uav];
-    const int i = index.tower_of_id[a.tower];
+    const int j = index.Uav(a.uav);
+    const int i = index.Tower(a.tower);
     p.energy_j[j] = ScheduledEnergy(state, j, i);
     p.tower_frames[i] += state.uavs[j].buffer_frames;
     p.buffer_frames[j] = 0.0;

@@ -77,26 +77,23 @@ void CheckPoint(const std::string& path, const Eigen::Vector3d& xyz) {
   }
 }
 
-// Position of each id of `items` ("towers" or "uavs"); the ids must be 0..n-1, each once.
+// Position of each id of `items` ("towers" or "uavs"), and the positions in increasing order of
+// id; the ids must be distinct and non-negative.
 template <typename Snapshot>
-std::vector<int> IndexIds(const std::string& kind, const std::vector<Snapshot>& items) {
-  const int n = static_cast<int>(items.size());
-  std::vector<int> index(n, -1);
-  for (int k = 0; k < n; ++k) {
+std::unordered_map<int, int> IndexIds(const std::string& kind, const std::vector<Snapshot>& items,
+                                      std::vector<int>& by_id) {
+  std::unordered_map<int, int> index;
+  for (int k = 0; k < static_cast<int>(items.size()); ++k) {
     const int id = items[k].id;
-    if (id >= 0 && id < n && index[id] < 0) {
-      index[id] = k;
-      continue;
-    }
     const std::string path = kind + "[" + std::to_string(k) + "].id";
-    if (id < 0 || id >= n) {
-      ThrowFieldError(
-          path, std::to_string(id),
-          "unknown id; " + kind + " ids must be 0.." + std::to_string(n - 1) + ", each once");
+    if (id < 0) ThrowFieldError(path, std::to_string(id), "must be a non-negative integer");
+    const auto [at, fresh] = index.emplace(id, k);
+    if (!fresh) {
+      ThrowFieldError(path, std::to_string(id), "duplicate id; " + kind + "[" + std::to_string(at->second) + "] has it");
     }
-    ThrowFieldError(path, std::to_string(id),
-                    "duplicate id; " + kind + "[" + std::to_string(index[id]) + "] has it");
+    by_id.push_back(k);
   }
+  std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return items[a].id < items[b].id; });
   return index;
 }
 
@@ -149,7 +146,7 @@ double PowerFigures::Leg(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
 }
 
 StateIndex::StateIndex(const State& state)
-    : tower_of_id(IndexIds("towers", state.towers)), uav_of_id(IndexIds("uavs", state.uavs)) {}
+    : tower_of_id(IndexIds("towers", state.towers, towers_by_id)), uav_of_id(IndexIds("uavs", state.uavs, uavs_by_id)) {}
 
 void ValidateState(const State& state) {
   CheckPositive("epoch_s", state.epoch_s);

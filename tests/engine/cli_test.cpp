@@ -524,6 +524,28 @@ TEST_F(CliTest, ScheduleDecidesADumpedStateAndRejectsBadOnes) {
   const Result policy = Uavsim({"schedule", "--state", state.string(), "--policy", "greedy"});
   EXPECT_EQ(policy.status, kBadInput);
   EXPECT_TRUE(Mentions(policy.output, "--policy greedy")) << policy.output;
+
+  // The fleet's own ids: UAV j as 500 + 3 j, tower i as 70 + i. The same decision, in those ids.
+  nlohmann::json named = nlohmann::json::parse(ReadFile(state));
+  for (auto& u : named["uavs"]) u["id"] = 500 + 3 * u["id"].get<int>();
+  for (auto& t : named["towers"]) t["id"] = 70 + t["id"].get<int>();
+  {
+    std::ofstream(dir_ / "named.json") << named.dump();
+  }
+  const Result by_name = Uavsim({"schedule", "--state", "named.json", "--policy", "comp1"});
+  ASSERT_EQ(by_name.status, 0) << by_name.output;
+  std::set<std::pair<int, int>> expected, got;
+  for (const auto& a : decision["matching"]) expected.insert({500 + 3 * a["uav"].get<int>(), 70 + a["tower"].get<int>()});
+  const nlohmann::json by_name_decision = nlohmann::json::parse(by_name.output);
+  for (const auto& a : by_name_decision["matching"]) got.insert({a["uav"].get<int>(), a["tower"].get<int>()});
+  EXPECT_EQ(got, expected) << by_name.output;
+  named["uavs"][4]["id"] = named["uavs"][2]["id"];
+  {
+    std::ofstream(dir_ / "twice.json") << named.dump();
+  }
+  const Result twice = Uavsim({"schedule", "--state", "twice.json"});
+  EXPECT_EQ(twice.status, kBadInput);
+  EXPECT_TRUE(Mentions(twice.output, "uavs[4].id = 506: duplicate id; uavs[2] has it")) << twice.output;
 }
 
 TEST_F(CliTest, RunRendersItsDatasetAndRenderRepeatsItFromTheRecords) {

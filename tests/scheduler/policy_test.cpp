@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <regex>
 #include <set>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "scheduler_fixtures.h"
+#include "uavsim/scheduler/matching.h"
 #include "uavsim/scheduler/prediction.h"
 #include "uavsim/scheduler/solvers.h"
 
@@ -163,6 +165,41 @@ TEST(Policies, NobodyAliveNobodyScheduled) {
     EXPECT_TRUE(d.matching.empty()) << name;
     EXPECT_EQ(d.r_power, 0.0) << name;
   }
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Policies, AnswerInTheIdsTheStateGives) {
+  // A fleet that numbers its UAVs 1000, 1007, ... downwards-listed and its towers 90, 80, ...: every
+  // policy decides as on the same state numbered 0..n-1, and answers in the fleet's ids.
+  const State plain = testing::PaperEpochOneState(4);
+  State named = plain;
+  const auto uav_id = [](int j) { return 1000 + 7 * j; };
+  const auto tower_id = [](int i) { return 90 - 10 * i; };
+  for (size_t j = 0; j < named.uavs.size(); ++j) named.uavs[j].id = uav_id(static_cast<int>(j));
+  for (size_t i = 0; i < named.towers.size(); ++i) named.towers[i].id = tower_id(static_cast<int>(i));
+  for (const std::string& name : PolicyNames()) {
+    const Decision a = MakePolicy(name, 0.5, RewardKind::kNormalized, 1)->Decide(plain);
+    const Decision b = MakePolicy(name, 0.5, RewardKind::kNormalized, 1)->Decide(named);
+    std::set<std::pair<int, int>> expected, got;
+    for (const Assignment& x : a.matching) expected.insert({uav_id(x.uav), tower_id(x.tower)});
+    for (const Assignment& x : b.matching) got.insert({x.uav, x.tower});
+    EXPECT_EQ(got, expected) << name;
+    EXPECT_EQ(b.reward, a.reward) << name;
+  }
+  EXPECT_EQ(CountFeasibleMatchings(named), CountFeasibleMatchings(plain));
+  // A matching that names an id the state lacks, or one UAV twice, is refused, naming it.
+  const std::string unknown = ErrorOf([&] { CheckMatching(named, {{1001, 90}}); });
+  EXPECT_NE(unknown.find("uav 1001"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("no UAV has this id"), std::string::npos) << unknown;
+  EXPECT_NE(ErrorOf([&] { CheckMatching(named, {{1000, 85}}); }).find("no tower has this id"), std::string::npos);
 }
 
 TEST(Lookahead, WithoutLaterWaypointsIsTheOneStepOptimum) {

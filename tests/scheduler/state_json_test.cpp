@@ -76,8 +76,8 @@ TEST(StateFromJson, InconsistentValuesNameTheField) {
             "uavs[0].energy_j = -5: must be in [0, capacity_j = 367697]");
   EXPECT_EQ(ErrorOf(Edited("\"energy_j\": 300000", "\"energy_j\": 400000")),
             "uavs[0].energy_j = 400000: must be in [0, capacity_j = 367697]");
-  EXPECT_EQ(ErrorOf(Edited("\"towers\": [{\"id\": 0", "\"towers\": [{\"id\": 3")),
-            "towers[0].id = 3: unknown id; towers ids must be 0..0, each once");
+  EXPECT_EQ(ErrorOf(Edited("\"towers\": [{\"id\": 0", "\"towers\": [{\"id\": -3")),
+            "towers[0].id = -3: must be a non-negative integer");
   EXPECT_EQ(ErrorOf(Edited("\"panels\": 1", "\"panels\": 0")),
             "towers[0].panels = 0: must be >= 1");
 }

@@ -49,9 +49,11 @@ TEST(ValidateState, NamesTheFieldTheValueAndTheRange) {
             "later_waypoints_xyz = 10 entries");
 }
 
-TEST(ValidateState, IdsAreZeroToNMinusOneEachOnce) {
-  EXPECT_EQ(ErrorOf([](State& s) { s.towers[4].id = 7; }),
-            "towers[4].id = 7: unknown id; towers ids must be 0..4, each once");
+TEST(ValidateState, IdsAreAnyDistinctNonNegativeIntegers) {
+  // As a fleet numbers its UAVs and towers: gaps and large numbers are fine.
+  EXPECT_EQ(ErrorOf([](State& s) { s.towers[4].id = 7; }), "");
+  EXPECT_EQ(ErrorOf([](State& s) { s.uavs[0].id = 1000000; }), "");
+  EXPECT_EQ(ErrorOf([](State& s) { s.towers[1].id = -3; }), "towers[1].id = -3: must be a non-negative integer");
   EXPECT_EQ(ErrorOf([](State& s) { s.uavs[5].id = 2; }),
             "uavs[5].id = 2: duplicate id; uavs[2] has it");
   // Any order is fine.
