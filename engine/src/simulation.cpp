@@ -147,6 +147,12 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<scheduler::Poli
   if (!scenario.weather.calm()) {
     for (const UavState& uav : uavs_) winds_.emplace_back(scenario.weather, scenario.seed, uav.id);
   }
+  // The epoch model's constants, handed to every snapshot.
+  power_figures_ = PowerFiguresOf();
+  if (scenario.scheduling.flown_trips) {
+    trip_overhead_s_ = TripOverheadS();
+    charge_limit_w_ = ChargeLimitCurve();
+  }
   targets_.resize(uavs_.size());
   settlements_.resize(uavs_.size(), Settlement::kNone);
   for (const world::TowerSpec& t : scenario.towers) {
@@ -250,11 +256,9 @@ scheduler::State Simulation::Snapshot(int epoch) const {
   state.cruise_speed_mps = scenario_.cruise_speed_mps;
   state.reserve_fraction = scenario_.charging.reserve_fraction;
   state.departure = scenario_.charging.departure;
-  state.power = PowerFiguresOf();
-  if (scenario_.scheduling.flown_trips) {
-    state.trip_overhead_s = TripOverheadS();
-    state.charge_limit_w = ChargeLimitCurve();
-  }
+  state.power = power_figures_;
+  state.trip_overhead_s = trip_overhead_s_;
+  state.charge_limit_w = charge_limit_w_;
   for (size_t i = 0; i < towers_.size(); ++i) {
     const world::TowerSpec& spec = scenario_.towers[i];
     scheduler::TowerSnapshot t;

@@ -129,7 +129,7 @@ TEST(Wind, AHoveringUavInASteadyWindHoldsItsPositionAndDrawsThePowerOfItsAirspee
     worst_power_error = std::max(worst_power_error, std::abs(u.power_w - kCruiseW));
   }
   // The integral's 2 m/s^2 bound leaves 0.76 of the drag's 2.76 m/s^2 to the proportional
-  // terms: 0.47 m downwind (measured 0.46 m).
+  // terms: about 0.47 m downwind, worked out from the gains.
   EXPECT_LT(worst_drift, 0.6);
   EXPECT_GT(sim.uavs()[0].body.p_W.x(), start.x() + 0.3);  // downwind of the waypoint
   EXPECT_LT(worst_power_error, kPrintedW + 0.01);  // still: the ground speed is millimetres a second

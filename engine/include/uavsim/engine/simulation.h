@@ -312,6 +312,11 @@ class Simulation {
   std::vector<world::WindSampler> winds_;  ///< by UAV id; empty in still air
   std::vector<HeadwindStall> stalls_;
   std::vector<PredictionError> prediction_errors_;
+  // The scheduler's constants of the scenario, in every snapshot: its power figures and, for the
+  // flown trip, its overhead and charge limit (empty and 0 for the paper's trip).
+  scheduler::PowerFigures power_figures_;
+  double trip_overhead_s_ = 0.0;
+  std::vector<double> charge_limit_w_;
 };
 
 }  // namespace uavsim::engine
