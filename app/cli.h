@@ -65,16 +65,18 @@ class ProgressLine {
       charging += u.trip.phase != engine::TripPhase::kNone;
     }
     const double decide_ms = sim.decisions().empty() ? 0.0 : 1e3 * sim.decisions().back().wall_s;
+    const std::string deaths = engine::DeathsText(sim);
     std::fprintf(stderr,
-                 "\r  t = %5.0f / %.0f s  (%3.0f %%)  %4.0fx real time  %d/%zu UAVs alive, %d on "
+                 "\r  t = %5.0f / %.0f s  (%3.0f %%)  %4.0fx real time  %d/%zu UAVs alive%s%s%s, %d on "
                  "charging trips, "
                  "last decision %.0f ms ",
                  sim.time_s(), duration_, 100.0 * sim.time_s() / duration_, sim.time_s() / wall,
-                 sim.uavs_alive(), sim.uavs().size(), charging, decide_ms);
+                 sim.uavs_alive(), sim.uavs().size(), deaths.empty() ? "" : " (dead: ", deaths.c_str(),
+                 deaths.empty() ? "" : ")", charging, decide_ms);
     drawn_ = true;
   }
   ~ProgressLine() {
-    if (drawn_) std::fprintf(stderr, "\r%120s\r", "");
+    if (drawn_) std::fprintf(stderr, "\r%160s\r", "");
   }
 
  private:

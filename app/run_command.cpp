@@ -102,9 +102,10 @@ void Run(const RunArgs& a) {
   }
   if (!a.quiet) {
     std::printf(
-        "run written to %s: %.0f s simulated in %.2f s (%.0fx real time), %d/%d UAVs alive\n",
+        "run written to %s: %.0f s simulated in %.2f s (%.0fx real time), %d/%d UAVs alive%s%s%s\n",
         options.out_dir.c_str(), result.sim_time_s, result.wall_time_s,
-        result.sim_time_s / result.wall_time_s, result.uavs_alive, scenario.uav_count());
+        result.sim_time_s / result.wall_time_s, result.uavs_alive, scenario.uav_count(),
+        result.deaths.empty() ? "" : " (dead: ", result.deaths.c_str(), result.deaths.empty() ? "" : ")");
   }
   if (!a.no_render) RenderDataset(options.out_dir, dataset, a.quiet);
   if (!a.no_report) pipeline::WriteRunReport(options.out_dir);

@@ -14,12 +14,13 @@ function(uavsim_add_test name)
 endfunction()
 
 uavsim_add_test(vehicles_test
-  SOURCES vehicles/battery_test.cpp vehicles/quadrotor_test.cpp vehicles/rotor_power_model_test.cpp
+  SOURCES vehicles/battery_test.cpp vehicles/loop_stability_test.cpp vehicles/quadrotor_test.cpp
+          vehicles/rotor_power_model_test.cpp
   LIBS uavsim::vehicles)
 
 uavsim_add_test(physics_test
-  SOURCES engine/physics_regression_test.cpp engine/parallel_step_test.cpp
-  LIBS uavsim::core)
+  SOURCES engine/physics_regression_test.cpp engine/parallel_step_test.cpp engine/deaths_test.cpp
+  LIBS uavsim::core nlohmann_json::nlohmann_json)
 
 uavsim_add_test(engine_test
   SOURCES engine/scenario_test.cpp

@@ -4,6 +4,7 @@ add_library(uavsim_vehicles
   src/battery.cpp
   src/charger.cpp
   src/flight_controller.cpp
+  src/loop_stability.cpp
   src/quadrotor.cpp
   src/rotor_power_model.cpp)
 add_library(uavsim::vehicles ALIAS uavsim_vehicles)

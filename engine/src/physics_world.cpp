@@ -10,9 +10,10 @@
 namespace uavsim::engine {
 namespace {
 
-// User indices on collision objects tell the contact scan what a body is.
+// User indices on collision objects tell the contact scan what a body is: a UAV its handle, the
+// ground -1, tower k's mast and panels -2 - k.
 constexpr int kGroundTag = -1;
-constexpr int kTowerTag = -2;
+constexpr int TowerTag(int tower) { return -2 - tower; }
 
 btVector3 ToBt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -153,7 +154,7 @@ struct PhysicsWorld::Impl {
   std::vector<std::unique_ptr<btRigidBody>> statics;
   std::vector<std::unique_ptr<btRigidBody>> uavs;  // null once removed
   std::vector<vehicles::BodyState> last_state;     // kept for removed bodies
-  std::vector<Contact> contacts;
+  std::vector<PhysicsWorld::Touch> contacts;
   std::vector<std::pair<int, int>> touching_pairs, previous_pairs;
   std::vector<std::pair<int, int>> new_collisions;
 
@@ -208,18 +209,19 @@ PhysicsWorld::PhysicsWorld(double gravity_mps2, double dt_s, const world::GridMa
       impl_->Shape(std::make_unique<btBoxShape>(btVector3(half, half, kSlabHalfThicknessM)));
   impl_->AddStatic(ground, btVector3(0.5 * map.size_m, 0.5 * map.size_m, -kSlabHalfThicknessM),
                    kGroundTag);
-  for (const world::TowerSpec& t : towers) {
+  for (int i = 0; i < static_cast<int>(towers.size()); ++i) {
+    const world::TowerSpec& t = towers[i];
     const double w = 0.5 * t.mast_width_m;
     btCollisionShape* mast =
         impl_->Shape(std::make_unique<btBoxShape>(btVector3(w, w, 0.5 * t.height_m)));
-    impl_->AddStatic(mast, btVector3(t.base_xy_m.x(), t.base_xy_m.y(), 0.5 * t.height_m), kTowerTag);
+    impl_->AddStatic(mast, btVector3(t.base_xy_m.x(), t.base_xy_m.y(), 0.5 * t.height_m), TowerTag(i));
     const double p = 0.5 * t.panel_size_m;
     const double thickness = world::TowerSpec::kPanelThicknessM;
     btCollisionShape* panel =
         impl_->Shape(std::make_unique<btBoxShape>(btVector3(p, p, 0.5 * thickness)));
     for (int k = 0; k < t.panels; ++k) {
       const Eigen::Vector3d top = t.PanelTop(k);
-      impl_->AddStatic(panel, btVector3(top.x(), top.y(), top.z() - 0.5 * thickness), kTowerTag);
+      impl_->AddStatic(panel, btVector3(top.x(), top.y(), top.z() - 0.5 * thickness), TowerTag(i));
     }
   }
 }
@@ -250,7 +252,7 @@ int PhysicsWorld::AddQuadrotor(const vehicles::QuadrotorSpec& spec, const vehicl
   impl_->world.addRigidBody(body.get());
   impl_->uavs.push_back(std::move(body));
   impl_->last_state.push_back(initial);
-  impl_->contacts.push_back(Contact::kNone);
+  impl_->contacts.push_back({});
   return handle;
 }
 
@@ -260,7 +262,7 @@ void PhysicsWorld::RemoveBody(int body) {
   impl_->last_state[body] = impl_->Read(*b);
   impl_->world.removeRigidBody(b.get());
   b.reset();
-  impl_->contacts[body] = Contact::kNone;
+  impl_->contacts[body] = {};
 }
 
 bool PhysicsWorld::HasBody(int body) const { return impl_->uavs.at(body) != nullptr; }
@@ -289,7 +291,7 @@ void PhysicsWorld::Step() {
   // maxSubSteps = 0 makes Bullet take exactly one step of dt: no accumulator, no interpolation.
   m.world.stepSimulation(m.dt, 0, m.dt);
 
-  std::fill(m.contacts.begin(), m.contacts.end(), Contact::kNone);
+  std::fill(m.contacts.begin(), m.contacts.end(), Touch{});
   std::swap(m.previous_pairs, m.touching_pairs);
   m.touching_pairs.clear();
   const int manifolds = m.dispatcher.getNumManifolds();
@@ -302,13 +304,14 @@ void PhysicsWorld::Step() {
     if (!touching) continue;
     const int a = manifold->getBody0()->getUserIndex();
     const int b = manifold->getBody1()->getUserIndex();
-    auto kind_of = [](int tag) {
-      return tag == kGroundTag ? Contact::kGround : tag == kTowerTag ? Contact::kTower : Contact::kUav;
+    auto touch_of = [](int tag) {
+      if (tag == kGroundTag) return Touch{Contact::kGround, -1};
+      return tag < kGroundTag ? Touch{Contact::kTower, -2 - tag} : Touch{Contact::kUav, tag};
     };
     auto note = [&](int self, int other) {
       if (self < 0) return;
-      const Contact c = kind_of(other);
-      if (Rank(c) > Rank(m.contacts[self])) m.contacts[self] = c;
+      const Touch t = touch_of(other);
+      if (Rank(t.contact) > Rank(m.contacts[self].contact)) m.contacts[self] = t;
     };
     note(a, b);
     note(b, a);
@@ -327,7 +330,7 @@ vehicles::BodyState PhysicsWorld::State(int body) const {
   return b ? impl_->Read(*b) : impl_->last_state[body];
 }
 
-Contact PhysicsWorld::LastContact(int body) const { return impl_->contacts.at(body); }
+PhysicsWorld::Touch PhysicsWorld::LastTouch(int body) const { return impl_->contacts.at(body); }
 const std::vector<std::pair<int, int>>& PhysicsWorld::NewUavCollisions() const {
   return impl_->new_collisions;
 }

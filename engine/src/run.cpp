@@ -152,6 +152,7 @@ nlohmann::ordered_json UavsJson(const Simulation& sim) {
   using nlohmann::ordered_json;
   ordered_json uavs = ordered_json::array();
   for (const UavState& u : sim.uavs()) {
+    const bool dead = u.death_cause != DeathCause::kNone;
     uavs.push_back({{"id", u.id},
                     {"mode", ModeName(u.mode)},
                     {"energy_j", u.battery.energy_j},
@@ -160,7 +161,10 @@ nlohmann::ordered_json UavsJson(const Simulation& sim) {
                     {"charging_sessions", u.charging_sessions},
                     {"charged_j", u.charged_j},
                     {"buffer_frames", u.buffer_frames},
-                    {"death_time_s", u.death_time_s >= 0.0 ? ordered_json(u.death_time_s) : ordered_json(nullptr)}});
+                    {"death_time_s", u.death_time_s >= 0.0 ? ordered_json(u.death_time_s) : ordered_json(nullptr)},
+                    {"death_cause", dead ? ordered_json(DeathCauseName(u.death_cause)) : ordered_json(nullptr)},
+                    {"struck", u.struck.empty() ? ordered_json(nullptr) : ordered_json(u.struck)},
+                    {"impact_speed_mps", u.struck.empty() ? ordered_json(nullptr) : ordered_json(u.impact_speed_mps)}});
   }
   return uavs;
 }
@@ -205,6 +209,9 @@ nlohmann::ordered_json SummaryOf(const Simulation& sim, double wall_s) {
   j["physics_steps"] = sim.tick();
   j["uavs_alive"] = sim.uavs_alive();
   j["first_death_s"] = sim.first_death_s() >= 0.0 ? ordered_json(sim.first_death_s()) : ordered_json(nullptr);
+  ordered_json deaths = ordered_json::object();
+  for (const DeathCause cause : kDeathCauses) deaths[std::string(DeathCauseName(cause))] = sim.deaths(cause);
+  j["deaths_by_cause"] = deaths;
   j["emergency_landings"] = sim.emergency_landings();
 
   std::vector<double> rewards;
@@ -326,7 +333,7 @@ RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const
     if (progress && sim.tick() % spec.physics_hz == 0) progress(sim);
   }
   const double wall_s = log.Write(sim, options.out_dir, options.dump_states, wall_start, options.recorders);
-  return {sim.time_s(), wall_s, sim.uavs_alive()};
+  return {sim.time_s(), wall_s, sim.uavs_alive(), DeathsText(sim)};
 }
 
 }  // namespace uavsim::engine

@@ -15,6 +15,7 @@
 #include "uavsim/engine/python_policy.h"
 #include "uavsim/engine/scenario_schema.h"
 #include "uavsim/scheduler/policy.h"
+#include "uavsim/vehicles/loop_stability.h"
 #include "uavsim/world/generators.h"
 
 namespace uavsim::engine {
@@ -586,6 +587,32 @@ void ReadTowers(Reader& r, toml::table& root, Scenario& s) {
   }
 }
 
+/// The controller's loops must be stable at the control rate (docs/model.md section 4,
+/// "Stability"): the innermost unstable one is named, with its gain's bound.
+void CheckControllerStability(Reader& r, const Scenario& s) {
+  const SimulationSpec& sim = s.simulation;
+  const vehicles::StabilityCheck check =
+      vehicles::CheckStability(s.controller, {sim.control_dt_s(), sim.physics_dt_s(), s.airframe.motor_time_constant_s});
+  if (check.stable) return;
+  const std::string gain(vehicles::GainName(check.loop));
+  // Rounded down, so the bound printed is itself stable.
+  const double unit = std::pow(10.0, std::floor(std::log10(check.bound)) - 3.0);
+  std::string inner;
+  for (int k = 0; k < static_cast<int>(check.loop); ++k) {
+    const auto loop = static_cast<vehicles::Loop>(k);
+    inner += (inner.empty() ? " (" : ", ") + std::string(vehicles::GainName(loop)) + " = " +
+             ShortestText(r.Number("controller." + std::string(vehicles::GainName(loop))));
+  }
+  if (!inner.empty()) inner += ")";
+  std::ostringstream msg;
+  msg << "key 'controller." << gain << "' = " << ShortestText(check.gain)
+      << " makes the flight controller unstable at the control rate of " << sim.control_hz
+      << " Hz (a disturbance grows " << ShortestText(std::round(check.spectral_radius * 1e4) / 1e4)
+      << "x a control tick): with the loops inside it as given" << inner << ", " << gain << " must be below "
+      << ShortestText(std::floor(check.bound / unit) * unit) << " (docs/model.md section 4, \"Stability\")";
+  Fail(r.Require("controller." + gain), msg.str());
+}
+
 /// [vehicle], [controller] and [power]: the airframe, its flight controller and its power model.
 void ReadVehicle(Reader& r, Scenario& s) {
   const SimulationSpec& sim = s.simulation;
@@ -621,6 +648,7 @@ void ReadVehicle(Reader& r, Scenario& s) {
   c.max_tilt_rad = r.Number("controller.max_tilt_deg") * std::numbers::pi / 180.0;
   c.max_rate_radps = r.Number("controller.max_rate_degps") * std::numbers::pi / 180.0;
   c.max_speed_mps = s.cruise_speed_mps;
+  CheckControllerStability(r, s);
 
   const toml::node* power_blame = nullptr;
   s.power = ReadPower(r, power_blame);

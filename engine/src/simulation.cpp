@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <thread>
 
 #include "uavsim/engine/fork_join.h"
@@ -97,6 +98,18 @@ bool InService(FlightMode mode) {
   return Alive(mode) && mode != FlightMode::kEmergency && mode != FlightMode::kGrounded;
 }
 
+std::string_view DeathCauseName(DeathCause cause) {
+  switch (cause) {
+    case DeathCause::kNone: return "none";
+    case DeathCause::kBattery: return "battery";
+    case DeathCause::kCollision: return "collision";
+    case DeathCause::kGroundImpact: return "ground_impact";
+    case DeathCause::kNumericalFault: return "numerical_fault";
+    case DeathCause::kUnstableControl: return "unstable_control";
+  }
+  return "?";
+}
+
 std::string_view ModeName(FlightMode mode) {
   switch (mode) {
     case FlightMode::kSurvey: return "survey";
@@ -127,6 +140,11 @@ Simulation::Simulation(const Scenario& scenario, std::unique_ptr<scheduler::Poli
       events_(scenario.events, scenario.map.region_count(), scenario.seed) {
   const SimulationSpec& sim = scenario.simulation;
   control_every_ = sim.physics_hz / sim.control_hz;
+  // A stable loop's attitude error is at most the largest step of its command, a reversal from one
+  // tilt limit to the other, overshot by a degree; beyond that and a margin the loop is diverging
+  // (docs/model.md section 4, "Stability").
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  unstable_attitude_error_rad_ = std::max(90.0 * kDeg, 2.0 * scenario.controller.max_tilt_rad + 10.0 * kDeg);
   separation_ = Separation({.call_dt_s = sim.control_dt_s()});
   telemetry_every_ = sim.physics_hz / sim.telemetry_hz;
   epoch_every_ = std::llround(scenario.plan.epoch_s * sim.physics_hz);
@@ -166,6 +184,24 @@ int Simulation::uavs_alive() const {
   int alive = 0;
   for (const UavState& u : uavs_) alive += u.mode != FlightMode::kDead;
   return alive;
+}
+
+int Simulation::deaths(DeathCause cause) const {
+  return static_cast<int>(
+      std::count_if(uavs_.begin(), uavs_.end(), [cause](const UavState& u) { return u.death_cause == cause; }));
+}
+
+std::string DeathsText(const Simulation& sim) {
+  std::vector<std::pair<int, DeathCause>> counts;
+  for (const DeathCause cause : kDeathCauses) {
+    if (const int n = sim.deaths(cause)) counts.emplace_back(-n, cause);
+  }
+  std::stable_sort(counts.begin(), counts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::string text;
+  for (const auto& [n, cause] : counts) {
+    text += (text.empty() ? "" : ", ") + std::to_string(-n) + " " + std::string(DeathCauseName(cause));
+  }
+  return text;
 }
 
 double Simulation::first_death_s() const {
@@ -538,8 +574,15 @@ void Simulation::ControlTick() {
   ForEachUav(*parallel_, uavs_, [this](UavState& uav) {
     if (MotorsRunning(uav.mode)) rotors_[uav.id].Command(controller_.Update(targets_[uav.id], uav.body, uav.control));
   });
+
   for (UavState& uav : uavs_) {
-    if (uav.mode == FlightMode::kSurvey) Survey(uav);
+    // A loop that diverges in flight: the UAV is out of control, and is written off where it is
+    // (docs/model.md section 4, "Stability").
+    if (MotorsRunning(uav.mode) && uav.control.attitude_error_rad > unstable_attitude_error_rad_) {
+      Kill(uav, DeathCause::kUnstableControl);
+    } else if (uav.mode == FlightMode::kSurvey) {
+      Survey(uav);
+    }
   }
 }
 
@@ -640,6 +683,7 @@ void Simulation::ScoreEpoch(int epoch) {
 Simulation::Settlement Simulation::AfterStep(UavState& uav) {
   const double dt = scenario_.simulation.physics_dt_s();
   const vehicles::BodyState previous = uav.body;
+  uav.pre_step_speed_mps = previous.v_W.norm();
   uav.body = physics_->State(uav.id);
   if (!Finite(uav.body) || uav.body.v_W.norm() > kRunawaySpeedMps ||
       uav.body.w_B.norm() > kRunawayRateRadps) {
@@ -686,7 +730,7 @@ Simulation::Settlement Simulation::AfterStep(UavState& uav) {
 
 Simulation::Settlement Simulation::ContactSettlement(const UavState& uav) const {
   if (uav.mode == FlightMode::kGrounded) return Settlement::kNone;
-  const Contact contact = physics_->LastContact(uav.id);
+  const Contact contact = physics_->LastTouch(uav.id).contact;
   if (contact == Contact::kTower && uav.trip.phase == TripPhase::kDescending) return Settlement::kLand;
   // An emergency descent ends on whatever it comes down on: the ground, a tower, or near the
   // ground a UAV already down there.
@@ -711,7 +755,7 @@ void Simulation::Settle(UavState& uav, Settlement settlement) {
     case Settlement::kRunawayState:
       faults_.push_back(
           {time_s(), uav.id, settlement == Settlement::kRunawayState ? "runaway state" : "non-finite state"});
-      Kill(uav);
+      Kill(uav, DeathCause::kNumericalFault);
       return;
     case Settlement::kBatteryEmpty:
       // The motors stopped in AfterStep; the UAV falls from this step on, and a contact in this
@@ -719,7 +763,7 @@ void Simulation::Settle(UavState& uav, Settlement settlement) {
       ReleasePanel(uav);
       uav.trip = {};
       uav.mode = FlightMode::kFalling;
-      if (ContactSettlement(uav) == Settlement::kKill) Kill(uav);
+      if (ContactSettlement(uav) == Settlement::kKill) KillByContact(uav);
       return;
     case Settlement::kEmergency:
       // Any trip ends, and the contents stay on board (docs/model.md section 6, "Emergency landing").
@@ -740,7 +784,7 @@ void Simulation::Settle(UavState& uav, Settlement settlement) {
       Land(uav);
       return;
     case Settlement::kKill:
-      Kill(uav);
+      KillByContact(uav);
       return;
   }
 }
@@ -832,7 +876,22 @@ void Simulation::ReleasePanel(UavState& uav) {
   if (holder == uav.id) holder = -1;
 }
 
-void Simulation::Kill(UavState& uav) {
+void Simulation::KillByContact(UavState& uav) {
+  const PhysicsWorld::Touch touch = physics_->LastTouch(uav.id);
+  switch (touch.contact) {
+    case Contact::kGround: uav.struck = "ground"; break;
+    case Contact::kTower: uav.struck = "tower " + std::to_string(touch.id); break;
+    case Contact::kUav: uav.struck = "uav " + std::to_string(touch.id); break;
+    case Contact::kNone: break;
+  }
+  uav.impact_speed_mps = uav.pre_step_speed_mps;
+  const bool fell = uav.mode == FlightMode::kFalling;
+  Kill(uav, !fell ? DeathCause::kGroundImpact
+                  : touch.contact == Contact::kGround ? DeathCause::kBattery : DeathCause::kCollision);
+}
+
+void Simulation::Kill(UavState& uav, DeathCause cause) {
+  uav.death_cause = cause;
   ReleasePanel(uav);
   uav.trip = {};
   uav.mode = FlightMode::kDead;

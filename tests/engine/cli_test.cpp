@@ -463,6 +463,16 @@ TEST_F(CliTest, RunWithoutQuietReportsTheFolder) {
   EXPECT_TRUE(fs::is_regular_file(dir_ / "run2" / "summary.json"));
 }
 
+TEST_F(CliTest, RunRefusesUnstableGainsBeforeFlying) {
+  // The gains that once flew four UAVs into the ground with full batteries and no word why.
+  const Result r = Uavsim({"run", "--duration", "30", "--out", "unstable", "--no-render", "--set",
+                           "controller.rate_gain=1000", "--set", "controller.attitude_gain=500"});
+  EXPECT_EQ(r.status, kBadInput) << r.output;
+  EXPECT_TRUE(Mentions(r.output, "'controller.rate_gain' = 1000")) << r.output;
+  EXPECT_TRUE(Mentions(r.output, "rate_gain must be below 139.1")) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "unstable"));
+}
+
 // ---------------------------------------------------------------------------------------------
 // uavsim power.
 

@@ -10,6 +10,7 @@
 #include "uavsim/engine/fork_join.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/simulation.h"
+#include "support/simulation_hook.h"
 
 namespace uavsim::engine {
 namespace {
@@ -89,6 +90,9 @@ void ExpectSameUav(const UavState& a, const UavState& b) {
   EXPECT_EQ(a.thrust_n, b.thrust_n);
   EXPECT_EQ(a.distance_m, b.distance_m);
   EXPECT_EQ(a.death_time_s, b.death_time_s);
+  EXPECT_EQ(a.death_cause, b.death_cause);
+  EXPECT_EQ(a.struck, b.struck);
+  EXPECT_EQ(a.impact_speed_mps, b.impact_speed_mps);
   EXPECT_EQ(a.charged_j, b.charged_j);
   EXPECT_EQ(a.charging_sessions, b.charging_sessions);
   EXPECT_EQ(a.region, b.region);
@@ -170,15 +174,25 @@ TEST(ParallelStep, ChargingTripsLandingsAndFallsMatchOneThread) {
   EXPECT_FALSE(sim->contents().empty());
 }
 
-TEST(ParallelStep, NumericalFaultsMatchOneThread) {
-  // The feather-light body of Flight.NumericalBlowUpIsCaughtAndTheRunGoesOn, on 100 UAVs.
-  const Scenario s = LoadPaperScenario({{"fleet.uavs", "100"},
-                                        {"fleet.trajectory", "random"},
-                                        {"scheduler.policy", "none"},
-                                        {"vehicle.inertia_kgm2", "[1e-7, 1e-7, 1e-7]"},
-                                        {"controller.rate_gain", "1e5"},
-                                        {"fleet.epoch_s", "2"}});
-  EXPECT_FALSE(ExpectSameOnThreeThreads(s, 10.0)->numerical_faults().empty());
+TEST(ParallelStep, UnstableLoopsAndNumericalFaultsMatchOneThread) {
+  // 100 UAVs under the diverging gains of Deaths.ADivergingLoopIsUnstableControlBeforeItCrashes
+  // (flown from the struct: loading refuses them), and a non-finite state injected into one.
+  Scenario s = LoadPaperScenario({{"fleet.uavs", "100"},
+                                  {"fleet.trajectory", "random"},
+                                  {"scheduler.policy", "none"},
+                                  {"fleet.epoch_s", "2"}});
+  s.controller.rate_gain = 1000.0;
+  s.controller.attitude_gain = 500.0;
+  Simulation one(s, 1);
+  Simulation three(s, 3);
+  for (Simulation* sim : {&one, &three}) {
+    sim->RunUntil(1.0);
+    SimulationTestHook::SpoilNextStep(*sim, 7);
+    sim->RunUntil(10.0);
+  }
+  ExpectSame(one, three);
+  EXPECT_GT(three.deaths(DeathCause::kUnstableControl), 0);
+  EXPECT_EQ(three.numerical_faults().size(), 1u);
 }
 
 }  // namespace

@@ -346,22 +346,6 @@ TEST(Flight, EmptyBatteryStopsTheMotorsAndTheFallEndsDead) {
   EXPECT_EQ(sim.uavs()[0].body.p_W, rest);
 }
 
-TEST(Flight, NumericalBlowUpIsCaughtAndTheRunGoesOn) {
-  // A feather-light body under a rate gain far beyond what a 48 Hz loop can hold: the loop
-  // oscillates into motor saturation, and saturated torque on 1e-7 kg m^2 spins the body up by
-  // thousands of rad/s within one step. Epochs of 2 s make the UAVs leave their perfect hover.
-  const Scenario s = FlightOnly({{"vehicle.inertia_kgm2", "[1e-7, 1e-7, 1e-7]"},
-                                        {"controller.rate_gain", "1e5"},
-                                        {"fleet.epoch_s", "2"}});
-  Simulation sim(s);
-  sim.RunUntil(10.0);
-  ASSERT_FALSE(sim.numerical_faults().empty());
-  for (const NumericalFault& f : sim.numerical_faults()) {
-    EXPECT_EQ(sim.uavs()[f.uav].mode, FlightMode::kDead);
-  }
-  EXPECT_DOUBLE_EQ(sim.time_s(), 10.0);
-}
-
 TEST(Determinism, SameScenarioAndSeedGiveByteIdenticalTelemetry) {
   // Short epochs so the two minutes include cruising, braking and hovering.
   const Scenario s = FlightOnly({{"fleet.epoch_s", "40"}, {"scenario.seed", "7"}});

@@ -208,6 +208,22 @@ TEST(ScenarioErrors, BatteryModelAndChargingProfileOutsideTheListsNameTheAllowed
                  {"c.toml:2:", "'charging.profile' = 'pulse'", "constant, cccv"});
 }
 
+TEST(ScenarioErrors, UnstableGainsNameTheInnermostUnstableLoopAndItsBound) {
+  // The bounds of docs/model.md section 4, "Stability", at the paper's rates.
+  ExpectMentions(SetError("controller.rate_gain=150"),
+                 {"'controller.rate_gain' = 150", "48 Hz", "rate_gain must be below 139.1"});
+  // A rate loop stable on its own can leave the attitude loop around it unstable.
+  ExpectMentions(SetError("controller.rate_gain=120"),
+                 {"'controller.attitude_gain' = 6", "(rate_gain = 120)", "attitude_gain must be below 3.674"});
+  ExpectMentions(SetError("controller.position_gain=5"),
+                 {"'controller.position_gain' = 5", "position_gain must be below 4.824"});
+  // Just inside the bounds loads.
+  EXPECT_NO_THROW(LoadPaperScenario({{"controller.rate_gain", "100"}}));
+  EXPECT_NO_THROW(LoadPaperScenario({{"controller.position_gain", "4.8"}}));
+  // A faster control rate holds a faster rate loop.
+  EXPECT_NO_THROW(LoadPaperScenario({{"controller.rate_gain", "150"}, {"simulation.control_hz", "240"}}));
+}
+
 TEST(ScenarioErrors, CcCvNeedsABatteryWithAVoltage) {
   ExpectMentions(SetError("charging.profile=cccv"), {"'charging.profile' = 'cccv'", "battery.model = 'ecm'"});
   const Scenario s = LoadPaperScenario({{"charging.profile", "cccv"}, {"battery.model", "ecm"}});

@@ -351,6 +351,19 @@ class SingleRunTest(ReportTestCase):
         self.assert_plots(os.path.join(run, "report"), SINGLE_PLOTS)
         self.assertFalse(os.path.exists(os.path.join(run, "report", "training.png")))
 
+    def test_the_dead_by_cause(self):
+        run = self.path("run")
+        summary = make_run(run, "none", 1, 0.5, [3, 4], uavs=4)
+        summary["uavs_alive"] = 1
+        summary["deaths_by_cause"] = {"battery": 1, "collision": 0, "ground_impact": 0,
+                                      "numerical_fault": 0, "unstable_control": 2}
+        with open(os.path.join(run, "summary.json"), "w") as f:
+            json.dump(summary, f)
+        self.assert_ok(self.report(run))
+        with open(os.path.join(run, "report.html")) as f:
+            rows = table_rows(f.read(), ("figure", "value"))
+        self.assertEqual(rows["UAVs alive"], ["1 of 4 (dead: 2 unstable control, 1 battery)"])
+
     def test_learning_curve(self):
         run = self.path("run")
         make_run(run, "proposed", 1, 0.7, [5, 5])

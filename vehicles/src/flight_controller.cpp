@@ -84,6 +84,7 @@ std::array<double, 4> FlightController::Update(const FlightTarget& target, const
   // Attitude loop: rate command proportional to the error quaternion, shortest way round.
   Eigen::Quaterniond q_BD = state.q_WB.conjugate() * q_WD;
   if (q_BD.w() < 0.0) q_BD.coeffs() = -q_BD.coeffs();
+  memory.attitude_error_rad = 2.0 * std::atan2(q_BD.vec().norm(), q_BD.w());
   Eigen::Vector3d rate_cmd = 2.0 * spec_.attitude_gain * q_BD.vec();
   rate_cmd = rate_cmd.cwiseMax(-spec_.max_rate_radps).cwiseMin(spec_.max_rate_radps);
 

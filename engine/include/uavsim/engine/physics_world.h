@@ -50,8 +50,14 @@ class PhysicsWorld {
   void Step();
 
   vehicles::BodyState State(int body) const;
-  /// The most important contact of `body` in the last step (ground over tower over UAV).
-  Contact LastContact(int body) const;
+  /// What a body touched, and which tower or UAV it was (-1 for the ground or none).
+  struct Touch {
+    Contact contact = Contact::kNone;
+    int id = -1;
+  };
+  /// The most important contact of `body` in the last step (ground over tower over UAV; the
+  /// first found of one kind).
+  Touch LastTouch(int body) const;
   /// UAV-UAV contact pairs (lower handle first) that began in the last step.
   const std::vector<std::pair<int, int>>& NewUavCollisions() const;
 

@@ -49,6 +49,7 @@ struct RunResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   int uavs_alive = 0;
+  std::string deaths;  ///< the dead by cause (DeathsText), empty when none died
 };
 
 /// summary.json of `sim` as it stands, `wall_s` its wall time so far (what RunToFolder writes,

@@ -59,6 +59,20 @@ bool Alive(FlightMode mode);
 /// Whether a UAV in `mode` can be scheduled: alive and not down after an emergency.
 bool InService(FlightMode mode);
 
+/// Why a UAV died (docs/model.md section 7, "Deaths").
+enum class DeathCause : std::uint8_t {
+  kNone,
+  kBattery,          ///< its battery emptied in flight and it fell to the ground
+  kCollision,        ///< it fell onto a tower or another UAV
+  kGroundImpact,     ///< it struck the ground under power
+  kNumericalFault,   ///< its state went non-finite or ran away (numerical_faults)
+  kUnstableControl,  ///< its attitude error grew beyond what a stable loop shows
+};
+inline constexpr DeathCause kDeathCauses[] = {DeathCause::kBattery, DeathCause::kCollision, DeathCause::kGroundImpact,
+                                              DeathCause::kNumericalFault, DeathCause::kUnstableControl};
+/// As summary.json writes it: "battery", "collision", "ground_impact", ...
+std::string_view DeathCauseName(DeathCause cause);
+
 /// Where a UAV is in its charging trip.
 enum class TripPhase {
   kNone,        ///< not on a trip
@@ -93,6 +107,10 @@ struct UavState {
   double thrust_n = 0.0;       ///< total rotor thrust in the last step [N]
   double distance_m = 0.0;     ///< path flown [m]
   double death_time_s = -1.0;  ///< when it became dead, or -1
+  DeathCause death_cause = DeathCause::kNone;
+  std::string struck;          ///< a death by impact: what it struck, "ground", "tower 2" or "uav 5"
+  double impact_speed_mps = 0.0;  ///< a death by impact: its speed before the step that struck [m/s]
+  double pre_step_speed_mps = 0.0;  ///< its speed before the last physics step [m/s]
   double charged_j = 0.0;      ///< energy received from panels [J]
   int charging_sessions = 0;   ///< landings on a panel
   bool films = true;           ///< carries a camera ([[sensors]]): only then it captures contents
@@ -161,6 +179,10 @@ struct DecisionRecord {
   double wall_s = 0.0;  ///< wall time the policy took to decide [s]
 };
 
+class Simulation;
+/// The dead by cause, most first: "4 unstable_control, 1 battery"; empty when none died.
+std::string DeathsText(const Simulation& sim);
+
 class Simulation {
  public:
   /// `threads` share each step's per-UAV work and Bullet's per-body passes (docs/model.md section
@@ -199,6 +221,8 @@ class Simulation {
   /// The normalized objective (epsilon 0.5) of the realized state at the end of each epoch.
   const std::vector<double>& epoch_objectives() const { return epoch_objectives_; }
   int uavs_alive() const;
+  /// UAVs dead of `cause`.
+  int deaths(DeathCause cause) const;
   /// Earliest death, or a negative value if every UAV lives.
   double first_death_s() const;
   const std::vector<UavCollision>& uav_collisions() const { return collisions_; }
@@ -225,6 +249,8 @@ class Simulation {
   const scheduler::State& BeginDueEpoch();
 
  private:
+  friend class SimulationTestHook;  ///< reaches in to inject faults (tests/support/simulation_hook.h)
+
   /// The due epoch's start up to its decision: regions, panels and the state, into pending_.
   void OpenEpoch(int epoch);
   /// The pending epoch's decision by the policy, and the trips it starts.
@@ -276,7 +302,9 @@ class Simulation {
   bool LeavesPanel(const UavState& uav) const;
   void TakeOff(UavState& uav);
   void ReleasePanel(UavState& uav);
-  void Kill(UavState& uav);
+  void Kill(UavState& uav, DeathCause cause);
+  /// A contact that ends the UAV: a fall ends on what it struck, a powered UAV on the ground.
+  void KillByContact(UavState& uav);
   Eigen::Vector3d PanelTop(const ChargingTrip& trip) const;
   Eigen::Vector3d ApproachPoint(const UavState& uav) const;
   double ReturnFlightTime(const UavState& uav, int epoch) const;
@@ -308,6 +336,7 @@ class Simulation {
   Separation separation_;
   std::vector<SeparationInput> separation_input_;
   std::int64_t separation_conflicts_ = 0;
+  double unstable_attitude_error_rad_ = 0.0;  ///< beyond it a loop is diverging (Stability)
   int emergency_landings_ = 0;
   std::vector<world::WindSampler> winds_;  ///< by UAV id; empty in still air
   std::vector<HeadwindStall> stalls_;

@@ -39,6 +39,9 @@ struct FlightTarget {
 /// Evolving controller memory (integrator), copyable with the rest of the vehicle state.
 struct ControllerState {
   Eigen::Vector3d velocity_error_integral = Eigen::Vector3d::Zero();  ///< [m]
+  /// The last tick's angle between the wanted and the actual attitude: what a diverging loop
+  /// makes grow (docs/model.md section 4, "Stability") [rad].
+  double attitude_error_rad = 0.0;
 };
 
 class FlightController {
