@@ -116,10 +116,16 @@ void ApplyOverride(toml::table& root, const ScenarioOverride& o) {
   try {
     parsed = toml::parse("v = " + o.value, source);
   } catch (const toml::parse_error&) {
-    if (o.value.find('\'') != std::string::npos) {
-      throw ScenarioError(source + ": the value is neither TOML nor a plain string");
+    // Not TOML: a bare string, as a TOML literal string, which holds no quote, no control
+    // character and no invalid UTF-8.
+    try {
+      if (o.value.find('\'') == std::string::npos) parsed = toml::parse("v = '" + o.value + "'", source);
+    } catch (const toml::parse_error&) {
     }
-    parsed = toml::parse("v = '" + o.value + "'", source);
+    if (parsed.empty()) {
+      throw ScenarioError(source + ": the value is neither TOML nor a plain string (one without quotes or "
+                                   "control characters)");
+    }
   }
   toml::node& value = *parsed.get("v");
   const toml::node* existing = table->get(parts.back());

@@ -612,10 +612,11 @@ void Simulation::Step() {
   });
   physics_->Step();
   ++tick_;
-  for (const auto& [a, b] : physics_->NewUavCollisions()) {
+  for (const std::pair<int, int>& pair : physics_->NewUavCollisions()) {
     // Bodies resting on each other make and break contact every few steps: one collision per
     // pair until they have been apart for a second.
-    const auto same_pair = [&](const UavCollision& c) { return c.uav_a == a && c.uav_b == b; };
+    const auto [a, b] = pair;
+    const auto same_pair = [&pair](const UavCollision& c) { return c.uav_a == pair.first && c.uav_b == pair.second; };
     const auto last = std::find_if(collisions_.rbegin(), collisions_.rend(), same_pair);
     if (last == collisions_.rend() || time_s() - last->last_contact_s > kCollisionApartS) {
       collisions_.push_back({time_s(), a, b, time_s()});

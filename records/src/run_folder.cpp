@@ -121,7 +121,7 @@ std::vector<std::string> SplitCsv(const std::string& line) {
 }
 
 [[noreturn]] void Fail(const fs::path& file, int line, const std::string& why) {
-  throw std::runtime_error(file.string() + ":" + std::to_string(line) + ": " + why);
+  throw RunFolderError(file.string() + ":" + std::to_string(line) + ": " + why);
 }
 
 long ToInt(const std::string& s, const fs::path& f, int line, const char* col) {
@@ -158,12 +158,16 @@ struct Csv {
   int line_no = 1;
 
   explicit Csv(const fs::path& f) : file(f), in(f) {
-    if (!in) throw std::runtime_error("cannot read " + f.string());
+    if (!in) throw RunFolderError("cannot read " + f.string());
     std::string header;
     if (!std::getline(in, header)) Fail(file, 1, "no header");
     if (!header.empty() && header.back() == '\r') header.pop_back();
     const auto names = SplitCsv(header);
-    for (size_t i = 0; i < names.size(); ++i) columns[names[i]] = i;
+    for (size_t i = 0; i < names.size(); ++i) {
+      // A name given twice would leave fewer columns than fields (found by fuzzing:
+      // fuzz/regressions/run_records/).
+      if (!columns.emplace(names[i], i).second) Fail(file, 1, "column '" + names[i] + "' given twice");
+    }
   }
   size_t Column(const char* name) {
     const auto it = columns.find(name);
@@ -278,8 +282,8 @@ std::vector<std::vector<RegionState>> ReadRegionHistory(const fs::path& events_c
   for (size_t e = 0; e < history.size(); ++e) {
     if (history[e].size() != history.front().size() ||
         std::find(seen[e].begin(), seen[e].end(), false) != seen[e].end())
-      throw std::runtime_error(events_csv.string() + ": epoch " + std::to_string(e + 1) +
-                               " does not list every region");
+      throw RunFolderError(events_csv.string() + ": epoch " + std::to_string(e + 1) +
+                           " does not list every region");
   }
   return history;
 }
@@ -346,89 +350,73 @@ double Mean(const std::vector<double>& values) {
   return static_cast<double>(sum / static_cast<long double>(values.size()));
 }
 
-/// The csv reader's errors as the run folder's.
-template <typename Read>
-auto AsRunFolderError(Read read) {
-  try {
-    return read();
-  } catch (const RunFolderError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw RunFolderError(e.what());
-  }
-}
-
 }  // namespace
 
 FleetEnergy ReadFleetEnergy(const fs::path& telemetry_csv) {
-  return AsRunFolderError([&] {
-    Csv csv(telemetry_csv);
-    const size_t c_t = csv.Column("t_s"), c_uav = csv.Column("uav"),
-                 c_energy = csv.Column("energy_j"), c_soc = csv.Column("soc");
-    ByTime energy(telemetry_csv, "UAV");
-    std::vector<std::pair<double, double>>
-        fullest;  // per UAV, (soc, energy_j) where soc was highest
-    std::vector<std::string> row;
-    while (csv.Next(&row)) {
-      const int n = csv.line_no;
-      const long uav = ToInt(row[c_uav], csv.file, n, "uav");
-      if (uav < 0 || uav > 1000000) Fail(csv.file, n, "uav out of range");
-      const double e = ToDouble(row[c_energy], csv.file, n, "energy_j");
-      const double soc = ToDouble(row[c_soc], csv.file, n, "soc");
-      energy.Add(ToDouble(row[c_t], csv.file, n, "t_s"), uav, e, n);
-      if (static_cast<size_t>(uav) >= fullest.size()) fullest.resize(static_cast<size_t>(uav) + 1);
-      fullest[static_cast<size_t>(uav)] = std::max(fullest[static_cast<size_t>(uav)], {soc, e});
+  Csv csv(telemetry_csv);
+  const size_t c_t = csv.Column("t_s"), c_uav = csv.Column("uav"),
+               c_energy = csv.Column("energy_j"), c_soc = csv.Column("soc");
+  ByTime energy(telemetry_csv, "UAV");
+  std::vector<std::pair<double, double>>
+      fullest;  // per UAV, (soc, energy_j) where soc was highest
+  std::vector<std::string> row;
+  while (csv.Next(&row)) {
+    const int n = csv.line_no;
+    const long uav = ToInt(row[c_uav], csv.file, n, "uav");
+    if (uav < 0 || uav > 1000000) Fail(csv.file, n, "uav out of range");
+    const double e = ToDouble(row[c_energy], csv.file, n, "energy_j");
+    const double soc = ToDouble(row[c_soc], csv.file, n, "soc");
+    energy.Add(ToDouble(row[c_t], csv.file, n, "t_s"), uav, e, n);
+    if (static_cast<size_t>(uav) >= fullest.size()) fullest.resize(static_cast<size_t>(uav) + 1);
+    fullest[static_cast<size_t>(uav)] = std::max(fullest[static_cast<size_t>(uav)], {soc, e});
+  }
+  if (energy.members() == 0) Fail(csv.file, csv.line_no, "no data rows");
+  FleetEnergy out;
+  out.uavs = static_cast<int>(energy.members());
+  for (const auto& [t, values] : energy.Complete(energy.members())) {
+    out.t_s.push_back(t);
+    out.mean_j.push_back(Mean(values));
+    out.min_j.push_back(*std::min_element(values.begin(), values.end()));
+    out.max_j.push_back(*std::max_element(values.begin(), values.end()));
+  }
+  std::vector<double> capacities;
+  for (const auto& [soc, e] : fullest) {
+    if (soc > 0.05) capacities.push_back(e / soc);
+  }
+  if (!capacities.empty()) {
+    const auto [lo, hi] = std::minmax_element(capacities.begin(), capacities.end());
+    if (*hi <= 1.001 * *lo) {
+      out.capacity_j = 10.0 * std::nearbyint(Mean(capacities) / 10.0);
     }
-    if (energy.members() == 0) Fail(csv.file, csv.line_no, "no data rows");
-    FleetEnergy out;
-    out.uavs = static_cast<int>(energy.members());
-    for (const auto& [t, values] : energy.Complete(energy.members())) {
-      out.t_s.push_back(t);
-      out.mean_j.push_back(Mean(values));
-      out.min_j.push_back(*std::min_element(values.begin(), values.end()));
-      out.max_j.push_back(*std::max_element(values.begin(), values.end()));
-    }
-    std::vector<double> capacities;
-    for (const auto& [soc, e] : fullest) {
-      if (soc > 0.05) capacities.push_back(e / soc);
-    }
-    if (!capacities.empty()) {
-      const auto [lo, hi] = std::minmax_element(capacities.begin(), capacities.end());
-      if (*hi <= 1.001 * *lo) {
-        out.capacity_j = 10.0 * std::nearbyint(Mean(capacities) / 10.0);
-      }
-    }
-    return out;
-  });
+  }
+  return out;
 }
 
 TowerFrames ReadTowerFrames(const fs::path& towers_csv, int towers) {
-  return AsRunFolderError([&] {
-    Csv csv(towers_csv);
-    const size_t c_t = csv.Column("t_s"), c_tower = csv.Column("tower"),
-                 c_frames = csv.Column("frames");
-    ByTime frames(towers_csv, "tower");
-    std::vector<std::string> row;
-    while (csv.Next(&row)) {
-      const int n = csv.line_no;
-      const long tower = ToInt(row[c_tower], csv.file, n, "tower");
-      if (tower < 0 || tower >= towers) {
-        Fail(csv.file, n,
-             "tower " + std::to_string(tower) + ", but the run has " + std::to_string(towers) +
-                 " towers");
-      }
-      frames.Add(ToDouble(row[c_t], csv.file, n, "t_s"), tower,
-                 ToDouble(row[c_frames], csv.file, n, "frames"), n);
+  Csv csv(towers_csv);
+  const size_t c_t = csv.Column("t_s"), c_tower = csv.Column("tower"),
+               c_frames = csv.Column("frames");
+  ByTime frames(towers_csv, "tower");
+  std::vector<std::string> row;
+  while (csv.Next(&row)) {
+    const int n = csv.line_no;
+    const long tower = ToInt(row[c_tower], csv.file, n, "tower");
+    if (tower < 0 || tower >= towers) {
+      Fail(csv.file, n,
+           "tower " + std::to_string(tower) + ", but the run has " + std::to_string(towers) +
+               " towers");
     }
-    if (frames.members() == 0) Fail(csv.file, csv.line_no, "no data rows");
-    TowerFrames out;
-    out.frames.resize(static_cast<size_t>(towers));
-    for (const auto& [t, values] : frames.Complete(static_cast<size_t>(towers))) {
-      out.t_s.push_back(t);
-      for (size_t i = 0; i < values.size(); ++i) out.frames[i].push_back(values[i]);
-    }
-    return out;
-  });
+    frames.Add(ToDouble(row[c_t], csv.file, n, "t_s"), tower,
+               ToDouble(row[c_frames], csv.file, n, "frames"), n);
+  }
+  if (frames.members() == 0) Fail(csv.file, csv.line_no, "no data rows");
+  TowerFrames out;
+  out.frames.resize(static_cast<size_t>(towers));
+  for (const auto& [t, values] : frames.Complete(static_cast<size_t>(towers))) {
+    out.t_s.push_back(t);
+    for (size_t i = 0; i < values.size(); ++i) out.frames[i].push_back(values[i]);
+  }
+  return out;
 }
 
 }  // namespace uavsim::records

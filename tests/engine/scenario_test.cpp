@@ -224,6 +224,14 @@ TEST(ScenarioErrors, UnstableGainsNameTheInnermostUnstableLoopAndItsBound) {
   EXPECT_NO_THROW(LoadPaperScenario({{"controller.rate_gain", "150"}, {"simulation.control_hz", "240"}}));
 }
 
+TEST(ScenarioErrors, ASetValueWithAControlCharacterIsBadInput) {
+  // Found by the scenario fuzzer (fuzz/regressions/scenario/): the bare-string reading of a
+  // value that is not TOML threw the TOML parser's own error past the loader.
+  ExpectMentions(SetError(std::string("controller.rate_gain=\x01x")),
+                 {"--set controller.rate_gain=", "neither TOML nor a plain string"});
+  ExpectMentions(SetError("power.preset=\xff"), {"neither TOML nor a plain string"});
+}
+
 TEST(ScenarioErrors, CcCvNeedsABatteryWithAVoltage) {
   ExpectMentions(SetError("charging.profile=cccv"), {"'charging.profile' = 'cccv'", "battery.model = 'ecm'"});
   const Scenario s = LoadPaperScenario({{"charging.profile", "cccv"}, {"battery.model", "ecm"}});

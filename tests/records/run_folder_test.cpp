@@ -110,6 +110,20 @@ std::string RunFolderErrorOf(Read read) {
   return "";
 }
 
+TEST(RunFolder, AHeaderThatNamesAColumnTwiceIsRefused) {
+  // Found by fuzzing (fuzz/regressions/run_records/): a name given twice left fewer columns than
+  // fields, and a row of the columns' count was read past its end.
+  const uavsim::testing::ScratchDir scratch("run_folder_twice");
+  const fs::path telemetry = scratch / "telemetry.csv";
+  std::ofstream(telemetry) << "t_s,uav,x_m,y_m,z_m,mode,t_s\n0.000,0,1.0,2.0,3.0,survey\n";
+  try {
+    ReadFleetTrack(telemetry);
+    FAIL() << "a header naming t_s twice was read";
+  } catch (const RunFolderError& e) {
+    EXPECT_NE(std::string(e.what()).find("telemetry.csv:1: column 't_s' given twice"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RunFolder, TheFleetsEnergyIsTheMeanLowestAndHighestAtEachTime) {
   const uavsim::testing::ScratchDir scratch("fleet_energy");
   const fs::path telemetry = scratch.path() / kTelemetryCsv;

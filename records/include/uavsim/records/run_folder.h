@@ -202,12 +202,12 @@ void WriteRow(std::FILE* out, const EventRow& row);
 void WriteRow(std::FILE* out, const PredictionRow& row);
 void WriteRow(std::FILE* out, const Capture& content, double delivered_t_s);
 
-/// Reads a run folder's contents.csv (columns by header name). Throws std::runtime_error naming
+/// Reads a run folder's contents.csv (columns by header name). Throws RunFolderError naming
 /// `file:line` on a malformed row or a missing column.
 std::vector<Capture> ReadCaptures(const std::filesystem::path& contents_csv);
 
 /// Reads a run folder's telemetry.csv (columns by header name: t_s, uav, x_m, y_m, z_m, mode).
-/// Throws std::runtime_error naming `file:line` on a malformed row, a missing column, a negative
+/// Throws RunFolderError naming `file:line` on a malformed row, a missing column, a negative
 /// UAV id or a UAV's rows out of time order.
 FleetTrack ReadFleetTrack(const std::filesystem::path& telemetry_csv);
 
@@ -222,7 +222,7 @@ FleetEnergy ReadFleetEnergy(const std::filesystem::path& telemetry_csv);
 TowerFrames ReadTowerFrames(const std::filesystem::path& towers_csv, int towers);
 
 /// Reads a run folder's events.csv (epoch 1-based, one row per region) into per-epoch states.
-/// Throws std::runtime_error naming `file:line` on a malformed row.
+/// Throws RunFolderError naming `file:line` on a malformed row.
 std::vector<std::vector<world::RegionState>> ReadRegionHistory(
     const std::filesystem::path& events_csv);
 
