@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(UAVSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+include(cmake/UavsimSanitize.cmake)
 
 find_package(PkgConfig REQUIRED)
 # Debian ships Bullet in both precisions; the double build defines BT_USE_DOUBLE_PRECISION in its
@@ -60,3 +61,4 @@ if(UAVSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)  # after enable_testing: its replays are tests

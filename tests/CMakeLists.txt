@@ -34,8 +34,11 @@ uavsim_add_test(engine_test
           engine/cli_test.cpp
           engine/generated_scenario_test.cpp
           engine/separation_test.cpp
+          engine/mutated_inputs_test.cpp
   LIBS uavsim::core nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 add_dependencies(engine_test uavsim)  # cli_test.cpp runs the program (UAVSIM_BIN)
+# mutated_inputs_test.cpp mutates the fuzz targets' seed corpus.
+target_compile_definitions(engine_test PRIVATE UAVSIM_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/fuzz/corpus")
 
 uavsim_add_test(sweep_test
   SOURCES sweep/sweep_test.cpp
