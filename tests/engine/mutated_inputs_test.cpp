@@ -133,7 +133,24 @@ struct Outcomes {
   int refused = 0;
 };
 
-void ExpectBothOutcomes(const Outcomes& o) {
+/// kCases mutations of `originals`, in turn, each given to `load`, which must return or throw
+/// `Refusal`: anything else is what the program's exit status 1 stands for.
+template <typename Refusal, typename Load>
+void ExpectLoadedOrRefused(const std::vector<std::string>& originals, std::uint64_t seed,
+                           const Load& load) {
+  std::mt19937_64 rng(seed);
+  Outcomes o;
+  for (int c = 0; c < kCases; ++c) {
+    const std::string text = Mutate(originals[c % originals.size()], rng);
+    try {
+      load(text);
+      ++o.loaded;
+    } catch (const Refusal&) {
+      ++o.refused;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "case " << c << ": " << e.what() << "\n" << text;
+    }
+  }
   // Most mutations break the input; some leave it valid. Both happened, so the cases reached
   // past the parser.
   EXPECT_GT(o.refused, kCases / 4);
@@ -142,45 +159,21 @@ void ExpectBothOutcomes(const Outcomes& o) {
 }
 
 TEST(MutatedInputs, ScenarioFilesLoadOrAreRefusedAsBadInput) {
-  const std::vector<std::string> originals = {Corpus("scenario/paper.toml"),
-                                              Corpus("scenario/realistic.toml")};
-  std::mt19937_64 rng(1);
-  Outcomes o;
-  for (int c = 0; c < kCases; ++c) {
-    const std::string text = Mutate(originals[c % originals.size()], rng);
-    try {
-      LoadScenarioText(text, "mutated.toml");
-      ++o.loaded;
-    } catch (const ScenarioError&) {
-      ++o.refused;
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "case " << c << ": " << e.what() << "\n" << text;
-    }
-  }
-  ExpectBothOutcomes(o);
+  ExpectLoadedOrRefused<ScenarioError>(
+      {Corpus("scenario/paper.toml"), Corpus("scenario/realistic.toml")}, 1,
+      [](const std::string& text) { LoadScenarioText(text, "mutated.toml"); });
 }
 
 TEST(MutatedInputs, SchedulerStatesAreDecidedOrRefusedAsBadInput) {
-  const std::vector<std::string> originals = {Corpus("state_json/epoch_2.json"),
-                                              Corpus("state_json/fleet-ids.json")};
-  std::mt19937_64 rng(2);
-  Outcomes o;
-  for (int c = 0; c < kCases; ++c) {
-    const std::string text = Mutate(originals[c % originals.size()], rng);
-    try {
-      // As `uavsim schedule` does: load, then decide with the paper's policy.
-      const scheduler::State state = scheduler::StateFromJson(text);
-      scheduler::MakePolicy("proposed", scheduler::kPolicyDefaultEpsilon,
-                            scheduler::RewardKind::kPaper, 1)
-          ->Decide(state);
-      ++o.loaded;
-    } catch (const scheduler::StateError&) {
-      ++o.refused;
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "case " << c << ": " << e.what() << "\n" << text;
-    }
-  }
-  ExpectBothOutcomes(o);
+  // As `uavsim schedule` does: load, then decide with the paper's policy.
+  ExpectLoadedOrRefused<scheduler::StateError>(
+      {Corpus("state_json/epoch_2.json"), Corpus("state_json/fleet-ids.json")}, 2,
+      [](const std::string& text) {
+        const scheduler::State state = scheduler::StateFromJson(text);
+        scheduler::MakePolicy("proposed", scheduler::kPolicyDefaultEpsilon,
+                              scheduler::RewardKind::kPaper, 1)
+            ->Decide(state);
+      });
 }
 
 TEST(MutatedInputs, TheProgramAnswersASampleWithStatusZeroOrTwo) {

@@ -75,38 +75,26 @@ std::vector<int> StatesUpTo(const ControllerSpec& s, Loop loop) {
   return states;
 }
 
+/// Each loop's gain, by the Loop it closes, with its `[controller]` key.
+struct Gain {
+  double ControllerSpec::*value;
+  std::string_view name;
+};
+constexpr Gain kGains[kLoopCount] = {
+    {&ControllerSpec::rate_gain, "rate_gain"},
+    {&ControllerSpec::attitude_gain, "attitude_gain"},
+    {&ControllerSpec::velocity_gain, "velocity_gain"},
+    {&ControllerSpec::velocity_integral_gain, "velocity_integral_gain"},
+    {&ControllerSpec::position_gain, "position_gain"}};
+
 double& GainOf(ControllerSpec& s, Loop loop) {
-  switch (loop) {
-    case Loop::kRate:
-      return s.rate_gain;
-    case Loop::kAttitude:
-      return s.attitude_gain;
-    case Loop::kVelocity:
-      return s.velocity_gain;
-    case Loop::kVelocityIntegral:
-      return s.velocity_integral_gain;
-    case Loop::kPosition:
-      break;
-  }
-  return s.position_gain;
+  return s.*kGains[static_cast<int>(loop)].value;
 }
 
 }  // namespace
 
 std::string_view GainName(Loop loop) {
-  switch (loop) {
-    case Loop::kRate:
-      return "rate_gain";
-    case Loop::kAttitude:
-      return "attitude_gain";
-    case Loop::kVelocity:
-      return "velocity_gain";
-    case Loop::kVelocityIntegral:
-      return "velocity_integral_gain";
-    case Loop::kPosition:
-      break;
-  }
-  return "position_gain";
+  return kGains[static_cast<int>(loop)].name;
 }
 
 double SpectralRadius(const ControllerSpec& spec, Loop loop, const LoopTiming& timing) {
