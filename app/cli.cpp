@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <limits>
 
+#include "uavsim/records/run_folder.h"
+#include "uavsim/records/writing.h"
+
 namespace uavsim::app {
 
 std::string CommaList(const std::vector<std::string>& names) {
@@ -78,6 +81,88 @@ std::optional<std::int64_t> ParseSeed(const std::string& text) {
                      std::to_string(std::numeric_limits<std::int64_t>::max()) + "]");
   }
   return seed;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A folder claimed by this process and not yet finished.
+struct Claim {
+  fs::path dir;
+  bool made = false;  ///< the claim created it
+};
+
+std::vector<Claim>& Claims() {
+  static std::vector<Claim> claims;
+  return claims;
+}
+
+/// The file a folder of `command`'s holds: run folders their scenario.toml, compare and sweep
+/// folders their sweep.toml. None for render and train, which write beside what is there.
+const char* SignatureOf(const std::string& command) {
+  if (command == "run") return records::kScenarioToml;
+  if (command == "compare" || command == "sweep") return "sweep.toml";
+  return nullptr;
+}
+
+void EmptyFolder(const fs::path& dir) {
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
+}
+
+}  // namespace
+
+void ClaimOutput(const fs::path& dir, const std::string& command, const std::string& named, bool force,
+                 Restart restart, bool quiet) {
+  std::error_code error;
+  if (fs::exists(dir, error) && !fs::is_directory(dir, error)) {
+    throw UsageError(named + ": a file is in the way; give the path of a folder (new, or one uavsim wrote)");
+  }
+  const bool made = !fs::exists(dir, error);
+  const std::optional<std::string> by = records::IncompleteBy(dir);
+  const char* signature = SignatureOf(command);
+  if (by && !force) {
+    if (restart == Restart::kRefuse) throw UsageError(records::IncompleteMessage(dir, *by));
+    if (!quiet) {
+      std::fprintf(stderr, "note: %s is incomplete (`uavsim %s` stopped there before it finished): going on where it "
+                   "stopped, the finished runs kept; --force starts afresh\n", dir.c_str(), by->c_str());
+    }
+  } else if (by && signature == nullptr && (*by == "run" || *by == "unknown")) {
+    throw UsageError(records::IncompleteMessage(dir, *by));  // a run's records half written: no --force reads them
+  } else if (!made && signature != nullptr && !by && !fs::is_empty(dir, error) && !fs::exists(dir / signature, error)) {
+    throw UsageError(named + " holds files that are not a " + (command == "run" ? "run" : command) +
+                     " folder's (no " + signature + "): give a new or empty folder, or one `uavsim " + command +
+                     "` wrote");
+  }
+  if (force && signature != nullptr && !made) EmptyFolder(dir);
+  try {
+    records::MarkIncomplete(dir, command);
+  } catch (const records::WriteError& e) {
+    throw UsageError(named + ": " + e.what());
+  }
+  Claims().push_back({dir, made});
+}
+
+void FinishOutput(const fs::path& dir) {
+  records::ClearIncomplete(dir);
+  std::erase_if(Claims(), [&](const Claim& c) { return c.dir == dir; });
+}
+
+void ReleaseClaims() {
+  for (const Claim& claim : Claims()) {
+    std::error_code ignored;
+    fs::remove(claim.dir / records::kIncompleteMarker, ignored);
+    if (claim.made) fs::remove(claim.dir, ignored);  // only if left empty
+  }
+  Claims().clear();
+}
+
+std::vector<std::string> UnfinishedClaims() {
+  std::vector<std::string> lines;
+  for (const Claim& claim : Claims()) {
+    if (const std::optional<std::string> by = records::IncompleteBy(claim.dir)) lines.push_back(records::IncompleteMessage(claim.dir, *by));
+  }
+  return lines;
 }
 
 void SweepProgressLine::Update(const sweep::SweepProgress& p) {

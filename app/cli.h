@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -48,6 +49,32 @@ CLI::Validator Positive(const std::string& what);
 
 /// The --seed value: empty for "the scenario's", else an integer in [0, 2^63 - 1].
 std::optional<std::int64_t> ParseSeed(const std::string& text);
+
+/// What a command does when its output folder holds an INCOMPLETE marker (docs/faults.md).
+enum class Restart {
+  kRefuse,  ///< refuse, unless --force (run, render, train)
+  kResume,  ///< go on where it stopped, unless --force starts afresh (compare, sweep)
+};
+
+/// Claims the folder `uavsim <command>` writes into, before any work: a file in the way, a folder
+/// of something else, or one an earlier command left incomplete is refused with a message saying
+/// what --force does (UsageError); with --force, run, compare and sweep start from an emptied
+/// folder. The folder is then created if missing and marked incomplete, which proves it writable
+/// (a read-only file system is refused here, before simulating). `named` is how the command line
+/// names it, e.g. "--out runs/x".
+void ClaimOutput(const std::filesystem::path& dir, const std::string& command, const std::string& named,
+                 bool force, Restart restart, bool quiet);
+
+/// The claimed folder's command has finished: its marker goes.
+void FinishOutput(const std::filesystem::path& dir);
+
+/// For main, when a command ended with bad input (nothing is written then): the folders it claimed
+/// are given back, their markers removed and those it made removed again.
+void ReleaseClaims();
+
+/// For main, when a command failed otherwise: a line for each folder it leaves incomplete, saying
+/// how to redo the work.
+std::vector<std::string> UnfinishedClaims();
 
 /// A one-line progress display, redrawn at most four times a second, on a terminal only.
 class ProgressLine {

@@ -32,6 +32,7 @@ struct CompareArgs {
   int threads = 1;
   int test_frames = 300;
   bool quiet = false;
+  bool force = false;
 };
 
 /// Seeds by default: ten without training, three with it (each trained run costs minutes here).
@@ -63,7 +64,9 @@ void Compare(const CompareArgs& a) {
   request.out_dir = a.out.empty() ? std::filesystem::path("runs") / ("compare-" + first.name)
                                   : std::filesystem::path(a.out);
 
-  const bool speaks = !a.quiet && sweep::LauncherRank() == 0;  // under MPI, rank 0 alone
+  const bool primary = sweep::LauncherRank() == 0;  // under MPI, rank 0 alone claims and speaks
+  const bool speaks = !a.quiet && primary;
+  if (primary) ClaimOutput(request.out_dir, "compare", "--out " + request.out_dir.string(), a.force, Restart::kResume, a.quiet);
   if (speaks) {
     std::fprintf(stderr, "compare: %zu policies x %d seeds%s into %s\n", request.policies.size(),
                  request.seeds, request.train ? ", each rendered and trained" : "",
@@ -79,6 +82,7 @@ void Compare(const CompareArgs& a) {
     if (speaks) std::fprintf(stderr, "%s\n", stage.c_str());
   };
   const pipeline::CompareResult result = pipeline::RunComparison(request, progress);
+  if (primary) FinishOutput(request.out_dir);
   if (speaks && result.primary) {
     std::printf("compared %zu policies over %d seed(s) (%d runs) in %.0f s; report: %s\n",
                 request.policies.size(), request.seeds, result.runs, result.wall_s,
@@ -141,6 +145,9 @@ void AddCompareCommand(CLI::App& app) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   compare_cmd->add_flag("--quiet", compare.quiet, "Print nothing but errors");
+  compare_cmd->add_flag("--force", compare.force,
+                        "Empty the output folder first: start afresh instead of going on where an "
+                        "interrupted comparison stopped (docs/faults.md)");
   compare_cmd->callback([args] { Compare(*args); });
 }
 

@@ -11,6 +11,7 @@
 #include "uavsim/engine/scenario.h"
 #include "uavsim/records/run_folder.h"
 #include "uavsim/scheduler/policy.h"
+#include "uavsim/sweep/sweep.h"
 
 namespace {
 
@@ -24,8 +25,10 @@ constexpr AddCommand kCommands[] = {
     uavsim::app::AddExportCommand, uavsim::app::AddSweepCommand,
 };
 
-/// Input the user can fix: its message, and exit status 2.
+/// Input the user can fix: its message, and exit status 2. Bad input is found before anything is
+/// written, so the output folders claimed are given back.
 int BadInput(const std::exception& e) {
+  uavsim::app::ReleaseClaims();
   std::cerr << "uavsim: " << e.what() << "\n";
   return uavsim::app::kBadInput;
 }
@@ -34,6 +37,7 @@ int BadInput(const std::exception& e) {
 
 int main(int argc, char** argv) {
   using uavsim::app::kBadInput;
+  uavsim::sweep::FollowParentSweep();
   CLI::App app{
       "uavsim: physics-backed simulator of infrastructure-assisted multi-UAV surveillance "
       "networks"};
@@ -67,6 +71,7 @@ int main(int argc, char** argv) {
     return BadInput(e);
   } catch (const std::exception& e) {
     std::cerr << "uavsim: error: " << e.what() << "\n";
+    for (const std::string& line : uavsim::app::UnfinishedClaims()) std::cerr << "uavsim: " << line << "\n";
     return 1;
   }
   return 0;

@@ -36,6 +36,7 @@ struct RunArgs {
   bool quiet = false;
   bool no_render = false;
   bool no_report = false;
+  bool force = false;
   int test_frames = 300;
   std::string dataset_format = "imagefolder";
 };
@@ -94,6 +95,7 @@ void Run(const RunArgs& a) {
                                          "-seed" + std::to_string(scenario.seed))
                                   : std::filesystem::path(a.out);
   const double duration = a.duration_s > 0.0 ? a.duration_s : scenario.plan.duration_s();
+  ClaimOutput(options.out_dir, "run", "--out " + options.out_dir.string(), a.force, Restart::kRefuse, a.quiet);
   engine::RunResult result;
   {
     ProgressLine progress(!a.quiet, duration);
@@ -109,6 +111,7 @@ void Run(const RunArgs& a) {
   }
   if (!a.no_render) RenderDataset(options.out_dir, dataset, a.quiet);
   if (!a.no_report) pipeline::WriteRunReport(options.out_dir);
+  FinishOutput(options.out_dir);
   if (a.quiet) return;
   // Where to look, last, so that it is what a terminal shows when the run ends.
   const auto show = [&](const char* what, const std::filesystem::path& path) {
@@ -127,6 +130,7 @@ struct RenderArgs {
   std::string dir;
   pipeline::DatasetOptions options;
   bool quiet = false;
+  bool force = false;
   std::string formats = "imagefolder";
 };
 
@@ -171,6 +175,9 @@ void AddRunCommand(CLI::App& app) {
   run_cmd->add_option("--set", run.sets,
                       "Override a scenario key, e.g. --set fleet.altitude_m=120 (repeatable)");
   run_cmd->add_flag("--quiet", run.quiet, "Print nothing but errors");
+  run_cmd->add_flag("--force", run.force,
+                    "Empty the run folder first, also one an interrupted run left incomplete "
+                    "(docs/faults.md)");
   run_cmd->add_flag("--no-report", run.no_report,
                     "Skip report.html (the run's energy, data and box plots)");
   run_cmd->add_flag("--no-render", run.no_render,
@@ -212,6 +219,8 @@ void AddRenderCommand(CLI::App& app) {
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
   render_cmd->add_flag("--quiet", a.quiet, "Print nothing but errors");
+  render_cmd->add_flag("--force", a.force,
+                       "Render into a folder an interrupted render left incomplete (docs/faults.md)");
   render_cmd
       ->add_option(
           "--dataset-format", a.formats,
@@ -220,7 +229,11 @@ void AddRenderCommand(CLI::App& app) {
       ->capture_default_str();
   render_cmd->callback([args] {
     args->options.formats = DatasetFormats(args->formats);
+    const std::filesystem::path out = args->options.out_dir.empty() ? std::filesystem::path(args->dir) : args->options.out_dir;
+    ClaimOutput(out, "render", args->options.out_dir.empty() ? "run folder " + args->dir : "--out " + out.string(),
+                args->force, Restart::kRefuse, args->quiet);
     RenderDataset(args->dir, args->options, args->quiet);
+    FinishOutput(out);
   });
 }
 

@@ -19,6 +19,7 @@ struct SweepArgs {
   int jobs = 0;
   bool quiet = false;
   bool no_report = false;
+  bool force = false;
 };
 
 void Sweep(const SweepArgs& a) {
@@ -33,7 +34,9 @@ void Sweep(const SweepArgs& a) {
                                   : std::filesystem::path(a.out);
   options.jobs = a.jobs;
   const std::size_t points = sweep::Points(spec).size();
-  const bool speaks = !a.quiet && sweep::LauncherRank() == 0;  // under MPI, rank 0 alone
+  const bool primary = sweep::LauncherRank() == 0;  // under MPI, rank 0 alone claims and speaks
+  const bool speaks = !a.quiet && primary;
+  if (primary) ClaimOutput(options.out_dir, "sweep", "--out " + options.out_dir.string(), a.force, Restart::kResume, a.quiet);
   if (speaks) {
     std::fprintf(stderr,
                  "sweep %s: %zu runs (%zu policies x %zu seeds x %zu grid points) into %s\n",
@@ -50,6 +53,7 @@ void Sweep(const SweepArgs& a) {
     failed += r.status == sweep::PointResult::Status::kFailed;
   const bool reported = !a.no_report && failed < static_cast<int>(result.points.size());
   if (reported) pipeline::WriteSweepReport(options.out_dir);
+  FinishOutput(options.out_dir);
   if (!a.quiet) {
     std::printf("sweep %s: %zu runs, %d failed, %.1f s; %s%s\n", spec.name.c_str(),
                 result.points.size(), failed, result.wall_s,
@@ -79,6 +83,9 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_option("--jobs", args->jobs, "Runs at once (default: the machine's cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_flag("--quiet", args->quiet, "Print nothing but errors");
+  cmd->add_flag("--force", args->force,
+                "Empty the sweep folder first: start afresh instead of skipping the runs it "
+                "finished (docs/faults.md)");
   cmd->add_flag(
       "--no-report", args->no_report,
       "Skip report.html and statistics.csv (each figure's mean and 95 % interval over the seeds)");

@@ -11,7 +11,7 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "uavsim/engine/atomic_file.h"
+#include "uavsim/records/writing.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/learning/training_run.h"
 #include "uavsim/pipeline/compare.h"
@@ -27,6 +27,7 @@ struct TrainArgs {
   std::string curve;
   std::vector<std::string> pools;
   bool quiet = false;
+  bool force = false;
 };
 
 /// Comma-separated positive integers, e.g. "50,100,200".
@@ -63,6 +64,7 @@ void Train(TrainArgs a) {
   if (a.options.threads == 0)
     a.options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::filesystem::path run_dir(a.run_dir);
+  ClaimOutput(run_dir, "train", "run folder " + a.run_dir, a.force, Restart::kRefuse, a.quiet);
   TrainingBar bar(!a.quiet);
   try {
     if (!a.curve.empty()) {
@@ -76,9 +78,10 @@ void Train(TrainArgs a) {
                                        bar.Update(std::to_string(total) + " frames", epoch,
                                                   a.options.epochs, done, total, running);
                                      });
-      engine::WriteTextAtomically(run_dir / "learning_curve.json",
+      records::WriteTextAtomically(run_dir / "learning_curve.json",
                                   learning::LearningCurveJson(points, a.options, test_frames));
       pipeline::WriteRunReport(run_dir);
+      FinishOutput(run_dir);
       bar.Clear();
       if (a.quiet) return;
       std::printf("learning curve (%s, %d epochs, test set %d frames), written to %s\n",
@@ -96,8 +99,9 @@ void Train(TrainArgs a) {
           bar.Update("tower " + std::to_string(tower + 1) + "/" + std::to_string(towers), epoch,
                      a.options.epochs, done, total, running);
         });
-    engine::WriteTextAtomically(run_dir / "training.json", learning::TrainingJson(report));
+    records::WriteTextAtomically(run_dir / "training.json", learning::TrainingJson(report));
     pipeline::WriteRunReport(run_dir);  // now with the training
+    FinishOutput(run_dir);
     bar.Clear();
     if (a.quiet) return;
     std::printf("%s", learning::TrainingTable(report).c_str());
@@ -117,7 +121,9 @@ void AddTrainCommand(CLI::App& app) {
   CLI::App* train_cmd = app.add_subcommand("train",
                                            "Train every tower's classifier on the frames it "
                                            "received; write training.json and print the table");
-  train_cmd->add_option("run_dir", train.run_dir, "Run folder with a rendered dataset")->required();
+  train_cmd->add_option("run_dir", train.run_dir, "Run folder with a rendered dataset")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   train_cmd
       ->add_option("--model", train.options.model,
                    "cnn (small, the CPU default), resnet18, resnet50, vgg16")
@@ -165,6 +171,9 @@ void AddTrainCommand(CLI::App& app) {
                    "delivered and undelivered frames)")
       ->check(CLI::ExistingDirectory);
   train_cmd->add_flag("--quiet", train.quiet, "Print nothing but errors");
+  train_cmd->add_flag("--force", train.force,
+                      "Train in a run folder an interrupted training or render left incomplete "
+                      "(docs/faults.md)");
   train_cmd->callback([args] { Train(*args); });
 }
 

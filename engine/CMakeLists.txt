@@ -8,7 +8,6 @@ target_link_libraries(uavsim_scenario_schema PRIVATE uavsim::scheduler uavsim::s
 # The core: scenario loading, Bullet world ownership and stepping, run recording, and where the
 # program's data is. It links neither the renderer nor libtorch (docs/architecture.md).
 add_library(uavsim_core
-  src/atomic_file.cpp
   src/data_dir.cpp
   src/fork_join.cpp
   src/physics_world.cpp

@@ -32,6 +32,7 @@ uavsim_add_test(engine_test
           engine/data_dir_test.cpp
           engine/sensors_scenario_test.cpp
           engine/cli_test.cpp
+          engine/faults_test.cpp
           engine/generated_scenario_test.cpp
           engine/separation_test.cpp
           engine/mutated_inputs_test.cpp
@@ -50,7 +51,7 @@ uavsim_add_test(pipeline_test
   LIBS uavsim::pipeline PkgConfig::LIBAV)  # support/video.h decodes
 
 uavsim_add_test(records_test
-  SOURCES records/run_folder_test.cpp
+  SOURCES records/run_folder_test.cpp records/writing_test.cpp
   LIBS uavsim::records)
 
 uavsim_add_test(world_test

@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "uavsim/engine/atomic_file.h"
+#include "uavsim/records/writing.h"
 #include "uavsim/records/run_folder.h"
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state_json.h"
@@ -51,7 +51,7 @@ void WriteTowerRows(std::FILE* out, const Simulation& sim) {
 
 void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) {
   const Scenario& s = sim.scenario();
-  AtomicFile decisions(dir / records::kDecisionsCsv);
+  records::AtomicFile decisions(dir / records::kDecisionsCsv);
   std::fprintf(decisions.get(), "%s\n", records::kDecisionsHeader);
   for (const DecisionRecord& d : sim.decisions()) {
     // One row per UAV: the tower it was matched to, or -1.
@@ -75,7 +75,7 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   }
   decisions.Commit();
 
-  AtomicFile events(dir / records::kEventsCsv);
+  records::AtomicFile events(dir / records::kEventsCsv);
   std::fprintf(events.get(), "%s\n", records::kEventsHeader);
   for (size_t k = 0; k < sim.region_history().size(); ++k) {
     const auto& states = sim.region_history()[k];
@@ -86,7 +86,7 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   }
   events.Commit();
 
-  AtomicFile contents(dir / records::kContentsCsv);
+  records::AtomicFile contents(dir / records::kContentsCsv);
   std::fprintf(contents.get(), "%s\n", records::kContentsHeader);
   for (const world::Content& c : sim.contents()) {
     records::WriteRow(contents.get(), records::Capture{c.id, c.uav, c.region, c.state, c.t_s, c.frames, c.p_W, c.q_WB, c.tower},
@@ -94,7 +94,7 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   }
   contents.Commit();
 
-  AtomicFile predictions(dir / records::kPredictionsCsv);
+  records::AtomicFile predictions(dir / records::kPredictionsCsv);
   std::fprintf(predictions.get(), "%s\n", records::kPredictionsHeader);
   for (const PredictionError& e : sim.prediction_errors()) {
     records::WriteRow(predictions.get(),
@@ -105,23 +105,30 @@ void WriteRecords(const Simulation& sim, const fs::path& dir, bool dump_states) 
   if (dump_states) {
     fs::create_directories(dir / "states");
     for (const DecisionRecord& d : sim.decisions()) {
-      WriteTextAtomically(dir / "states" / ("epoch_" + std::to_string(d.epoch + 1) + ".json"),
+      records::WriteTextAtomically(dir / "states" / ("epoch_" + std::to_string(d.epoch + 1) + ".json"),
                 scheduler::StateToJson(d.state) + "\n");
     }
   }
 }
 
 /// Everything written to `from` so far, into `to` through an AtomicFile; `from` stays where it was
-/// for what is written next.
+/// for what is written next. `from` is a temporary file: one that could not keep every row (a
+/// full temporary folder) is a WriteError, not a truncated `to`.
 void CopyInto(std::FILE* from, const fs::path& to) {
-  std::fflush(from);
+  errno = 0;
+  if (std::fflush(from) != 0 || std::ferror(from)) {
+    throw records::WriteError("cannot keep the records of " + to.filename().string() +
+                              " in a temporary file: " + std::strerror(errno != 0 ? errno : EIO) +
+                              " (the temporary folder, " + fs::temp_directory_path().string() + ")");
+  }
   const long end = std::ftell(from);
   std::rewind(from);
-  AtomicFile out(to);
+  records::AtomicFile out(to);
   char chunk[1 << 16];
   for (long left = end; left > 0;) {
     const std::size_t n = std::fread(chunk, 1, std::min<long>(left, sizeof chunk), from);
-    if (n == 0 || std::fwrite(chunk, 1, n, out.get()) != n) throw std::runtime_error("cannot write " + to.string());
+    if (n == 0) throw records::WriteError("cannot read back the temporary records of " + to.string());
+    std::fwrite(chunk, 1, n, out.get());  // a failed write is reported by Commit, with its reason
     left -= static_cast<long>(n);
   }
   std::fseek(from, end, SEEK_SET);
@@ -300,7 +307,7 @@ void RunLog::Observe(const Simulation& sim) {
 
 double RunLog::Write(const Simulation& sim, const fs::path& out_dir, bool dump_states,
                      std::chrono::steady_clock::time_point started, const std::vector<RunRecorder*>& recorders) const {
-  fs::create_directories(out_dir);
+  records::MarkIncomplete(out_dir, "run");
   CopyInto(telemetry_, out_dir / records::kTelemetryCsv);
   CopyInto(towers_, out_dir / records::kTowersCsv);
   WriteRecords(sim, out_dir, dump_states);
@@ -309,15 +316,15 @@ double RunLog::Write(const Simulation& sim, const fs::path& out_dir, bool dump_s
     for (auto& entry : recorder->Finish(sim, out_dir)) recorded.push_back(std::move(entry));
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  WriteTextAtomically(out_dir / "scenario.toml", sim.scenario().resolved_toml);
+  records::WriteTextAtomically(out_dir / "scenario.toml", sim.scenario().resolved_toml);
   nlohmann::ordered_json summary = SummaryOf(sim, wall_s);
   for (const auto& [name, value] : recorded) summary[name] = value;
-  WriteTextAtomically(out_dir / records::kSummaryJson, summary.dump(2) + "\n");
+  records::WriteTextAtomically(out_dir / records::kSummaryJson, summary.dump(2) + "\n");
+  records::ClearIncomplete(out_dir);
   return wall_s;
 }
 
 RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const ProgressFn& progress) {
-  fs::create_directories(options.out_dir);
   const auto wall_start = std::chrono::steady_clock::now();
 
   Simulation sim(scenario);

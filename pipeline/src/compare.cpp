@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "uavsim/engine/atomic_file.h"
+#include "uavsim/records/writing.h"
 #include "uavsim/engine/data_dir.h"
 #include "uavsim/engine/python_policy.h"
 
@@ -142,7 +142,7 @@ CompareResult RunComparison(const CompareRequest& request, const CompareProgress
   manifest["runs"] = runs;
   result.runs = static_cast<int>(points.size());
   manifest["wall_s"] = swept.wall_s;
-  engine::WriteTextAtomically(request.out_dir / "compare.json", manifest.dump(2) + "\n");
+  records::WriteTextAtomically(request.out_dir / "compare.json", manifest.dump(2) + "\n");
   if (progress.stage) progress.stage("writing the report");
   RunReportScript({"--compare", request.out_dir.string()});
   result.report = request.out_dir / "report.html";

@@ -1,6 +1,7 @@
 #include "uavsim/pipeline/dataset_run.h"
 
 #include "uavsim/engine/data_dir.h"
+#include "uavsim/records/writing.h"
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/render_backend.h"
 #include "uavsim/render/scene_builder.h"
@@ -19,6 +20,7 @@ render::DatasetRequest DatasetRequestOf(const engine::Scenario& scenario) {
 }
 
 render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, const DatasetOptions& options) {
+  records::RefuseIncompleteRun(run_dir);
   for (const char* file : {records::kScenarioToml, records::kContentsCsv, records::kEventsCsv, records::kTelemetryCsv}) {
     if (!std::filesystem::is_regular_file(run_dir / file)) {
       throw records::RunFolderError((run_dir / file).string() + ": missing; a run folder written by `uavsim run` holds it");
@@ -42,7 +44,10 @@ render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, co
   render::AssetLibrary assets(engine::AssetsDir());
   render::OsMesaBackend backend(assets);
   const render::SceneBuilder builder(assets);
-  return render::WriteDataset(request, backend, builder);
+  records::MarkIncomplete(request.out_dir, "render");
+  const render::DatasetSummary summary = render::WriteDataset(request, backend, builder);
+  records::ClearIncomplete(request.out_dir);
+  return summary;
 }
 
 }  // namespace uavsim::pipeline

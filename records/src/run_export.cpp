@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "uavsim/records/run_folder.h"
+#include "uavsim/records/writing.h"
 
 namespace uavsim::records {
 
@@ -44,6 +45,7 @@ ordered_json ReadSummary(const fs::path& path) {
 
 std::string ExportRunJson(const fs::path& run_dir) {
   if (!fs::is_directory(run_dir)) throw RunFolderError(run_dir.string() + ": no such folder");
+  RefuseIncompleteRun(run_dir);
   const ordered_json summary = ReadSummary(RecordOf(run_dir, kSummaryJson));
   const FleetEnergy energy = ReadFleetEnergy(RecordOf(run_dir, kTelemetryCsv));
   const TowerFrames towers =

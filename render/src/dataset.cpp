@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <deque>
 #include <exception>
-#include <fstream>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -19,6 +18,7 @@
 
 #include "uavsim/render/detection_labels.h"
 #include "uavsim/render/image.h"
+#include "uavsim/records/writing.h"
 #include "uavsim/render/segmentation.h"
 #include "uavsim/world/random.h"
 
@@ -90,19 +90,16 @@ RegionState LabelOfCounts(const Counts& c, long pixels) {
 /// A frame's image of one channel, as its file holds it.
 using ChannelImage = std::variant<RgbImage, DepthImage, SegmentationImage>;
 
-void WritePngAtomic(const fs::path& file, const ChannelImage& image) {
-  fs::path tmp = file;
-  tmp += ".tmp";
-  if (const auto* rgb = std::get_if<RgbImage>(&image)) WritePng(tmp, *rgb);
-  if (const auto* depth = std::get_if<DepthImage>(&image)) WriteDepthPng(tmp, *depth, kDatasetDepthUnitM);
-  if (const auto* seg = std::get_if<SegmentationImage>(&image)) WriteSegmentationPng(tmp, *seg);
-  fs::rename(tmp, file);
+void WriteChannelPng(const fs::path& file, const ChannelImage& image) {
+  if (const auto* rgb = std::get_if<RgbImage>(&image)) WritePng(file, *rgb);
+  if (const auto* depth = std::get_if<DepthImage>(&image)) WriteDepthPng(file, *depth, kDatasetDepthUnitM);
+  if (const auto* seg = std::get_if<SegmentationImage>(&image)) WriteSegmentationPng(file, *seg);
 }
 
-/// WritePngAtomic on threads of its own, so that the caller renders the next frames while the
+/// WriteChannelPng on threads of its own, so that the caller renders the next frames while the
 /// last ones are compressed: deflate costs about as much CPU as drawing a 224 x 224 frame, and the
 /// cores drawing it sat idle while the caller compressed (docs/rendering.md). Each file gets the
-/// bytes WritePngAtomic gives it on the calling thread; only the order in which files appear
+/// bytes WriteChannelPng gives it on the calling thread; only the order in which files appear
 /// changes. At most kQueued images wait, so memory stays bounded when compressing falls behind.
 /// The first failure is rethrown by the next Write or Finish; the rest of the queue is dropped.
 class PngWriters {
@@ -110,15 +107,7 @@ class PngWriters {
   explicit PngWriters(unsigned threads) {
     for (unsigned k = 0; k < std::max(threads, 1u); ++k) workers_.emplace_back([this] { Run(); });
   }
-  ~PngWriters() {
-    {
-      const std::lock_guard lock(mutex_);
-      queued_.clear();  // only left on an exception's way out, when the files are not needed
-      closing_ = true;
-    }
-    changed_.notify_all();
-    for (std::thread& w : workers_) w.join();
-  }
+  ~PngWriters() { Stop(); }
   PngWriters(const PngWriters&) = delete;
   PngWriters& operator=(const PngWriters&) = delete;
 
@@ -129,6 +118,20 @@ class PngWriters {
     if (failure_) std::rethrow_exception(failure_);
     queued_.push_back({std::move(file), std::move(image)});
     changed_.notify_all();
+  }
+
+  /// Drops what is queued and waits for the files being written: only on an exception's way out,
+  /// when the files are not needed.
+  void Stop() {
+    {
+      const std::lock_guard lock(mutex_);
+      queued_.clear();
+      closing_ = true;
+    }
+    changed_.notify_all();
+    for (std::thread& w : workers_) {
+      if (w.joinable()) w.join();
+    }
   }
 
   /// Waits until every file queued so far is written; rethrows the first failure.
@@ -158,7 +161,7 @@ class PngWriters {
       lock.unlock();
       std::exception_ptr error;
       try {
-        WritePngAtomic(job.file, job.image);
+        WriteChannelPng(job.file, job.image);
       } catch (...) {
         error = std::current_exception();
       }
@@ -260,6 +263,15 @@ class DatasetWriter {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
+  /// A dataset left unfinished (a failed write, a failed render) takes its partial folder with it.
+  ~DatasetWriter() {
+    if (finished_) return;
+    pngs_.Stop();
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+  DatasetWriter(const DatasetWriter&) = delete;
+  DatasetWriter& operator=(const DatasetWriter&) = delete;
 
   void WriteContentFrames();
   void WriteTestFrames();
@@ -300,6 +312,7 @@ class DatasetWriter {
   DatasetSummary summary_;
   Frame frame_;
   PngWriters pngs_;
+  bool finished_ = false;  // dataset.partial became dataset
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
@@ -490,12 +503,7 @@ void DatasetWriter::WriteTestFrames() {
 }
 
 void DatasetWriter::WriteManifest() const {
-  const fs::path tmp = dir_ / (std::string(records::kManifestJsonl) + ".tmp");
-  std::ofstream out(tmp, std::ios::binary);
-  out << manifest_;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  fs::rename(tmp, dir_ / records::kManifestJsonl);
+  records::WriteTextAtomically(dir_ / records::kManifestJsonl, manifest_);
 }
 
 DatasetSummary DatasetWriter::Finish() {
@@ -506,6 +514,7 @@ DatasetSummary DatasetWriter::Finish() {
   if (asked(DatasetFormat::kYolo)) WriteYolo(dir_, labelled_);
   fs::remove_all(final_dir_);
   fs::rename(dir_, final_dir_);
+  finished_ = true;
   summary_.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   return summary_;
 }

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "uavsim/records/writing.h"
 #include "uavsim/render/segmentation.h"
 
 namespace uavsim::render {
@@ -63,13 +63,6 @@ std::string FlatStem(const std::string& file) {
   std::string stem = fs::path(file).replace_extension().string();
   std::replace(stem.begin(), stem.end(), '/', '_');
   return stem;
-}
-
-void WriteText(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
 }  // namespace
@@ -141,7 +134,7 @@ void WriteCoco(const fs::path& dataset_dir, const std::vector<LabelledImage>& im
   coco["images"] = std::move(image_list);
   coco["annotations"] = std::move(annotations);
   coco["categories"] = std::move(categories);
-  WriteText(dataset_dir / "coco.json", coco.dump(1) + "\n");
+  records::WriteTextAtomically(dataset_dir / "coco.json", coco.dump(1) + "\n");
 }
 
 void WriteYolo(const fs::path& dataset_dir, const std::vector<LabelledImage>& images) {
@@ -166,7 +159,7 @@ void WriteYolo(const fs::path& dataset_dir, const std::vector<LabelledImage>& im
                     static_cast<double>(c.h) / image.height);
       lines += line;
     }
-    WriteText(yolo / "labels" / image.split / (stem + ".txt"), lines);
+    records::WriteTextAtomically(yolo / "labels" / image.split / (stem + ".txt"), lines);
   }
   std::string yaml =
       "# uavsim dataset: fire and smoke instances (docs/rendering.md, \"Detection formats\")\n";
@@ -175,7 +168,7 @@ void WriteYolo(const fs::path& dataset_dir, const std::vector<LabelledImage>& im
   yaml += "nc: " + std::to_string(std::size(kDetectionCategories)) + "\nnames: [";
   for (size_t k = 0; k < std::size(kDetectionCategories); ++k)
     yaml += (k ? ", " : "") + std::string(kDetectionCategories[k]);
-  WriteText(yolo / "data.yaml", yaml + "]\n");
+  records::WriteTextAtomically(yolo / "data.yaml", yaml + "]\n");
 }
 
 }  // namespace uavsim::render

@@ -5,10 +5,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
+#include "uavsim/records/writing.h"
 #include "uavsim/render/image.h"
 
 namespace uavsim::render {
@@ -17,10 +18,8 @@ namespace {
 // zlib level 3 with the Sub filter: frames are written by the thousand, and this is about three
 // times faster than libpng's defaults (level 6, adaptive filters) for files some 10% larger.
 constexpr int kZlibLevel = 3;
-
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
+/// A frame's file is tens of kilobytes.
+constexpr std::size_t kPngBufferBytes = std::size_t{64} << 10;
 
 /// libpng's classic error path is longjmp, so the setjmp frame holds no C++ objects with
 /// destructors; it returns libpng's message, empty on success.
@@ -64,12 +63,12 @@ void Write(const std::filesystem::path& file, int width, int height, int bit_dep
                                 std::to_string(height) + " image with " +
                                 std::to_string(size_bytes) + " bytes of pixels");
   }
-  std::unique_ptr<std::FILE, FileCloser> out(std::fopen(file.c_str(), "wb"));
-  if (!out) throw std::runtime_error("cannot write " + file.string());
-  const std::string error = WriteRows(out.get(), width, height, bit_depth, color_type,
-                                      static_cast<const png_byte*>(data), row_bytes);
-  if (!error.empty()) throw std::runtime_error("cannot write " + file.string() + ": " + error);
-  if (std::fflush(out.get()) != 0) throw std::runtime_error("cannot write " + file.string());
+  // A PNG is written whole or not at all: a file that fails keeps no truncated image.
+  records::AtomicFile out(file, kPngBufferBytes);
+  const std::string error = WriteRows(out.get(), width, height, bit_depth, color_type, static_cast<const png_byte*>(data), row_bytes);
+  // libpng says only "Write Error"; the stream knows the system's reason (a full disk).
+  if (!error.empty()) throw records::WriteError("cannot write " + file.string() + ": " + (out.error() != 0 ? std::strerror(out.error()) : error));
+  out.Commit();
 }
 
 }  // namespace

@@ -2,10 +2,13 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
+#include <cstdlib>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -14,9 +17,9 @@
 #include <sstream>
 #include <thread>
 
-#include "uavsim/engine/atomic_file.h"
 #include "uavsim/engine/data_dir.h"
 #include "uavsim/records/run_folder.h"
+#include "uavsim/records/writing.h"
 #include "uavsim/sweep/sweep.h"
 
 extern char** environ;
@@ -94,13 +97,14 @@ fs::path Runner::Log(std::size_t k) const {
 
 void Runner::Begin() {
   fs::create_directories(options_.out_dir / "runs");
-  engine::WriteTextAtomically(options_.out_dir / "sweep.toml", ResolvedSweepToml(spec_));
+  records::WriteTextAtomically(options_.out_dir / "sweep.toml", ResolvedSweepToml(spec_));
 }
 
 bool Runner::Finished(std::size_t k, const std::string& resolved) const {
   const fs::path dir = RunDir(k);
   std::error_code error;
   if (!fs::is_regular_file(dir / records::kSummaryJson, error)) return false;
+  if (records::IncompleteBy(dir)) return false;  // a run, render or training that stopped half way
   if (spec_.train && !fs::is_regular_file(dir / "training.json", error)) return false;
   if (spec_.render &&
       !fs::is_regular_file(dir / records::kDatasetDir / records::kManifestJsonl, error))
@@ -164,8 +168,14 @@ void Runner::Spawn(const Job& job) {
   posix_spawn_file_actions_addopen(
       &actions, 1, log.c_str(), O_WRONLY | O_CREAT | (job.stage == 0 ? O_TRUNC : O_APPEND), 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  // The run dies with this process (FollowParentSweep).
+  std::string parent = std::string(kSweepParentVariable) + "=" + std::to_string(getpid());
+  std::vector<char*> env;
+  for (char** e = environ; *e != nullptr; ++e) env.push_back(*e);
+  env.push_back(parent.data());
+  env.push_back(nullptr);
   pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) {
     Record(job.point, {PointResult::Status::kFailed,
@@ -241,7 +251,7 @@ void Runner::Report(std::size_t handed) const {
 }
 
 SweepResult Runner::Finish() const {
-  engine::WriteTextAtomically(options_.out_dir / "results.csv",
+  records::WriteTextAtomically(options_.out_dir / "results.csv",
                               ResultsCsv(spec_, points_, results_, options_.out_dir));
   std::string timings = "point,status,wall_s\n";
   for (std::size_t k = 0; k < points_.size(); ++k) {
@@ -251,8 +261,17 @@ SweepResult Runner::Finish() const {
         << results_[k].wall_s << "\n";
     timings += row.str();
   }
-  engine::WriteTextAtomically(options_.out_dir / "timings.csv", timings);
+  records::WriteTextAtomically(options_.out_dir / "timings.csv", timings);
   return {points_, results_, std::chrono::duration<double>(Clock::now() - start_).count()};
+}
+
+void FollowParentSweep() {
+  const char* parent = std::getenv(kSweepParentVariable);
+  if (parent == nullptr) return;
+  const pid_t sweep = static_cast<pid_t>(std::atol(parent));
+  unsetenv(kSweepParentVariable);
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != sweep) std::raise(SIGKILL);  // the sweep ended before this could follow it
 }
 
 SweepResult RunSweep(const SweepSpec& spec, const SweepOptions& options,

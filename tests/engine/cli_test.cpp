@@ -1,9 +1,5 @@
 // The `uavsim` program as a user runs it: bad input exits with status 2, says what was wrong and
 // creates nothing; a short run writes exactly the run folder; `uavsim power` prints the model.
-// The program's path comes from UAVSIM_BIN (set by tests/CMakeLists.txt).
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/files.h"
+#include "support/program.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/engine/scenario_schema.h"
@@ -31,19 +28,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kBadInput = 2;  // main.cpp: input the user can fix
-
-struct Result {
-  int status = -1;     // exit status, or -1 when the program did not exit normally
-  std::string output;  // stdout and stderr together
-};
-
-std::string ShellQuote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
+using testing::kBadInput;
+using testing::Mentions;
+using testing::Result;
 using testing::ReadFile;
 
 std::vector<std::string> Lines(const std::string& text) {
@@ -60,62 +47,8 @@ std::vector<std::string> Fields(const std::string& csv_row) {
   return fields;
 }
 
-bool Mentions(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
 // Each test runs the program in a fresh, empty working directory of its own.
-class CliTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const char* bin = std::getenv("UAVSIM_BIN");
-    ASSERT_NE(bin, nullptr) << "UAVSIM_BIN must name the uavsim program";
-    bin_ = bin;
-    ASSERT_TRUE(fs::is_regular_file(bin_)) << bin_;
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    // Parameterized names hold '/': one flat directory name per test.
-    std::string name = std::string(info->test_suite_name()) + "-" + info->name();
-    for (char& c : name) {
-      if (c == '/') c = '_';
-    }
-    dir_ =
-        fs::temp_directory_path() / ("uavsim_cli_test-" + std::to_string(::getpid()) + "-" + name);
-    fs::remove_all(dir_);
-    ASSERT_TRUE(fs::create_directories(dir_)) << dir_;
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    if (!dir_.empty()) fs::remove_all(dir_, ignored);
-  }
-
-  // Runs `uavsim args...` in dir_, capturing stdout and stderr.
-  Result Uavsim(const std::vector<std::string>& args) const {
-    std::string command = "cd " + ShellQuote(dir_.string()) + " && " + ShellQuote(bin_.string());
-    for (const std::string& a : args) command += " " + ShellQuote(a);
-    const fs::path log = dir_ / ".uavsim_output";
-    command += " > " + ShellQuote(log.string()) + " 2>&1";
-    const int raw = std::system(command.c_str());
-    Result r;
-    r.status = raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.output = ReadFile(log);
-    fs::remove(log);
-    return r;
-  }
-
-  void Write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name, std::ios::binary) << text;
-  }
-
-  // Names in dir_, sorted.
-  std::set<std::string> Entries(const fs::path& dir) const {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-    return names;
-  }
-
-  fs::path bin_;
-  fs::path dir_;
-};
+class CliTest : public testing::ProgramTest {};
 
 // ---------------------------------------------------------------------------------------------
 // Bad input: status 2, a message naming the problem, and no run folder.
@@ -254,7 +187,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST_F(CliTest, TrainNamesFoldersThatAreNotRenderedRuns) {
   const Result missing = Uavsim({"train", "nowhere"});
   EXPECT_EQ(missing.status, kBadInput) << missing.output;
-  EXPECT_TRUE(Mentions(missing.output, "nowhere: no such run folder")) << missing.output;
+  EXPECT_TRUE(Mentions(missing.output, "Directory does not exist: nowhere")) << missing.output;
   ASSERT_EQ(Uavsim({"run", "--duration", "5", "--out", "bare", "--quiet", "--no-render", "--no-report"}).status, 0);
   const Result bare = Uavsim({"train", "bare"});
   EXPECT_EQ(bare.status, kBadInput) << bare.output;

@@ -11,6 +11,7 @@
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
 #include "uavsim/records/run_folder.h"
+#include "uavsim/records/writing.h"
 
 namespace uavsim::engine {
 namespace {
@@ -26,6 +27,7 @@ class TickLog : public RunRecorder {
     finish_tick = sim.tick();
     telemetry_there = std::filesystem::is_regular_file(out_dir / records::kTelemetryCsv);
     decisions_there = std::filesystem::is_regular_file(out_dir / records::kDecisionsCsv);
+    marked_by = records::IncompleteBy(out_dir).value_or("");
     return {{name_ + "_ticks", static_cast<std::int64_t>(ticks.size())},
             {name_ + "_last", ticks.back()}};
   }
@@ -35,6 +37,7 @@ class TickLog : public RunRecorder {
   std::int64_t finish_tick = -1;
   bool telemetry_there = false;
   bool decisions_there = false;
+  std::string marked_by;  ///< the folder's INCOMPLETE marker while its files are written
 
  private:
   std::string name_;
@@ -55,6 +58,9 @@ TEST(RunRecorder, SeesTheStartAndEveryTickThenFinishesOnceAfterTheRecords) {
   EXPECT_EQ(log.finish_tick, end_tick);
   EXPECT_TRUE(log.telemetry_there);
   EXPECT_TRUE(log.decisions_there);
+  // Marked incomplete while the files are written, and no longer once the run is written.
+  EXPECT_EQ(log.marked_by, "run");
+  EXPECT_EQ(records::IncompleteBy(dir.path()), std::nullopt);
 }
 
 TEST(RunRecorder, ItsEntriesCloseTheSummaryInTheOrderTheRecordersWereGiven) {

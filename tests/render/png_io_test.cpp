@@ -9,6 +9,7 @@
 
 #include "support/files.h"
 #include "support/png_grey16.h"
+#include "uavsim/records/writing.h"
 #include "uavsim/render/image.h"
 
 namespace uavsim::render {
@@ -98,6 +99,29 @@ TEST(PngIo, ErrorsNameTheFile) {
   EXPECT_THROW(WritePng(dir / "no_such_folder" / "a.png", Gradient(2, 2)), std::runtime_error);
   EXPECT_THROW(WritePng(dir / "a.png", RgbImage{4, 4, std::vector<std::uint8_t>(5)}),
                std::invalid_argument);
+}
+
+// A full disk (/dev/full answers every write with ENOSPC): libpng's own message is only "Write
+// Error"; the error names the reason, and no truncated image is left under the name. Noise does
+// not compress, so its writes fail inside libpng; the gradient's fail when the file is flushed.
+TEST(PngIo, AFullDiskIsAWriteErrorNamingTheReasonAndLeavesNoImage) {
+  const ScratchDir dir("png_full");
+  RgbImage noise{256, 256, std::vector<std::uint8_t>(256 * 256 * 3)};
+  std::uint32_t state = 1;
+  for (std::uint8_t& v : noise.rgb) v = static_cast<std::uint8_t>((state = state * 1664525u + 1013904223u) >> 24);
+  for (const RgbImage& image : {noise, Gradient(64, 64)}) {
+    std::filesystem::create_symlink("/dev/full", dir / "a.png.tmp");
+    try {
+      WritePng(dir / "a.png", image);
+      ADD_FAILURE() << "no error on a full disk";
+    } catch (const records::WriteError& e) {
+      const std::string message = e.what();
+      EXPECT_TRUE(message.starts_with("cannot write " + (dir / "a.png").string())) << message;
+      EXPECT_TRUE(message.ends_with(": No space left on device")) << message;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "a.png"));
+    EXPECT_FALSE(std::filesystem::is_symlink(dir / "a.png.tmp"));
+  }
 }
 
 }  // namespace

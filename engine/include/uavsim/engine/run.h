@@ -1,8 +1,9 @@
 // One whole run into a run folder: the resolved scenario, telemetry.csv, towers.csv,
 // decisions.csv, events.csv, contents.csv, summary.json, with dump_states the scheduler's input of
 // every epoch, and the videos asked for.
-// Every file is written under a temporary name and renamed when complete, so an interrupted or
-// failed run never leaves a half-written file behind.
+// Every file is written under a temporary name and renamed when complete, and the folder holds an
+// INCOMPLETE marker while its files are written (records/writing.h, docs/faults.md), so an
+// interrupted or failed run never leaves a half-written file behind.
 #pragma once
 
 #include <chrono>
@@ -71,8 +72,9 @@ class RunLog {
   void Observe(const Simulation& sim);
   /// Writes the run folder of `sim` as it stands into `out_dir` (created if missing), every file
   /// atomically: the records, the recorders' files, scenario.toml and summary.json, whose wall
-  /// time runs from `started` to when the recorders are done. Returns that wall time [s]. The log
-  /// goes on and can write again. Throws std::runtime_error if a file cannot be written.
+  /// time runs from `started` to when the recorders are done. Returns that wall time [s]. The
+  /// folder is marked incomplete from the first file to the last. The log goes on and can write
+  /// again. Throws records::WriteError if a file cannot be written (the marker then stays).
   double Write(const Simulation& sim, const std::filesystem::path& out_dir, bool dump_states,
                std::chrono::steady_clock::time_point started, const std::vector<RunRecorder*>& recorders = {}) const;
 
@@ -82,8 +84,8 @@ class RunLog {
   std::int64_t towers_every_;
 };
 
-/// Runs `scenario` and writes the run folder. Throws std::runtime_error if a file cannot be
-/// written (the folder then holds only files from complete earlier runs).
+/// Runs `scenario` and writes the run folder. Throws records::WriteError if a file cannot be
+/// written: the folder then holds complete files only, and its INCOMPLETE marker.
 RunResult RunToFolder(const Scenario& scenario, const RunOptions& options, const ProgressFn& progress = {});
 
 }  // namespace uavsim::engine

@@ -27,7 +27,9 @@ struct DatasetOptions {
 render::DatasetRequest DatasetRequestOf(const engine::Scenario& scenario);
 
 /// Renders the dataset of the run in `run_dir` (scenario.toml, contents.csv, events.csv,
-/// telemetry.csv). Throws records::RunFolderError naming a file missing or malformed.
+/// telemetry.csv). Throws records::RunFolderError naming a file missing or malformed, or when the
+/// run did not finish (its INCOMPLETE marker). The folder dataset/ goes into is marked incomplete
+/// while it is written; a records::WriteError leaves the marker and the dataset as it was.
 render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, const DatasetOptions& options);
 
 }  // namespace uavsim::pipeline

@@ -11,7 +11,8 @@
 namespace uavsim::records {
 
 /// The export of the run folder `run_dir` (summary.json, telemetry.csv, towers.csv), as JSON
-/// text. Throws RunFolderError naming the file (and line) that is missing or malformed.
+/// text. Throws RunFolderError naming the file (and line) that is missing or malformed, or when
+/// the run did not finish (RefuseIncompleteRun).
 std::string ExportRunJson(const std::filesystem::path& run_dir);
 
 }  // namespace uavsim::records

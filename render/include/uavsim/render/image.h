@@ -37,7 +37,8 @@ struct SegmentationImage {
   std::vector<std::uint8_t> class_id;
 };
 
-/// Writes 8-bit RGB. Throws std::runtime_error naming the file if it cannot be written.
+/// Writes 8-bit RGB, whole or not at all (through `<file>.tmp`). Throws records::WriteError naming
+/// the file and the reason if it cannot be written.
 void WritePng(const std::filesystem::path& file, const RgbImage& image);
 /// Writes 8-bit RGBA (textures, overlays).
 void WritePng(const std::filesystem::path& file, const RgbaImage& image);

@@ -129,6 +129,15 @@ SweepResult RunSweep(const SweepSpec& spec, const SweepOptions& options,
 /// Whether this process is a rank of an MPI job (started by Open MPI's mpirun, or Slurm's srun
 /// with PMIx): RunSweep then shares the points out over the ranks.
 bool UnderMpi();
+
+/// The environment variable a sweep sets for each run and training it starts: the sweep's pid.
+inline constexpr const char* kSweepParentVariable = "UAVSIM_SWEEP_PARENT";
+
+/// For a program a sweep started (kSweepParentVariable set): it is killed when the sweep's
+/// process ends, so a sweep killed with `kill -9` leaves no run going on in its folder
+/// (docs/faults.md). The variable is removed, so that what this program starts does not follow.
+void FollowParentSweep();
+
 /// This process's rank as the MPI launcher tells it, before MPI starts; 0 outside MPI.
 int LauncherRank();
 
