@@ -130,7 +130,7 @@ void ClaimOutput(const fs::path& dir, const std::string& command, const std::str
   } else if (by && signature == nullptr && (*by == "run" || *by == "unknown")) {
     throw UsageError(records::IncompleteMessage(dir, *by));  // a run's records half written: no --force reads them
   } else if (!made && signature != nullptr && !by && !fs::is_empty(dir, error) && !fs::exists(dir / signature, error)) {
-    throw UsageError(named + " holds files that are not a " + (command == "run" ? "run" : command) +
+    throw UsageError(named + " holds files that are not a " + command +
                      " folder's (no " + signature + "): give a new or empty folder, or one `uavsim " + command +
                      "` wrote");
   }
