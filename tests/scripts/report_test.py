@@ -432,6 +432,13 @@ class SingleRunTest(ReportTestCase):
         self.assert_ok(self.report(run))
         self.assertNotIn("old_plot.png", os.listdir(os.path.join(run, "report")))
 
+    def test_removes_the_temporary_folder_a_killed_report_left(self):
+        run = self.path("run")
+        make_run(run, "proposed", 1, 0.7, [10, 20, 30])
+        os.makedirs(os.path.join(run, ".report-tmp-killed", "report"))
+        self.assert_ok(self.report(run))
+        self.assertEqual(sorted(n for n in os.listdir(run) if n.startswith(".report")), [])
+
 
 class BadInputTest(ReportTestCase):
     def assert_refused(self, args, path, what):
