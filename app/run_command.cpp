@@ -57,7 +57,7 @@ void RenderDataset(const std::filesystem::path& run_dir, const pipeline::Dataset
   const uavsim::render::DatasetSummary d = pipeline::RenderRunDataset(run_dir, options);
   if (quiet) return;
   const std::filesystem::path out =
-      (options.out_dir.empty() ? run_dir : options.out_dir) / records::kDatasetDir;
+      pipeline::DatasetParent(run_dir, options) / records::kDatasetDir;
   std::printf(
       "dataset written to %s: %d frames (default %d, smoke %d, fire %d) and %d held-out test "
       "frames "
@@ -229,7 +229,7 @@ void AddRenderCommand(CLI::App& app) {
       ->capture_default_str();
   render_cmd->callback([args] {
     args->options.formats = DatasetFormats(args->formats);
-    const std::filesystem::path out = args->options.out_dir.empty() ? std::filesystem::path(args->dir) : args->options.out_dir;
+    const std::filesystem::path out = pipeline::DatasetParent(args->dir, args->options);
     ClaimOutput(out, "render", args->options.out_dir.empty() ? "run folder " + args->dir : "--out " + out.string(),
                 args->force, Restart::kRefuse, args->quiet);
     RenderDataset(args->dir, args->options, args->quiet);

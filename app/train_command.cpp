@@ -11,10 +11,10 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "uavsim/records/writing.h"
 #include "uavsim/engine/run.h"
 #include "uavsim/learning/training_run.h"
 #include "uavsim/pipeline/compare.h"
+#include "uavsim/records/writing.h"
 
 namespace uavsim::app {
 namespace {

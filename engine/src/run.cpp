@@ -13,8 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "uavsim/records/writing.h"
 #include "uavsim/records/run_folder.h"
+#include "uavsim/records/writing.h"
 #include "uavsim/scheduler/reward.h"
 #include "uavsim/scheduler/state_json.h"
 

@@ -8,6 +8,10 @@
 
 namespace uavsim::pipeline {
 
+std::filesystem::path DatasetParent(const std::filesystem::path& run_dir, const DatasetOptions& options) {
+  return options.out_dir.empty() ? run_dir : options.out_dir;
+}
+
 render::DatasetRequest DatasetRequestOf(const engine::Scenario& scenario) {
   render::DatasetRequest request;
   request.map = scenario.map;
@@ -32,7 +36,7 @@ render::DatasetSummary RenderRunDataset(const std::filesystem::path& run_dir, co
     camera.height = options.height.value_or(camera.height);
   }
   request.test_frames_per_class = options.test_frames_per_class;
-  request.out_dir = options.out_dir.empty() ? run_dir : options.out_dir;
+  request.out_dir = DatasetParent(run_dir, options);
   request.formats = options.formats;
   try {
     request.captures = records::ReadCaptures(run_dir / records::kContentsCsv);

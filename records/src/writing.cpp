@@ -79,8 +79,8 @@ void AtomicFile::Discard() {
 void AtomicFile::Commit() {
   std::fflush(file_);
   if (error_ == 0 && std::ferror(file_)) error_ = EIO;
-  std::fclose(
-      file_);  // Close keeps what close(2) reports, a late ENOSPC or EIO on some file systems
+  // Close keeps what close(2) reports: a late ENOSPC or EIO on some file systems.
+  std::fclose(file_);
   file_ = nullptr;
   std::error_code error;
   if (error_ != 0) {

@@ -22,6 +22,9 @@ struct DatasetOptions {
   std::vector<render::DatasetFormat> formats = {render::DatasetFormat::kImageFolder};
 };
 
+/// The folder dataset/ goes into: `options.out_dir`, or the run folder when that is empty.
+std::filesystem::path DatasetParent(const std::filesystem::path& run_dir, const DatasetOptions& options);
+
 /// What a dataset of `scenario` draws with before any capture: its map, towers, epoch length,
 /// seed and cameras ([[sensors]]).
 render::DatasetRequest DatasetRequestOf(const engine::Scenario& scenario);
