@@ -15,4 +15,5 @@ add_executable(uavsim
 set_target_properties(uavsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(uavsim PRIVATE UAVSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(uavsim PRIVATE uavsim::pipeline uavsim::sweep uavsim::bench CLI11::CLI11 nlohmann_json::nlohmann_json uavsim_options)
+uavsim_loads_torch_module(uavsim)
 install(TARGETS uavsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -95,6 +95,7 @@ target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 uavsim_add_test(learning_test
   SOURCES learning/classifier_test.cpp learning/training_run_test.cpp
   LIBS uavsim::learning uavsim::render nlohmann_json::nlohmann_json)
+uavsim_loads_torch_module(learning_test)
 
 # scripts/report (the HTML reports) on tiny synthetic run folders. Debian's python3, which has
 # python3-matplotlib; UAVSIM_REPORT names the script under test.

@@ -140,8 +140,6 @@ struct Vgg16 : Classifier {
 
 }  // namespace
 
-std::vector<std::string> ModelNames() { return {"cnn", "resnet18", "resnet50", "vgg16"}; }
-
 std::shared_ptr<Classifier> MakeClassifier(const std::string& name, double width, int classes) {
   if (!(width > 0.0) || !std::isfinite(width)) {
     throw std::invalid_argument("model width " + std::to_string(width) + ": expected a number > 0");
@@ -154,9 +152,5 @@ std::shared_ptr<Classifier> MakeClassifier(const std::string& name, double width
   for (const std::string& n : ModelNames()) allowed += (allowed.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown model '" + name + "'; allowed: " + allowed);
 }
-
-// 96 px for the small CNN: on all delivered frames of a paper run it reached 82 % at 64 px, 86 % at
-// 96 and 89 % at 128, at 2.2 and 4 times 64 px's cost; 96 keeps `uavsim compare` within minutes.
-int DefaultInputSize(const std::string& model) { return model == "cnn" ? 96 : 224; }
 
 }  // namespace uavsim::learning

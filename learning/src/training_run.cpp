@@ -34,6 +34,8 @@ int TowerCount(const fs::path& run_dir) {
 ImageSet ReadSet(const fs::path& root, int size) {
   try {
     return ReadImageFolder(root, size);
+  } catch (const TorchModuleError&) {
+    throw;  // the installation's fault, not the folder's
   } catch (const std::runtime_error& e) {
     throw RunFolderError(e.what());
   }

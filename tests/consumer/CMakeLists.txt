@@ -9,6 +9,6 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(uavsim 0.1 REQUIRED)
 
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE uavsim::core uavsim::render)
+target_link_libraries(consumer PRIVATE uavsim::core uavsim::render uavsim::learning)
 # The installed data, where the package says it is.
 target_compile_definitions(consumer PRIVATE CONSUMER_DATA_DIR="${uavsim_DATA_DIR}")

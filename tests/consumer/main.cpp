@@ -1,6 +1,9 @@
-// The paper scenario's first epoch through the installed core, and one frame of its map through
-// the installed renderer: consumer OUT_DIR writes OUT_DIR/run/ and OUT_DIR/frame.png and prints
-// what it did. Exits 1 with a message if anything fails.
+// The paper scenario's first epoch through the installed core, one frame of its map through the
+// installed renderer, and a classifier trained through the installed learning library, whose
+// libtorch half it loads from the prefix: consumer OUT_DIR writes OUT_DIR/run/ and
+// OUT_DIR/frame.png and prints what it did. Exits 1 with a message if anything fails.
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -8,6 +11,7 @@
 
 #include "uavsim/engine/run.h"
 #include "uavsim/engine/scenario.h"
+#include "uavsim/learning/classifier.h"
 #include "uavsim/render/asset_library.h"
 #include "uavsim/render/camera.h"
 #include "uavsim/render/image.h"
@@ -45,6 +49,28 @@ void RenderMap(const uavsim::engine::Scenario& scenario, const std::filesystem::
               backend.Describe().c_str());
 }
 
+// Three classes of flat images, one colour each, learnt in a few epochs.
+void TrainClassifier() {
+  constexpr int kSize = 16;
+  uavsim::learning::ImageSet set;
+  set.size = kSize;
+  for (int n = 0; n < 12; ++n) {
+    const int label = n % 3;
+    set.pixels.insert(set.pixels.end(), 3 * kSize * kSize, static_cast<std::uint8_t>(40 + 90 * label));
+    set.labels.push_back(label);
+  }
+  uavsim::learning::TrainingOptions options;
+  options.input_size = kSize;
+  options.width = 0.5;
+  options.epochs = 3;
+  options.batch = 4;
+  options.threads = 1;
+  const uavsim::learning::TrainResult result = uavsim::learning::TrainClassifier(set, set, options);
+  if (!std::isfinite(result.test_loss)) throw std::runtime_error("training gave a test loss that is not a number");
+  std::printf("trained a %s classifier for %zu epochs: test accuracy %.0f %%\n", options.model.c_str(),
+              result.epochs.size(), 100.0 * result.test_accuracy);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -62,6 +88,7 @@ int main(int argc, char** argv) {
     std::printf("flew %.0f s of %s: %d of %d UAVs alive\n", result.sim_time_s,
                 scenario.name.c_str(), result.uavs_alive, scenario.uav_count());
     RenderMap(scenario, out / "frame.png");
+    TrainClassifier();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "consumer: %s\n", e.what());
     return 1;

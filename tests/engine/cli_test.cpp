@@ -740,6 +740,16 @@ TEST_F(CliTest, VersionSaysWhereTheDataIs) {
   EXPECT_TRUE(Mentions(r.output, "data: ")) << r.output;
 }
 
+// libtorch is loaded by the first training, not when the program starts (docs/learning.md,
+// "libtorch on demand"): the dynamic loader's log of the files it opens for `uavsim --version`.
+TEST_F(CliTest, StartsWithoutLibtorch) {
+  const Result r = Shell("LD_DEBUG=files " + CommandLine({"--version"}));
+  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_TRUE(Mentions(r.output, "libOSMesa.so")) << "no loader's log: " << r.output.substr(0, 400);
+  EXPECT_FALSE(Mentions(r.output, "libtorch")) << "uavsim --version loaded libtorch";
+  EXPECT_FALSE(Mentions(r.output, "libuavsim_learning_torch")) << "uavsim --version loaded the training module";
+}
+
 TEST_F(CliTest, NoSubcommandIsBadInput) {
   const Result r = Uavsim({});
   EXPECT_EQ(r.status, kBadInput) << r.output;

@@ -94,6 +94,28 @@ TEST(ClassifierTest, SameSeedAndThreadsGiveTheSameNumbers) {
   EXPECT_NE(TrainClassifier(train, test, o).epochs.back().loss, a.epochs.back().loss);
 }
 
+/// Whether a file whose path holds `name` is mapped into this process.
+bool Mapped(const std::string& name) { return testing::ReadFile("/proc/self/maps").find(name) != std::string::npos; }
+
+// libtorch is the module's, loaded by the first call that trains (docs/learning.md, "libtorch on
+// demand"); what needs no tensor library runs without it.
+TEST(ClassifierTest, LibtorchIsLoadedByTheFirstTrainingAndNotBefore) {
+  // Only the module loaded says an earlier test of this process trained: libtorch mapped without
+  // it is libtorch linked into the program, which fails below.
+  if (Mapped("libuavsim_learning_torch.so")) GTEST_SKIP() << "an earlier test of this process has trained";
+  EXPECT_EQ(ModelNames().size(), 4u);
+  EXPECT_EQ(DefaultInputSize("resnet50"), 224);
+  EXPECT_EQ(StepSize(Small(), 0, 10), Small().lr);
+  EXPECT_FALSE(Mapped("libtorch_cpu"));
+  EXPECT_FALSE(Mapped("libuavsim_learning_torch.so"));
+  TrainingOptions o = Small();
+  o.epochs = 1;
+  const TrainResult r = TrainClassifier(Synthetic(2, 7), ImageSet{}, o);
+  EXPECT_EQ(r.epochs.size(), 1u);
+  EXPECT_TRUE(Mapped("libuavsim_learning_torch.so"));
+  EXPECT_TRUE(Mapped("libtorch_cpu"));
+}
+
 TEST(ClassifierTest, TheCosineScheduleFallsFromTheRateToZero) {
   TrainingOptions o;
   o.lr = 0.004;

@@ -8,11 +8,20 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace uavsim::learning {
+
+/// libtorch's half of this library, a module loaded at the first call that reads images or trains
+/// (docs/learning.md, "libtorch on demand"), cannot be loaded: a fault of the installation, not of
+/// the input. ReadImageFolder, TrainClassifier and BareTrainingSamplesPerSecond throw it.
+class TorchModuleError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Class indices as torchvision's ImageFolder gives them (folder names sorted), so a model trained
 /// here and one trained in Python on the same folders agree on what index 1 means.
