@@ -40,6 +40,20 @@ target_compile_options(uavsim_options INTERFACE
   # which the byte-identical telemetry test depends on.
   -ffp-contract=off)
 
+# uavsim_position_independent(<library>...): static libraries linked into a shared object (the
+# Python module, the libtorch module of learning/) are compiled position-independent. Compiled so,
+# a library's calls to its own functions could be replaced from outside at load time, which
+# forbids inlining them: the renderer drew 8 % fewer frames a second (`bench render`
+# render_fps_224 488-507 against 542-552). Nothing of uavsim is replaced so;
+# -fno-semantic-interposition says as much and the inlining comes back (docs/python.md, its
+# opening).
+function(uavsim_position_independent)
+  foreach(lib ${ARGN})
+    set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
+  endforeach()
+endfunction()
+
 add_subdirectory(assets)
 add_subdirectory(sensors)
 add_subdirectory(vehicles)

@@ -9,16 +9,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 REQUIRED CONFIG)
 
 # The module is a shared object, so the static libraries it links are position-independent: the
-# core, the renderer and what they link. Compiled so, a library's calls to its own functions could
-# be replaced from outside at load time, which forbids inlining them: the renderer drew 8 % fewer
-# frames a second (`bench render` render_fps_224 488-507 against 542-552). Nothing of uavsim is
-# replaced so; -fno-semantic-interposition says as much and the inlining comes back
-# (docs/python.md, "Building").
-foreach(lib uavsim_core uavsim_records uavsim_scenario_schema uavsim_scheduler uavsim_sensors
-            uavsim_vehicles uavsim_world uavsim_assets uavsim_render uavsim_frames)
-  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
-endforeach()
+# core, the renderer and what they link.
+uavsim_position_independent(uavsim_core uavsim_records uavsim_scenario_schema uavsim_scheduler
+  uavsim_sensors uavsim_vehicles uavsim_world uavsim_assets uavsim_render uavsim_frames)
 
 pybind11_add_module(uavsim_python MODULE src/module.cpp src/scheduling_core.cpp)
 set_target_properties(uavsim_python PROPERTIES

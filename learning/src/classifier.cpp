@@ -1,14 +1,13 @@
+// What both halves of the learning library use and needs no libtorch: image sets, the model names
+// and input sizes, the step-size schedule. The functions that train are in torch_module.cpp, which
+// hands them to the libtorch module.
 #include "uavsim/learning/classifier.h"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "torch_module.h"
-
 namespace uavsim::learning {
-
-namespace fs = std::filesystem;
 
 std::array<int, 3> ImageSet::per_class() const {
   std::array<int, 3> n{};
@@ -27,8 +26,6 @@ void ImageSet::Append(const ImageSet& other) {
   files.insert(files.end(), other.files.begin(), other.files.end());
 }
 
-ImageSet ReadImageFolder(const fs::path& root, int size) { return Torch().read_image_folder(root, size); }
-
 std::vector<std::string> ModelNames() { return {"cnn", "resnet18", "resnet50", "vgg16"}; }
 
 // 96 px for the small CNN: on all delivered frames of a paper run it reached 82 % at 64 px, 86 % at
@@ -45,15 +42,6 @@ double StepSize(const TrainingOptions& options, std::int64_t step, std::int64_t 
     return 0.5 * options.lr * (1.0 + std::cos(std::numbers::pi * static_cast<double>(step) / static_cast<double>(steps)));
   }
   throw std::invalid_argument("learning-rate schedule '" + options.lr_schedule + "'; allowed: cosine, constant");
-}
-
-TrainResult TrainClassifier(const ImageSet& train, const ImageSet& test, const TrainingOptions& options,
-                            const BatchProgress& progress) {
-  return Torch().train_classifier(train, test, options, progress);
-}
-
-double BareTrainingSamplesPerSecond(const TrainingOptions& options, std::int64_t samples) {
-  return Torch().bare_training_samples_per_second(options, samples);
 }
 
 }  // namespace uavsim::learning

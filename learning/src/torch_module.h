@@ -1,10 +1,12 @@
 // The libtorch half of uavsim::learning, a module of its own (libuavsim_learning_torch.so, built
-// from torch_training.cpp and models.cpp) loaded by the first call of classifier.h that trains or
-// reads images, so that a program linking uavsim::learning starts without loading libtorch. Its
-// relocations cost every process 0.55 s on this project's machine, the whole start-up of
-// `uavsim --help` (docs/learning.md, "libtorch on demand").
+// from torch_training.cpp and models.cpp) loaded by the first call of classifier.h that reads
+// images or trains, so that a program linking uavsim::learning starts without loading libtorch,
+// whose relocations took every process half a second on this project's machine (docs/learning.md,
+// "libtorch on demand").
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 
@@ -12,9 +14,20 @@
 
 namespace uavsim::learning {
 
-/// What the module gives, the functions of classifier.h of the same names. Its one exported
-/// symbol, kTorchFunctionsSymbol, is a const object of this type.
+/// The sizes of what the module's functions take and give, as a translation unit sees them: a
+/// module built from other sources than the program (another version or build of uavsim found
+/// first) is refused rather than called with types it lays out otherwise.
+inline constexpr std::array<std::size_t, 5> kTorchModuleLayout = {
+    sizeof(ImageSet), sizeof(TrainingOptions), sizeof(TrainResult), sizeof(EpochStats),
+    sizeof(BatchProgress)};
+
+/// What the module gives: its version and layout, first in every build so that any module's can
+/// be read, then the functions of classifier.h of the same names, called with input that
+/// torch_module.cpp has checked. Its one exported symbol, kTorchFunctionsSymbol, is a const object
+/// of this type.
 struct TorchFunctions {
+  const char* version;                ///< UAVSIM_VERSION of its build
+  std::array<std::size_t, 5> layout;  ///< kTorchModuleLayout of its build
   ImageSet (*read_image_folder)(const std::filesystem::path& root, int size);
   TrainResult (*train_classifier)(const ImageSet& train, const ImageSet& test,
                                   const TrainingOptions& options, const BatchProgress& progress);
@@ -23,11 +36,5 @@ struct TorchFunctions {
 
 inline constexpr const char* kTorchModuleFile = "libuavsim_learning_torch.so";
 inline constexpr const char* kTorchFunctionsSymbol = "uavsim_learning_torch";
-
-/// The module's functions, loaded at the first call from the first of the folders the dynamic
-/// loader searches for the program holding this code (its run path first, which
-/// learning/CMakeLists.txt sets); later calls return the same. Throws TorchModuleError, with the
-/// folders searched or the loader's reason, when the module cannot be loaded.
-const TorchFunctions& Torch();
 
 }  // namespace uavsim::learning

@@ -1,6 +1,7 @@
 // The libtorch half of uavsim::learning: the functions of classifier.h that run libtorch, built as
 // a module of its own that torch_module.cpp loads on the first call (docs/learning.md, "libtorch
-// on demand"). It exports one symbol, the table of its functions; everything else stays inside.
+// on demand"), after checking their input. It exports one symbol, the table of its functions
+// (torch_module.map); everything else stays inside.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,16 +34,6 @@ torch::Tensor AsTensor(const ImageSet& set) {
 
 torch::Tensor Normalised(const torch::Tensor& pixels) {
   return pixels.to(torch::kFloat32).div_(255.0).sub_(kPixelMean).div_(kPixelSpread);
-}
-
-void CheckSet(const ImageSet& set, int size, const char* what) {
-  if (set.size != size) {
-    throw std::invalid_argument(std::string(what) + " images are " + std::to_string(set.size) +
-                                " px; the model reads " + std::to_string(size) + " px");
-  }
-  if (set.pixels.size() != static_cast<size_t>(set.count()) * 3 * size * size) {
-    throw std::invalid_argument(std::string(what) + " set: pixel buffer does not match its labels");
-  }
 }
 
 /// Mean loss and accuracy of `model` on `set`, without gradients, in evaluation mode; the
@@ -90,17 +81,6 @@ torch::Tensor Augmented(torch::Tensor batch, world::Rng& rng) {
 }
 
 ImageSet ReadAndResample(const fs::path& root, int size) {
-  if (size < 8)
-    throw std::invalid_argument("input size " + std::to_string(size) + ": expected at least 8 px");
-  if (!fs::is_directory(root)) throw std::runtime_error(root.string() + ": no such folder");
-  for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.is_directory() &&
-        std::find(kClassNames.begin(), kClassNames.end(), name) == kClassNames.end()) {
-      throw std::runtime_error(entry.path().string() +
-                               ": unknown class folder; allowed: default, fire, smoke");
-    }
-  }
   ImageSet set;
   set.size = size;
   for (size_t label = 0; label < kClassNames.size(); ++label) {
@@ -142,13 +122,6 @@ ImageSet ReadAndResample(const fs::path& root, int size) {
 
 TrainResult Train(const ImageSet& train, const ImageSet& test, const TrainingOptions& options,
                   const BatchProgress& progress) {
-  if (train.count() == 0) throw std::invalid_argument("no training images");
-  if (options.epochs < 1 || options.batch < 1 || !(options.lr > 0.0) || options.threads < 1) {
-    throw std::invalid_argument("training options: epochs, batch, lr and threads must be > 0");
-  }
-  CheckSet(train, options.input_size, "training");
-  if (test.count() > 0) CheckSet(test, options.input_size, "test");
-
   torch::set_num_threads(options.threads);
   torch::manual_seed(options.seed);
   const std::shared_ptr<Classifier> model =
@@ -248,6 +221,8 @@ double BareLoopSamplesPerSecond(const TrainingOptions& options, std::int64_t sam
 
 extern "C" __attribute__((visibility("default")))
 const uavsim::learning::TorchFunctions uavsim_learning_torch = {
+    .version = UAVSIM_VERSION,
+    .layout = uavsim::learning::kTorchModuleLayout,
     .read_image_folder = uavsim::learning::ReadAndResample,
     .train_classifier = uavsim::learning::TrainOrExplain,
     .bare_training_samples_per_second = uavsim::learning::BareLoopSamplesPerSecond,

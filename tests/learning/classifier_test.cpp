@@ -98,7 +98,7 @@ TEST(ClassifierTest, SameSeedAndThreadsGiveTheSameNumbers) {
 bool Mapped(const std::string& name) { return testing::ReadFile("/proc/self/maps").find(name) != std::string::npos; }
 
 // libtorch is the module's, loaded by the first call that trains (docs/learning.md, "libtorch on
-// demand"); what needs no tensor library runs without it.
+// demand"); what needs no tensor library runs without it, and bad input is told without it.
 TEST(ClassifierTest, LibtorchIsLoadedByTheFirstTrainingAndNotBefore) {
   // Only the module loaded says an earlier test of this process trained: libtorch mapped without
   // it is libtorch linked into the program, which fails below.
@@ -106,10 +106,12 @@ TEST(ClassifierTest, LibtorchIsLoadedByTheFirstTrainingAndNotBefore) {
   EXPECT_EQ(ModelNames().size(), 4u);
   EXPECT_EQ(DefaultInputSize("resnet50"), 224);
   EXPECT_EQ(StepSize(Small(), 0, 10), Small().lr);
-  EXPECT_FALSE(Mapped("libtorch_cpu"));
-  EXPECT_FALSE(Mapped("libuavsim_learning_torch.so"));
   TrainingOptions o = Small();
   o.epochs = 1;
+  EXPECT_THROW(TrainClassifier(ImageSet{}, ImageSet{}, o), std::invalid_argument);  // told before loading
+  EXPECT_THROW(ReadImageFolder("/nonexistent", 16), std::runtime_error);
+  EXPECT_FALSE(Mapped("libtorch_cpu"));
+  EXPECT_FALSE(Mapped("libuavsim_learning_torch.so"));
   const TrainResult r = TrainClassifier(Synthetic(2, 7), ImageSet{}, o);
   EXPECT_EQ(r.epochs.size(), 1u);
   EXPECT_TRUE(Mapped("libuavsim_learning_torch.so"));
