@@ -4,7 +4,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <map>
+#include <numeric>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -107,7 +109,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "\n[fleet]\ncruise_speed_mps = -3\n",
                  {"bad.toml"},
                  {"bad.toml:3:", "'fleet.cruise_speed_mps' = -3", "(0, 100]"}},
-        BadInput{"missing_file", nullptr, {"no_such.toml"}, {"no_such.toml"}},
+        BadInput{"missing_file",
+                 nullptr,
+                 {"no_such.toml"},
+                 {"'no_such.toml' is neither a scenario file nor a built-in scenario",
+                  "(paper, city, realistic)"}},
         BadInput{"set_unknown_key",
                  nullptr,
                  {"--set", "fleet.bogus_key=1"},
@@ -635,8 +641,13 @@ TEST_F(CliTest, PowerRejectsBadSpeeds) {
 TEST_F(CliTest, HelpExitsZero) {
   const Result top = Uavsim({"--help"});
   EXPECT_EQ(top.status, 0) << top.output;
-  EXPECT_TRUE(Mentions(top.output, "run")) << top.output;
-  EXPECT_TRUE(Mentions(top.output, "power")) << top.output;
+  // Every subcommand on a line of its own, in the table's order (app/main.cpp).
+  std::size_t at = 0;
+  for (const char* name : {"run", "scenario", "render", "power", "schedule", "bench", "train",
+                           "compare", "policies", "export", "sweep"}) {
+    at = top.output.find("\n  " + std::string(name) + " ", at);
+    EXPECT_NE(at, std::string::npos) << name << " is not listed in order:\n" << top.output;
+  }
   const Result run = Uavsim({"run", "--help"});
   EXPECT_EQ(run.status, 0) << run.output;
   EXPECT_TRUE(Mentions(run.output, "--duration")) << run.output;
@@ -696,13 +707,28 @@ TEST_F(CliTest, ExportReadsARunFolderBackAsTheReportsRead) {
   const nlohmann::json& energy = run.at("fleet_energy");
   EXPECT_EQ(energy.at("uavs").get<int>(), 10);
   // telemetry.csv has a row of each UAV every telemetry period: one time per row of UAV 0.
-  int uav0_rows = 0;
-  for (const std::string& line : Lines(ReadFile(dir_ / "r" / "telemetry.csv"))) uav0_rows += Fields(line).at(1) == "0";
-  EXPECT_EQ(energy.at("t_s").size(), static_cast<std::size_t>(uav0_rows));
-  for (std::size_t k = 0; k < energy.at("t_s").size(); ++k) {
-    EXPECT_LE(energy.at("min_j")[k].get<double>(), energy.at("mean_j")[k].get<double>());
-    EXPECT_LE(energy.at("mean_j")[k].get<double>(), energy.at("max_j")[k].get<double>());
+  // Each time's fleet energy is the least, mean and most of the UAVs' energy_j at that time.
+  std::map<std::string, std::vector<double>> energy_at;  // t_s as written: every UAV's energy_j
+  std::vector<std::string> times;
+  const std::vector<std::string> rows = Lines(ReadFile(dir_ / "r" / "telemetry.csv"));
+  ASSERT_GT(rows.size(), 1u);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string> f = Fields(rows[i]);
+    if (energy_at.find(f.at(0)) == energy_at.end()) times.push_back(f.at(0));
+    energy_at[f.at(0)].push_back(std::stod(f.at(11)));
   }
+  ASSERT_EQ(energy.at("t_s").size(), times.size());
+  for (const std::size_t k : {std::size_t{0}, times.size() / 2, times.size() - 1}) {
+    const std::vector<double>& e = energy_at[times[k]];
+    ASSERT_EQ(e.size(), 10u) << times[k];
+    const double mean = std::accumulate(e.begin(), e.end(), 0.0) / static_cast<double>(e.size());
+    EXPECT_NEAR(energy.at("t_s")[k].get<double>(), std::stod(times[k]), 1e-9);
+    EXPECT_NEAR(energy.at("min_j")[k].get<double>(), *std::min_element(e.begin(), e.end()), 1e-6);
+    EXPECT_NEAR(energy.at("mean_j")[k].get<double>(), mean, 1e-6);
+    EXPECT_NEAR(energy.at("max_j")[k].get<double>(), *std::max_element(e.begin(), e.end()), 1e-6);
+  }
+  // The fleet drains unevenly by the end: the three series are three.
+  EXPECT_LT(energy.at("min_j").back().get<double>(), energy.at("max_j").back().get<double>());
   EXPECT_EQ(run.at("tower_frames").at("frames").size(), run.at("summary").at("tower_frames").size());
 
   const Result overview = Uavsim({"export", "r"});

@@ -160,7 +160,10 @@ TEST_F(Faults, AFullDiskUnderACompleteRunKeepsItsFilesWhole) {
                   CommandLine(With(run, {"3600"})) + "; echo status $?; cp -r disk/r after");
   ASSERT_TRUE(Mentions(r.output, "No space left on device")) << r.output;
   EXPECT_TRUE(Mentions(r.output, "status 1")) << r.output;
-  EXPECT_TRUE(fs::exists(dir_ / "after" / records::kIncompleteMarker));
+  // Every file of the first run is there, and the marker besides.
+  std::set<std::string> kept = Entries(dir_ / "after");
+  EXPECT_EQ(kept.erase(records::kIncompleteMarker), 1u) << "the folder is not marked";
+  EXPECT_EQ(kept, Entries(dir_ / "before"));
   for (const auto& e : fs::directory_iterator(dir_ / "after")) {
     const std::string name = e.path().filename().string();
     if (name == records::kIncompleteMarker) continue;

@@ -91,6 +91,10 @@ TEST(GeneratedScenario, TheLayerBoundHoldsAndThePaperKeepsALayerEach) {
   const Scenario s = LoadScenarioText(kSmallRandom, "small.toml");
   EXPECT_EQ(s.airspace.layers, 21);
   EXPECT_TRUE(s.airspace.shared_layers);
+  // 21 layers 2 m apart around 100 m, taken in turn: UAV j flies layer j mod 21.
+  std::set<double> layers;
+  for (int k = 0; k < 21; ++k) layers.insert(80.0 + 2.0 * k);
+  EXPECT_EQ(std::set<double>(s.plan.altitude_m.begin(), s.plan.altitude_m.begin() + 21), layers);
   for (int j = 0; j < s.uav_count(); ++j) EXPECT_DOUBLE_EQ(s.plan.altitude_m[j], s.plan.altitude_m[j % 21]);
   const Scenario few = LoadScenarioText(kSmallRandom, "small.toml", {ParseOverride("fleet.layers=5")});
   EXPECT_EQ(std::set<double>(few.plan.altitude_m.begin(), few.plan.altitude_m.end()),

@@ -105,9 +105,10 @@ TEST(ClosedForm, HoverHoldsThrustAtWeightWithoutDrift) {
     worst_drift = std::max(worst_drift, (u.body.p_W - start).norm());
     worst_thrust_error = std::max(worst_thrust_error, std::abs(u.thrust_n - s.airframe.mass_kg * kG));
   }
-  // At rest nothing disturbs the vehicle; the residual is rounding in the loop (measured ~1e-12).
-  EXPECT_LT(worst_drift, 1e-3);
-  EXPECT_LT(worst_thrust_error, 1e-6 * s.airframe.mass_kg * kG);
+  // At rest nothing disturbs the vehicle; what is left is rounding in the loop (measured: no drift
+  // at all, the thrust within 3e-16 of m g). The bounds leave rounding room, not a bias's.
+  EXPECT_LT(worst_drift, 1e-9);
+  EXPECT_LT(worst_thrust_error, 1e-12 * s.airframe.mass_kg * kG);
   EXPECT_EQ(sim.uavs()[0].mode, FlightMode::kSurvey);
   // Hover drains P(0) exactly: 120 s of 128.92 W.
   const double used = s.battery.capacity_j() - sim.uavs()[0].battery.energy_j;
@@ -226,8 +227,8 @@ TEST(ClosedForm, ThrustCoupledPowerChargesForManoeuvres) {
   };
   const Energies plain = energies("false");
   const Energies coupled = energies("true");
-  // In a still hover the thrust is m g, so both modes agree (the residual thrust error is ~1e-12).
-  EXPECT_NEAR(coupled.hover, plain.hover, 1e-6 * plain.hover);
+  // In a still hover the thrust is m g, so both modes agree (measured: to the last bit).
+  EXPECT_NEAR(coupled.hover, plain.hover, 1e-12 * plain.hover);
   // Tick by tick the coupled drain is P(V) with W = T and v_0 = sqrt(T / (2 rho A)), plus m g v_z
   // while climbing (docs/model.md): only rounding separates the two sums.
   EXPECT_NEAR(coupled.accel, coupled.hand_accel, 1e-9 * coupled.hand_accel);

@@ -91,8 +91,9 @@ TEST(RunRecorder, ARunWithoutRecordersWritesTheSameRecordsAsOneWithThem) {
   RunToFolder(s, {dir / "recorded", 2.0, false, {&log}});
   for (const char* file :
        {records::kTelemetryCsv, records::kTowersCsv, records::kEventsCsv, records::kContentsCsv}) {
-    EXPECT_EQ(testing::ReadFile(dir / "plain" / file), testing::ReadFile(dir / "recorded" / file))
-        << file;
+    const std::string plain = testing::ReadFile(dir / "plain" / file);
+    ASSERT_FALSE(plain.empty()) << file << " is missing";  // two missing files would compare equal
+    EXPECT_EQ(plain, testing::ReadFile(dir / "recorded" / file)) << file;
   }
 }
 

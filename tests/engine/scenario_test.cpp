@@ -217,11 +217,13 @@ TEST(ScenarioErrors, UnstableGainsNameTheInnermostUnstableLoopAndItsBound) {
                  {"'controller.attitude_gain' = 6", "(rate_gain = 120)", "attitude_gain must be below 3.674"});
   ExpectMentions(SetError("controller.position_gain=5"),
                  {"'controller.position_gain' = 5", "position_gain must be below 4.824"});
-  // Just inside the bounds loads.
-  EXPECT_NO_THROW(LoadPaperScenario({{"controller.rate_gain", "100"}}));
-  EXPECT_NO_THROW(LoadPaperScenario({{"controller.position_gain", "4.8"}}));
+  // Just inside the bounds loads, with the gains given.
+  EXPECT_EQ(LoadPaperScenario({{"controller.rate_gain", "100"}}).controller.rate_gain, 100.0);
+  EXPECT_EQ(LoadPaperScenario({{"controller.position_gain", "4.8"}}).controller.position_gain, 4.8);
   // A faster control rate holds a faster rate loop.
-  EXPECT_NO_THROW(LoadPaperScenario({{"controller.rate_gain", "150"}, {"simulation.control_hz", "240"}}));
+  const Scenario fast = LoadPaperScenario({{"controller.rate_gain", "150"}, {"simulation.control_hz", "240"}});
+  EXPECT_EQ(fast.controller.rate_gain, 150.0);
+  EXPECT_EQ(fast.simulation.control_hz, 240);
 }
 
 TEST(ScenarioErrors, ASetValueWithAControlCharacterIsBadInput) {

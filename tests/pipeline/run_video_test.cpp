@@ -359,8 +359,10 @@ TEST(BusiestDistrict, KeepsTheDistrictFollowedUntilAnotherClearlyHasMore) {
   EXPECT_EQ(BusiestDistrict(city, elsewhere, &current).x0_m, 5000.0);
 }
 
-// A generated fleet of 40 UAVs over a 6 km map: the overview follows a district and the HUD
-// summarises the fleet and its 16 towers; the video is written, a frame a sample.
+// A generated fleet of 40 UAVs and 16 towers over a 6 km map, more than the HUD has rows for
+// (their summaries: HudTest.ALargeFleetAndManyTowersAreSummarisedWhereTheirRowsWere) and more than
+// one overview frame holds (the district followed: OverviewCamera.FollowsTheBusiestDistrict...):
+// the whole pipeline writes its video, a frame a sample.
 TEST(RunVideo, AnOverviewOfALargeFleetIsWritten) {
   const ScratchDir dir("run_video_large");
   render::VideoWriter::QuietLibraryLogs();

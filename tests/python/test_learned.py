@@ -46,7 +46,8 @@ def fly(decide_pairs, seeds):
             for j, i in pairs:
                 action[j] = i
             _, reward, terminated, truncated, info = env.step(action)
-            assert not info["dropped"], info["dropped"]
+            if info["dropped"]:  # not `assert`, which python -O leaves out
+                raise AssertionError(f"decisions dropped: {info['dropped']}")
             rewards.append(reward)
             if terminated or truncated:
                 break

@@ -512,7 +512,7 @@ TEST_F(DatasetTest, EachCameraAUavCarriesFilmsItsCapturesWithItsOwnChannels) {
   // Contents 1, 3 and 5 are UAV 1's (uav = id % 2), two frames each.
   EXPECT_EQ(summary.frames, 6 * 2 + 3 * 2);
   std::istringstream manifest(Slurp(dir / "manifest.jsonl"));
-  int nadir = 0, sides = 0;
+  int nadir = 0, sides = 0, first_frames = 0;
   for (std::string line; std::getline(manifest, line);) {
     const std::string file = Field(line, "file");
     if (Field(line, "sensor") == "nadir") {
@@ -542,6 +542,7 @@ TEST_F(DatasetTest, EachCameraAUavCarriesFilmsItsCapturesWithItsOwnChannels) {
     const RgbaImage seg = ReadPng(dir / "segmentation" / file);
     EXPECT_EQ(seg.width, 48);
     if (file.find("_f0_") != std::string::npos) {
+      ++first_frames;
       // The first frame is the recorded pose: heading east, so the camera looks north and down.
       const std::string q = line.substr(line.find("\"q_WC\":[") + 8);
       double w = 0, x = 0, y = 0, z = 0;
@@ -551,6 +552,7 @@ TEST_F(DatasetTest, EachCameraAUavCarriesFilmsItsCapturesWithItsOwnChannels) {
     }
   }
   EXPECT_EQ(sides, 3 * 2);
+  EXPECT_EQ(first_frames, 3) << "a side frame 0 of each of the 3 captures";
   EXPECT_EQ(nadir, 6 * 2 + summary.test_frames);  // the held-out set is the first camera's
 }
 

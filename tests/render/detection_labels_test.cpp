@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -192,14 +194,32 @@ TEST(DetectionDataset, InstancesAgreeWithTheManifestOfARenderedDataset) {
     EXPECT_LE(a["bbox"][1].get<int>() + a["bbox"][3].get<int>(), box[3].get<int>());
   }
   EXPECT_GT(fire_instances, 0) << "a town on fire shows fire";
+  std::map<int, int> instances;  // image id: annotations
+  for (const Json& a : coco["annotations"]) ++instances[a["image_id"].get<int>()];
+  std::array<long, 2> instance_pixels{}, class_pixels{};
   for (const auto& [id, file] : file_of) {
     // Instances cover a class's pixels but its specks: never more than the manifest counts.
-    EXPECT_LE(area[id][0], manifest.at(file)["fire_pixels"].get<long>()) << file;
-    EXPECT_LE(area[id][1], manifest.at(file)["smoke_pixels"].get<long>()) << file;
-    EXPECT_TRUE(
-        fs::exists(dir / "yolo/labels" / (manifest.at(file)["tower"] == -1 ? "test" : "train")))
-        << file;
+    const long fire = manifest.at(file)["fire_pixels"].get<long>();
+    const long smoke = manifest.at(file)["smoke_pixels"].get<long>();
+    EXPECT_LE(area[id][0], fire) << file;
+    EXPECT_LE(area[id][1], smoke) << file;
+    instance_pixels[0] += area[id][0];
+    instance_pixels[1] += area[id][1];
+    class_pixels[0] += fire;
+    class_pixels[1] += smoke;
+    // The image's own YOLO label file, a line an instance, as COCO has them.
+    std::string stem = fs::path(file).replace_extension().string();
+    std::replace(stem.begin(), stem.end(), '/', '_');
+    const fs::path label =
+        dir / "yolo/labels" / (manifest.at(file)["tower"] == -1 ? "test" : "train") / (stem + ".txt");
+    ASSERT_TRUE(fs::exists(label)) << label;
+    const std::string text = uavsim::testing::ReadFile(label);
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), instances[id]) << label;
   }
+  // The specks left out (under kMinInstancePixels) are a sliver of each class's pixels: measured,
+  // 8,900 of 8,903 fire pixels and all 14,387 smoke pixels are in instances.
+  EXPECT_GE(instance_pixels[0], 0.99 * class_pixels[0]);
+  EXPECT_GE(instance_pixels[1], 0.99 * class_pixels[1]);
 }
 
 }  // namespace

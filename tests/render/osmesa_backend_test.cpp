@@ -261,9 +261,10 @@ TEST_F(OsMesaBackendTest, ADistantPlumeDrawnInMergedRunsKeepsItsLook) {
 TEST_F(OsMesaBackendTest, DepthIsTheDistanceAlongTheOpticalAxis) {
   const SceneSpec scene = OneRegion();
   const Frame nadir = Render(scene, ClearNoon(), Gimbal({62.5, 62.5, 100.0}));
-  // 24-bit depth at 100 m with a 0.5 m near plane resolves about a millimetre.
+  // 24-bit depth at 100 m with a 0.5 m near plane steps by 1.2 mm (z^2 / (near 2^24)): within
+  // two steps (measured: 0.2 mm at worst).
   ASSERT_EQ(nadir.depth.depth_m.size(), 224u * 224u);
-  for (float d : nadir.depth.depth_m) ASSERT_NEAR(d, 100.0, 0.01);
+  for (float d : nadir.depth.depth_m) ASSERT_NEAR(d, 100.0, 2.4e-3);
 
   const CameraView oblique = Gimbal({62.5, -37.5, 100.0}, kPi / 2, -kPi / 4);
   const Frame f = Render(scene, ClearNoon(), oblique, {Channel::kRgb, Channel::kDepth});

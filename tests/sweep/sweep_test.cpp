@@ -105,8 +105,8 @@ TEST_F(SweepTest, BadFilesNameTheLineAndWhatIsAllowed) {
       {head + "render = \"yes\"\n", ":5:", "true or false"},
       {"[sweep]\npolicies = [\"proposed\"]\nseeds = 2\n", ":1:", "needs 'name'"},
       {"[sweep]\nname = \"b\"\nseeds = 2\n", ":1:", "needs 'policies'"},
-      {"[other]\nx = 1\n", ":", "a sweep file holds [sweep]"},
-      {"[sweep\n", ":1:", ""},
+      {"[other]\nx = 1\n", ":1:", "table [other] is not allowed; a sweep file holds [sweep]"},
+      {"[sweep\n", ":1:", "expected ']'"},  // toml++'s own words
   };
   for (const Case& c : cases) {
     const std::string error = ErrorOf(c.text);
@@ -198,13 +198,16 @@ TEST_F(SweepTest, ThreeMpiRanksWriteWhatOneMachineWrites) {
                               (dir_ / "mpi").string() + " > " + (dir_ / "log").string() + " 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadFile(dir_ / "log");
+  // Each file is there (two missing files would compare equal) and the same.
   for (const char* name : {"results.csv", "sweep.toml"}) {
-    EXPECT_EQ(ReadFile(dir_ / "mpi" / name), ReadFile(dir_ / "local" / name)) << name;
+    const std::string local_file = ReadFile(dir_ / "local" / name);
+    ASSERT_FALSE(local_file.empty()) << name;
+    EXPECT_EQ(ReadFile(dir_ / "mpi" / name), local_file) << name;
   }
   for (const SweepPoint& p : local.points) {
-    EXPECT_EQ(ReadFile(dir_ / "mpi" / "runs" / p.id / "telemetry.csv"),
-              ReadFile(dir_ / "local" / "runs" / p.id / "telemetry.csv"))
-        << p.id;
+    const std::string local_telemetry = ReadFile(dir_ / "local" / "runs" / p.id / "telemetry.csv");
+    ASSERT_FALSE(local_telemetry.empty()) << p.id;
+    EXPECT_EQ(ReadFile(dir_ / "mpi" / "runs" / p.id / "telemetry.csv"), local_telemetry) << p.id;
   }
   // The report of the sweep, by rank 0: each figure's interval over the seeds (scripts/report).
   EXPECT_NE(

@@ -31,9 +31,10 @@ TEST_P(PresetTest, MatchesTheFormulaAndTheDocumentedNumbers) {
   const PresetCase& c = GetParam();
   const RotorPowerModel model(RotorPowerPreset(c.preset), kBodyWeightN);
   const double v0 = c.v0 > 0 ? c.v0 : HandInducedVelocity(c.weight_n);
-  // 1e-6 relative: the two evaluations differ only by rounding order (~1e-15).
-  EXPECT_NEAR(model.Power(0.0), HandPower(0.0, c.weight_n, v0), 1e-6 * c.hover_w);
-  EXPECT_NEAR(model.Power(20.0), HandPower(20.0, c.weight_n, v0), 1e-6 * c.cruise_w);
+  // 1e-12 relative: the two evaluations differ only by rounding order (~1e-15), and a constant
+  // wrong in any of its digits shows.
+  EXPECT_NEAR(model.Power(0.0), HandPower(0.0, c.weight_n, v0), 1e-12 * c.hover_w);
+  EXPECT_NEAR(model.Power(20.0), HandPower(20.0, c.weight_n, v0), 1e-12 * c.cruise_w);
   // docs/model.md prints two decimals: half a unit in the last place.
   EXPECT_NEAR(model.Power(0.0), c.hover_w, 0.005);
   EXPECT_NEAR(model.Power(20.0), c.cruise_w, 0.005);
