@@ -4,7 +4,6 @@
 // (torch_module.map); everything else stays inside.
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
